@@ -1,7 +1,5 @@
 """The hybrid loop of Fig. 5.9: mixing, the measured-angle ankle law, payloads, the start."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -15,7 +13,7 @@ from adaptleg.simulation.sensors import encoder_reading
 def held_still():
     """The leg asked to stay where it starts, with θ = θ* (20 lb) and no adaptation."""
     return get_scenario("knee-regulation").run(
-        {"duration_s": 2.0, "initial.q2_deg": -4.0, "knee.adaptation_gain": [0.0, 0.0, 0.0]}
+        {"duration_s": 2.0, "initial.q2_deg": -4.0, "knee.adaptation_gain_per_deg": [0.0, 0.0, 0.0]}
     )
 
 
@@ -70,13 +68,40 @@ def test_knee_rate_must_divide_the_force_loop():
         get_scenario("knee-regulation").run({"knee_rate_hz": 300.0, "duration_s": 0.1})
 
 
-def test_hip_push_deflects_the_knee():
-    """A push at the hip along +x bends the compliant knee (metrics reported per push)."""
-    run = get_scenario("knee-regulation-push").run({"duration_s": 7.0})
-    assert run.metrics["knee.peak_push_deflection"].value > 0.5
-    assert math.isfinite(run.metrics["knee.peak_push_deflection"].value)
-
-
 def test_leaving_the_joint_range_is_reported(held_still):
     """A leg that stays put stays inside its joint range, and the metric says so."""
     assert held_still.metrics["leg.left_joint_range"].value is False
+
+
+@pytest.mark.parametrize("payload_lb", [20.0, 45.0, 70.0])
+def test_squat_within_two_degrees_for_every_payload(payload_lb):
+    """5.4.3's figure: the same gains and θ(0) keep |e| ≤ 2° at 20, 45 and 70 lb, within 12 A."""
+    metrics = get_scenario("squat").run({"payload_lb": payload_lb}).metrics
+    assert metrics["knee.max_abs_position_error"].value <= 2.0
+    assert not metrics["current.limit_hit"].value
+    assert not metrics["leg.left_joint_range"].value
+    assert metrics["ankle.max_abs_position_error"].value < 0.5
+
+
+def test_squat_learns_the_payload():
+    """θ2 moves from the 20 lb value toward the heavier payload's −F_g·l_cm2y (5.20)."""
+    theta2_0 = get_scenario("squat").defaults["initial.theta"][1]
+    final = get_scenario("squat").run({"payload_lb": 70.0}).metrics["theta_final"].value
+    assert final[1] < theta2_0 - 20.0
+
+
+def test_regulation_steady_state_error():
+    """Figs 5.11–5.12: at −4° from −1.8° the steady-state error is ≤ 0.3° (thesis ≈ 0.2°)."""
+    metrics = get_scenario("knee-regulation").run().metrics
+    assert metrics["knee.steady_state_error"].value <= 0.3
+
+
+def test_every_push_yields_and_recovers_before_the_next():
+    """Figs 5.15–5.18: each push bends the knee, which is back within 0.5° before the next."""
+    run = get_scenario("knee-regulation-push").run()
+    starts = run.config["pushes.starts_s"]
+    gap = min(b - a for a, b in zip(starts, starts[1:])) - run.config["pushes.duration_s"]
+    assert run.metrics["knee.peak_push_deflection"].value > 1.0
+    assert run.metrics["knee.push_recovery_time"].value < gap
+    each = run.metrics["knee.peak_push_deflection_each"].value
+    assert len(each) == len(starts) and min(each) > 1.0

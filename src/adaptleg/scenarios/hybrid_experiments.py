@@ -2,7 +2,8 @@
 
 ``knee-regulation`` (Figs 5.11–5.14), ``knee-regulation-push`` (Figs 5.15–5.18) and ``squat``
 (Figs 5.19–5.33) run the hybrid loop of Fig. 5.9 (``simulation.hybrid_loop``) with the gains of
-5.4.4 and 5.4.3. Chosen here, as the thesis does not state them (DESIGN.md erratum 8):
+5.4.4 and 5.4.3, read with the knee's errors in degrees (``control.knee_gain_units``: K1 = 17
+N·m/deg is 974 N·m/rad). Chosen here, as the thesis does not state them (DESIGN.md erratum 8):
 
 * the AIVSDE's unit: encoder counts (its 5.4.2 values work there; see ``estimation.aivsde``);
 * the ankle PID: k_P = 150 A/rad, k_I = 300 A/(rad·s), k_D = 20 A·s/rad for pitch and roll, a
@@ -14,9 +15,10 @@
   k_g = m·g·h of the leg and payload, damping 1 N·m·s/rad;
 * the squat: q_2,d = −25°·(1 − cos(2π·t/10 s)) for 20 s, q_1,d = slope·q2 measured with the slope
   fitted by ``squat_kinematics`` (−0.4892);
-* the regulation pushes: +x at the hip, 1 s long (the thesis: "a few seconds", but pushes 2–2.5 s
-  apart leave no time to recover from 2 s ones) and 2 N (K1 = 2 N·m/rad is very soft: 2 N at the
-  hip is 0.84 N·m at the knee).
+* the regulation pushes: 10 N along +x at the hip, 1 s long (the thesis: "a few seconds", but
+  pushes 2–2.5 s apart leave no time to recover from 2 s ones). 10 N bends the knee ≈ 2°; from
+  15 N on, the adaptation takes the push for a change of gravity (θ1 moves ≈ 5 N·m at 20 N),
+  and the release overshoots by ≈ 2°, which takes longer than the 1 s gap to die out.
 The run starts in static equilibrium: actuator forces that hold the leg at q(0), and integrators
 holding the currents they need.
 """
@@ -32,6 +34,7 @@ from adaptleg.analysis.tracking_metrics import joint_tracking_metrics, push_metr
 from adaptleg.control.ankle_pid import make_ankle_pid_params
 from adaptleg.control.force_pi import force_pi_initial_state, make_force_pi_params
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
+from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
@@ -73,10 +76,11 @@ COMMON = {
     "trajectory.amplitude_deg": 0.0,
     "trajectory.omega_rad_per_s": 0.0,
     "trajectory.phase_rad": 0.0,
-    "knee.stiffness": 2.0,
-    "knee.damping": 0.1,
+    # 5.4.4's gains, in the degree units of ``control.knee_gain_units`` (our reading)
+    "knee.stiffness_n_m_per_deg": 2.0,
+    "knee.damping_n_m_s_per_deg": 0.1,
     "knee.lambda_p_per_s": 2.0,
-    "knee.adaptation_gain": [1.0, 10.0, 0.03],
+    "knee.adaptation_gain_per_deg": [1.0, 10.0, 0.03],
     "knee.omega_n_rad_per_s": 3.0,
     "knee.zeta": 1.0,
     "force.kp": 0.23,
@@ -94,7 +98,7 @@ COMMON = {
     "aivsde.mu": 1.0,
     "aivsde.k_r0": 0.1,
     "roll.damping_n_m_s": 1.0,
-    "pushes.magnitude_n": 2.0,
+    "pushes.magnitude_n": 10.0,
     "pushes.duration_s": 1.0,
     "pushes.starts_s": [],
     "pushes.directions": [],
@@ -115,14 +119,23 @@ SQUAT = {
     "trajectory.amplitude_deg": 25.0,
     "trajectory.omega_rad_per_s": 2 * math.pi / 10.0,
     "trajectory.phase_rad": math.pi / 2,
-    "knee.stiffness": 17.0,  # 5.4.3
-    "knee.damping": 1.0,
+    "knee.stiffness_n_m_per_deg": 17.0,  # 5.4.3, degree units as above
+    "knee.damping_n_m_s_per_deg": 1.0,
     "knee.lambda_p_per_s": 0.5,
-    "knee.adaptation_gain": [1.25, 20.0, 0.03],
+    "knee.adaptation_gain_per_deg": [1.25, 20.0, 0.03],
     "force.kp": 0.05,
     "force.ki": 0.08,
     "force.kp_slope": 1e-3,
     "force.kp_max": 0.1,
+}
+
+THESIS_FIGURES = {
+    "knee-regulation": {"knee.steady_state_error": "≈ 0.2 (Fig. 5.12)"},
+    "knee-regulation-push": {
+        "knee.peak_push_deflection": "yields (Fig. 5.16)",
+        "knee.push_recovery_time": "back upright before the next push",
+    },
+    "squat": {"knee.max_abs_position_error": "±2 at 20, 45 and 70 lb"},
 }
 
 
@@ -174,12 +187,17 @@ def _run_hybrid(name: str, config: dict) -> Run:
     actuator, plant = _plant(config, leg, q0)
     knee_force, ankle_force, x0 = _equilibrium(plant, q0)
     chain = actuator.load_cell
+    gains = knee_gains_from_degree_units(
+        config["knee.stiffness_n_m_per_deg"],
+        config["knee.damping_n_m_s_per_deg"],
+        config["knee.adaptation_gain_per_deg"],
+    )
     slope = fit_squat_line(leg.parameters.shin.length_m, leg.parameters.thigh.length_m).slope
     ctl = HybridControllers(
         knee=make_knee_adaptive_params(
             leg.parameters.knee_actuator,
-            stiffness=config["knee.stiffness"], damping=config["knee.damping"],
-            adaptation_gain=config["knee.adaptation_gain"],
+            stiffness=gains.stiffness, damping=gains.damping,
+            adaptation_gain=gains.adaptation_gain,
             omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
             lambda_p_per_s=config["knee.lambda_p_per_s"],
             gravity_m_per_s2=leg.parameters.gravity_m_per_s2,
@@ -248,6 +266,8 @@ def _run_hybrid(name: str, config: dict) -> Run:
     layout = {"kind": "hybrid", "pushes": pushes, "joints": ("knee",), "theta": THETA_NAMES}
     run = run_from_log(name, config, log, COLUMNS, kernel_s, layout)
     run.metrics.update(_metrics(run, pushes, actuator.motor.continuous_current_a))
+    for key, text in THESIS_FIGURES[name].items():
+        run.metrics[key] = run.metrics[key]._replace(thesis=text)
     # Joint limits are not modelled as stops: say plainly when the leg left its range (fell).
     r = leg.joint_range
     q1, q2 = run.signal("q_ankle_rad"), run.signal("q_knee_rad")
