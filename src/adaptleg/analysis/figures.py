@@ -80,7 +80,9 @@ def adaptive_parameters(run: Run, path: Path) -> None:
     for axis, name in zip(axes[:, 0], names):
         axis.plot(run.time_s, run.signal(name))
         _push_marks(axis, run)
-        axis.set_ylabel(name.replace("theta_", "θ"))
+        unit = run.units.get(name, "-")
+        label = name.replace("theta_", "θ")
+        axis.set_ylabel(label if unit == "-" else f"{label} [{unit}]")
     axes[-1, 0].set_xlabel("time [s]")
     save_figure(figure, path)
 

@@ -51,14 +51,14 @@ def _position_error_deg(run: Run, joint: str) -> np.ndarray:
 
 def push_metrics(run: Run, joint: str, pushes: np.ndarray, baseline: Run | None = None) -> dict:
     """``J.peak_push_deflection`` [deg] and ``J.push_recovery_time`` [s] of the worst push
-    (``inf`` if it never recovers before the run ends; pushes after the run's end are ignored,
-    and with none left both are NaN)."""
+    (``inf`` if it never recovers before the next push or the run's end; pushes after the run's
+    end are ignored, and with none left both are NaN), and the same per push in ``..._each``."""
     t = run.time_s
     e = _position_error_deg(run, joint)
     e_baseline = None if baseline is None else _position_error_deg(baseline, joint)
     pushes = pushes[pushes[:, 0] < t[-1]]
     starts = pushes[:, 0]
-    peak, recovery = (0.0, 0.0) if len(pushes) else (math.nan, math.nan)
+    peaks, recoveries = [], []
     for i, (start, duration) in enumerate(pushes[:, :2]):
         before = max(int(np.searchsorted(t, start)) - 1, 0)
         e_pre = e[before] if e_baseline is None else e_baseline
@@ -66,7 +66,7 @@ def push_metrics(run: Run, joint: str, pushes: np.ndarray, baseline: Run | None 
         window = (t >= start) & (t < window_end)
         reference = e_pre if np.ndim(e_pre) == 0 else e_pre[window]
         deflection = np.abs(e[window] - reference)
-        peak = max(peak, float(deflection.max()))
+        peaks.append(float(deflection.max()))
         after = t[window] >= start + duration
         outside = np.nonzero(after & (deflection >= RECOVERY_BAND_DEG))[0]
         if outside.size == 0:
@@ -75,8 +75,10 @@ def push_metrics(run: Run, joint: str, pushes: np.ndarray, baseline: Run | None 
             time_to_recover = math.inf  # still outside the band when the window ends
         else:
             time_to_recover = float(t[window][outside[-1] + 1] - (start + duration))
-        recovery = max(recovery, time_to_recover)
+        recoveries.append(time_to_recover)
     return {
-        f"{joint}.peak_push_deflection": Metric(peak, "deg"),
-        f"{joint}.push_recovery_time": Metric(recovery, "s"),
+        f"{joint}.peak_push_deflection": Metric(max(peaks, default=math.nan), "deg"),
+        f"{joint}.push_recovery_time": Metric(max(recoveries, default=math.nan), "s"),
+        f"{joint}.peak_push_deflection_each": Metric(peaks, "deg"),
+        f"{joint}.push_recovery_time_each": Metric(recoveries, "s"),
     }
