@@ -105,3 +105,21 @@ def test_every_push_yields_and_recovers_before_the_next():
     assert run.metrics["knee.push_recovery_time"].value < gap
     each = run.metrics["knee.peak_push_deflection_each"].value
     assert len(each) == len(starts) and min(each) > 1.0
+
+
+def test_a_folding_knee_is_reported():
+    """No gravity compensation and almost no stiffness: the knee folds and the metric says so."""
+    metrics = (
+        get_scenario("knee-regulation")
+        .run(
+            {
+                "duration_s": 3.0,
+                "payload_lb": 80.0,
+                "initial.theta": [0.0, 0.0, 1.69],
+                "knee.adaptation_gain_per_deg": [0.0, 0.0, 0.0],
+                "knee.stiffness_n_m_per_deg": 0.01,
+            }
+        )
+        .metrics
+    )
+    assert metrics["leg.left_joint_range"].value is True

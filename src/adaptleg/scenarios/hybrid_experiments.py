@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from adaptleg.analysis.tracking_metrics import joint_tracking_metrics, push_metrics
+from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.ankle_pid import make_ankle_pid_params
 from adaptleg.control.force_pi import force_pi_initial_state, make_force_pi_params
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
@@ -54,7 +54,7 @@ from adaptleg.simulation.actuator_parameters import (
 )
 from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, HybridPlant, hybrid_loop
 from adaptleg.simulation.pushes import push_table
-from adaptleg.simulation.run import Metric, Run, run_from_log
+from adaptleg.simulation.run import Run, run_from_log
 from adaptleg.simulation.sensors import sensor_noise
 from adaptleg.simulation.timing import make_timing
 from adaptleg.simulation.trajectory import trajectory_from_config
@@ -127,15 +127,6 @@ SQUAT = {
     "force.ki": 0.08,
     "force.kp_slope": 1e-3,
     "force.kp_max": 0.1,
-}
-
-THESIS_FIGURES = {
-    "knee-regulation": {"knee.steady_state_error": "≈ 0.2 (Fig. 5.12)"},
-    "knee-regulation-push": {
-        "knee.peak_push_deflection": "yields (Fig. 5.16)",
-        "knee.push_recovery_time": "back upright before the next push",
-    },
-    "squat": {"knee.max_abs_position_error": "±2 at 20, 45 and 70 lb"},
 }
 
 
@@ -265,19 +256,9 @@ def _run_hybrid(name: str, config: dict) -> Run:
     log = log[:written]
     layout = {"kind": "hybrid", "pushes": pushes, "joints": ("knee",), "theta": THETA_NAMES}
     run = run_from_log(name, config, log, COLUMNS, kernel_s, layout)
-    run.metrics.update(_metrics(run, pushes, actuator.motor.continuous_current_a))
-    for key, text in THESIS_FIGURES[name].items():
-        run.metrics[key] = run.metrics[key]._replace(thesis=text)
-    # Joint limits are not modelled as stops: say plainly when the leg left its range (fell).
-    r = leg.joint_range
-    q1, q2 = run.signal("q_ankle_rad"), run.signal("q_knee_rad")
-    outside = (
-        (q2 < r.knee_min_rad)
-        | (q2 > r.knee_max_rad)
-        | (q1 < r.ankle_min_rad)
-        | (q1 > r.ankle_max_rad)
+    run.metrics.update(
+        hybrid_metrics(run, pushes, actuator.motor.continuous_current_a, leg.joint_range, name)
     )
-    run.metrics["leg.left_joint_range"] = Metric(bool(np.any(outside)), "")
     return run
 
 
@@ -289,34 +270,6 @@ def _ankle_holding_state(params, ankle_current: float):
     # (5.37): i = −(u_p ± u_r), so holding i needs u_p = −i, carried by k_I·∫e.
     state.integral[0] = -ankle_current / params.ki[0]
     return state
-
-
-def _metrics(run: Run, pushes, continuous_a: float) -> dict:
-    t = run.time_s
-    metrics = {}
-    for key, metric in joint_tracking_metrics(run, "knee").items():
-        if "velocity" not in key:
-            metrics[key] = metric
-    ankle_error = np.degrees(run.signal("q_ankle_rad") - run.signal("qd_ankle_rad"))
-    metrics["ankle.max_abs_position_error"] = Metric(float(np.max(np.abs(ankle_error))), "deg")
-    hip = run.signal("hip_x_m")
-    metrics["hip.max_abs_x_drift"] = Metric(float(1e3 * np.max(np.abs(hip - hip[0]))), "mm")
-    force_error = run.signal("force_knee_n") - run.signal("desired_force_knee_n")
-    settled = t >= min(0.5, t[-1])  # after the loops' start-up (all of a shorter run)
-    metrics["force.rms_error"] = Metric(float(np.sqrt(np.mean(force_error[settled] ** 2))), "N")
-    currents = np.column_stack(
-        [run.signal(f"current_{n}_a") for n in ("knee", "ankle_1", "ankle_2")]
-    )
-    metrics["current.max_abs"] = Metric(float(np.max(np.abs(currents))), "A")
-    metrics["current.limit_hit"] = Metric(bool(np.any(run.signal("current_limited") > 0)), "")
-    rms = np.sqrt(np.mean(currents**2, axis=0))
-    metrics["current.continuous_exceeded"] = Metric(bool(np.any(rms > continuous_a)), "")
-    metrics["theta_final"] = Metric([float(run.signal(f"theta_{i}")[-1]) for i in (1, 2, 3)], "")
-    e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
-    metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
-    if len(pushes):
-        metrics.update(push_metrics(run, "knee", pushes))
-    return metrics
 
 
 def _register(name: str, description: str, thesis: str, defaults: dict) -> None:
