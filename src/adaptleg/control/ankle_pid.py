@@ -17,8 +17,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
 from adaptleg.control.nonfinite import all_finite, next_fault_count
@@ -71,13 +71,13 @@ def ankle_pid_initial_state() -> AnklePIDState:
     return AnklePIDState(np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), False, 0)
 
 
-@njit(cache=True)
+@kernel
 def mix_currents(u_pitch, u_roll):
     """Motor currents of the two ankle actuators from the pitch and roll inputs, (5.37)."""
     return -(u_pitch + u_roll), -(u_pitch - u_roll)
 
 
-@njit(cache=True)
+@kernel
 def ankle_pid_step(params, state, q, qd, dt, spare):
     """One sample of (5.36)–(5.37): returns (currents [A] (2,), new state). Allocation-free.
 
@@ -113,7 +113,7 @@ def ankle_pid_step(params, state, q, qd, dt, spare):
     return spare.currents, new
 
 
-@njit(cache=True)
+@kernel
 def _currents(params, error, integral, derivative):
     """(5.36) per axis, mixed by (5.37) and clipped: (i1, i2, side1, side2)."""
     u_pitch = params.kp[0] * error[0] + params.ki[0] * integral[0] + params.kd[0] * derivative[0]

@@ -28,9 +28,9 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 from scipy.linalg import solve_continuous_lyapunov
 
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
 from adaptleg.control.linear_discretization import zoh_2x2
@@ -151,7 +151,7 @@ def adppi_initial_state(params: ADPPIParams, x0: float = 0.0) -> ADPPIState:
     )  # fmt: skip
 
 
-@njit(cache=True)
+@kernel
 def adppi_regressor_into(out, params, x, t):
     """φ(x, t) = [c_1·x, c_2·x², …, sin(ω_1·t), …] into ``out``."""
     power = 1.0
@@ -164,7 +164,7 @@ def adppi_regressor_into(out, params, x, t):
     return out
 
 
-@njit(cache=True)
+@kernel
 def _bounded_step(out, theta, rate, dt, radius, epsilon):
     """Per-component projected Euler step (each gain has its own bound)."""
     for j in range(theta.size):
@@ -173,7 +173,7 @@ def _bounded_step(out, theta, rate, dt, radius, epsilon):
         )
 
 
-@njit(cache=True)
+@kernel
 def _output(params, k_hat, w_hat, phi, xi0, xi1):
     u = -(params.kp + k_hat[0]) * xi0 - (params.ki + k_hat[1]) * xi1  # (4.26)-(4.30)
     for j in range(phi.size):
@@ -181,7 +181,7 @@ def _output(params, k_hat, w_hat, phi, xi0, xi1):
     return saturate(u, params.output_min, params.output_max)
 
 
-@njit(cache=True)
+@kernel
 def adppi_step(params, state, measured, desired, dt, spare):
     """One sample of (4.19)–(4.38): returns (output, new state). Allocation-free."""
     if not math.isfinite(measured - desired):

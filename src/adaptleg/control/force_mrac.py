@@ -14,8 +14,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
 from adaptleg.control.linear_discretization import zoh_1x1
@@ -71,7 +70,7 @@ def mrac_initial_state(x0: float = 0.0, theta_x0: float = 0.0, theta_r0: float =
     return MRACState(float(x0), float(theta_x0), float(theta_r0), 0.0, 0)
 
 
-@njit(cache=True)
+@kernel
 def mrac_step(params, state, measured, desired, dt):
     """One sample of (4.3)–(4.18): returns (output, new state)."""
     if not math.isfinite(measured - desired):

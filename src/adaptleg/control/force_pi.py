@@ -18,8 +18,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.nonfinite import next_fault_count
 from adaptleg.control.saturation import integration_allowed, saturate
@@ -81,7 +80,7 @@ def force_pi_initial_state() -> ForcePIState:
     return ForcePIState(0.0, 0.0, 0)
 
 
-@njit(cache=True)
+@kernel
 def force_pi_step(params, state, measured, desired, dt):
     """One sample of (4.1)–(4.2) / (5.41)–(5.42): returns (output, new state)."""
     if not math.isfinite(measured - desired):

@@ -22,8 +22,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.nonfinite import next_fault_count
 from adaptleg.control.projection import projected_euler_step_into
@@ -126,7 +126,7 @@ def knee_initial_state(q2_0: float, theta0, dq2_0: float = 0.0) -> KneeAdaptiveS
     )
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def knee_adaptive_step(params, state, q1, q2, dq1, dq2, knee_velocity, qd, dqd, ddqd, dt, spare):
     """One sample of (5.22)–(5.28): returns (F_A [N], new state). Allocation-free.
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def zoh_2x2(a00, a01, a10, a11, b0, b1, dt):
     """Φ (row-major a tuple of 4) and Γ (a tuple of 2) for ẋ = A·x + B·u, u held over dt.
 
@@ -49,7 +49,7 @@ def zoh_2x2(a00, a01, a10, a11, b0, b1, dt):
     return (p00, p01, p10, p11), (g0, g1)
 
 
-@njit(cache=True)
+@kernel
 def zoh_1x1(a, b, dt):
     """φ = e^{a·dt} and γ = (φ − 1)/a·b for ẋ = a·x + b·u, u held over dt (a ≠ 0)."""
     phi = math.exp(a * dt)

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def all_finite(values) -> bool:
     """True when every entry of a 1-D float array is finite."""
     for i in range(values.size):  # noqa: SIM110 - numba compiles loops, not generators
@@ -16,7 +16,7 @@ def all_finite(values) -> bool:
     return True
 
 
-@njit(cache=True)
+@kernel
 def next_fault_count(fault_count, inputs_finite):
     """Consecutive faulty steps: +1 on non-finite input, 0 after a good step."""
     return fault_count + 1 if not inputs_finite else 0

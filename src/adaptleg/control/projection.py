@@ -18,34 +18,44 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
+def _dot(a, b):
+    """aᵀb as a plain loop: for 3 to 10 parameters, far cheaper than a BLAS call."""
+    total = 0.0
+    for i in range(a.size):
+        total += a[i] * b[i]
+    return total
+
+
+@kernel
 def projection_function(theta, theta_max, epsilon):
     """f(θ) of (3.75) (≤ 0 in Ω_0, ≤ 1 in Ω_1)."""
-    return (theta @ theta - theta_max**2) / (epsilon * theta_max**2)
+    return (_dot(theta, theta) - theta_max**2) / (epsilon * theta_max**2)
 
 
-@njit(cache=True)
+@kernel
 def project_into(out, theta, y, theta_max, epsilon):
     """Write Proj(θ, y) of (3.76) into ``out``; ``theta_max = inf`` disables it (out = y)."""
-    out[:] = y
+    for i in range(y.size):
+        out[i] = y[i]
     if not math.isfinite(theta_max):
         return out
     f = projection_function(theta, theta_max, epsilon)
     if f < 0.0:
         return out
-    outward = theta @ y  # ∇fᵀy has the sign of θᵀy
+    outward = _dot(theta, y)  # ∇fᵀy has the sign of θᵀy
     if outward <= 0.0:
         return out
-    scale = outward / (theta @ theta) * f
+    scale = outward / _dot(theta, theta) * f
     for i in range(theta.size):
         out[i] = y[i] - theta[i] * scale
     return out
 
 
-@njit(cache=True)
+@kernel
 def projected_euler_step_into(out, theta, y, dt, theta_max, epsilon):
     """θ⁺ = θ + dt·Proj(θ, y), scaled back onto ∂Ω_1 if the finite step left Ω_1; into ``out``."""
     project_into(out, theta, y, theta_max, epsilon)
@@ -53,7 +63,9 @@ def projected_euler_step_into(out, theta, y, dt, theta_max, epsilon):
         out[i] = theta[i] + dt * out[i]
     if math.isfinite(theta_max):
         limit_sq = theta_max**2 * (1.0 + epsilon)
-        norm_sq = out @ out
+        norm_sq = _dot(out, out)
         if norm_sq > limit_sq:
-            out *= math.sqrt(limit_sq / norm_sq)
+            shrink = math.sqrt(limit_sq / norm_sq)
+            for i in range(out.size):
+                out[i] *= shrink
     return out

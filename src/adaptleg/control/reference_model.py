@@ -16,8 +16,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.linear_discretization import zoh_2x2
 
@@ -45,13 +45,13 @@ def make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, n_joints: int
     )
 
 
-@njit(cache=True)
+@kernel
 def reference_input(omega_n, zeta, qd, dqd, ddqd):
     """r = ω_n²·q_d + 2ζω_n·q̇_d + q̈_d, (3.32), (5.10) [rad/s²]."""
     return omega_n * omega_n * qd + 2.0 * zeta * omega_n * dqd + ddqd
 
 
-@njit(cache=True)
+@kernel
 def reference_advance(omega_n, zeta, position, velocity, r, dt):
     """[q_r, q̇_r] one period later, exact for r held over dt ((3.29), (5.8))."""
     phi, gamma = zoh_2x2(0.0, 1.0, -omega_n * omega_n, -2.0 * zeta * omega_n, 0.0, 1.0, dt)
@@ -60,7 +60,7 @@ def reference_advance(omega_n, zeta, position, velocity, r, dt):
     return new_position, new_velocity
 
 
-@njit(cache=True)
+@kernel
 def velocity_reference(omega_n, zeta, lambda_p, q, dq, position, velocity, r):
     """(e, e_v, q_rv, q̇_rv) of (3.35)–(3.37), (3.57) / (5.13)–(5.15), (5.29) for one joint."""
     e = q - position

@@ -17,8 +17,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.nonfinite import all_finite, next_fault_count
 from adaptleg.control.projection import projected_euler_step_into
@@ -134,7 +134,7 @@ def sagittal_initial_state(q0, theta0, dq0=(0.0, 0.0)) -> SagittalAdaptiveState:
     )
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _pack(spare, fault_count):
     return SagittalAdaptiveState(
         spare.reference,
@@ -149,7 +149,7 @@ def _pack(spare, fault_count):
     )
 
 
-@njit(cache=True)
+@kernel
 def _hold(state, spare):
     """Copy the state into the spare buffers unchanged, counting one more fault."""
     spare.reference[:] = state.reference
@@ -163,7 +163,7 @@ def _hold(state, spare):
     return _pack(spare, next_fault_count(state.fault_count, False))
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """One sample of (3.65), (3.67): returns (forces u [N], new state). Allocation-free.
 

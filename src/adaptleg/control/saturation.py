@@ -10,10 +10,10 @@ form exactly.
 
 from __future__ import annotations
 
-from numba import njit
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def saturate(command, low, high):
     """(clipped command, side): side is −1 at the low limit, +1 at the high limit, 0 inside."""
     if command > high:
@@ -23,7 +23,7 @@ def saturate(command, low, high):
     return command, 0
 
 
-@njit(cache=True)
+@kernel
 def integration_allowed(side, output_rate_of_integration):
     """False when integrating would push a saturated output further past its limit.
 

@@ -22,8 +22,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.nonfinite import next_fault_count
 
@@ -64,7 +63,7 @@ def aivsde_initial_state(r0: float, k_r0: float = 0.1) -> AIVSDEState:
     return AIVSDEState(float(r0), 0.0, gain_checks.non_negative("k_r0", k_r0), 0.0, 0)
 
 
-@njit(cache=True)
+@kernel
 def aivsde_step(params, state, r, dt):
     """One sample of (5.38)–(5.40): returns (estimate of ṙ, new state)."""
     if not math.isfinite(r):

@@ -11,8 +11,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
+from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.nonfinite import next_fault_count
 
@@ -42,7 +41,7 @@ def filter_initial_state() -> FilterState:
     return FilterState(0.0, 0.0, False, 0)
 
 
-@njit(cache=True)
+@kernel
 def low_pass_step(params, state, x, dt):
     """One sample of the single-pole filter: returns (y, new state)."""
     if not math.isfinite(x):
@@ -56,7 +55,7 @@ def low_pass_step(params, state, x, dt):
     return y, FilterState(x, y, True, 0)
 
 
-@njit(cache=True)
+@kernel
 def backward_difference_step(state, x, dt):
     """(x_k − x_{k−1})/dt: returns (derivative, new state)."""
     if not math.isfinite(x):

@@ -15,12 +15,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.models.parameters import ActuatorGeometry
 
 
-@njit(cache=True)
+@kernel
 def actuator_vectors(q_rad, geometry):
     """The vectors r_A (3.2), r_B (3.3) and l_A = r_A − r_B (3.4) at joint angle q.
 
@@ -38,7 +38,7 @@ def actuator_vectors(q_rad, geometry):
     return r_a, r_b, r_a - r_b
 
 
-@njit(cache=True)
+@kernel
 def mechanism_jacobian(q_rad, geometry):
     """J(q) = ∂l_A/∂q = R'(q)·[x1, y1] (3.6), shape (2,) [m/rad]; r_B does not move."""
     c = math.cos(q_rad)
@@ -46,7 +46,7 @@ def mechanism_jacobian(q_rad, geometry):
     return np.array([-s * geometry.x1_m - c * geometry.y1_m, c * geometry.x1_m - s * geometry.y1_m])
 
 
-@njit(cache=True)
+@kernel
 def moment_arm_from_vectors(q_rad, geometry):
     """f_m(q) = Jᵀ(q)·l_A/‖l_A‖ from the vectors (3.2)–(3.7) [m]; the independent check of (3.8)."""
     _, _, l_a = actuator_vectors(q_rad, geometry)
@@ -54,7 +54,21 @@ def moment_arm_from_vectors(q_rad, geometry):
     return (jac[0] * l_a[0] + jac[1] * l_a[1]) / math.sqrt(l_a[0] ** 2 + l_a[1] ** 2)
 
 
-@njit(cache=True)
+@kernel
+def length_and_moment_arm(q_rad, geometry):
+    """(‖l_A(q)‖ of (3.4), f_m(q) of (3.8)) [m], sharing one sqrt; scalar or array q [rad].
+
+    f_m is the closed form of (3.8): joint torque per unit actuator force.
+    """
+    x1, y1, x2, y2 = geometry.x1_m, geometry.y1_m, geometry.x2_m, geometry.y2_m
+    c = np.cos(q_rad)
+    s = np.sin(q_rad)
+    numerator = (x2 * y1 - x1 * y2) * c + (x1 * x2 + y1 * y2) * s
+    length = np.sqrt((x2 - x1 * c + y1 * s) ** 2 + (y1 * c - y2 + x1 * s) ** 2)
+    return length, numerator / length
+
+
+@kernel
 def moment_arm(q_rad, geometry):
     """Closed-form moment arm f_m(q) of (3.8) [m]: joint torque per unit actuator force.
 
@@ -62,24 +76,16 @@ def moment_arm(q_rad, geometry):
         q_rad: Joint angle [rad], scalar or array.
         geometry: ``ActuatorGeometry`` [m].
     """
-    x1, y1, x2, y2 = geometry.x1_m, geometry.y1_m, geometry.x2_m, geometry.y2_m
-    c = np.cos(q_rad)
-    s = np.sin(q_rad)
-    numerator = (x2 * y1 - x1 * y2) * c + (x1 * x2 + y1 * y2) * s
-    length = np.sqrt((x2 - x1 * c + y1 * s) ** 2 + (y1 * c - y2 + x1 * s) ** 2)
-    return numerator / length
+    return length_and_moment_arm(q_rad, geometry)[1]
 
 
-@njit(cache=True)
+@kernel
 def actuator_length(q_rad, geometry):
     """Actuator length ‖l_A(q)‖ of (3.4) [m], scalar or array q [rad]."""
-    x1, y1, x2, y2 = geometry.x1_m, geometry.y1_m, geometry.x2_m, geometry.y2_m
-    c = np.cos(q_rad)
-    s = np.sin(q_rad)
-    return np.sqrt((x2 - x1 * c + y1 * s) ** 2 + (y1 * c - y2 + x1 * s) ** 2)
+    return length_and_moment_arm(q_rad, geometry)[0]
 
 
-@njit(cache=True)
+@kernel
 def actuator_velocity(q_rad, dq_rad_per_s, geometry):
     """Actuator extension rate d‖l_A‖/dt = f_m(q)·q̇ [m/s] (positive when extending)."""
     return moment_arm(q_rad, geometry) * dq_rad_per_s

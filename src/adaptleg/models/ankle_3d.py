@@ -20,34 +20,35 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def _rotation_x(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-@njit(cache=True)
+@kernel
 def _rotation_y(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-@njit(cache=True)
+@kernel
 def _rotation_x_derivative(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[0.0, 0.0, 0.0], [0.0, -s, -c], [0.0, c, -s]])
 
 
-@njit(cache=True)
+@kernel
 def _rotation_y_derivative(angle):
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[-s, 0.0, c], [0.0, 0.0, 0.0], [-c, 0.0, -s]])
 
 
-@njit(cache=True)
+@kernel
 def ankle_attachment_points(geometry, offsets):
     """OB_i,0 (shin, at q = 0) and OA_i (foot), each shape (2, 3) [m]; row i is actuator i+1."""
     shin = np.empty((2, 3))
@@ -62,7 +63,7 @@ def ankle_attachment_points(geometry, offsets):
     return shin, foot
 
 
-@njit(cache=True)
+@kernel
 def ankle_actuator_vectors(q_pitch, q_roll, geometry, offsets):
     """OB_i (B.1)–(B.2) and A_iB_i (B.3)–(B.4), each shape (2, 3) [m]."""
     shin0, foot = ankle_attachment_points(geometry, offsets)
@@ -73,14 +74,14 @@ def ankle_actuator_vectors(q_pitch, q_roll, geometry, offsets):
     return ob, ob - foot
 
 
-@njit(cache=True)
+@kernel
 def ankle_actuator_lengths(q_pitch, q_roll, geometry, offsets):
     """‖A_iB_i‖ of the two actuators [m], shape (2,)."""
     _, ab = ankle_actuator_vectors(q_pitch, q_roll, geometry, offsets)
     return np.sqrt(np.sum(ab * ab, axis=1))
 
 
-@njit(cache=True)
+@kernel
 def ankle_joint_axes(q_pitch):
     """Unit axes of q_AP and q_AR [-], shape (2, 3): −x, and the pitched roll axis R_x(−q_AP)·y."""
     axes = np.zeros((2, 3))
@@ -89,7 +90,7 @@ def ankle_joint_axes(q_pitch):
     return axes
 
 
-@njit(cache=True)
+@kernel
 def ankle_torques_cross_product(q_pitch, q_roll, forces, geometry, offsets):
     """[pitch, roll] torque of each actuator by τ_i = OB_i × F_Ai (B.7), projected on the axes.
 
@@ -111,7 +112,7 @@ def ankle_torques_cross_product(q_pitch, q_roll, forces, geometry, offsets):
     return out
 
 
-@njit(cache=True)
+@kernel
 def ankle_actuator_jacobians(q_pitch, q_roll, geometry, offsets):
     """J_i(q) = ∂A_iB_i/∂[q_AP, q_AR] (B.8), shape (2, 3, 2) [m/rad]."""
     shin0, _ = ankle_attachment_points(geometry, offsets)
@@ -124,7 +125,7 @@ def ankle_actuator_jacobians(q_pitch, q_roll, geometry, offsets):
     return out
 
 
-@njit(cache=True)
+@kernel
 def ankle_torques_jacobian(q_pitch, q_roll, forces, geometry, offsets):
     """[pitch, roll] torque of each actuator by τ_Ai = J_iᵀ·F_Ai (B.8), shape (2, 2) [N·m]."""
     _, ab = ankle_actuator_vectors(q_pitch, q_roll, geometry, offsets)
@@ -136,7 +137,7 @@ def ankle_torques_jacobian(q_pitch, q_roll, forces, geometry, offsets):
     return out
 
 
-@njit(cache=True)
+@kernel
 def ankle_actuator_terms(i, q_pitch, q_roll, geometry, offsets):
     """(‖A_iB_i‖, ∂‖A_iB_i‖/∂q_AP, ∂‖A_iB_i‖/∂q_AR) of actuator i (0 or 1), on scalars.
 
@@ -163,7 +164,7 @@ def ankle_actuator_terms(i, q_pitch, q_roll, geometry, offsets):
     return length, pitch, roll
 
 
-@njit(cache=True)
+@kernel
 def ankle_force_to_torque_matrix(q_pitch, q_roll, geometry, offsets):
     """M(q) with [τ_pitch, τ_roll] = M·[f_1, f_2] [m]: column i: actuator i at unit force."""
     unit = ankle_torques_jacobian(q_pitch, q_roll, np.ones(2), geometry, offsets)

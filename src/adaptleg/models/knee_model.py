@@ -18,19 +18,18 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from adaptleg.compiled import kernel
 from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.parameters import KneeModelParameters, LinkParameters
 
 
-@njit(cache=True)
+@kernel
 def cross_2d(a0, a1, b0, b1):
     """z-component of the planar cross product a × b."""
     return a0 * b1 - a1 * b0
 
 
-@njit(cache=True)
+@kernel
 def thigh_com_offset(phi, p):
     """r_com = R(φ)·[l_cm2x, l_cm2y], knee → thigh centre of mass in the world frame [m]."""
     c = math.cos(phi)
@@ -38,14 +37,14 @@ def thigh_com_offset(phi, p):
     return c * p.com_x_m - s * p.com_y_m, s * p.com_x_m + c * p.com_y_m
 
 
-@njit(cache=True)
+@kernel
 def knee_gravity_torque(phi, p, gravity_m_per_s2):
     """Gravity's torque about the knee, −F_g·l_cm2x·cos φ + F_g·l_cm2y·sin φ of (5.5) [N·m]."""
     weight = p.mass_kg * gravity_m_per_s2
     return -weight * p.com_x_m * math.cos(phi) + weight * p.com_y_m * math.sin(phi)
 
 
-@njit(cache=True)
+@kernel
 def knee_velocity_cross_momentum(phi, dphi, knee_velocity, p):
     """v_K × P of (5.6)–(5.7) [N·m], with P = m·(v_K + ω × r_com) (5.1), (5.3)."""
     rx, ry = thigh_com_offset(phi, p)
@@ -54,7 +53,7 @@ def knee_velocity_cross_momentum(phi, dphi, knee_velocity, p):
     return p.mass_kg * cross_2d(knee_velocity[0], knee_velocity[1], vx, vy)
 
 
-@njit(cache=True)
+@kernel
 def knee_angular_acceleration(
     phi, dphi, q2, actuator_force, knee_velocity, p, geometry, gravity_m_per_s2
 ):
@@ -75,7 +74,7 @@ def knee_angular_acceleration(
     return torque / p.inertia_kg_m2
 
 
-@njit(cache=True)
+@kernel
 def knee_angular_acceleration_exact(
     phi, q2, actuator_force, knee_acceleration, p, geometry, gravity_m_per_s2
 ):

@@ -17,7 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from adaptleg.compiled import kernel
 
 THETA_SIZE = 10
 
@@ -36,7 +37,7 @@ THETA_LABELS: tuple[tuple[str, str, str], ...] = (
 )
 
 
-@njit(cache=True)
+@kernel
 def regressor_into(out, q, dq, qrv, dqrv):
     """Fill ``out`` (2×10) with W(q, q̇, q_rv, q̇_rv) of (3.54); no allocation, for hot loops.
 
@@ -79,13 +80,13 @@ def regressor_into(out, q, dq, qrv, dqrv):
     return out
 
 
-@njit(cache=True)
+@kernel
 def regressor(q, dq, qrv, dqrv):
     """W(q, q̇, q_rv, q̇_rv) ∈ R^{2×10} of (3.54) (allocating form of ``regressor_into``)."""
     return regressor_into(np.empty((2, THETA_SIZE)), q, dq, qrv, dqrv)
 
 
-@njit(cache=True)
+@kernel
 def theta_star(p):
     """θ* ∈ R^10 of (3.55) from the true parameters (``SagittalParameters``), erratum 1 applied."""
     shin, thigh, g = p.shin, p.thigh, p.gravity_m_per_s2

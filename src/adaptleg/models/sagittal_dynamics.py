@@ -18,12 +18,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.models.actuator_geometry import moment_arm
 
 
-@njit(cache=True)
+@kernel
 def _thigh_coupling(q2, p):
     """L1·m2·(l_cm2x·sin q2 + l_cm2y·cos q2) and its q2-derivative h (appear in (3.18)–(3.24))."""
     t = p.thigh
@@ -33,7 +33,7 @@ def _thigh_coupling(q2, p):
     return k * (t.com_x_m * s + t.com_y_m * c), k * (t.com_x_m * c - t.com_y_m * s)
 
 
-@njit(cache=True)
+@kernel
 def mass_matrix_entries(q2, p):
     """(D11, D12 = D21, D22) of (3.18)–(3.20) [kg·m²]."""
     shin, thigh = p.shin, p.thigh
@@ -49,14 +49,14 @@ def mass_matrix_entries(q2, p):
     return d11, d22 + coupling, d22
 
 
-@njit(cache=True)
+@kernel
 def coriolis_entries(q2, dq1, dq2, p):
     """(C11, C12, C21, C22) by the Christoffel form (3.11), written out as (3.22)–(3.25)."""
     _, h = _thigh_coupling(q2, p)
     return h * dq2, h * (dq1 + dq2), -h * dq1, 0.0
 
 
-@njit(cache=True)
+@kernel
 def gravity_entries(q1, q2, p):
     """(G1, G2) = ∂V/∂q, (3.27)–(3.28) [N·m]."""
     shin, thigh, g = p.shin, p.thigh, p.gravity_m_per_s2
@@ -70,7 +70,7 @@ def gravity_entries(q1, q2, p):
     return g1, g2
 
 
-@njit(cache=True)
+@kernel
 def hip_jacobian_entries(q1, q2, p):
     """(J11, J12, J21, J22) of J_H(q) = ∂(hip position)/∂q, (3.81) [m/rad]."""
     l1, l2 = p.shin.length_m, p.thigh.length_m
@@ -80,20 +80,28 @@ def hip_jacobian_entries(q1, q2, p):
     return -l1 * math.cos(q1) + j12, j12, -l1 * math.sin(q1) + j22, j22
 
 
-@njit(cache=True)
-def forward_dynamics_scalars(q1, q2, dq1, dq2, u1, u2, fx, fy, p):
-    """(q̈1, q̈2) = D⁻¹(B·u + J_Hᵀ·F_d − C·q̇ − G), (3.14)–(3.16), (3.81), without allocation."""
+@kernel(inline="always")
+def forward_dynamics_from_torques(q1, q2, dq1, dq2, tau1, tau2, fx, fy, p):
+    """(q̈1, q̈2) = D⁻¹(τ + J_Hᵀ·F_d − C·q̇ − G), (3.14)–(3.16), (3.81), for joint torques τ [N·m]."""
     c11, c12, c21, c22 = coriolis_entries(q2, dq1, dq2, p)
     g1, g2 = gravity_entries(q1, q2, p)
     j11, j12, j21, j22 = hip_jacobian_entries(q1, q2, p)
-    r1 = moment_arm(q1, p.ankle_actuator) * u1 + j11 * fx + j21 * fy - (c11 * dq1 + c12 * dq2 + g1)
-    r2 = moment_arm(q2, p.knee_actuator) * u2 + j12 * fx + j22 * fy - (c21 * dq1 + c22 * dq2 + g2)
+    r1 = tau1 + j11 * fx + j21 * fy - (c11 * dq1 + c12 * dq2 + g1)
+    r2 = tau2 + j12 * fx + j22 * fy - (c21 * dq1 + c22 * dq2 + g2)
     d11, d12, d22 = mass_matrix_entries(q2, p)
     det = d11 * d22 - d12 * d12  # Cramer's rule on the symmetric 2×2 D
     return (d22 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
 
 
-@njit(cache=True)
+@kernel(inline="always")
+def forward_dynamics_scalars(q1, q2, dq1, dq2, u1, u2, fx, fy, p):
+    """(q̈1, q̈2) for actuator forces u [N]: τ = B·u = (f_m,a(q1)·u1, f_m,k(q2)·u2) (3.13)."""
+    tau1 = moment_arm(q1, p.ankle_actuator) * u1
+    tau2 = moment_arm(q2, p.knee_actuator) * u2
+    return forward_dynamics_from_torques(q1, q2, dq1, dq2, tau1, tau2, fx, fy, p)
+
+
+@kernel
 def mass_matrix(q, p):
     """D(q), (3.17)–(3.20) [kg·m²], symmetric positive definite."""
     d11, d12, d22 = mass_matrix_entries(q[1], p)
@@ -102,7 +110,7 @@ def mass_matrix(q, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def coriolis_matrix(q, dq, p):
     """C(q, q̇) by the Christoffel form (3.11), (3.21)–(3.25) [kg·m²/s]."""
     out = np.empty((2, 2))
@@ -110,7 +118,7 @@ def coriolis_matrix(q, dq, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def gravity_vector(q, p):
     """G(q) = ∂V/∂q, (3.26)–(3.28) [N·m]."""
     out = np.empty(2)
@@ -118,7 +126,7 @@ def gravity_vector(q, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def input_matrix(q, p):
     """B(q) = diag(f_m,a(q1), f_m,k(q2)), (3.13) [m]: joint torques per actuator force."""
     out = np.zeros((2, 2))
@@ -127,7 +135,7 @@ def input_matrix(q, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def hip_position(q, p):
     """Position of the hip H in the world frame [m] (Appendix A, p2)."""
     l1, l2 = p.shin.length_m, p.thigh.length_m
@@ -138,7 +146,7 @@ def hip_position(q, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def hip_jacobian(q, p):
     """J_H(q) = ∂(hip position)/∂q, (3.81) [m/rad], shape (2, 2)."""
     out = np.empty((2, 2))
@@ -146,14 +154,14 @@ def hip_jacobian(q, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def kinetic_energy(q, dq, p):
     """K = ½·q̇ᵀ·D(q)·q̇, (3.10) [J]."""
     d11, d12, d22 = mass_matrix_entries(q[1], p)
     return 0.5 * (d11 * dq[0] ** 2 + 2.0 * d12 * dq[0] * dq[1] + d22 * dq[1] ** 2)
 
 
-@njit(cache=True)
+@kernel
 def potential_energy(q, p):
     """V = g·(m1·y_cm1 + m2·y_cm2) [J], zero at the ankle height (Appendix A)."""
     shin, thigh = p.shin, p.thigh
@@ -167,7 +175,7 @@ def potential_energy(q, p):
     return p.gravity_m_per_s2 * (shin.mass_kg * y1 + thigh.mass_kg * y2)
 
 
-@njit(cache=True)
+@kernel
 def joint_torques_from_hip_force(q, hip_force, p):
     """J_Hᵀ(q)·F_d, (3.81) [N·m]: the joint torques of a force on the hip [N, world frame]."""
     j11, j12, j21, j22 = hip_jacobian_entries(q[0], q[1], p)
@@ -177,7 +185,7 @@ def joint_torques_from_hip_force(q, hip_force, p):
     return out
 
 
-@njit(cache=True)
+@kernel
 def forward_dynamics(q, dq, u, hip_force, p):
     """q̈ = D⁻¹(B·u + J_Hᵀ·F_d − C·q̇ − G), (3.14)–(3.16) with (3.81) [rad/s²].
 

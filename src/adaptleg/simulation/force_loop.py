@@ -19,8 +19,8 @@ import time
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control.force_adppi import adppi_step
 from adaptleg.control.force_mrac import mrac_step
 from adaptleg.control.force_pi import force_pi_step
@@ -73,7 +73,7 @@ class ForceRig(NamedTuple):
     rod_length_0_m: float
 
 
-@njit(cache=True)
+@kernel
 def load_force(x, rig):
     """The load-cell force F [N] of plant state x."""
     if rig.fixed_output:
@@ -83,7 +83,7 @@ def load_force(x, rig):
     return compliance_force(stretch, rate, rig.transmission)
 
 
-@njit(cache=True)
+@kernel
 def rig_derivative(x, current_command, rig):
     """ẋ of the setup for a held current command [A] (already signed and limited)."""
     bandwidth = rig.motor.current_bandwidth_hz
@@ -104,7 +104,7 @@ def rig_derivative(x, current_command, rig):
     return out
 
 
-@njit(cache=True)
+@kernel
 def _rk4(x, command, rig, dt):
     k1 = rig_derivative(x, command, rig)
     k2 = rig_derivative(x + 0.5 * dt * k1, command, rig)
@@ -113,7 +113,7 @@ def _rk4(x, command, rig, dt):
     return x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-@njit(cache=True)
+@kernel
 def _controller_step(kind, gains, states, spare_adppi, measured, desired, dt):
     """Dispatch to the chosen force controller; returns (output, new states, four logged gains)."""
     pi_state, mrac_state, adppi_state = states
@@ -131,7 +131,7 @@ def _controller_step(kind, gains, states, spare_adppi, measured, desired, dt):
     return u, (pi_state, mrac_state, adppi_state), spare_adppi, logged
 
 
-@njit(cache=True)
+@kernel
 def force_loop(
     rig,
     chain,

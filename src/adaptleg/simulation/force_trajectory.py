@@ -7,8 +7,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.errors import ConfigurationError
 
 
@@ -43,7 +43,7 @@ def force_trajectory(times_s, values_n, amplitude_n=0.0, omega_rad_per_s=0.0, ph
     )
 
 
-@njit(cache=True)
+@kernel
 def desired_force(trajectory, t):
     """F_d(t) [N]: the base held before the first and after the last breakpoint."""
     times, values = trajectory.times_s, trajectory.values_n

@@ -20,17 +20,17 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control.ankle_pid import ankle_pid_step
 from adaptleg.control.force_pi import force_pi_step
 from adaptleg.control.knee_adaptive import knee_adaptive_step
 from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.estimation.aivsde import aivsde_step
 from adaptleg.estimation.filters import low_pass_step
-from adaptleg.models.actuator_geometry import actuator_length, moment_arm
+from adaptleg.models.actuator_geometry import length_and_moment_arm
 from adaptleg.models.ankle_3d import ankle_actuator_terms
-from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars, hip_position
+from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques, hip_position
 from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
 from adaptleg.simulation.pushes import hip_force_at, hip_force_into
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading
@@ -57,20 +57,20 @@ class HybridPlant(NamedTuple):
     ankle_rod_length_0_m: np.ndarray  # (2,)
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def actuator_forces_and_torques(x, plant):
-    """Load-cell forces (knee, ankle 1, ankle 2) [N] and the ankle's (pitch, roll) torque [N·m]."""
-    geometry = plant.leg.knee_actuator
-    stretch = x[6] - (actuator_length(x[1], geometry) - plant.knee_rod_length_0_m)
-    rate = x[7] - moment_arm(x[1], geometry) * x[3]
-    knee = compliance_force(stretch, rate, plant.transmission)
+    """Load-cell forces (knee, ankle 1, ankle 2) [N], and the ankle's (pitch, roll) and the knee's
+    torques [N·m]."""
+    length, arm = length_and_moment_arm(x[1], plant.leg.knee_actuator)
+    stretch = x[6] - (length - plant.knee_rod_length_0_m)
+    knee = compliance_force(stretch, x[7] - arm * x[3], plant.transmission)
     f1, pitch1, roll1 = _ankle_actuator(0, x, plant)
     f2, pitch2, roll2 = _ankle_actuator(1, x, plant)
-    # (B.8): τ = J_iᵀ·F_i summed over both actuators.
-    return knee, f1, f2, pitch1 * f1 + pitch2 * f2, roll1 * f1 + roll2 * f2
+    # (B.8): τ = J_iᵀ·F_i summed over both actuators; (3.8) at the knee.
+    return knee, f1, f2, pitch1 * f1 + pitch2 * f2, roll1 * f1 + roll2 * f2, arm * knee
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _ankle_actuator(i, x, plant):
     """(load-cell force [N], pitch and roll torque per newton [m]) of ankle actuator i."""
     length, arm_pitch, arm_roll = ankle_actuator_terms(
@@ -81,13 +81,14 @@ def _ankle_actuator(i, x, plant):
     return compliance_force(stretch, rate, plant.transmission), arm_pitch, arm_roll
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def hybrid_derivative_into(out, x, currents, fx, fy, plant):
     """ẋ for held motor currents [knee, ankle 1, ankle 2] [A] and a hip force [N], into ``out``."""
-    knee, ankle1, ankle2, pitch, roll = actuator_forces_and_torques(x, plant)
-    u1 = pitch / moment_arm(x[0], plant.leg.ankle_actuator)  # so that B·u gives the pitch torque
+    knee, ankle1, ankle2, pitch, roll, knee_torque = actuator_forces_and_torques(x, plant)
     out[0], out[1] = x[2], x[3]
-    out[2], out[3] = forward_dynamics_scalars(x[0], x[1], x[2], x[3], u1, knee, fx, fy, plant.leg)
+    out[2], out[3] = forward_dynamics_from_torques(
+        x[0], x[1], x[2], x[3], pitch, knee_torque, fx, fy, plant.leg
+    )
     out[4] = x[5]
     out[5] = (roll + plant.roll_gravity_n_m * np.sin(x[4]) - plant.roll_damping_n_m_s * x[5]) / (
         plant.roll_inertia_kg_m2
@@ -102,7 +103,7 @@ def hybrid_derivative_into(out, x, currents, fx, fy, plant):
     return out
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _rk4(x, currents, t, dt, pushes, plant, work):
     """One RK4 step in place on ``x``; ``work`` is a (5, STATE_SIZE) scratch array."""
     k1, k2, k3, k4, stage = work[0], work[1], work[2], work[3], work[4]
@@ -149,7 +150,7 @@ COLUMNS = (
 )  # fmt: skip
 
 
-@njit(cache=True)
+@kernel
 def hybrid_loop(
     plant,
     ctl,

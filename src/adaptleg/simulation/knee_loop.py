@@ -10,8 +10,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control.knee_adaptive import (
     KNEE_THETA_SIZE,
     knee_adaptive_step,
@@ -34,12 +34,12 @@ COLUMNS = (
 ) + tuple((f"theta_{i + 1}", "") for i in range(KNEE_THETA_SIZE))
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _acceleration(phi, dphi, force, model, geometry, gravity, zero):
     return knee_angular_acceleration(phi, dphi, phi, force, zero, model, geometry, gravity)
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _rk4(x, force, model, geometry, gravity, dt, zero):
     """One RK4 step of [φ, φ̇] in place, without allocation (``zero``: v_K = 0 of 5.3)."""
     # Each plant keeps its own four-stage step: numba cannot cache a loop that passes a
@@ -57,7 +57,7 @@ def _rk4(x, force, model, geometry, gravity, dt, zero):
     return x
 
 
-@njit(cache=True)
+@kernel
 def knee_loop(
     model,
     geometry,

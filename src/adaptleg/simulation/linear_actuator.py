@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def drive_current(command_a, motor):
     """(current command after the sign and the peak limit [A], True when the limit cut it)."""
     current = motor.command_sign * command_a
@@ -30,7 +30,7 @@ def drive_current(command_a, motor):
     return current, False
 
 
-@njit(cache=True)
+@kernel
 def friction_force(velocity_m_per_s, transmission):
     """F_c·tanh(v/v_s) + b·v [N]: always opposes the nut's motion."""
     t = transmission
@@ -39,7 +39,7 @@ def friction_force(velocity_m_per_s, transmission):
     )
 
 
-@njit(cache=True)
+@kernel
 def compliance_force(stretch_m, stretch_rate_m_per_s, transmission):
     """F = k·δ + c·δ̇ [N], the force in the load cell."""
     return (
@@ -48,7 +48,7 @@ def compliance_force(stretch_m, stretch_rate_m_per_s, transmission):
     )
 
 
-@njit(cache=True)
+@kernel
 def nut_acceleration(current_a, nut_velocity, load_force, force_per_amp, mass_kg, transmission):
     """s̈ = (F_screw − F_friction − F) / m_r [m/s²]."""
     screw = force_per_amp * current_a

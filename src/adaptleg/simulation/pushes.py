@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.errors import ConfigurationError
 
 _DIRECTIONS = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
@@ -44,7 +44,7 @@ def push_table(magnitude_n: float, duration_s: float, starts_s, directions) -> n
     return np.array(rows, dtype=float).reshape(-1, 4)
 
 
-@njit(cache=True)
+@kernel
 def hip_force_at(pushes, t):
     """(F_x, F_y): total push force on the hip at time t [N], world frame."""
     fx = 0.0
@@ -56,7 +56,7 @@ def hip_force_at(pushes, t):
     return fx, fy
 
 
-@njit(cache=True)
+@kernel
 def hip_force_into(out, pushes, t):
     """Total push force on the hip at time t [N], world frame, into ``out`` (2,)."""
     out[0], out[1] = hip_force_at(pushes, t)

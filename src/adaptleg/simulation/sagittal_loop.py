@@ -12,8 +12,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit
 
+from adaptleg.compiled import kernel
 from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_initial_state
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
@@ -43,14 +43,14 @@ COLUMNS = (
 )
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _derivative(q1, q2, dq1, dq2, u1, u2, t, pushes, plant):
     fx, fy = hip_force_at(pushes, t)
     ddq1, ddq2 = forward_dynamics_scalars(q1, q2, dq1, dq2, u1, u2, fx, fy, plant)
     return dq1, dq2, ddq1, ddq2
 
 
-@njit(cache=True)
+@kernel(inline="always")
 def _rk4(x, u, t, dt, pushes, plant):
     """One RK4 step of the 4-state plant, in place on ``x``, without allocation."""
     h = 0.5 * dt
@@ -93,7 +93,7 @@ def _rk4(x, u, t, dt, pushes, plant):
     return x
 
 
-@njit(cache=True)
+@kernel
 def sagittal_loop(
     plant,
     gains,

@@ -15,29 +15,30 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from adaptleg.compiled import kernel
 
 
-@njit(cache=True)
+@kernel
 def encoder_reading(q_rad, bits):
     """The absolute encoder's angle: q rounded to its step 2π/2^bits [rad]."""
     step = 2.0 * math.pi / 2.0**bits
     return math.floor(q_rad / step + 0.5) * step
 
 
-@njit(cache=True)
+@kernel
 def counts_per_newton(chain):
     """ADC counts per newton of the load-cell chain."""
     return chain.adc_levels * chain.volts_per_newton / (2.0 * chain.amplifier_limit_v)
 
 
-@njit(cache=True)
+@kernel
 def zero_force_counts(chain):
     """The (fractional) count at zero force: mid-scale."""
     return chain.adc_levels / 2.0
 
 
-@njit(cache=True)
+@kernel
 def adc_counts(force_n, noise_v, t, chain):
     """The ADC reading (a whole count) of load-cell force ``force_n`` at time t."""
     volts = chain.volts_per_newton * force_n + noise_v
@@ -48,13 +49,13 @@ def adc_counts(force_n, noise_v, t, chain):
     return min(max(count, 0.0), chain.adc_levels - 1.0)
 
 
-@njit(cache=True)
+@kernel
 def counts_from_force(force_n, chain):
     """The calibration: the (fractional) count a force should read, without noise or rounding."""
     return zero_force_counts(chain) + counts_per_newton(chain) * force_n
 
 
-@njit(cache=True)
+@kernel
 def force_from_counts(counts, chain):
     """The calibration's inverse [N]."""
     return (counts - zero_force_counts(chain)) / counts_per_newton(chain)

@@ -10,7 +10,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from adaptleg.compiled import kernel
 
 
 class SineTrajectory(NamedTuple):
@@ -33,7 +34,7 @@ def sine_trajectory(offset_deg, amplitude_deg, omega_rad_per_s, phase_rad) -> Si
     )
 
 
-@njit(cache=True)
+@kernel
 def desired_at(trajectory, joint, t):
     """(q_d, q̇_d, q̈_d) of one joint at time t [rad, rad/s, rad/s²]."""
     a = trajectory.amplitude_rad[joint]
