@@ -59,6 +59,7 @@ def _ns_per_call(call, repeats: int, calls: int = 20_000) -> float:
 
 def step_cases(repeats: int) -> list[dict]:
     """One step of the sagittal adaptive, knee adaptive and PI force controllers, from Python."""
+    from adaptleg.control.direct_call import direct_step
     from adaptleg.control.force_pi import (
         force_pi_initial_state,
         force_pi_step,
@@ -86,18 +87,23 @@ def step_cases(repeats: int) -> list[dict]:
     k_state = knee_initial_state(-0.3, (0.9, -45.0, 1.9))
     k_spare = spare_state(k_state)
     pi, p_state = make_force_pi_params(0.6, 0.5), force_pi_initial_state()
-    calls = {
-        "step: sagittal adaptive": lambda: sagittal_adaptive_step(
-            sag, s_state, q, z, z, z, z, 1e-3, s_spare
+    steps = {
+        "sagittal adaptive": (
+            sagittal_adaptive_step, (sag, s_state, q, z, z, z, z, 1e-3, s_spare)
         ),
-        "step: knee adaptive": lambda: knee_adaptive_step(
-            knee, k_state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, k_spare
+        "knee adaptive": (
+            knee_adaptive_step,
+            (knee, k_state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, k_spare),
         ),
-        "step: PI force loop": lambda: force_pi_step(pi, p_state, 2210.0, 2200.0, 1e-3),
-    }
-    return [
-        {"case": name, "ns_per_call": _ns_per_call(call, repeats)} for name, call in calls.items()
-    ]
+        "PI force loop": (force_pi_step, (pi, p_state, 2210.0, 2200.0, 1e-3)),
+    }  # fmt: skip
+    cases = []
+    for name, (step, args) in steps.items():
+        direct = direct_step(step, *args)
+        for label, call in ((name, step), (f"{name}, direct_step", direct)):
+            ns = _ns_per_call(lambda call=call, args=args: call(*args), repeats)
+            cases.append({"case": f"step: {label}", "ns_per_call": ns})
+    return cases
 
 
 def naive_knee_sim(simulated_s: float = 2.0) -> dict:
@@ -185,6 +191,37 @@ def cold_compile() -> dict:
         }
 
 
+def warm_cli_run() -> dict:
+    """Wall time of a whole ``adaptleg run knee-sim --no-plots`` process, cache warm."""
+    with tempfile.TemporaryDirectory() as out:
+        command = [sys.executable, "-m", "adaptleg", "run", "knee-sim", "--no-plots"]
+        subprocess.run([*command, "--out", f"{out}/warm-up"], check=True, capture_output=True)
+        start = time.perf_counter()
+        subprocess.run([*command, "--out", f"{out}/timed"], check=True, capture_output=True)
+        return {
+            "case": "adaptleg run knee-sim --no-plots (process wall time)",
+            "kernel_s": time.perf_counter() - start,
+        }
+
+
+def squat_batch(variants: int = 1000) -> dict:
+    """Wall time of a ``variants``-run squat batch (payload 0–80 lb, one seed each), all cores."""
+    from adaptleg.simulation.batch import run_batch
+
+    overrides = [
+        {"payload_lb": 80.0 * i / max(variants - 1, 1), "seed": i + 1} for i in range(variants)
+    ]
+    start = time.perf_counter()
+    run_batch("squat", overrides)
+    wall = time.perf_counter() - start
+    return {
+        "case": f"squat batch, {variants} variants, {os.cpu_count()} cores (wall time)",
+        "kernel_s": wall,
+        "simulated_s": 20.0 * variants,
+        "realtime_factor": 20.0 * variants / wall,
+    }
+
+
 def run_benchmarks(repeats: int = 5, quick: bool = False) -> list[dict]:
     """Every case; ``quick`` shortens the simulations (for a smoke test, not for figures)."""
     duration = {"duration_s": 2.0} if quick else {}
@@ -203,7 +240,8 @@ def run_benchmarks(repeats: int = 5, quick: bool = False) -> list[dict]:
             c["ratio_ours_to_c"] = ours["kernel_s"] / c["kernel_s"]
             cases.append(c)
     if not quick:
-        cases.append(cold_compile())
+        cases += [cold_compile(), warm_cli_run()]
+    cases.append(squat_batch(20 if quick else 1000))
     return cases
 
 

@@ -138,12 +138,16 @@ def input_matrix(q, p):
 @kernel
 def hip_position(q, p):
     """Position of the hip H in the world frame [m] (Appendix A, p2)."""
-    l1, l2 = p.shin.length_m, p.thigh.length_m
-    phi = q[0] + q[1]
     out = np.empty(2)
-    out[0] = -l1 * math.sin(q[0]) - l2 * math.sin(phi)
-    out[1] = l1 * math.cos(q[0]) + l2 * math.cos(phi)
+    out[0], out[1] = hip_position_entries(q[0], q[1], p)
     return out
+
+
+@kernel
+def hip_position_entries(q1, q2, p):
+    """(x, y) of the hip H in the world frame [m] (Appendix A, p2), on scalars."""
+    l1, l2 = p.shin.length_m, p.thigh.length_m
+    return -l1 * math.sin(q1) - l2 * math.sin(q1 + q2), l1 * math.cos(q1) + l2 * math.cos(q1 + q2)
 
 
 @kernel

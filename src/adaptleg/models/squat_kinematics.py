@@ -9,6 +9,7 @@ used by the tests as the independent check.)
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -76,6 +77,7 @@ class SquatLine(NamedTuple):
     knee_max_rad: float
 
 
+@functools.lru_cache(maxsize=32)  # pure in its arguments; batch runs of one leg refit nothing
 def fit_squat_line(
     shin_length_m: float,
     thigh_length_m: float,

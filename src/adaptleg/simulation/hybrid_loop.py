@@ -30,7 +30,7 @@ from adaptleg.estimation.aivsde import aivsde_step
 from adaptleg.estimation.filters import low_pass_step
 from adaptleg.models.actuator_geometry import length_and_moment_arm
 from adaptleg.models.ankle_3d import ankle_actuator_terms
-from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques, hip_position
+from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques, hip_position_entries
 from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
 from adaptleg.simulation.pushes import hip_force_at, hip_force_into
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading
@@ -239,13 +239,13 @@ def hybrid_loop(
             currents[2], hit2 = drive_current(ankle_currents[0], plant.ankle_motor)
             limited = hit0 or hit1 or hit2
             faults = max(knee_state.fault_count, pi_state.fault_count, ankle_state.fault_count)
-            hip = hip_position(x[0:2], plant.leg)
+            hip_x, _ = hip_position_entries(x[0], x[1], plant.leg)
             hip_force_into(force, pushes, t)
             values = (
                 x[0], x[1], x[2], x[3], x[4], q2, dq2, reference_position, reference_velocity, qd,
                 q_desired_ankle[0], knee_force, desired_force,
                 currents[0], currents[1], currents[2],
-                1.0 if limited else 0.0, hip[0], force[0], knee_state.theta[0], knee_state.theta[1],
+                1.0 if limited else 0.0, hip_x, force[0], knee_state.theta[0], knee_state.theta[1],
                 knee_state.theta[2], float(faults),
             )  # fmt: skip
             log[row, 0] = t

@@ -1,0 +1,82 @@
+"""direct_step: the compiled step without per-call dispatch gives the dispatcher's results."""
+
+import numpy as np
+import pytest
+
+from adaptleg import SagittalLeg
+from adaptleg.control.direct_call import direct_step
+from adaptleg.control.force_pi import force_pi_initial_state, force_pi_step, make_force_pi_params
+from adaptleg.control.knee_adaptive import (
+    knee_adaptive_step,
+    knee_initial_state,
+    make_knee_adaptive_params,
+)
+from adaptleg.control.state_buffers import spare_state
+from adaptleg.errors import InvalidInputError
+
+
+@pytest.fixture(scope="module")
+def knee_args():
+    leg = SagittalLeg.thor()
+    params = make_knee_adaptive_params(leg.parameters.knee_actuator)
+    state = knee_initial_state(-0.3, (0.9, -45.0, 1.9))
+    return params, state, spare_state(state)
+
+
+def test_same_results_as_the_dispatcher_over_a_run(knee_args):
+    """Fifty knee steps through direct_step match fifty dispatcher calls to the bit."""
+    params = knee_args[0]
+    z = np.zeros(2)
+    runs = []
+    for use_direct in (False, True):
+        state = knee_initial_state(-0.3, (0.9, -45.0, 1.9))
+        spare = spare_state(state)
+        args = (params, state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, spare)
+        step = direct_step(knee_adaptive_step, *args) if use_direct else knee_adaptive_step
+        forces = []
+        for k in range(50):
+            force, new = step(params, state, 0.0, -0.3 + 1e-3 * k, 0.0, 0.1, z, -0.2, 0.0, 0.0,
+                              1e-2, spare)  # fmt: skip
+            state, spare = new, state
+            forces.append(force)
+        runs.append((forces, state.theta.copy()))
+    assert runs[0][0] == runs[1][0]
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+
+
+def test_pi_step_direct():
+    """The PI force loop through direct_step returns what the dispatcher returns."""
+    params, state = make_force_pi_params(0.6, 0.5), force_pi_initial_state()
+    step = direct_step(force_pi_step, params, state, 2210.0, 2200.0, 1e-3)
+    assert step(params, state, 2210.0, 2200.0, 1e-3) == force_pi_step(
+        params, state, 2210.0, 2200.0, 1e-3
+    )
+
+
+def test_gains_of_another_controller_are_refused(knee_args):
+    """A NamedTuple of the wrong class is one clear error, not a silent misreading."""
+    params, state, spare = knee_args
+    z = np.zeros(2)
+    args = (params, state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, spare)
+    step = direct_step(knee_adaptive_step, *args)
+    pi = make_force_pi_params(0.6, 0.5)
+    with pytest.raises(InvalidInputError, match="argument 1 is a ForcePIParams"):
+        step(pi, *args[1:])
+    with pytest.raises(InvalidInputError, match="expected 12 arguments"):
+        step(*args[:-1])
+
+
+def test_wrong_array_kind_raises_type_error(knee_args):
+    """An array argument given as a list is refused by numba's unboxing."""
+    params, state, spare = knee_args
+    z = np.zeros(2)
+    args = (params, state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, spare)
+    step = direct_step(knee_adaptive_step, *args)
+    with pytest.raises(TypeError):
+        step(params, state, 0.0, -0.3, 0.0, 0.1, [0.0, 0.0], -0.2, 0.0, 0.0, 1e-2, spare)
+
+
+def test_only_compiled_steps():
+    """A plain Python function is refused."""
+    with pytest.raises(InvalidInputError, match="not a compiled step"):
+        direct_step(lambda x: x, 1.0)
