@@ -18,7 +18,9 @@ vec3 = st.lists(st.floats(-50, 50), min_size=3, max_size=3).map(np.array)
 
 
 def _proj(theta, y):
-    return project_into(np.empty_like(y), theta, y, THETA_MAX, EPS)
+    out = np.empty_like(y)
+    project_into(out, theta, y, THETA_MAX, EPS)
+    return out
 
 
 @given(theta=vec3, y=vec3)
@@ -45,7 +47,9 @@ def test_theta_never_leaves_omega1(start, steps):
     if np.linalg.norm(theta) > THETA_MAX:  # start inside Ω_0
         theta = theta / np.linalg.norm(theta) * THETA_MAX * 0.99
     for y, dt in steps:
-        theta = projected_euler_step_into(np.empty(3), theta, y * 100, dt, THETA_MAX, EPS)
+        new = np.empty(3)
+        projected_euler_step_into(new, theta, y * 100, dt, THETA_MAX, EPS)
+        theta = new
         assert projection_function(theta, THETA_MAX, EPS) <= 1.0 + 1e-12
 
 
@@ -73,6 +77,8 @@ def test_outward_component_removed_on_omega1_boundary():
 def test_disabled_with_infinite_bound():
     """θ_max = inf: Proj(θ, y) = y and the step is plain Euler."""
     theta, y = np.array([1e6, 0.0, 0.0]), np.array([1.0, 2.0, 3.0])
-    np.testing.assert_array_equal(project_into(np.empty(3), theta, y, math.inf, EPS), y)
-    out = projected_euler_step_into(np.empty(3), theta, y, 0.1, math.inf, EPS)
+    out = np.empty(3)
+    project_into(out, theta, y, math.inf, EPS)
+    np.testing.assert_array_equal(out, y)
+    projected_euler_step_into(out, theta, y, 0.1, math.inf, EPS)
     np.testing.assert_allclose(out, theta + 0.1 * y)

@@ -43,8 +43,7 @@ def test_regressor_into_fills_in_place():
     """regressor_into overwrites the given buffer and matches the allocating form."""
     buffer = np.full((2, THETA_SIZE), np.nan)
     q, dq, qrv, dqrv = (np.array(v) for v in ([0.1, -0.4], [0.3, 1.0], [0.2, -0.1], [2.0, 3.0]))
-    result = regressor_into(buffer, q, dq, qrv, dqrv)
-    assert result is buffer
+    assert regressor_into(buffer, q, dq, qrv, dqrv) is None  # fills, returns nothing
     np.testing.assert_array_equal(buffer, regressor(q, dq, qrv, dqrv))
 
 

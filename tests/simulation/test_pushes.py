@@ -11,11 +11,16 @@ def test_push_force_is_on_only_during_the_push():
     """A +x push of 100 N for 0.25 s from t = 2 s; −y from t = 6 s."""
     table = push_table(100.0, 0.25, [2.0, 6.0], ["+x", "-y"])
     out = np.empty(2)
-    np.testing.assert_array_equal(hip_force_into(out, table, 1.999), [0.0, 0.0])
-    np.testing.assert_array_equal(hip_force_into(out, table, 2.0), [100.0, 0.0])
-    np.testing.assert_array_equal(hip_force_into(out, table, 2.2499), [100.0, 0.0])
-    np.testing.assert_array_equal(hip_force_into(out, table, 2.25), [0.0, 0.0])
-    np.testing.assert_array_equal(hip_force_into(out, table, 6.1), [0.0, -100.0])
+    hip_force_into(out, table, 1.999)
+    np.testing.assert_array_equal(out, [0.0, 0.0])
+    hip_force_into(out, table, 2.0)
+    np.testing.assert_array_equal(out, [100.0, 0.0])
+    hip_force_into(out, table, 2.2499)
+    np.testing.assert_array_equal(out, [100.0, 0.0])
+    hip_force_into(out, table, 2.25)
+    np.testing.assert_array_equal(out, [0.0, 0.0])
+    hip_force_into(out, table, 6.1)
+    np.testing.assert_array_equal(out, [0.0, -100.0])
 
 
 def test_bad_direction_and_mismatched_lists():

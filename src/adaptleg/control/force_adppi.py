@@ -161,7 +161,6 @@ def adppi_regressor_into(out, params, x, t):
     offset = params.phi_poly.size
     for j in range(params.phi_sine_rad_per_s.size):
         out[offset + j] = math.sin(params.phi_sine_rad_per_s[j] * t)
-    return out
 
 
 @kernel
@@ -197,7 +196,8 @@ def adppi_step(params, state, measured, desired, dt, spare):
             next_fault_count(state.fault_count, False),
         )  # fmt: skip
     x, xd = measured, desired
-    phi = adppi_regressor_into(spare.regressor, params, x, state.time)
+    adppi_regressor_into(spare.regressor, params, x, state.time)
+    phi = spare.regressor
     xi0 = x - xd
     integral = state.integral + xi0 * dt
     output, side = _output(params, state.k_hat, state.w_hat, phi, xi0, integral)

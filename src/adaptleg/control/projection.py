@@ -21,7 +21,7 @@ import math
 from adaptleg.compiled import kernel
 
 
-@kernel
+@kernel(inline="always")
 def _dot(a, b):
     """aᵀb as a plain loop: for 3 to 10 parameters, far cheaper than a BLAS call."""
     total = 0.0
@@ -30,42 +30,49 @@ def _dot(a, b):
     return total
 
 
-@kernel
+@kernel(inline="always")
 def projection_function(theta, theta_max, epsilon):
     """f(θ) of (3.75) (≤ 0 in Ω_0, ≤ 1 in Ω_1)."""
     return (_dot(theta, theta) - theta_max**2) / (epsilon * theta_max**2)
 
 
-@kernel
+@kernel(inline="always")
 def project_into(out, theta, y, theta_max, epsilon):
-    """Write Proj(θ, y) of (3.76) into ``out``; ``theta_max = inf`` disables it (out = y)."""
+    """Write Proj(θ, y) of (3.76) into ``out``; ``theta_max = inf`` disables it (out = y).
+
+    Like every ``*_into`` kernel it returns nothing: handing the array back costs a
+    reference-count round trip at each call, which in the 10 kHz loops was most of the step.
+    """
     for i in range(y.size):
         out[i] = y[i]
     if not math.isfinite(theta_max):
-        return out
+        return
     f = projection_function(theta, theta_max, epsilon)
     if f < 0.0:
-        return out
+        return
     outward = _dot(theta, y)  # ∇fᵀy has the sign of θᵀy
     if outward <= 0.0:
-        return out
+        return
     scale = outward / _dot(theta, theta) * f
     for i in range(theta.size):
         out[i] = y[i] - theta[i] * scale
-    return out
 
 
-@kernel
+@kernel(inline="always")
 def projected_euler_step_into(out, theta, y, dt, theta_max, epsilon):
     """θ⁺ = θ + dt·Proj(θ, y), scaled back onto ∂Ω_1 if the finite step left Ω_1; into ``out``."""
+    if not math.isfinite(theta_max):
+        # No bound: plain Euler, in one straight loop (the common case of the knee law, and
+        # 3× faster there than going through project_into's branches).
+        for i in range(theta.size):
+            out[i] = theta[i] + dt * y[i]
+        return
     project_into(out, theta, y, theta_max, epsilon)
     for i in range(theta.size):
         out[i] = theta[i] + dt * out[i]
-    if math.isfinite(theta_max):
-        limit_sq = theta_max**2 * (1.0 + epsilon)
-        norm_sq = _dot(out, out)
-        if norm_sq > limit_sq:
-            shrink = math.sqrt(limit_sq / norm_sq)
-            for i in range(out.size):
-                out[i] *= shrink
-    return out
+    limit_sq = theta_max**2 * (1.0 + epsilon)
+    norm_sq = _dot(out, out)
+    if norm_sq > limit_sq:
+        shrink = math.sqrt(limit_sq / norm_sq)
+        for i in range(out.size):
+            out[i] *= shrink

@@ -192,7 +192,8 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         spare.reference[i, 0], spare.reference[i, 1] = reference_advance(
             wn, zeta, position, velocity, r, dt
         )
-    w = regressor_into(spare.regressor, q, dq, qrv, dqrv)
+    regressor_into(spare.regressor, q, dq, qrv, dqrv)
+    w = spare.regressor
     tau = spare.torques
     for i in range(2):
         tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]  # (3.65)

@@ -77,13 +77,14 @@ def regressor_into(out, q, dq, qrv, dqrv):
     out[1, 7] = 0.0
     out[1, 8] = -s12
     out[1, 9] = c12
-    return out
 
 
 @kernel
 def regressor(q, dq, qrv, dqrv):
     """W(q, q̇, q_rv, q̇_rv) ∈ R^{2×10} of (3.54) (allocating form of ``regressor_into``)."""
-    return regressor_into(np.empty((2, THETA_SIZE)), q, dq, qrv, dqrv)
+    out = np.empty((2, THETA_SIZE))
+    regressor_into(out, q, dq, qrv, dqrv)
+    return out
 
 
 @kernel

@@ -100,7 +100,6 @@ def hybrid_derivative_into(out, x, currents, fx, fy, plant):
             currents[j], x[7 + 2 * j], loads[j], plant.force_per_amp, plant.nut_mass_kg,
             plant.transmission,
         )  # fmt: skip
-    return out
 
 
 @kernel(inline="always")
@@ -122,7 +121,6 @@ def _rk4(x, currents, t, dt, pushes, plant, work):
     hybrid_derivative_into(k4, stage, currents, fx, fy, plant)
     for i in range(STATE_SIZE):
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return x
 
 
 class HybridControllers(NamedTuple):

@@ -54,7 +54,6 @@ def _rk4(x, force, model, geometry, gravity, dt, zero):
     d1 = _acceleration(x[0] + dt * c0, d0, force, model, geometry, gravity, zero)
     x[0] += dt / 6.0 * (a0 + 2.0 * b0 + 2.0 * c0 + d0)
     x[1] += dt / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-    return x
 
 
 @kernel

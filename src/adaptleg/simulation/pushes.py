@@ -60,4 +60,3 @@ def hip_force_at(pushes, t):
 def hip_force_into(out, pushes, t):
     """Total push force on the hip at time t [N], world frame, into ``out`` (2,)."""
     out[0], out[1] = hip_force_at(pushes, t)
-    return out

@@ -90,7 +90,6 @@ def _rk4(x, u, t, dt, pushes, plant):
     )
     for i in range(4):
         x[i] += dt / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i])
-    return x
 
 
 @kernel
