@@ -75,10 +75,15 @@ def test_friction_opposes_motion(actuator, velocity):
 
 
 def test_friction_magnitudes(actuator):
-    """Far above the smoothing velocity: F_c + b·v; at rest: zero."""
+    """Far above the smoothing velocity: F_c·(1 − v_s²/2v²) + b·v; at v_s: F_c/√2; at rest: 0."""
     t = actuator.transmission
-    v = 100 * t.smoothing_velocity_m_per_s
-    assert friction_force(v, t) == pytest.approx(t.coulomb_n + t.viscous_n_s_per_m * v, rel=1e-6)
+    v_s = t.smoothing_velocity_m_per_s
+    v = 100 * v_s
+    coulomb = t.coulomb_n * (1.0 - 0.5 * (v_s / v) ** 2)
+    assert friction_force(v, t) == pytest.approx(coulomb + t.viscous_n_s_per_m * v, rel=1e-8)
+    assert friction_force(v_s, t) == pytest.approx(
+        t.coulomb_n / math.sqrt(2.0) + t.viscous_n_s_per_m * v_s
+    )
     assert friction_force(0.0, t) == 0.0
 
 

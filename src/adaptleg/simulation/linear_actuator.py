@@ -4,11 +4,16 @@
                                               di/dt = (i_cmd − i)·2π·f_bw when f_bw > 0)
     F_screw = 2π·η·k_t/lead · i               motor torque through the ball screw
     m_r·s̈ = F_screw − F_friction(ṡ) − F       nut on the screw, m_r = J_rotor·(2π/lead)²
-    F_friction = F_c·tanh(ṡ/v_s) + b·ṡ         Coulomb (smoothed, for fixed-step RK4) + viscous
+    F_friction = F_c·ṡ/√(ṡ² + v_s²) + b·ṡ      Coulomb (smoothed, for fixed-step RK4) + viscous
     F = k·δ + c·δ̇                             series compliance; δ = nut position − rod end
 
 F is what the load cell measures and what pushes on the joint (τ = f_m(q)·F, (3.7)). The drive's
 peak limit is enforced and every step that hits it is reported (``drive_current``).
+
+The Coulomb term is smoothed with the algebraic sigmoid x/√(1 + x²) rather than tanh x: the same
+shape (within 0.5 % of F_c beyond 10·v_s; v_s is itself an assumed value) at a quarter of the cost.
+The squat's three actuators evaluate it 12 times per plant step, and with tanh it took a quarter
+of the run (0.122 s against 0.092 s for the 70 lb squat).
 """
 
 from __future__ import annotations
@@ -32,11 +37,10 @@ def drive_current(command_a, motor):
 
 @kernel
 def friction_force(velocity_m_per_s, transmission):
-    """F_c·tanh(v/v_s) + b·v [N]: always opposes the nut's motion."""
+    """F_c·v/√(v² + v_s²) + b·v [N]: always opposes the nut's motion."""
     t = transmission
-    return t.coulomb_n * math.tanh(velocity_m_per_s / t.smoothing_velocity_m_per_s) + (
-        t.viscous_n_s_per_m * velocity_m_per_s
-    )
+    v, v_s = velocity_m_per_s, t.smoothing_velocity_m_per_s
+    return t.coulomb_n * v / math.sqrt(v * v + v_s * v_s) + t.viscous_n_s_per_m * v
 
 
 @kernel
