@@ -46,6 +46,7 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.models.squat_kinematics import fit_squat_line
+from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.actuator_parameters import (
     load_actuator_description,
@@ -61,6 +62,7 @@ from adaptleg.simulation.trajectory import trajectory_from_config
 
 THETA_NAMES = ["theta_1", "theta_2", "theta_3"]
 COMMON = {
+    **PLANT_VARIATION_DEFAULTS,
     "duration_s": 10.0,
     "plant_rate_hz": 10_000.0,
     "force_rate_hz": 1000.0,  # force loops, ankle PID, estimators
@@ -173,7 +175,8 @@ def _run_hybrid(name: str, config: dict) -> Run:
     payload_kg = config["payload_lb"] * KG_PER_LB
     if not 0.0 <= config["payload_lb"] <= 80.0:
         raise ConfigurationError(f"payload_lb = {config['payload_lb']}: allowed 0 to 80 lb")
-    leg = SagittalLeg(load_leg_description(config["leg_file"] or None), payload_kg)
+    drawn = load_leg_description(config["leg_file"] or None)
+    leg = SagittalLeg(plant_description(config, drawn), payload_kg)  # the plant
     q0 = np.array([0.0, math.radians(config["initial.q2_deg"])])
     actuator, plant = _plant(config, leg, q0)
     knee_force, ankle_force, x0 = _equilibrium(plant, q0)

@@ -5,7 +5,8 @@ Gains of 3.4: K_s = diag(150, 50), K_d = diag(15, 5), Λ_p = I, Γ = diag(0.1, 0
 
 Chosen here because the thesis does not state them (DESIGN.md erratum 8):
 * the sinusoids' frequency: 1 rad/s (q_d,1 = −20°·sin t, q_d,2 = 30°·sin t);
-* θ(0) = 0.5·θ*: the controller starts with half the true parameters;
+* θ(0) = 0.5·θ* of the leg as drawn (the leg file, no payload, no ``plant.*`` variation): the
+  controller starts with half the nominal parameters;
 * the projection bound θ_max = 30 (ε_θ = 0.1): ‖θ*‖ = 13.3 for THOR (θ_G2 = m2·g·L1 + m1·g·l_cm1y
   dominates), so Ω_0 admits any estimate up to 2.25‖θ*‖ — never active in these runs, a guard
   against drift under pushes (3.3.4);
@@ -26,6 +27,7 @@ from adaptleg.analysis.tracking_metrics import (
 from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
+from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.pushes import push_table
@@ -36,6 +38,7 @@ TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for 
 
 COMMON = {
     **RATE_DEFAULTS,
+    **PLANT_VARIATION_DEFAULTS,
     "leg_file": "",  # empty: the built-in THOR leg
     "payload_kg": 0.0,
     "initial.q_deg": [-4.0, -6.0],
@@ -82,12 +85,14 @@ def _gains(config: dict, leg: SagittalLeg):
 
 
 def _simulate(name: str, config: dict, pushes: np.ndarray):
-    leg = SagittalLeg(load_leg_description(config["leg_file"] or None), config["payload_kg"])
+    drawn = load_leg_description(config["leg_file"] or None)
+    nominal = SagittalLeg(drawn)  # what the controller knows
+    plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
     trajectory = trajectory_from_config(config)
     return simulate_sagittal(
-        name, config, leg.parameters, _gains(config, leg),
-        config["initial.theta_fraction"] * leg.theta_star(), np.radians(config["initial.q_deg"]),
-        trajectory, pushes, timing_from_config(config),
+        name, config, plant.parameters, _gains(config, nominal),
+        config["initial.theta_fraction"] * nominal.theta_star(),
+        np.radians(config["initial.q_deg"]), trajectory, pushes, timing_from_config(config),
     )  # fmt: skip
 
 
