@@ -128,6 +128,74 @@ def _command_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_vary(items: list[str] | None) -> dict:
+    from adaptleg.simulation.distributions import FORMS, parse_distribution
+
+    vary = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise AdaptLegError(f"--vary {item!r}: expected KEY=DIST, DIST one of {FORMS}")
+        vary[key.strip()] = parse_distribution(key.strip(), text)
+    return vary
+
+
+def sweep_report(summary: dict) -> str:
+    """The sweep's summary as text: success rate, then median / p5 / p95 / worst per metric."""
+    success = summary["success"]
+    lines = [f"{summary['scenario']}: {summary['samples']} samples, seed {summary['seed']}"]
+    if success["rate"] is not None:
+        lines.append(
+            f"success: {success['passed']}/{summary['samples']} = {100 * success['rate']:.1f} % "
+            f"({' and '.join(success['criterion'])})"
+        )
+    rows = [("metric", "median", "p5", "p95", "worst", "unit")]
+    for key, m in summary["metrics"].items():
+        if "median" in m and ("bound" in m or key.endswith("error")):
+            worst = f"{m['worst']:.4g}" if "worst" in m else f"{m['max']:.4g}"
+            rows.append((key, f"{m['median']:.4g}", f"{m['p5']:.4g}", f"{m['p95']:.4g}", worst,
+                         m["unit"]))  # fmt: skip
+    widths = [max(len(r[i]) for r in rows) for i in range(6)]
+    lines += [" | ".join(f"{c:<{w}}" for c, w in zip(r, widths)).rstrip() for r in rows]
+    return "\n".join(lines)
+
+
+def _command_sweep(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.config import resolve_config
+    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.sweep import (
+        default_distributions,
+        draw_variants,
+        run_sweep,
+        sweep_summary,
+    )
+    from adaptleg.simulation.sweep_directory import write_sweep_directory
+
+    scenario = get_scenario(args.name)
+    resolved = resolve_config(scenario.defaults, args.set or [])
+    fixed = {item.partition("=")[0].strip(): None for item in args.set or []}
+    fixed = {key: resolved[key] for key in fixed}
+    vary = _parse_vary(args.vary)
+    out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
+    if out.exists():
+        raise AdaptLegError(f"{out}: exists already (choose another --out)")
+    draw_variants(
+        scenario.defaults,
+        {**default_distributions(scenario.defaults), **vary},
+        args.samples,
+        args.seed,
+    )  # fmt: skip  (every error before anything runs)
+    with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
+        sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
+                          progress=bar.update)  # fmt: skip
+    print(sweep_report(sweep_summary(sweep)))
+    print(f"sweep directory: {write_sweep_directory(sweep, out, plots=not args.no_plots)}")
+    return 0
+
+
 def _command_bench(args: argparse.Namespace) -> int:
     import json
 
@@ -177,6 +245,20 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--out", metavar="DIR", help="output directory (default: runs/...)")
     compare.add_argument("--duration-s", type=float, default=10.0, metavar="S", help="run length")
     compare.set_defaults(handler=_command_compare)
+
+    sweep = commands.add_parser("sweep", help="run N drawn variants of a scenario (robustness)")
+    sweep.add_argument("name", metavar="NAME")
+    sweep.add_argument("--samples", type=int, required=True, metavar="N", help="how many")
+    sweep.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws")
+    sweep.add_argument(
+        "--vary", action="append", metavar="KEY=DIST",
+        help="uniform(a,b), normal(m,s), integers(a,b), [v1, v2] or a value; overrides a default",
+    )  # fmt: skip
+    sweep.add_argument("--set", action="append", metavar="KEY=VALUE", help="fix a key")
+    sweep.add_argument("--out", metavar="DIR", help="sweep directory (default: runs/NAME-sweep-…)")
+    sweep.add_argument("--workers", type=int, metavar="W", help="processes (default: all cores)")
+    sweep.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    sweep.set_defaults(handler=_command_sweep)
 
     bench = commands.add_parser("bench", help="time the compiled simulations and steps")
     bench.add_argument("--json", action="store_true", help="one JSON object per case")

@@ -25,6 +25,7 @@ holding the currents they need.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
@@ -275,8 +276,14 @@ def _ankle_holding_state(params, ankle_current: float):
     return state
 
 
-def _register(name: str, description: str, thesis: str, defaults: dict) -> None:
-    register(Scenario(name, description, thesis, defaults, lambda c: _run_hybrid(name, c)))
+def _register(name: str, description: str, thesis: str, defaults: dict, success=()) -> None:
+    runner = functools.partial(_run_hybrid, name)
+    register(Scenario(name, description, thesis, defaults, runner, tuple(success)))
+
+
+# What counts as reproducing the thesis's figure (a sweep's success rate): the leg must also stay
+# in its range and within the drive's peak current.
+HOLDS = (("current.limit_hit", 0.0), ("leg.left_joint_range", 0.0))
 
 
 _register(
@@ -284,6 +291,7 @@ _register(
     "hybrid loop (Fig. 5.9): knee to -4° from -1.8°, ankle PID at 0, 20 lb (gains of 5.4.4)",
     "5.4.4, Figs 5.11-5.14",
     REGULATION,
+    (("knee.steady_state_error", 0.3), *HOLDS),
 )
 _register(
     "knee-regulation-push",
@@ -296,4 +304,5 @@ _register(
     "loaded squat, hip above the ankle; payload_lb=0..80 (gains of 5.4.3 for every payload)",
     "5.4.3, Figs 5.19-5.33",
     SQUAT,
+    (("knee.max_abs_position_error", 2.0), *HOLDS),
 )

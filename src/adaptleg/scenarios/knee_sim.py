@@ -73,5 +73,6 @@ register(
         thesis="5.3, Figs 5.4-5.8",
         defaults=DEFAULTS,
         runner=run_knee_sim,
+        success=(("knee.max_abs_position_error", 0.23),),  # the thesis: ±0.2°
     )
 )

@@ -21,6 +21,8 @@ class Scenario:
         thesis: Section and figures it reproduces (``"5.3, Figs 5.4-5.8"``).
         defaults: Flat configuration; its keys are what ``--set`` accepts.
         runner: Resolved configuration → ``Run`` with metrics.
+        success: (metric, bound) pairs: a run succeeds when every metric is ≤ its bound
+            (booleans count as 0 and 1): the thesis's figure, what a sweep's success rate counts.
     """
 
     name: str
@@ -28,6 +30,13 @@ class Scenario:
     thesis: str
     defaults: dict[str, Any]
     runner: Callable[[dict[str, Any]], Run]
+    success: tuple[tuple[str, float], ...] = ()
+
+    def passed(self, metrics: dict[str, Any]) -> bool | None:
+        """Whether ``metrics`` (``{key: value}``) meet ``success``; None without a criterion."""
+        if not self.success:
+            return None
+        return all(float(metrics[key]) <= bound for key, bound in self.success)
 
     def run(self, overrides=()) -> Run:
         """Resolve ``overrides`` against the defaults and run."""

@@ -123,6 +123,7 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
 register(Scenario(
     "sagittal-tracking", "2-DOF leg, -20°/30° sinusoids at 1 rad/s, adaptive impedance control",
     "3.4, Figs 3.6-3.9", TRACKING, _runner("sagittal-tracking", False, TRACKING_THESIS),
+    tuple((f"{joint}.max_abs_position_error", 1.0) for joint in JOINTS),  # within ±1°
 ))  # fmt: skip
 register(Scenario(
     "sagittal-regulation-push", "2-DOF leg holding q = 0, 100 N 0.25 s pushes at the hip ±x, ±y",

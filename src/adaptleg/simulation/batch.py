@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import os
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -56,10 +57,16 @@ def _run_variant(job: tuple[str, dict]) -> dict:
     return get_scenario(name).run(overrides).metrics_document()["metrics"]
 
 
-def run_batch(name: str, variants: list[dict], workers: int | None = None) -> list[dict]:
+def run_batch(
+    name: str,
+    variants: list[dict],
+    workers: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> list[dict]:
     """Metrics of each variant (``{key: {value, unit, thesis}}``), in the variants' order.
 
-    Every variant is checked against the scenario's keys before any runs.
+    Every variant is checked against the scenario's keys before any runs. ``progress`` is called
+    once per finished variant (a progress bar's update).
     """
     from adaptleg.scenarios import get_scenario
 
@@ -68,10 +75,21 @@ def run_batch(name: str, variants: list[dict], workers: int | None = None) -> li
         resolve_config(scenario.defaults, overrides)
     jobs = [(name, overrides) for overrides in variants]
     workers = workers or os.cpu_count() or 1
+    results = []
     if workers == 1 or len(jobs) == 1:
-        return [_run_variant(job) for job in jobs]
+        for job in jobs:
+            results.append(_run_variant(job))
+            if progress:
+                progress()
+        return results
+    # Small chunks keep a progress bar moving; 30 per worker still amortize the hand-over.
+    chunk = max(1, len(jobs) // (30 * workers))
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_run_variant, jobs, chunksize=max(1, len(jobs) // (4 * workers))))
+        for result in pool.map(_run_variant, jobs, chunksize=chunk):
+            results.append(result)
+            if progress:
+                progress()
+    return results
 
 
 def summary_table(variants: list[dict], results: list[dict]) -> pa.Table:

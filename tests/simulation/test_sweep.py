@@ -1,0 +1,116 @@
+"""Sweeps: reproducible draws, one row per sample, success judged by the scenario's criterion."""
+
+import json
+
+import pyarrow.parquet as pq
+import pytest
+
+from adaptleg.cli import main
+from adaptleg.errors import ConfigurationError
+from adaptleg.scenarios import get_scenario
+from adaptleg.simulation.distributions import Distribution
+from adaptleg.simulation.sweep import (
+    default_distributions,
+    draw_variants,
+    run_sweep,
+    sweep_summary,
+    sweep_table,
+)
+
+SHORT = {"duration_s": 1.0}
+
+
+@pytest.fixture(scope="module")
+def small_sweep():
+    return run_sweep("squat", 4, seed=5, fixed=SHORT, workers=1)
+
+
+def test_defaults_model_printing_variability():
+    """Each link's mass and inertia in [0.7, 1.3], CoM ±15 mm, payload 0–80 lb, a noise seed."""
+    d = default_distributions(get_scenario("squat").defaults)
+    assert d["plant.thigh_mass_scale"] == Distribution("uniform", (0.7, 1.3))
+    assert d["plant.shin_com_dy_mm"] == Distribution("uniform", (-15.0, 15.0))
+    assert d["payload_lb"] == Distribution("uniform", (0.0, 80.0))
+    assert d["seed"].kind == "integers"
+    sagittal = default_distributions(get_scenario("sagittal-tracking").defaults)
+    assert sagittal["payload_kg"].args[1] == pytest.approx(36.287, abs=1e-3)
+
+
+def test_draws_are_reproducible_with_the_seed():
+    """The same seed draws the same variants; another seed other ones."""
+    defaults = get_scenario("squat").defaults
+    dists = default_distributions(defaults)
+    assert draw_variants(defaults, dists, 10, 3) == draw_variants(defaults, dists, 10, 3)
+    assert draw_variants(defaults, dists, 10, 3) != draw_variants(defaults, dists, 10, 4)
+
+
+def test_adding_a_key_leaves_the_others_draws():
+    """Varying one more key does not change what the other keys draw."""
+    defaults = get_scenario("squat").defaults
+    dists = default_distributions(defaults)
+    more = {**dists, "knee.lambda_p_per_s": Distribution("uniform", (0.4, 0.6))}
+    base, extended = draw_variants(defaults, dists, 8, 1), draw_variants(defaults, more, 8, 1)
+    assert [{k: v[k] for k in base[0]} for v in extended] == base
+
+
+def test_sweep_rows_and_summary(small_sweep):
+    """One row per sample with its draws, metrics and passed; the summary's rate counts them."""
+    table = sweep_table(small_sweep)
+    assert table.num_rows == 4
+    assert {"payload_lb", "plant.thigh_mass_scale", "knee.max_abs_position_error", "passed"} <= set(
+        table.column_names
+    )
+    summary = sweep_summary(small_sweep)
+    rate = summary["success"]["rate"]
+    assert rate == sum(small_sweep.passed) / 4
+    error = summary["metrics"]["knee.max_abs_position_error"]
+    assert error["p5"] <= error["median"] <= error["p95"] <= error["worst"] == error["max"]
+    assert error["bound"] == 2.0
+
+
+def test_sweep_sample_equals_the_single_run(small_sweep):
+    """A sample's metrics are those of a single run with its drawn values."""
+    sample = small_sweep.variants[2]
+    single = get_scenario("squat").run({**SHORT, **sample}).metrics
+    assert small_sweep.metrics[2]["knee.max_abs_position_error"] == (
+        single["knee.max_abs_position_error"].value
+    )
+
+
+def test_whole_number_keys_refuse_fractions():
+    """seed drawn from uniform() is refused with what to use instead."""
+    defaults = get_scenario("squat").defaults
+    with pytest.raises(ConfigurationError, match="integers"):
+        draw_variants(defaults, {"seed": Distribution("uniform", (0.0, 9.0))}, 2, 0)
+
+
+def test_cli_sweep_writes_its_directory(tmp_path, capsys):
+    """adaptleg sweep: samples.parquet, summary.json, sweep.toml, a figure; the rate printed."""
+    out = tmp_path / "sweep"
+    code = main(["sweep", "squat", "--samples", "3", "--seed", "2", "--set", "duration_s=1.0",
+                 "--vary", "payload_lb=[20, 70]", "--workers", "1", "--out", str(out)])  # fmt: skip
+    assert code == 0
+    assert "success:" in capsys.readouterr().out
+    assert pq.read_table(out / "samples.parquet").num_rows == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["distributions"]["payload_lb"] == "[20, 70]"
+    assert summary["fixed"] == {"duration_s": 1.0}
+    assert list(out.glob("distribution_*.png"))
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--vary", "no_such_key=uniform(0, 1)"], "unknown key"),
+        (["--vary", "payload_lb=uniform(1, 0)"], "needs a < b"),
+        (["--vary", "payload_lb"], "expected KEY=DIST"),
+        (["--samples", "0"], "allowed 1 or more"),
+    ],
+)
+def test_cli_sweep_bad_input(tmp_path, capsys, argv, message):
+    """Bad sweep input: one line, exit 2, nothing on disk."""
+    out = tmp_path / "sweep"
+    args = ["sweep", "squat", "--samples", "2", *argv, "--out", str(out)]
+    assert main(args) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
