@@ -115,85 +115,28 @@ def _run_batch(args: argparse.Namespace, scenario) -> int:
 
 
 def _command_compare(args: argparse.Namespace) -> int:
-    from adaptleg.analysis.force_comparison import comparison_table, write_comparison
-    from adaptleg.scenarios.force_experiments import compare_force_controllers
     from adaptleg.simulation.run_directory import default_run_directory
 
-    out = default_run_directory("compare-force") if args.out is None else Path(args.out)
+    out = default_run_directory(f"compare-{args.name}") if args.out is None else Path(args.out)
     if out.exists():
         raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    results = compare_force_controllers(duration_s=args.duration_s)
-    print(comparison_table(results))
-    print(f"comparison: {write_comparison(results, out)}")
-    return 0
+    if args.name == "force":
+        from adaptleg.analysis.force_comparison import comparison_table, write_comparison
+        from adaptleg.scenarios.force_experiments import compare_force_controllers
 
+        results = compare_force_controllers(duration_s=args.duration_s)
+        print(comparison_table(results))
+        print(f"comparison: {write_comparison(results, out)}")
+        return 0
+    from adaptleg.cli_sweeps import compare_scenario
 
-def _parse_vary(items: list[str] | None) -> dict:
-    from adaptleg.simulation.distributions import FORMS, parse_distribution
-
-    vary = {}
-    for item in items or []:
-        key, sep, text = item.partition("=")
-        if not sep or not key.strip():
-            raise AdaptLegError(f"--vary {item!r}: expected KEY=DIST, DIST one of {FORMS}")
-        vary[key.strip()] = parse_distribution(key.strip(), text)
-    return vary
-
-
-def sweep_report(summary: dict) -> str:
-    """The sweep's summary as text: success rate, then median / p5 / p95 / worst per metric."""
-    success = summary["success"]
-    lines = [f"{summary['scenario']}: {summary['samples']} samples, seed {summary['seed']}"]
-    if success["rate"] is not None:
-        lines.append(
-            f"success: {success['passed']}/{summary['samples']} = {100 * success['rate']:.1f} % "
-            f"({' and '.join(success['criterion'])})"
-        )
-    rows = [("metric", "median", "p5", "p95", "worst", "unit")]
-    for key, m in summary["metrics"].items():
-        if "median" in m and ("bound" in m or key.endswith("error")):
-            worst = f"{m['worst']:.4g}" if "worst" in m else f"{m['max']:.4g}"
-            rows.append((key, f"{m['median']:.4g}", f"{m['p5']:.4g}", f"{m['p95']:.4g}", worst,
-                         m["unit"]))  # fmt: skip
-    widths = [max(len(r[i]) for r in rows) for i in range(6)]
-    lines += [" | ".join(f"{c:<{w}}" for c, w in zip(r, widths)).rstrip() for r in rows]
-    return "\n".join(lines)
+    return compare_scenario(args, out)
 
 
 def _command_sweep(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
+    from adaptleg.cli_sweeps import command_sweep
 
-    from adaptleg.scenarios import get_scenario
-    from adaptleg.scenarios.config import resolve_config
-    from adaptleg.simulation.run_directory import default_run_directory
-    from adaptleg.simulation.sweep import (
-        default_distributions,
-        draw_variants,
-        run_sweep,
-        sweep_summary,
-    )
-    from adaptleg.simulation.sweep_directory import write_sweep_directory
-
-    scenario = get_scenario(args.name)
-    resolved = resolve_config(scenario.defaults, args.set or [])
-    fixed = {item.partition("=")[0].strip(): None for item in args.set or []}
-    fixed = {key: resolved[key] for key in fixed}
-    vary = _parse_vary(args.vary)
-    out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
-    if out.exists():
-        raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    draw_variants(
-        scenario.defaults,
-        {**default_distributions(scenario.defaults), **vary},
-        args.samples,
-        args.seed,
-    )  # fmt: skip  (every error before anything runs)
-    with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
-        sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
-                          progress=bar.update)  # fmt: skip
-    print(sweep_report(sweep_summary(sweep)))
-    print(f"sweep directory: {write_sweep_directory(sweep, out, plots=not args.no_plots)}")
-    return 0
+    return command_sweep(args)
 
 
 def _command_bench(args: argparse.Namespace) -> int:
@@ -241,9 +184,20 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(handler=_command_run)
 
     compare = commands.add_parser("compare", help="compare controllers side by side")
-    compare.add_argument("what", choices=["force"], help="force: PI, MRAC, ADP-PI (chapter 4)")
+    compare.add_argument(
+        "name", metavar="NAME",
+        help="force: PI, MRAC, ADP-PI (chapter 4); or a scenario: every controller on N draws",
+    )  # fmt: skip
+    compare.add_argument("--samples", type=int, metavar="N", help="draws (scenario comparisons)")
+    compare.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws")
+    compare.add_argument("--controllers", metavar="A,B", help="a subset (default: all)")
+    compare.add_argument("--vary", action="append", metavar="KEY=DIST", help="as for sweep")
+    compare.add_argument("--set", action="append", metavar="KEY=VALUE", help="fix a key")
+    compare.add_argument("--workers", type=int, metavar="W", help="processes (default: all)")
     compare.add_argument("--out", metavar="DIR", help="output directory (default: runs/...)")
-    compare.add_argument("--duration-s", type=float, default=10.0, metavar="S", help="run length")
+    compare.add_argument(
+        "--duration-s", type=float, default=10.0, metavar="S", help="run length (force only)"
+    )
     compare.set_defaults(handler=_command_compare)
 
     sweep = commands.add_parser("sweep", help="run N drawn variants of a scenario (robustness)")

@@ -9,6 +9,11 @@ At each sample, with the reference of ``reference_model`` and W of (3.54):
 Discretization: the output uses θ_k; θ_{k+1} = θ_k + dt·Proj(θ_k, −Γ·Wᵀ·e_v) (forward Euler,
 then the radial safeguard of ``projection``); the reference advances exactly. The ideal controller
 (3.56) is the same step with θ ≡ θ* and no adaptation, using K_d·e_v (DESIGN.md erratum 4).
+
+Variants (``control.sagittal_variants``) run through the same step: a ``parameter_map`` P
+(10 × n) adapts n parameters θ_p with θ = P·θ_p, so τ = W·P·θ_p and θ̇_p = −Γ_p·Pᵀ·Wᵀ·e_v;
+``diagonal_inertia`` uses the regressor of a diagonal D
+(``regressor.diagonal_inertia_regressor_into``).
 """
 
 from __future__ import annotations
@@ -31,7 +36,11 @@ from adaptleg.control.reference_model import (
 )
 from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.parameters import ActuatorGeometry
-from adaptleg.models.regressor import THETA_SIZE, regressor_into
+from adaptleg.models.regressor import (
+    THETA_SIZE,
+    diagonal_inertia_regressor_into,
+    regressor_into,
+)
 
 
 class SagittalAdaptiveParams(NamedTuple):
@@ -43,6 +52,9 @@ class SagittalAdaptiveParams(NamedTuple):
         adaptation_gain: Γ diagonal, shape (10,) (zeros: no adaptation).
         theta_max, theta_epsilon: Projection bound (3.75); ``inf`` disables projection.
         ankle_actuator, knee_actuator: Geometry for B(q) (3.13).
+        parameter_map: P (10 × n), θ = P·θ_p; used when ``mapped`` (else θ_p = θ, n = 10).
+        mapped: Whether ``parameter_map`` applies.
+        diagonal_inertia: Model D as diagonal (the off-diagonal terms of W_Drv dropped).
     """
 
     reference: ReferenceModelParams
@@ -53,6 +65,9 @@ class SagittalAdaptiveParams(NamedTuple):
     theta_epsilon: float
     ankle_actuator: ActuatorGeometry
     knee_actuator: ActuatorGeometry
+    parameter_map: np.ndarray
+    mapped: bool
+    diagonal_inertia: bool
 
 
 class SagittalAdaptiveState(NamedTuple):
@@ -60,7 +75,7 @@ class SagittalAdaptiveState(NamedTuple):
 
     Attributes:
         reference: [[q_r, q̇_r] per joint], shape (2, 2) [rad, rad/s].
-        theta: θ, shape (10,).
+        theta: θ (or θ_p of a mapped variant), shape (n,).
         regressor: W of the last step, shape (2, 10).
         velocity_reference: [q_rv; q̇_rv] of the last step, shape (2, 2) [rad/s, rad/s²].
         errors: [e_1, e_2, e_v1, e_v2] of the last step [rad, rad/s] ((3.35), (3.37)).
@@ -91,43 +106,66 @@ def make_sagittal_adaptive_params(
     lambda_p_per_s=1.0,
     theta_max=math.inf,
     theta_epsilon=0.1,
+    parameter_map=None,
+    diagonal_inertia=False,
 ) -> SagittalAdaptiveParams:
     """Validated gains; the defaults are those of the thesis's simulations (section 3.4).
 
     Args:
         leg_parameters: ``SagittalParameters`` of the leg (only its actuator geometry is used).
+        parameter_map: P (10 × n) of a reduced law, or None for the thesis's 10 parameters;
+            ``adaptation_gain`` then has n entries.
+        diagonal_inertia: Use the regressor of a diagonal mass matrix.
     """
+    mapped = parameter_map is not None
+    size = THETA_SIZE
+    if mapped:
+        parameter_map = np.array(parameter_map, dtype=float)
+        if parameter_map.ndim != 2 or parameter_map.shape[0] != THETA_SIZE:
+            raise gain_checks.InvalidInputError(
+                f"parameter_map: expected shape ({THETA_SIZE}, n), got {parameter_map.shape}"
+            )
+        size = parameter_map.shape[1]
+    else:
+        parameter_map = np.eye(THETA_SIZE)
     return SagittalAdaptiveParams(
         reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, 2),
         stiffness=gain_checks.vector("stiffness", stiffness, 2),
         damping=gain_checks.vector("damping", damping, 2),
         adaptation_gain=gain_checks.vector(
-            "adaptation_gain", adaptation_gain, THETA_SIZE, gain_checks.non_negative
+            "adaptation_gain", adaptation_gain, size, gain_checks.non_negative
         ),
         theta_max=gain_checks.bound("theta_max", theta_max),
         theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
         ankle_actuator=leg_parameters.ankle_actuator,
         knee_actuator=leg_parameters.knee_actuator,
+        parameter_map=parameter_map,
+        mapped=mapped,
+        diagonal_inertia=bool(diagonal_inertia),
     )
 
 
 def make_ideal_params(params: SagittalAdaptiveParams) -> SagittalAdaptiveParams:
     """The ideal controller (3.56): the same gains, no adaptation (start it with θ = θ*)."""
-    return params._replace(adaptation_gain=np.zeros(THETA_SIZE), theta_max=math.inf)
+    return params._replace(
+        adaptation_gain=np.zeros_like(params.adaptation_gain), theta_max=math.inf
+    )
 
 
 def sagittal_initial_state(q0, theta0, dq0=(0.0, 0.0)) -> SagittalAdaptiveState:
     """State at t = 0: q_r(0) = q(0), q̇_r(0) = q̇(0) (section 3.4), θ(0) = θ0."""
     theta = np.array(theta0, dtype=float)
-    if theta.shape != (THETA_SIZE,) or not np.all(np.isfinite(theta)):
-        raise gain_checks.InvalidInputError(f"theta0: expected {THETA_SIZE} finite values")
+    if theta.ndim != 1 or theta.size == 0 or not np.all(np.isfinite(theta)):
+        raise gain_checks.InvalidInputError(
+            f"theta0: expected finite values ({THETA_SIZE}, or n of a mapped variant)"
+        )
     return SagittalAdaptiveState(
         reference=np.column_stack([np.asarray(q0, float), np.asarray(dq0, float)]),
         theta=theta,
         regressor=np.zeros((2, THETA_SIZE)),
         velocity_reference=np.zeros((2, 2)),
         errors=np.zeros(4),
-        adaptation_rate=np.zeros(THETA_SIZE),
+        adaptation_rate=np.zeros(theta.size),
         forces=np.zeros(2),
         torques=np.zeros(2),
         fault_count=0,
@@ -162,6 +200,24 @@ def _copy_state(state, spare):
     spare.torques[:] = state.torques
 
 
+@kernel
+def _mapped_law(params, w, theta_p, errors, tau, rate):
+    """τ = W·P·θ_p − K_s·e − K_d·e_v and θ̇_p = −Γ_p·Pᵀ·Wᵀ·e_v (a reduced law), into tau, rate."""
+    p = params.parameter_map
+    for i in range(2):
+        tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]
+        for j in range(THETA_SIZE):
+            mapped = 0.0
+            for k in range(theta_p.size):
+                mapped += p[j, k] * theta_p[k]
+            tau[i] += w[i, j] * mapped
+    for k in range(theta_p.size):
+        total = 0.0
+        for j in range(THETA_SIZE):
+            total += p[j, k] * (w[0, j] * errors[2] + w[1, j] * errors[3])
+        rate[k] = -params.adaptation_gain[k] * total
+
+
 @kernel(inline="always")
 def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """One sample of (3.65), (3.67): returns (forces u [N], new state). Allocation-free.
@@ -190,18 +246,25 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         spare.reference[i, 0], spare.reference[i, 1] = reference_advance(
             wn, zeta, position, velocity, r, dt
         )
-    regressor_into(spare.regressor, q, dq, qrv, dqrv)
+    if params.diagonal_inertia:
+        diagonal_inertia_regressor_into(spare.regressor, q, dq, qrv, dqrv)
+    else:
+        regressor_into(spare.regressor, q, dq, qrv, dqrv)
     w = spare.regressor
     tau = spare.torques
-    for i in range(2):
-        tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]  # (3.65)
+    rate = spare.adaptation_rate
+    theta = state.theta
+    if params.mapped:
+        _mapped_law(params, w, theta, errors, tau, rate)
+    else:
+        for i in range(2):
+            tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]  # (3.65)
+            for j in range(THETA_SIZE):
+                tau[i] += w[i, j] * theta[j]
         for j in range(THETA_SIZE):
-            tau[i] += w[i, j] * state.theta[j]
+            rate[j] = -params.adaptation_gain[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])
     spare.forces[0] = tau[0] / moment_arm(q[0], params.ankle_actuator)  # B⁻¹, (3.13)
     spare.forces[1] = tau[1] / moment_arm(q[1], params.knee_actuator)
-    rate = spare.adaptation_rate
-    for j in range(THETA_SIZE):
-        rate[j] = -params.adaptation_gain[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])  # (3.67)
     projected_euler_step_into(
         spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
     )

@@ -80,6 +80,22 @@ def regressor_into(out, q, dq, qrv, dqrv):
 
 
 @kernel
+def diagonal_inertia_regressor_into(out, q, dq, qrv, dqrv):
+    """W of (3.54) for a model whose mass matrix is diag(D11, D22) (chapter 6, after Horowitz
+    and Tomizuka): the same θ, with the off-diagonal D12 = θ_D4 + (θ_D2·sin q2 + θ_D3·cos q2)/2
+    dropped from W_Drv (3.43), so D11·q̇_rv1 = (θ_D1 + θ_D2·sin q2 + θ_D3·cos q2)·q̇_rv1 and
+    D22·q̇_rv2 = θ_D4·q̇_rv2. A simplification, not an identity: W·θ* ≠ D·q̇_rv + C·q_rv + G.
+    """
+    regressor_into(out, q, dq, qrv, dqrv)
+    out[0, 1] = math.sin(q[1]) * dqrv[0]
+    out[0, 2] = math.cos(q[1]) * dqrv[0]
+    out[0, 3] = 0.0
+    out[1, 1] = 0.0
+    out[1, 2] = 0.0
+    out[1, 3] = dqrv[1]
+
+
+@kernel
 def regressor(q, dq, qrv, dqrv):
     """W(q, q̇, q_rv, q̇_rv) ∈ R^{2×10} of (3.54) (allocating form of ``regressor_into``)."""
     out = np.empty((2, THETA_SIZE))

@@ -36,6 +36,7 @@ from adaptleg.control.ankle_pid import make_ankle_pid_params
 from adaptleg.control.force_pi import force_pi_initial_state, make_force_pi_params
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
 from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
+from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
@@ -64,6 +65,7 @@ from adaptleg.simulation.trajectory import trajectory_from_config
 THETA_NAMES = ["theta_1", "theta_2", "theta_3"]
 COMMON = {
     **PLANT_VARIATION_DEFAULTS,
+    "controller": "adaptive",  # or one of control.knee_variants.KNEE_CONTROLLERS
     "duration_s": 10.0,
     "plant_rate_hz": 10_000.0,
     "force_rate_hz": 1000.0,  # force loops, ankle PID, estimators
@@ -182,10 +184,12 @@ def _run_hybrid(name: str, config: dict) -> Run:
     actuator, plant = _plant(config, leg, q0)
     knee_force, ankle_force, x0 = _equilibrium(plant, q0)
     chain = actuator.load_cell
+    gamma, theta0 = knee_controller_setup(
+        config["controller"], config["knee.adaptation_gain_per_deg"], config["initial.theta"],
+        leg.parameters.thigh, leg.parameters.gravity_m_per_s2,
+    )  # fmt: skip
     gains = knee_gains_from_degree_units(
-        config["knee.stiffness_n_m_per_deg"],
-        config["knee.damping_n_m_s_per_deg"],
-        config["knee.adaptation_gain_per_deg"],
+        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"], gamma
     )
     slope = fit_squat_line(leg.parameters.shin.length_m, leg.parameters.thigh.length_m).slope
     ctl = HybridControllers(
@@ -235,7 +239,7 @@ def _run_hybrid(name: str, config: dict) -> Run:
     )
     ankle_state = _ankle_holding_state(ctl.ankle, ankle_current)
     states = (
-        knee_initial_state(q0[1], config["initial.theta"]),
+        knee_initial_state(q0[1], theta0),
         pi_state,
         ankle_state,
         aivsde_initial_state(q0[0] / step, config["aivsde.k_r0"]),
@@ -278,7 +282,9 @@ def _ankle_holding_state(params, ankle_current: float):
 
 def _register(name: str, description: str, thesis: str, defaults: dict, success=()) -> None:
     runner = functools.partial(_run_hybrid, name)
-    register(Scenario(name, description, thesis, defaults, runner, tuple(success)))
+    register(
+        Scenario(name, description, thesis, defaults, runner, tuple(success), KNEE_CONTROLLERS)
+    )
 
 
 # What counts as reproducing the thesis's figure (a sweep's success rate): the leg must also stay

@@ -23,6 +23,7 @@ class Scenario:
         runner: Resolved configuration → ``Run`` with metrics.
         success: (metric, bound) pairs: a run succeeds when every metric is ≤ its bound
             (booleans count as 0 and 1): the thesis's figure, what a sweep's success rate counts.
+        controllers: The values its ``controller`` key takes (empty: no choice of controller).
     """
 
     name: str
@@ -31,6 +32,7 @@ class Scenario:
     defaults: dict[str, Any]
     runner: Callable[[dict[str, Any]], Run]
     success: tuple[tuple[str, float], ...] = ()
+    controllers: tuple[str, ...] = ()
 
     def passed(self, metrics: dict[str, Any]) -> bool | None:
         """Whether ``metrics`` (``{key: value}``) meet ``success``; None without a criterion."""

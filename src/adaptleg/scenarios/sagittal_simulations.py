@@ -7,15 +7,18 @@ Chosen here because the thesis does not state them (DESIGN.md erratum 8):
 * the sinusoids' frequency: 1 rad/s (q_d,1 = −20°·sin t, q_d,2 = 30°·sin t);
 * θ(0) = 0.5·θ* of the leg as drawn (the leg file, no payload, no ``plant.*`` variation): the
   controller starts with half the nominal parameters;
-* the projection bound θ_max = 30 (ε_θ = 0.1): ‖θ*‖ = 13.3 for THOR (θ_G2 = m2·g·L1 + m1·g·l_cm1y
-  dominates), so Ω_0 admits any estimate up to 2.25‖θ*‖ — never active in these runs, a guard
-  against drift under pushes (3.3.4);
+* the projection bound θ_max = 500 (ε_θ = 0.1): ‖θ*‖ = 13.3 for THOR (θ_G2 = m2·g·L1 + m1·g·l_cm1y
+  dominates) and 231 for the heaviest leg a sweep draws (80 lb at the hip, links 30 % heavier),
+  so the bound admits every leg a sweep simulates, twice over; never active in the thesis's runs
+  (‖θ‖ ≤ 7), a guard against drift (3.3.4);
 * the pushes (100 N, 0.25 s, at the hip along +x, −x, +y, −y): at 2, 6, 10 and 14 s, 4 s apart,
   so the leg settles between them (it recovers in well under 3 s); 18 s in all;
 * regulation holds q = 0 from q(0) = 0.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -25,6 +28,7 @@ from adaptleg.analysis.tracking_metrics import (
     push_metrics,
 )
 from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params
+from adaptleg.control.sagittal_variants import CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
@@ -39,6 +43,7 @@ TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for 
 COMMON = {
     **RATE_DEFAULTS,
     **PLANT_VARIATION_DEFAULTS,
+    "controller": "adaptive",  # or one of control.sagittal_variants.CONTROLLERS
     "leg_file": "",  # empty: the built-in THOR leg
     "payload_kg": 0.0,
     "initial.q_deg": [-4.0, -6.0],
@@ -49,7 +54,7 @@ COMMON = {
     "gains.adaptation_gain": [0.1, 0.1, 0.1, 0.1, 1.0, 1.0, 0.5, 0.5, 0.5, 0.5],
     "gains.omega_n_rad_per_s": [3.0, 3.0],
     "gains.zeta": [1.0, 1.0],
-    "gains.theta_max": 30.0,
+    "gains.theta_max": 500.0,
     "gains.theta_epsilon": 0.1,
     "trajectory.amplitude_deg": [-20.0, 30.0],
     "trajectory.omega_rad_per_s": [1.0, 1.0],
@@ -70,29 +75,38 @@ REGULATION_PUSH = {
 }
 
 
-def _gains(config: dict, leg: SagittalLeg):
-    return make_sagittal_adaptive_params(
-        leg.parameters,
+def _gains(config: dict, nominal: SagittalLeg, plant: SagittalLeg):
+    """The controller's gains and θ(0), for ``config["controller"]``."""
+    parameter_map, diagonal, gamma, theta0 = controller_setup(
+        config["controller"], nominal.parameters, plant.parameters,
+        config["gains.adaptation_gain"], config["initial.theta_fraction"],
+    )  # fmt: skip
+    adapts = bool(np.any(gamma > 0))
+    gains = make_sagittal_adaptive_params(
+        nominal.parameters,
         stiffness=config["gains.stiffness"],
         damping=config["gains.damping"],
-        adaptation_gain=config["gains.adaptation_gain"],
+        adaptation_gain=gamma,
         omega_n_rad_per_s=config["gains.omega_n_rad_per_s"],
         zeta=config["gains.zeta"],
         lambda_p_per_s=config["gains.lambda_p_per_s"],
-        theta_max=config["gains.theta_max"],
+        theta_max=config["gains.theta_max"] if adapts else math.inf,  # a fixed θ is not bounded
         theta_epsilon=config["gains.theta_epsilon"],
+        parameter_map=parameter_map,
+        diagonal_inertia=diagonal,
     )
+    return gains, theta0
 
 
 def _simulate(name: str, config: dict, pushes: np.ndarray):
     drawn = load_leg_description(config["leg_file"] or None)
     nominal = SagittalLeg(drawn)  # what the controller knows
     plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
+    gains, theta0 = _gains(config, nominal, plant)
     trajectory = trajectory_from_config(config)
     return simulate_sagittal(
-        name, config, plant.parameters, _gains(config, nominal),
-        config["initial.theta_fraction"] * nominal.theta_star(),
-        np.radians(config["initial.q_deg"]), trajectory, pushes, timing_from_config(config),
+        name, config, plant.parameters, gains, theta0, np.radians(config["initial.q_deg"]),
+        trajectory, pushes, timing_from_config(config),
     )  # fmt: skip
 
 
@@ -124,12 +138,15 @@ register(Scenario(
     "sagittal-tracking", "2-DOF leg, -20°/30° sinusoids at 1 rad/s, adaptive impedance control",
     "3.4, Figs 3.6-3.9", TRACKING, _runner("sagittal-tracking", False, TRACKING_THESIS),
     tuple((f"{joint}.max_abs_position_error", 1.0) for joint in JOINTS),  # within ±1°
+    CONTROLLERS,
 ))  # fmt: skip
 register(Scenario(
     "sagittal-regulation-push", "2-DOF leg holding q = 0, 100 N 0.25 s pushes at the hip ±x, ±y",
     "3.4, Figs 3.10-3.12", REGULATION_PUSH, _runner("sagittal-regulation-push", True, {}),
+    controllers=CONTROLLERS,
 ))  # fmt: skip
 register(Scenario(
     "sagittal-tracking-push", "2-DOF tracking with the same pushes at the hip",
     "3.4, Figs 3.13-3.15", TRACKING_PUSH, _runner("sagittal-tracking-push", True, {}),
+    controllers=CONTROLLERS,
 ))  # fmt: skip

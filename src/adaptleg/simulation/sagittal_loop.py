@@ -93,6 +93,19 @@ def _rk4(x, u, t, dt, pushes, plant):
 
 
 @kernel
+def _log_theta(log, row, column, gains, theta):
+    """θ in the thesis's 10 parameters: θ itself, or P·θ_p for a mapped variant."""
+    if not gains.mapped:
+        log[row, column:] = theta
+        return
+    for j in range(THETA_SIZE):
+        total = 0.0
+        for k in range(theta.size):
+            total += gains.parameter_map[j, k] * theta[k]
+        log[row, column + j] = total
+
+
+@kernel
 def sagittal_loop(
     plant,
     gains,
@@ -139,7 +152,7 @@ def sagittal_loop(
                 log[row, 13 + j] = state.torques[j]
             log[row, 15] = force[0]
             log[row, 16] = force[1]
-            log[row, 17:] = state.theta
+            _log_theta(log, row, 17, gains, state.theta)
             row += 1
         if k < n_steps:
             _rk4(x, u, t, dt, pushes, plant)

@@ -1,0 +1,109 @@
+"""The ``adaptleg sweep`` and ``adaptleg compare SCENARIO`` commands: many drawn runs at once."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from adaptleg.errors import AdaptLegError
+
+
+def _parse_vary(items: list[str] | None) -> dict:
+    from adaptleg.simulation.distributions import FORMS, parse_distribution
+
+    vary = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise AdaptLegError(f"--vary {item!r}: expected KEY=DIST, DIST one of {FORMS}")
+        vary[key.strip()] = parse_distribution(key.strip(), text)
+    return vary
+
+
+def sweep_report(summary: dict) -> str:
+    """The sweep's summary as text: success rate, then median / p5 / p95 / worst per metric."""
+    success = summary["success"]
+    lines = [f"{summary['scenario']}: {summary['samples']} samples, seed {summary['seed']}"]
+    if success["rate"] is not None:
+        lines.append(
+            f"success: {success['passed']}/{summary['samples']} = {100 * success['rate']:.1f} % "
+            f"({' and '.join(success['criterion'])})"
+        )
+    rows = [("metric", "median", "p5", "p95", "worst", "unit")]
+    for key, m in summary["metrics"].items():
+        if "median" in m and ("bound" in m or key.endswith("error")):
+            worst = f"{m['worst']:.4g}" if "worst" in m else f"{m['max']:.4g}"
+            rows.append((key, f"{m['median']:.4g}", f"{m['p5']:.4g}", f"{m['p95']:.4g}", worst,
+                         m["unit"]))  # fmt: skip
+    widths = [max(len(r[i]) for r in rows) for i in range(6)]
+    lines += [" | ".join(f"{c:<{w}}" for c, w in zip(r, widths)).rstrip() for r in rows]
+    return "\n".join(lines)
+
+
+def command_sweep(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.sweep import (
+        default_distributions,
+        draw_variants,
+        run_sweep,
+        sweep_summary,
+    )
+    from adaptleg.simulation.sweep_directory import write_sweep_directory
+
+    scenario = get_scenario(args.name)
+    fixed = _fixed_overrides(scenario, args.set)
+    vary = _parse_vary(args.vary)
+    out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
+    if out.exists():
+        raise AdaptLegError(f"{out}: exists already (choose another --out)")
+    draw_variants(
+        scenario.defaults,
+        {**default_distributions(scenario.defaults), **vary},
+        args.samples,
+        args.seed,
+    )  # fmt: skip  (every error before anything runs)
+    with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
+        sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
+                          progress=bar.update)  # fmt: skip
+    print(sweep_report(sweep_summary(sweep)))
+    print(f"sweep directory: {write_sweep_directory(sweep, out, plots=not args.no_plots)}")
+    return 0
+
+
+def compare_scenario(args: argparse.Namespace, out: Path) -> int:
+    from tqdm import tqdm
+
+    from adaptleg.analysis.controller_comparison import (
+        compare_controllers,
+        comparison_markdown,
+        comparison_rows,
+        write_controller_comparison,
+    )
+    from adaptleg.scenarios import get_scenario
+
+    if args.samples is None:
+        raise AdaptLegError(f"compare {args.name}: --samples N is required")
+    scenario = get_scenario(args.name)
+    fixed = _fixed_overrides(scenario, args.set)
+    controllers = args.controllers.split(",") if args.controllers else None
+    total = args.samples * len(controllers or scenario.controllers)
+    with tqdm(total=total, desc=f"compare {args.name}", unit="run", file=sys.stderr) as bar:
+        sweeps = compare_controllers(
+            args.name, args.samples, args.seed, controllers, _parse_vary(args.vary), fixed,
+            args.workers, progress=bar.update,
+        )  # fmt: skip
+    print(comparison_markdown(comparison_rows(sweeps)))
+    print(f"comparison: {write_controller_comparison(sweeps, out)}")
+    return 0
+
+
+def _fixed_overrides(scenario, items: list[str] | None) -> dict:
+    """The --set overrides as typed values (checked against the scenario's keys)."""
+    from adaptleg.scenarios.config import resolve_config
+
+    resolved = resolve_config(scenario.defaults, items or [])
+    return {key: resolved[key] for key in (item.partition("=")[0].strip() for item in items or [])}

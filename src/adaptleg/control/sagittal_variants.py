@@ -1,0 +1,91 @@
+"""The controllers a sagittal scenario can run (``controller=...``), for comparison.
+
+All run through ``sagittal_adaptive_step`` with the thesis's K_s, K_d, Λ_p and reference model:
+
+* ``adaptive``: the thesis's law, 10 parameters, (3.65)/(3.67).
+* ``adaptive-base``: the same law on the 6 base parameters (DESIGN.md erratum 3). The 10 entries
+  of θ* obey θ_D2 = 2·θ_C1, θ_D3 = 2·θ_C2, θ_G3 = (g/L1)·θ_C2, θ_G4 = (g/L1)·θ_C1, so θ* = P·θ_b*
+  with θ_b = (θ_D1, θ_D4, θ_C1, θ_C2, θ_G1, θ_G2) and P of ``base_parameter_map``. Then
+  W·θ* = (W·P)·θ_b*: the control law τ = W_b·θ_b − K_s·e − K_d·e_v with W_b = W·P has the
+  closed loop of (3.65) with θ̃ = P·θ̃_b, and V = ½e_vᵀD·e_v + ½eᵀK_s·e + ½θ̃_bᵀΓ_b⁻¹θ̃_b gives
+  V̇ = −e_vᵀK_d·e_v − eᵀK_s·Λ_p·e + θ̃_bᵀ(W_bᵀe_v + Γ_b⁻¹θ̇_b), which θ̇_b = −Γ_b·W_bᵀ·e_v makes
+  ≤ 0 exactly as in (3.68). Four fewer parameters to adapt, none of them redundant.
+* ``diagonal-d``: a diagonal mass matrix (D12 dropped from W_Drv), chapter 6 after Horowitz and
+  Tomizuka; ``no-coriolis``: W_Crv and θ_C left out (8 parameters). Simplifications: their
+  model is not exact, so (3.68) no longer holds.
+* ``pd``: no model — θ ≡ 0 and no adaptation: τ = −K_s·e − K_d·e_v.
+* ``computed-torque``: the ideal controller (3.56) with the nominal (drawn) θ*, no adaptation.
+* ``ideal``: (3.56) with the true θ* of the simulated leg (payload and print included): the
+  best this impedance can do.
+
+Gains of the reduced laws (our choice): Γ_b = (0.1, 0.1, 1, 1, 0.5, 0.5), the thesis's Γ on the
+entries kept; ``no-coriolis`` keeps the thesis's Γ without its θ_C entries.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptleg.errors import ConfigurationError
+from adaptleg.models.regressor import THETA_SIZE, theta_star
+
+CONTROLLERS = (
+    "adaptive", "adaptive-base", "diagonal-d", "no-coriolis", "pd", "computed-torque", "ideal",
+)  # fmt: skip
+BASE_ENTRIES = (0, 3, 4, 5, 6, 7)  # θ_D1, θ_D4, θ_C1, θ_C2, θ_G1, θ_G2
+NO_CORIOLIS_ENTRIES = (0, 1, 2, 3, 6, 7, 8, 9)
+
+
+def base_parameter_map(shin_length_m: float, gravity_m_per_s2: float) -> np.ndarray:
+    """P (10 × 6) with θ = P·θ_b (erratum 3)."""
+    p = np.zeros((THETA_SIZE, 6))
+    for column, entry in enumerate(BASE_ENTRIES):
+        p[entry, column] = 1.0
+    p[1, 2] = 2.0  # θ_D2 = 2·θ_C1
+    p[2, 3] = 2.0  # θ_D3 = 2·θ_C2
+    ratio = gravity_m_per_s2 / shin_length_m
+    p[8, 3] = ratio  # θ_G3 = (g/L1)·θ_C2
+    p[9, 2] = ratio  # θ_G4 = (g/L1)·θ_C1
+    return p
+
+
+def selection_map(entries) -> np.ndarray:
+    """P (10 × len(entries)) that keeps the listed entries of θ and sets the others to 0."""
+    p = np.zeros((THETA_SIZE, len(entries)))
+    for column, entry in enumerate(entries):
+        p[entry, column] = 1.0
+    return p
+
+
+def controller_setup(name: str, nominal, plant, adaptation_gain, theta_fraction: float):
+    """(parameter_map or None, diagonal_inertia, adaptation gain, θ(0)) of controller ``name``.
+
+    Args:
+        nominal: ``SagittalParameters`` as drawn (what the controller knows).
+        plant: ``SagittalParameters`` simulated (only ``ideal`` reads it).
+        adaptation_gain: The thesis's Γ (10 entries) from the configuration.
+        theta_fraction: θ(0) = fraction·θ*_nominal for the adaptive laws.
+
+    Raises:
+        ConfigurationError: An unknown controller (the allowed ones are listed).
+    """
+    gamma = np.asarray(adaptation_gain, dtype=float)
+    start = theta_fraction * theta_star(nominal)
+    zero = np.zeros(THETA_SIZE)
+    if name == "adaptive":
+        return None, False, gamma, start
+    if name == "adaptive-base":
+        p = base_parameter_map(nominal.shin.length_m, nominal.gravity_m_per_s2)
+        return p, False, gamma[list(BASE_ENTRIES)], start[list(BASE_ENTRIES)]
+    if name == "diagonal-d":
+        return None, True, gamma, start
+    if name == "no-coriolis":
+        entries = list(NO_CORIOLIS_ENTRIES)
+        return selection_map(entries), False, gamma[entries], start[entries]
+    if name == "pd":
+        return None, False, zero, zero
+    if name == "computed-torque":
+        return None, False, zero, theta_star(nominal)
+    if name == "ideal":
+        return None, False, zero, theta_star(plant)
+    raise ConfigurationError(f"controller={name!r}: allowed {', '.join(CONTROLLERS)}")

@@ -1,0 +1,93 @@
+"""Controller variants of the sagittal law: their maps and regressors are what they claim."""
+
+import numpy as np
+import pytest
+
+from adaptleg import SagittalLeg
+from adaptleg.control.sagittal_variants import (
+    BASE_ENTRIES,
+    CONTROLLERS,
+    NO_CORIOLIS_ENTRIES,
+    base_parameter_map,
+    controller_setup,
+    selection_map,
+)
+from adaptleg.errors import ConfigurationError
+from adaptleg.models.leg_variation import LinkVariation, vary_leg
+from adaptleg.models.parameter_file import load_leg_description
+from adaptleg.models.regressor import diagonal_inertia_regressor_into, regressor
+from adaptleg.models.sagittal_dynamics import coriolis_matrix, gravity_vector, mass_matrix
+from adaptleg.scenarios import get_scenario
+
+STATE = [np.array(v) for v in ([0.1, -0.6], [0.4, -0.9], [0.3, 0.2], [1.5, -2.0])]
+
+
+@pytest.fixture(scope="module", params=[0.0, 20.0])
+def leg(request):
+    v = LinkVariation(1.2, 0.8, 0.01, -0.012)
+    return SagittalLeg(vary_leg(load_leg_description(), v, v), request.param)
+
+
+def test_base_parameters_rebuild_theta_star(leg):
+    """θ* = P·θ_b* exactly (erratum 3's dependencies), for a printed leg with or without load."""
+    p = leg.parameters
+    theta = leg.theta_star()
+    rebuilt = base_parameter_map(p.shin.length_m, p.gravity_m_per_s2) @ theta[list(BASE_ENTRIES)]
+    np.testing.assert_allclose(rebuilt, theta, rtol=1e-12, atol=1e-12)
+
+
+def test_base_regressor_reproduces_the_dynamics(leg):
+    """W_b·θ_b* = D·q̇_rv + C·q_rv + G: the 6-parameter law models the leg exactly."""
+    q, dq, qrv, dqrv = STATE
+    p = leg.parameters
+    w_b = regressor(q, dq, qrv, dqrv) @ base_parameter_map(p.shin.length_m, p.gravity_m_per_s2)
+    expected = mass_matrix(q, p) @ dqrv + coriolis_matrix(q, dq, p) @ qrv + gravity_vector(q, p)
+    np.testing.assert_allclose(w_b @ leg.theta_star()[list(BASE_ENTRIES)], expected, rtol=1e-10)
+
+
+def test_diagonal_regressor_models_only_the_diagonal_of_d(leg):
+    """W_diag·θ* = diag(D)·q̇_rv + C·q_rv + G: the coupling D12 is what it drops."""
+    q, dq, qrv, dqrv = STATE
+    p = leg.parameters
+    w = np.empty((2, 10))
+    diagonal_inertia_regressor_into(w, q, dq, qrv, dqrv)
+    d = mass_matrix(q, p)
+    expected = np.diag(np.diag(d)) @ dqrv + coriolis_matrix(q, dq, p) @ qrv + gravity_vector(q, p)
+    np.testing.assert_allclose(w @ leg.theta_star(), expected, rtol=1e-10)
+
+
+def test_no_coriolis_map_zeroes_the_coriolis_entries():
+    """The 8-parameter law keeps D and G entries and sets θ_C to zero."""
+    p = selection_map(NO_CORIOLIS_ENTRIES)
+    full = p @ np.arange(1.0, 9.0)
+    assert full[4] == full[5] == 0.0 and np.count_nonzero(full) == 8
+
+
+def test_fixed_controllers_do_not_adapt(leg):
+    """pd, computed-torque and ideal have Γ = 0; ideal starts at the true θ*, pd at zero."""
+    nominal = SagittalLeg.thor().parameters
+    for name in ("pd", "computed-torque", "ideal"):
+        _, _, gamma, _ = controller_setup(name, nominal, leg.parameters, np.ones(10), 0.5)
+        assert not np.any(gamma)
+    assert np.array_equal(controller_setup("ideal", nominal, leg.parameters, np.ones(10), 0.5)[3],
+                          leg.theta_star())  # fmt: skip
+    assert not np.any(controller_setup("pd", nominal, leg.parameters, np.ones(10), 0.5)[3])
+
+
+def test_unknown_controller_lists_the_allowed():
+    """An unknown controller name is one line listing every variant."""
+    with pytest.raises(ConfigurationError, match="adaptive-base"):
+        get_scenario("sagittal-tracking").run({"controller": "lqr", "duration_s": 0.1})
+
+
+@pytest.mark.parametrize("name", ["adaptive-base", "diagonal-d", "no-coriolis", "ideal"])
+def test_variants_track_the_thesis_leg(name):
+    """On the drawn leg every model-based variant tracks within the thesis's ±1°."""
+    metrics = get_scenario("sagittal-tracking").run({"controller": name}).metrics
+    for joint in ("ankle", "knee"):
+        assert metrics[f"{joint}.max_abs_position_error"].value < 1.0, (name, joint)
+
+
+def test_every_sagittal_variant_is_offered():
+    """The sagittal scenarios offer the seven controllers of the comparison."""
+    assert get_scenario("sagittal-tracking").controllers == CONTROLLERS
