@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptleg.analysis.tracking_metrics import joint_tracking_metrics, push_metrics
+from adaptleg.analysis.tracking_metrics import (
+    joint_range_metric,
+    joint_tracking_metrics,
+    push_metrics,
+)
 from adaptleg.models.parameters import JointRange
 from adaptleg.simulation.run import Metric, Run
 
@@ -51,15 +55,7 @@ def hybrid_metrics(
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
     if len(pushes):
         metrics.update(push_metrics(run, "knee", pushes))
-    metrics["leg.left_joint_range"] = Metric(_left_range(run, joint_range), "")
+    metrics.update(joint_range_metric(run, joint_range))
     for key, text in THESIS_FIGURES.get(name, {}).items():
         metrics[key] = metrics[key]._replace(thesis=text)
     return metrics
-
-
-def _left_range(run: Run, r: JointRange) -> bool:
-    """True when either joint left its range at any sample."""
-    q1, q2 = run.signal("q_ankle_rad"), run.signal("q_knee_rad")
-    knee_out = (q2 < r.knee_min_rad) | (q2 > r.knee_max_rad)
-    ankle_out = (q1 < r.ankle_min_rad) | (q1 > r.ankle_max_rad)
-    return bool(np.any(knee_out | ankle_out))

@@ -45,6 +45,15 @@ def force_and_theta_metrics(run: Run, joints, theta_names) -> dict:
     return {"max_abs_actuator_force": Metric(peak, "N"), "theta_final": Metric(theta, "")}
 
 
+def joint_range_metric(run: Run, r) -> dict:
+    """``leg.left_joint_range``: whether either joint left its range (``JointRange``) at any
+    sample. Joint limits are not modelled as stops, so this is how a run says the leg fell."""
+    q1, q2 = run.signal("q_ankle_rad"), run.signal("q_knee_rad")
+    knee_out = (q2 < r.knee_min_rad) | (q2 > r.knee_max_rad)
+    ankle_out = (q1 < r.ankle_min_rad) | (q1 > r.ankle_max_rad)
+    return {"leg.left_joint_range": Metric(bool(np.any(knee_out | ankle_out)), "")}
+
+
 def _position_error_deg(run: Run, joint: str) -> np.ndarray:
     return np.degrees(run.signal(f"q_{joint}_rad") - run.signal(f"qr_{joint}_rad"))
 

@@ -24,6 +24,7 @@ import numpy as np
 
 from adaptleg.analysis.tracking_metrics import (
     force_and_theta_metrics,
+    joint_range_metric,
     joint_tracking_metrics,
     push_metrics,
 )
@@ -39,6 +40,11 @@ from adaptleg.simulation.sagittal_loop import JOINTS, simulate_sagittal
 from adaptleg.simulation.trajectory import trajectory_from_config
 
 TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for j in JOINTS}
+# A tracking run succeeds within ±1° at both joints, the leg inside its range.
+TRACKING_SUCCESS = (
+    *((f"{j}.max_abs_position_error", 1.0) for j in JOINTS),
+    ("leg.left_joint_range", 0.0),
+)
 
 COMMON = {
     **RATE_DEFAULTS,
@@ -122,6 +128,8 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
         result.metrics.update(
             force_and_theta_metrics(result, JOINTS, result.figure_layout["theta"])
         )
+        leg = load_leg_description(config["leg_file"] or None)
+        result.metrics.update(joint_range_metric(result, leg.joint_range))
         if with_pushes and len(pushes):
             tracking = np.any(np.asarray(config["trajectory.amplitude_deg"]) != 0.0)
             # While tracking, measure what the pushes add to the unpushed run (tracking_metrics).
@@ -137,8 +145,7 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
 register(Scenario(
     "sagittal-tracking", "2-DOF leg, -20°/30° sinusoids at 1 rad/s, adaptive impedance control",
     "3.4, Figs 3.6-3.9", TRACKING, _runner("sagittal-tracking", False, TRACKING_THESIS),
-    tuple((f"{joint}.max_abs_position_error", 1.0) for joint in JOINTS),  # within ±1°
-    CONTROLLERS,
+    TRACKING_SUCCESS, CONTROLLERS,
 ))  # fmt: skip
 register(Scenario(
     "sagittal-regulation-push", "2-DOF leg holding q = 0, 100 N 0.25 s pushes at the hip ±x, ±y",
