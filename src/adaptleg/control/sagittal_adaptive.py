@@ -34,6 +34,7 @@ from adaptleg.control.reference_model import (
     reference_input,
     velocity_reference,
 )
+from adaptleg.control.sagittal_law import FullLaw, ReducedLaw, torques_and_rates_into
 from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import (
@@ -52,8 +53,8 @@ class SagittalAdaptiveParams(NamedTuple):
         adaptation_gain: Γ diagonal, shape (10,) (zeros: no adaptation).
         theta_max, theta_epsilon: Projection bound (3.75); ``inf`` disables projection.
         ankle_actuator, knee_actuator: Geometry for B(q) (3.13).
-        parameter_map: P (10 × n), θ = P·θ_p; used when ``mapped`` (else θ_p = θ, n = 10).
-        mapped: Whether ``parameter_map`` applies.
+        law: ``FullLaw()`` (the thesis's 10 parameters) or ``ReducedLaw(P)`` with θ = P·θ_p
+            (``sagittal_law``); a type, so each form compiles on its own.
         diagonal_inertia: Model D as diagonal (the off-diagonal terms of W_Drv dropped).
     """
 
@@ -65,8 +66,7 @@ class SagittalAdaptiveParams(NamedTuple):
     theta_epsilon: float
     ankle_actuator: ActuatorGeometry
     knee_actuator: ActuatorGeometry
-    parameter_map: np.ndarray
-    mapped: bool
+    law: FullLaw | ReducedLaw
     diagonal_inertia: bool
 
 
@@ -117,17 +117,14 @@ def make_sagittal_adaptive_params(
             ``adaptation_gain`` then has n entries.
         diagonal_inertia: Use the regressor of a diagonal mass matrix.
     """
-    mapped = parameter_map is not None
-    size = THETA_SIZE
-    if mapped:
+    law, size = FullLaw(), THETA_SIZE
+    if parameter_map is not None:
         parameter_map = np.array(parameter_map, dtype=float)
         if parameter_map.ndim != 2 or parameter_map.shape[0] != THETA_SIZE:
             raise gain_checks.InvalidInputError(
                 f"parameter_map: expected shape ({THETA_SIZE}, n), got {parameter_map.shape}"
             )
-        size = parameter_map.shape[1]
-    else:
-        parameter_map = np.eye(THETA_SIZE)
+        law, size = ReducedLaw(parameter_map), parameter_map.shape[1]
     return SagittalAdaptiveParams(
         reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, 2),
         stiffness=gain_checks.vector("stiffness", stiffness, 2),
@@ -139,8 +136,7 @@ def make_sagittal_adaptive_params(
         theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
         ankle_actuator=leg_parameters.ankle_actuator,
         knee_actuator=leg_parameters.knee_actuator,
-        parameter_map=parameter_map,
-        mapped=mapped,
+        law=law,
         diagonal_inertia=bool(diagonal_inertia),
     )
 
@@ -200,24 +196,6 @@ def _copy_state(state, spare):
     spare.torques[:] = state.torques
 
 
-@kernel
-def _mapped_law(params, w, theta_p, errors, tau, rate):
-    """τ = W·P·θ_p − K_s·e − K_d·e_v and θ̇_p = −Γ_p·Pᵀ·Wᵀ·e_v (a reduced law), into tau, rate."""
-    p = params.parameter_map
-    for i in range(2):
-        tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]
-        for j in range(THETA_SIZE):
-            mapped = 0.0
-            for k in range(theta_p.size):
-                mapped += p[j, k] * theta_p[k]
-            tau[i] += w[i, j] * mapped
-    for k in range(theta_p.size):
-        total = 0.0
-        for j in range(THETA_SIZE):
-            total += p[j, k] * (w[0, j] * errors[2] + w[1, j] * errors[3])
-        rate[k] = -params.adaptation_gain[k] * total
-
-
 @kernel(inline="always")
 def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """One sample of (3.65), (3.67): returns (forces u [N], new state). Allocation-free.
@@ -253,16 +231,10 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     w = spare.regressor
     tau = spare.torques
     rate = spare.adaptation_rate
-    theta = state.theta
-    if params.mapped:
-        _mapped_law(params, w, theta, errors, tau, rate)
-    else:
-        for i in range(2):
-            tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[2 + i]  # (3.65)
-            for j in range(THETA_SIZE):
-                tau[i] += w[i, j] * theta[j]
-        for j in range(THETA_SIZE):
-            rate[j] = -params.adaptation_gain[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])
+    torques_and_rates_into(
+        params.law, params.stiffness, params.damping, params.adaptation_gain, w, state.theta,
+        errors, tau, rate,
+    )  # fmt: skip
     spare.forces[0] = tau[0] / moment_arm(q[0], params.ankle_actuator)  # B⁻¹, (3.13)
     spare.forces[1] = tau[1] / moment_arm(q[1], params.knee_actuator)
     projected_euler_step_into(

@@ -15,6 +15,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_initial_state
+from adaptleg.control.sagittal_law import theta_into
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars
@@ -93,19 +94,6 @@ def _rk4(x, u, t, dt, pushes, plant):
 
 
 @kernel
-def _log_theta(log, row, column, gains, theta):
-    """θ in the thesis's 10 parameters: θ itself, or P·θ_p for a mapped variant."""
-    if not gains.mapped:
-        log[row, column:] = theta
-        return
-    for j in range(THETA_SIZE):
-        total = 0.0
-        for k in range(theta.size):
-            total += gains.parameter_map[j, k] * theta[k]
-        log[row, column + j] = total
-
-
-@kernel
 def sagittal_loop(
     plant,
     gains,
@@ -152,7 +140,7 @@ def sagittal_loop(
                 log[row, 13 + j] = state.torques[j]
             log[row, 15] = force[0]
             log[row, 16] = force[1]
-            _log_theta(log, row, 17, gains, state.theta)
+            theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
             row += 1
         if k < n_steps:
             _rk4(x, u, t, dt, pushes, plant)

@@ -1,0 +1,90 @@
+"""The two forms of the sagittal law's W·θ: the thesis's 10 parameters, or a reduced θ = P·θ_p.
+
+Which one a controller runs is a *type*, ``FullLaw`` or ``ReducedLaw``, so numba compiles each
+form separately and the thesis's law carries no branch for the variants (a run-time flag cost
+the 10 kHz sagittal loop 16 %).
+
+    full:     τ = W·θ − K_s·e − K_d·e_v,          θ̇ = −Γ·Wᵀ·e_v            (3.65), (3.67)
+    reduced:  τ = W·P·θ_p − K_s·e − K_d·e_v,      θ̇_p = −Γ_p·Pᵀ·Wᵀ·e_v      (sagittal_variants)
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba.extending import overload
+
+from adaptleg.models.regressor import THETA_SIZE
+
+
+class FullLaw(NamedTuple):
+    """The thesis's 10-parameter law."""
+
+
+class ReducedLaw(NamedTuple):
+    """θ = P·θ_p: ``parameter_map`` P has shape (10, n)."""
+
+    parameter_map: np.ndarray
+
+
+def torques_and_rates_into(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
+    """τ (3.65) and the adaptation rate (3.67) into ``tau`` and ``rate`` (compiled form below)."""
+    raise NotImplementedError("called from compiled code only")
+
+
+def theta_into(law, theta, out):
+    """The thesis's 10 parameters of θ (θ itself, or P·θ_p) into ``out`` (compiled form below)."""
+    raise NotImplementedError("called from compiled code only")
+
+
+@overload(torques_and_rates_into, inline="always")
+def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
+    if getattr(law, "instance_class", None) is ReducedLaw:
+
+        def reduced(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
+            p = law.parameter_map
+            for i in range(2):
+                tau[i] = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]
+                for j in range(THETA_SIZE):
+                    mapped = 0.0
+                    for k in range(theta.size):
+                        mapped += p[j, k] * theta[k]
+                    tau[i] += w[i, j] * mapped
+            for k in range(theta.size):
+                total = 0.0
+                for j in range(THETA_SIZE):
+                    total += p[j, k] * (w[0, j] * errors[2] + w[1, j] * errors[3])
+                rate[k] = -gamma[k] * total
+
+        return reduced
+
+    def full(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
+        for i in range(2):
+            tau[i] = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]  # (3.65)
+            for j in range(THETA_SIZE):
+                tau[i] += w[i, j] * theta[j]
+        for j in range(THETA_SIZE):
+            rate[j] = -gamma[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])  # (3.67)
+
+    return full
+
+
+@overload(theta_into, inline="always")
+def _theta_into(law, theta, out):
+    if getattr(law, "instance_class", None) is ReducedLaw:
+
+        def reduced(law, theta, out):
+            for j in range(THETA_SIZE):
+                total = 0.0
+                for k in range(theta.size):
+                    total += law.parameter_map[j, k] * theta[k]
+                out[j] = total
+
+        return reduced
+
+    def full(law, theta, out):
+        for j in range(THETA_SIZE):
+            out[j] = theta[j]
+
+    return full
