@@ -67,10 +67,17 @@ def knee_angular_acceleration(
         p: ``KneeModelParameters``; geometry: the knee ``ActuatorGeometry``.
         gravity_m_per_s2: g.
     """
+    alpha = fixed_knee_angular_acceleration(phi, q2, actuator_force, p, geometry, gravity_m_per_s2)
+    return alpha - knee_velocity_cross_momentum(phi, dphi, knee_velocity, p) / p.inertia_kg_m2
+
+
+@kernel
+def fixed_knee_angular_acceleration(phi, q2, actuator_force, p, geometry, gravity_m_per_s2):
+    """α of (5.7) with the knee at rest (v_K = 0, the simulation of 5.3) [rad/s²]:
+    J·α = f_m(q2)·F_A − F_g·l_cm2x·cos φ + F_g·l_cm2y·sin φ."""
     torque = moment_arm(q2, geometry) * actuator_force + knee_gravity_torque(
         phi, p, gravity_m_per_s2
     )
-    torque -= knee_velocity_cross_momentum(phi, dphi, knee_velocity, p)
     return torque / p.inertia_kg_m2
 
 

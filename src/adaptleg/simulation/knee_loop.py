@@ -18,7 +18,7 @@ from adaptleg.control.knee_adaptive import (
     knee_initial_state,
 )
 from adaptleg.control.state_buffers import spare_state
-from adaptleg.models.knee_model import knee_angular_acceleration
+from adaptleg.models.knee_model import fixed_knee_angular_acceleration
 from adaptleg.simulation.run import Run, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
@@ -35,23 +35,24 @@ COLUMNS = (
 
 
 @kernel(inline="always")
-def _acceleration(phi, dphi, force, model, geometry, gravity, zero):
-    return knee_angular_acceleration(phi, dphi, phi, force, zero, model, geometry, gravity)
+def _acceleration(phi, force, model, geometry, gravity):
+    # The shin is fixed (5.3): q1 = 0, so φ = q2, and v_K = 0.
+    return fixed_knee_angular_acceleration(phi, phi, force, model, geometry, gravity)
 
 
 @kernel(inline="always")
-def _rk4(x, force, model, geometry, gravity, dt, zero):
-    """One RK4 step of [φ, φ̇] in place, without allocation (``zero``: v_K = 0 of 5.3)."""
+def _rk4(x, force, model, geometry, gravity, dt):
+    """One RK4 step of [φ, φ̇] in place, without allocation."""
     # Each plant keeps its own four-stage step: numba cannot cache a loop that passes a
     # derivative function as an argument, and the cache is what keeps a second run fast.
     h = 0.5 * dt
-    a0, a1 = x[1], _acceleration(x[0], x[1], force, model, geometry, gravity, zero)
+    a0, a1 = x[1], _acceleration(x[0], force, model, geometry, gravity)
     b0 = x[1] + h * a1
-    b1 = _acceleration(x[0] + h * a0, b0, force, model, geometry, gravity, zero)
+    b1 = _acceleration(x[0] + h * a0, force, model, geometry, gravity)
     c0 = x[1] + h * b1
-    c1 = _acceleration(x[0] + h * b0, c0, force, model, geometry, gravity, zero)
+    c1 = _acceleration(x[0] + h * b0, force, model, geometry, gravity)
     d0 = x[1] + dt * c1
-    d1 = _acceleration(x[0] + dt * c0, d0, force, model, geometry, gravity, zero)
+    d1 = _acceleration(x[0] + dt * c0, force, model, geometry, gravity)
     x[0] += dt / 6.0 * (a0 + 2.0 * b0 + 2.0 * c0 + d0)
     x[1] += dt / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
 
@@ -101,7 +102,7 @@ def knee_loop(
             log[row, 8:] = state.theta
             row += 1
         if k < n_steps:
-            _rk4(x, force, model, geometry, gravity, dt, zero)
+            _rk4(x, force, model, geometry, gravity, dt)
     return row, state.fault_count
 
 
