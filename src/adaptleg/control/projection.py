@@ -37,41 +37,47 @@ def projection_function(theta, theta_max, epsilon):
 
 
 @kernel(inline="always")
+def _projection_scale(theta_sq, outward, theta_max, epsilon):
+    """s with Proj(θ, y) = y − s·θ (3.76), from θᵀθ and θᵀy (∇f ∥ θ): 0 where Proj is y."""
+    f = (theta_sq - theta_max**2) / (epsilon * theta_max**2)  # (3.75)
+    if f < 0.0 or outward <= 0.0:  # inside Ω_0, or y points inward (∇fᵀy has θᵀy's sign)
+        return 0.0
+    return outward / theta_sq * f
+
+
+@kernel(inline="always")
 def project_into(out, theta, y, theta_max, epsilon):
     """Write Proj(θ, y) of (3.76) into ``out``; ``theta_max = inf`` disables it (out = y).
 
     Like every ``*_into`` kernel it returns nothing: handing the array back costs a
     reference-count round trip at each call, which in the 10 kHz loops was most of the step.
     """
+    scale = 0.0
+    if math.isfinite(theta_max):
+        scale = _projection_scale(_dot(theta, theta), _dot(theta, y), theta_max, epsilon)
     for i in range(y.size):
-        out[i] = y[i]
-    if not math.isfinite(theta_max):
-        return
-    f = projection_function(theta, theta_max, epsilon)
-    if f < 0.0:
-        return
-    outward = _dot(theta, y)  # ∇fᵀy has the sign of θᵀy
-    if outward <= 0.0:
-        return
-    scale = outward / _dot(theta, theta) * f
-    for i in range(theta.size):
-        out[i] = y[i] - theta[i] * scale
+        out[i] = y[i] - scale * theta[i]
 
 
 @kernel(inline="always")
 def projected_euler_step_into(out, theta, y, dt, theta_max, epsilon):
-    """θ⁺ = θ + dt·Proj(θ, y), scaled back onto ∂Ω_1 if the finite step left Ω_1; into ``out``."""
+    """θ⁺ = θ + dt·Proj(θ, y), scaled back onto ∂Ω_1 if the finite step left Ω_1; into ``out``.
+
+    One pass for the step and one for its norm: going through ``project_into`` and then a
+    separate Euler loop cost the 10 kHz sagittal step 85 ns of its 300.
+    """
     if not math.isfinite(theta_max):
-        # No bound: plain Euler, in one straight loop (the common case of the knee law, and
-        # 3× faster there than going through project_into's branches).
+        # No bound: plain Euler, in one straight loop (the common case of the knee law).
         for i in range(theta.size):
             out[i] = theta[i] + dt * y[i]
         return
-    project_into(out, theta, y, theta_max, epsilon)
+    scale = _projection_scale(_dot(theta, theta), _dot(theta, y), theta_max, epsilon)
+    norm_sq = 0.0
     for i in range(theta.size):
-        out[i] = theta[i] + dt * out[i]
+        value = theta[i] + dt * (y[i] - scale * theta[i])
+        out[i] = value
+        norm_sq += value * value
     limit_sq = theta_max**2 * (1.0 + epsilon)
-    norm_sq = _dot(out, out)
     if norm_sq > limit_sq:
         shrink = math.sqrt(limit_sq / norm_sq)
         for i in range(out.size):
