@@ -60,12 +60,10 @@ def command_sweep(args: argparse.Namespace) -> int:
     out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
     if out.exists():
         raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    draw_variants(
-        scenario.defaults,
-        {**default_distributions(scenario.defaults), **vary},
-        args.samples,
-        args.seed,
-    )  # fmt: skip  (every error before anything runs)
+    distributions = {**default_distributions(scenario.defaults), **vary}
+    if not distributions:  # every error before anything runs
+        raise AdaptLegError(f"{scenario.name}: nothing to draw by default; pass --vary KEY=DIST")
+    draw_variants(scenario.defaults, distributions, args.samples, args.seed)
     with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
         sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
                           progress=bar.update)  # fmt: skip

@@ -114,3 +114,13 @@ def test_cli_sweep_bad_input(tmp_path, capsys, argv, message):
     assert main(args) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_scenario_with_nothing_to_draw_asks_for_vary(tmp_path, capsys):
+    """knee-sim has no printed-leg keys: the sweep says to pass --vary, and writes nothing."""
+    out = tmp_path / "sweep"
+    assert main(["sweep", "knee-sim", "--samples", "2", "--out", str(out)]) == 2
+    assert "pass --vary" in capsys.readouterr().err
+    assert not out.exists()
+    with pytest.raises(ConfigurationError, match="nothing to draw"):
+        run_sweep("knee-sim", 2)

@@ -125,6 +125,11 @@ def run_sweep(
     fixed = dict(fixed or {})
     resolve_config(scenario.defaults, fixed)
     distributions = {**default_distributions(scenario.defaults), **(vary or {})}
+    if not distributions:
+        raise ConfigurationError(
+            f"{name}: nothing to draw by default (no plant.*, payload or seed keys); "
+            "pass --vary KEY=DIST"
+        )
     drawn = draw_variants(scenario.defaults, distributions, samples, seed)
     documents = run_batch(name, [{**fixed, **v} for v in drawn], workers, progress)
     metrics = [{key: m["value"] for key, m in doc.items()} for doc in documents]
