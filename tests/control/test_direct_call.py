@@ -80,3 +80,31 @@ def test_only_compiled_steps():
     """A plain Python function is refused."""
     with pytest.raises(InvalidInputError, match="not a compiled step"):
         direct_step(lambda x: x, 1.0)
+
+
+def test_sagittal_step_rebuilt_around_the_spare():
+    """A sagittal step through direct_step: the same forces and state values as the dispatcher,
+    the new state's arrays are the spare's own, and the arguments given as the example are not
+    touched by setting it up."""
+    from adaptleg.control.sagittal_adaptive import (
+        make_sagittal_adaptive_params,
+        sagittal_adaptive_step,
+        sagittal_initial_state,
+    )
+
+    leg = SagittalLeg.thor()
+    q, z = np.array([0.05, -0.3]), np.zeros(2)
+    params = make_sagittal_adaptive_params(leg.parameters)
+    state = sagittal_initial_state(q, 0.5 * leg.theta_star())
+    spare = spare_state(state)
+    spare.theta[:] = 7.0  # a marker: setting up direct_step must not write into the spare
+    step = direct_step(sagittal_adaptive_step, params, state, q, z, z, z, z, 1e-3, spare)
+    assert np.all(spare.theta == 7.0)
+    forces, new = step(params, state, q, z, z, z, z, 1e-3, spare)
+    reference_forces, reference = sagittal_adaptive_step(
+        params, state, q, z, z, z, z, 1e-3, spare_state(state)
+    )
+    assert new.theta is spare.theta and forces is spare.forces
+    np.testing.assert_array_equal(forces, reference_forces)
+    for field in type(new)._fields:
+        np.testing.assert_array_equal(getattr(new, field), getattr(reference, field))

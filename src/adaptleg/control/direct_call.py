@@ -10,13 +10,25 @@ the example, and returns a callable that goes straight to it. Arrays and numbers
 kind still raise ``TypeError`` (numba's unboxing checks them); a NamedTuple of another class
 would be read field by field as if it were the expected one, so those arguments are checked by
 class on every call (a few tens of nanoseconds each).
+
+The other half of a call is handing the new state back: numba wraps every array of it in a new
+Python array object (4.5 µs of a sagittal step's 6.4). But by the double-buffer convention
+(``adaptleg.control``) those arrays *are* the spare's, which Python already holds. So when a
+probe call on copies of the example shows that — every array of the new state, and an array
+output, is the spare's own — ``direct_step`` compiles a wrapper that returns only the scalars
+and rebuilds the state around the spare's arrays in Python. The results have the values of
+``step``'s; only the boxing is skipped. That wrapper is compiled when ``direct_step`` is called
+(≈ 1.5 s, once per process: generated code has no file for numba's cache).
 """
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+from numba import njit
 from numba.core.registry import CPUDispatcher
 
 from adaptleg.errors import InvalidInputError
@@ -47,6 +59,7 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
     checked = tuple((i, type(a)) for i, a in enumerate(example_args) if _is_named_tuple(a))
     count = len(example_args)
     name = step.__name__
+    fast = _scalar_return(step, example_args, types)
 
     def call(*args):
         if len(args) != count:
@@ -57,7 +70,73 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
                     f"{name}: argument {i + 1} is a {type(args[i]).__name__}, "
                     f"expected {cls.__name__}"
                 )
-        return entry(*args)
+        if fast is None:
+            return entry(*args)
+        wrapper_entry, spare_index, rebuild = fast
+        return rebuild(args[spare_index], wrapper_entry(*args))
 
     call.__doc__ = f"{name} for fixed argument types, without per-call type dispatch."
     return call
+
+
+def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple):
+    """(wrapper entry, spare's index, rebuild) when the new state's arrays are the spare's.
+
+    The probe runs on deep copies, so the caller's arguments are not touched. None when the
+    step does not return ``(output, state)`` with that property (then the plain entry is used).
+    """
+    probe = copy.deepcopy(example_args)
+    result = step(*probe)
+    if not (isinstance(result, tuple) and len(result) == 2 and _is_named_tuple(result[1])):
+        return None
+    output, new = result
+    cls = type(new)
+    arrays = [f for f in cls._fields if isinstance(getattr(new, f), np.ndarray)]
+    scalars = [f for f in cls._fields if f not in arrays]
+    if not arrays or any(
+        not isinstance(getattr(new, f), (bool, int, float, np.number)) for f in scalars
+    ):
+        return None
+    spares = [
+        i for i, a in enumerate(probe)
+        if type(a) is cls and all(getattr(new, f) is getattr(a, f) for f in arrays)
+    ]  # fmt: skip
+    if len(spares) != 1:
+        return None
+    output_field = None
+    if isinstance(output, np.ndarray):
+        output_field = next((f for f in arrays if getattr(new, f) is output), None)
+        if output_field is None:
+            return None
+    elif not isinstance(output, (bool, int, float, np.number)):
+        return None
+    wrapper = _compile_wrapper(step, len(example_args), scalars, output_field is None)
+    wrapper.compile(tuple(types))
+    wrapper_entry = wrapper.overloads[tuple(types)].entry_point
+    return wrapper_entry, spares[0], _rebuilder(cls, arrays, scalars, output_field)
+
+
+def _compile_wrapper(step, count: int, scalars: list[str], scalar_output: bool):
+    """A compiled ``(output or 0.0, *scalar fields of the new state)`` of ``step(*args)``."""
+    names = ", ".join(f"a{i}" for i in range(count))
+    returned = ["output" if scalar_output else "0.0", *(f"new.{f}" for f in scalars)]
+    source = (
+        f"def wrapper({names}):\n"
+        f"    output, new = step({names})\n"
+        f"    return ({', '.join(returned)},)\n"
+    )
+    namespace = {"step": step}
+    exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
+    return njit(namespace["wrapper"])
+
+
+def _rebuilder(cls, arrays: list[str], scalars: list[str], output_field: str | None):
+    """``rebuild(spare, returned) -> (output, new state)`` around the spare's arrays."""
+    parts = [
+        f"spare.{f}" if f in arrays else f"returned[{1 + scalars.index(f)}]" for f in cls._fields
+    ]
+    output = f"spare.{output_field}" if output_field else "returned[0]"
+    source = f"def rebuild(spare, returned):\n    return {output}, cls({', '.join(parts)})\n"
+    namespace = {"cls": cls}
+    exec(source, namespace)  # noqa: S102  (generated from field names)
+    return namespace["rebuild"]
