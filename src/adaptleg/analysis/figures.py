@@ -82,7 +82,7 @@ def adaptive_parameters(run: Run, path: Path) -> None:
         _push_marks(axis, run)
         unit = run.units.get(name, "-")
         label = name.replace("theta_", "θ")
-        axis.set_ylabel(label if unit == "-" else f"{label} [{unit}]")
+        axis.set_ylabel(f"{label} [{unit}]" if unit not in ("", "-") else label)
     axes[-1, 0].set_xlabel("time [s]")
     save_figure(figure, path)
 
