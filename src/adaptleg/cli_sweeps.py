@@ -47,9 +47,9 @@ def command_sweep(args: argparse.Namespace) -> int:
     from adaptleg.scenarios import get_scenario
     from adaptleg.simulation.run_directory import default_run_directory
     from adaptleg.simulation.sweep import (
-        default_distributions,
         draw_variants,
         run_sweep,
+        sweep_distributions,
         sweep_summary,
     )
     from adaptleg.simulation.sweep_directory import write_sweep_directory
@@ -60,9 +60,8 @@ def command_sweep(args: argparse.Namespace) -> int:
     out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
     if out.exists():
         raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    distributions = {**default_distributions(scenario.defaults), **vary}
-    if not distributions:  # every error before anything runs
-        raise AdaptLegError(f"{scenario.name}: nothing to draw by default; pass --vary KEY=DIST")
+    # Every error before anything runs (run_sweep makes the same checks).
+    distributions = sweep_distributions(scenario.name, scenario.defaults, fixed, vary)
     draw_variants(scenario.defaults, distributions, args.samples, args.seed)
     with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
         sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
@@ -87,6 +86,8 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
         raise AdaptLegError(f"compare {args.name}: --samples N is required")
     scenario = get_scenario(args.name)
     fixed = _fixed_overrides(scenario, args.set)
+    if "controller" in fixed:
+        raise AdaptLegError("compare: choose controllers with --controllers A,B, not --set")
     controllers = args.controllers.split(",") if args.controllers else None
     total = args.samples * len(controllers or scenario.controllers)
     with tqdm(total=total, desc=f"compare {args.name}", unit="run", file=sys.stderr) as bar:

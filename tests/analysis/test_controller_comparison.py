@@ -70,3 +70,12 @@ def test_scenario_without_controllers_in_python():
     """The library call refuses a scenario with no controller choice."""
     with pytest.raises(ConfigurationError, match="no controller"):
         compare_controllers("knee-sim", 1)
+
+
+def test_cli_compare_refuses_a_fixed_controller(tmp_path, capsys):
+    """--set controller=... would be overridden by the comparison: it is refused in one line."""
+    out = tmp_path / "cmp"
+    assert main(["compare", "squat", "--samples", "2", "--set", "controller=pd",
+                 "--out", str(out)]) == 2  # fmt: skip
+    assert "--controllers" in capsys.readouterr().err
+    assert not out.exists()

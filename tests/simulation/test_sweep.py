@@ -105,6 +105,7 @@ def test_cli_sweep_writes_its_directory(tmp_path, capsys):
         (["--vary", "payload_lb=uniform(1, 0)"], "needs a < b"),
         (["--vary", "payload_lb"], "expected KEY=DIST"),
         (["--samples", "0"], "allowed 1 or more"),
+        (["--set", "payload_lb=20", "--vary", "payload_lb=[1, 2]"], "both fixed"),
     ],
 )
 def test_cli_sweep_bad_input(tmp_path, capsys, argv, message):
@@ -124,3 +125,18 @@ def test_a_scenario_with_nothing_to_draw_asks_for_vary(tmp_path, capsys):
     assert not out.exists()
     with pytest.raises(ConfigurationError, match="nothing to draw"):
         run_sweep("knee-sim", 2)
+
+
+def test_a_fixed_key_is_not_drawn():
+    """--set payload_lb=45 keeps every sample at 45 lb; fixing a varied key is an error."""
+    sweep = run_sweep("squat", 2, seed=1, fixed={**SHORT, "payload_lb": 45.0}, workers=1)
+    assert "payload_lb" not in sweep.distributions
+    with pytest.raises(ConfigurationError, match="both fixed"):
+        run_sweep("squat", 2, fixed={"payload_lb": 45.0},
+                  vary={"payload_lb": Distribution("uniform", (0.0, 1.0))})  # fmt: skip
+
+
+def test_a_distribution_that_draws_a_negative_scale_is_refused():
+    """normal(1, 0.5) for a mass scale draws values ≤ 0 somewhere: refused before running."""
+    with pytest.raises(ConfigurationError, match="scale ≤ 0"):
+        run_sweep("squat", 200, vary={"plant.thigh_mass_scale": Distribution("normal", (1, 0.5))})

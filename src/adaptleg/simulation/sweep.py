@@ -76,6 +76,27 @@ def default_distributions(defaults: dict[str, Any]) -> dict[str, Distribution]:
     return out
 
 
+def sweep_distributions(
+    name: str, defaults: dict[str, Any], fixed: dict[str, Any], vary: dict[str, Distribution]
+) -> dict[str, Distribution]:
+    """What a sweep draws: the default distributions less the fixed keys, then ``vary``.
+
+    Raises:
+        ConfigurationError: A key both fixed and varied, or nothing to draw at all.
+    """
+    both = sorted(set(fixed) & set(vary))
+    if both:
+        raise ConfigurationError(f"{both[0]}: both fixed (--set) and varied (--vary); choose one")
+    kept = {k: d for k, d in default_distributions(defaults).items() if k not in fixed}
+    distributions = {**kept, **vary}
+    if not distributions:
+        raise ConfigurationError(
+            f"{name}: nothing to draw by default (no plant.*, payload or seed keys); "
+            "pass --vary KEY=DIST"
+        )
+    return distributions
+
+
 def draw_variants(
     defaults: dict[str, Any], distributions: dict[str, Distribution], samples: int, seed: int
 ) -> list[dict[str, Any]]:
@@ -96,6 +117,11 @@ def draw_variants(
                 f"--vary {key}: {key} is a whole number; use integers(a, b) or a list"
             )
     columns = {key: draw(d, key_stream(seed, key), samples) for key, d in distributions.items()}
+    for key, values in columns.items():
+        if key.startswith("plant.") and key.endswith("_scale") and min(values) <= 0.0:
+            raise ConfigurationError(
+                f"--vary {key}: draws a scale ≤ 0 ({min(values):.3g}); a scale must be > 0"
+            )
     variants = [{key: columns[key][i] for key in columns} for i in range(samples)]
     for variant in variants:
         resolve_config(defaults, variant)
@@ -115,8 +141,8 @@ def run_sweep(
 
     Args:
         vary: Distributions that override or add to ``default_distributions``.
-        fixed: Overrides for every sample (e.g. ``{"duration_s": 5.0}``); a key both fixed and
-            varied is varied.
+        fixed: Overrides for every sample (e.g. ``{"duration_s": 5.0}``); a fixed key is not
+            drawn by default, and fixing a key ``vary`` draws is an error.
         progress: Called once per finished sample.
     """
     from adaptleg.scenarios import get_scenario
@@ -124,12 +150,7 @@ def run_sweep(
     scenario = get_scenario(name)
     fixed = dict(fixed or {})
     resolve_config(scenario.defaults, fixed)
-    distributions = {**default_distributions(scenario.defaults), **(vary or {})}
-    if not distributions:
-        raise ConfigurationError(
-            f"{name}: nothing to draw by default (no plant.*, payload or seed keys); "
-            "pass --vary KEY=DIST"
-        )
+    distributions = sweep_distributions(name, scenario.defaults, fixed, vary or {})
     drawn = draw_variants(scenario.defaults, distributions, samples, seed)
     documents = run_batch(name, [{**fixed, **v} for v in drawn], workers, progress)
     metrics = [{key: m["value"] for key, m in doc.items()} for doc in documents]
