@@ -102,8 +102,8 @@ def _gains(config: dict, nominal: SagittalLeg, plant: SagittalLeg):
     return gains, theta0
 
 
-def _simulate(name: str, config: dict, pushes: np.ndarray):
-    drawn = load_leg_description(config["leg_file"] or None)
+def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
+    """One closed-loop run of the leg ``drawn`` (its ``LegDescription``), printed per config."""
     nominal = SagittalLeg(drawn)  # what the controller knows
     plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
     gains, theta0 = _gains(config, nominal, plant)
@@ -120,18 +120,18 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
             config["pushes.magnitude_n"], config["pushes.duration_s"],
             config["pushes.starts_s"], config["pushes.directions"],
         )  # fmt: skip
-        result = _simulate(name, config, pushes)
+        drawn = load_leg_description(config["leg_file"] or None)  # read once per run
+        result = _simulate(name, config, pushes, drawn)
         for joint in JOINTS:
             result.metrics.update(joint_tracking_metrics(result, joint, thesis))
         result.metrics.update(
             force_and_theta_metrics(result, JOINTS, result.figure_layout["theta"])
         )
-        leg = load_leg_description(config["leg_file"] or None)
-        result.metrics.update(joint_range_metric(result, leg.joint_range))
+        result.metrics.update(joint_range_metric(result, drawn.joint_range))
         if with_pushes and len(pushes):
             tracking = np.any(np.asarray(config["trajectory.amplitude_deg"]) != 0.0)
             # While tracking, measure what the pushes add to the unpushed run (tracking_metrics).
-            baseline = _simulate(name, config, np.zeros((0, 4))) if tracking else None
+            baseline = _simulate(name, config, np.zeros((0, 4)), drawn) if tracking else None
             for joint in JOINTS:
                 result.metrics.update(push_metrics(result, joint, pushes, baseline))
         result.figure_layout["pushes"] = pushes

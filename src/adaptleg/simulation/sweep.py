@@ -162,7 +162,7 @@ def run_sweep(
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, (bool, int, float)) and not isinstance(value, str)
+    return isinstance(value, (bool, int, float))
 
 
 def sweep_table(sweep: Sweep) -> pa.Table:
