@@ -38,7 +38,11 @@ def theta_into(law, theta, out):
     raise NotImplementedError("called from compiled code only")
 
 
-@overload(torques_and_rates_into, inline="always")
+# Not ``inline="always"``: numba's IR-level inlining of this overload into the inlined step
+# dropped the step's earlier writes to ``spare.reference`` whenever the spare state came from
+# another call (a borrowed view, even a compiled identity function); LLVM inlines it anyway.
+# tests/test_borrowed_arrays.py is the regression test.
+@overload(torques_and_rates_into)
 def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
     if getattr(law, "instance_class", None) is ReducedLaw:
 
@@ -70,7 +74,7 @@ def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, ra
     return full
 
 
-@overload(theta_into, inline="always")
+@overload(theta_into)
 def _theta_into(law, theta, out):
     if getattr(law, "instance_class", None) is ReducedLaw:
 
