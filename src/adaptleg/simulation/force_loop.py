@@ -20,6 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.force_adppi import adppi_step
 from adaptleg.control.force_mrac import mrac_step
@@ -150,6 +151,9 @@ def force_loop(
     log,
 ):
     """Run a setup with a force controller; one row of ``COLUMNS`` per controller sample."""
+    # Non-owning views of the arguments: the loop then does no reference counting on them.
+    rig, chain, filter_params, gains = borrowed((rig, chain, filter_params, gains))
+    states, spare_adppi, trajectory = borrowed((states, spare_adppi, trajectory))
     x = x0.copy()
     command = 0.0
     u = 0.0

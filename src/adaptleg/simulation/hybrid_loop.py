@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.ankle_pid import ankle_pid_step
 from adaptleg.control.force_pi import force_pi_step
@@ -165,6 +166,9 @@ def hybrid_loop(
     log,
 ):
     """Run Fig. 5.9's loops; one row of ``COLUMNS`` per 1 kHz sample. Returns the rows written."""
+    # Non-owning views of the arguments: the loop then does no reference counting on them.
+    plant, ctl, trajectory, pushes = borrowed((plant, ctl, trajectory, pushes))
+    states, spares = borrowed(states), borrowed(spares)
     knee_state, pi_state, ankle_state, est1, est2, filt = states
     knee_spare, ankle_spare = spares
     x = x0.copy()

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.knee_adaptive import (
     KNEE_THETA_SIZE,
@@ -74,6 +75,8 @@ def knee_loop(
     log,
 ):
     """Run the fixed-shin knee loop, writing rows of ``COLUMNS`` into ``log``."""
+    # Non-owning views: swapping the states then costs no reference counting (borrowed_arrays).
+    state, spare, gains = borrowed(state), borrowed(spare), borrowed(gains)
     x = x0.copy()
     force = 0.0
     qd = 0.0

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_initial_state
 from adaptleg.control.sagittal_law import theta_into
@@ -109,6 +110,9 @@ def sagittal_loop(
     log,
 ):
     """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``."""
+    # Non-owning views of the arguments: the loop then does no reference counting on them.
+    plant, gains, trajectory, pushes = borrowed((plant, gains, trajectory, pushes))
+    state, spare = borrowed(state), borrowed(spare)
     x = x0.copy()
     u = np.zeros(2)
     force = np.zeros(2)
