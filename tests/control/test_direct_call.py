@@ -108,3 +108,36 @@ def test_sagittal_step_rebuilt_around_the_spare():
     np.testing.assert_array_equal(forces, reference_forces)
     for field in type(new)._fields:
         np.testing.assert_array_equal(getattr(new, field), getattr(reference, field))
+
+
+def test_sagittal_run_with_a_fault_matches_the_dispatcher():
+    """Twenty sagittal steps with non-finite input at two of them: direct_step gives the
+    dispatcher's forces and states (fault counts included) at every step."""
+    from adaptleg.control.sagittal_adaptive import (
+        make_sagittal_adaptive_params,
+        sagittal_adaptive_step,
+        sagittal_initial_state,
+    )
+
+    leg = SagittalLeg.thor()
+    q0, z = np.array([0.05, -0.3]), np.zeros(2)
+    params = make_sagittal_adaptive_params(leg.parameters)
+    runs = []
+    for use_direct in (False, True):
+        state = sagittal_initial_state(q0, 0.5 * leg.theta_star())
+        spare = spare_state(state)
+        step = sagittal_adaptive_step
+        if use_direct:
+            step = direct_step(step, params, state, q0, z, z, z, z, 1e-3, spare)
+        rows = []
+        for k in range(20):
+            q = np.array([np.nan, -0.3]) if k in (7, 8) else q0 + 1e-3 * k
+            forces, new = step(params, state, q, z, z, z, z, 1e-3, spare)
+            state, spare = new, state
+            rows.append((forces.copy(), new.fault_count, new.theta.copy()))
+        runs.append(rows)
+    assert [r[1] for r in runs[1]] == [0] * 7 + [1, 2] + [0] * 11
+    for plain, direct in zip(*runs, strict=True):
+        np.testing.assert_array_equal(plain[0], direct[0])
+        assert plain[1] == direct[1]
+        np.testing.assert_array_equal(plain[2], direct[2])

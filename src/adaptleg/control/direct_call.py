@@ -18,7 +18,10 @@ probe call on copies of the example shows that — every array of the new state,
 output, is the spare's own — ``direct_step`` compiles a wrapper that returns only the scalars
 and rebuilds the state around the spare's arrays in Python. The results have the values of
 ``step``'s; only the boxing is skipped. That wrapper is compiled when ``direct_step`` is called
-(≈ 1.5 s, once per process: generated code has no file for numba's cache).
+(≈ 1.5 s, once per process: generated code has no file for numba's cache). It runs the step on
+borrowed views of its arguments (``adaptleg.borrowed_arrays``), and when the new state's scalars
+equal the spare's the spare itself is the new state. What is left of a sagittal call (≈ 1.7 µs)
+is mostly numba unboxing its 27 arrays (≈ 1.3 µs for a compiled function that does nothing).
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ import numpy as np
 from numba import njit
 from numba.core.registry import CPUDispatcher
 
+from adaptleg.borrowed_arrays import borrowed
 from adaptleg.errors import InvalidInputError
 
 
@@ -57,30 +61,65 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
     step.compile(types)
     entry = step.overloads[types].entry_point
     checked = tuple((i, type(a)) for i, a in enumerate(example_args) if _is_named_tuple(a))
-    count = len(example_args)
-    name = step.__name__
     fast = _scalar_return(step, example_args, types)
-
-    def call(*args):
-        if len(args) != count:
-            raise InvalidInputError(f"{name}: expected {count} arguments, got {len(args)}")
-        for i, cls in checked:
-            if type(args[i]) is not cls:
-                raise InvalidInputError(
-                    f"{name}: argument {i + 1} is a {type(args[i]).__name__}, "
-                    f"expected {cls.__name__}"
-                )
-        if fast is None:
-            return entry(*args)
-        wrapper_entry, spare_index, rebuild = fast
-        return rebuild(args[spare_index], wrapper_entry(*args))
-
-    call.__doc__ = f"{name} for fixed argument types, without per-call type dispatch."
+    call = _generated_call(step.__name__, len(example_args), checked, entry, fast)
+    call.__doc__ = f"{step.__name__} for fixed argument types, without per-call type dispatch."
     return call
 
 
+def _class_error(name: str, args: tuple, checked: tuple) -> InvalidInputError:
+    """The one-line error for the first NamedTuple argument of the wrong class."""
+    i, cls = next((i, cls) for i, cls in checked if type(args[i]) is not cls)
+    return InvalidInputError(
+        f"{name}: argument {i + 1} is a {type(args[i]).__name__}, expected {cls.__name__}"
+    )
+
+
+def _generated_call(name: str, count: int, checked: tuple, entry, fast):
+    """``call(*args)`` written out for this step: its checks in one expression, the state
+    rebuilt inline (a loop over the checks and a separate rebuild function cost a sagittal
+    call ≈ 0.2 µs of its 2.6)."""
+    namespace = {"entry": entry, "InvalidInputError": InvalidInputError, "name": name,
+                 "checked": checked, "class_error": _class_error}  # fmt: skip
+    namespace.update({f"C{i}": cls for i, cls in checked})
+    wrong_class = " or ".join(f"type(args[{i}]) is not C{i}" for i, _ in checked) or "False"
+    body = "    return entry(*args)\n" if fast is None else _rebuild_source(fast, namespace)
+    source = (
+        "def call(*args):\n"
+        f"    if len(args) != {count}:\n"
+        f"        raise InvalidInputError(f'{{name}}: expected {count} arguments, '\n"
+        "                                f'got {len(args)}')\n"
+        f"    if {wrong_class}:\n"
+        "        raise class_error(name, args, checked)\n"
+        f"{body}"
+    )
+    exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
+    return namespace["call"]
+
+
+def _rebuild_source(fast, namespace: dict) -> str:
+    """Lines that call the scalar-returning wrapper and rebuild (output, new state).
+
+    When every scalar field came back equal to the spare's, the new state *is* the spare (same
+    arrays, same values; NamedTuples are immutable), so the spare itself is returned: a new
+    NamedTuple costs ≈ 0.25 µs, a sagittal step's usual case (``fault_count`` 0) needs none.
+    """
+    wrapper_entry, spare_index, (cls, arrays, scalars, output_field) = fast
+    namespace.update({"wrapper_entry": wrapper_entry, "cls": cls, "new_tuple": tuple.__new__})
+    fields = cls._fields  # by index: cheaper than the fields' descriptors
+    returned = {f: f"returned[{1 + i}]" for i, f in enumerate(scalars)}
+    parts = ", ".join(f"spare[{i}]" if f in arrays else returned[f] for i, f in enumerate(fields))
+    unchanged = " and ".join(f"{returned[f]} == spare[{fields.index(f)}]" for f in scalars)
+    output = f"spare[{fields.index(output_field)}]" if output_field else "returned[0]"
+    lines = ["returned = wrapper_entry(*args)", f"spare = args[{spare_index}]"]
+    if unchanged:
+        lines += [f"if {unchanged}:", f"    return {output}, spare"]
+    lines.append(f"return {output}, new_tuple(cls, ({parts},))")
+    return "".join(f"    {line}\n" for line in lines)
+
+
 def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple):
-    """(wrapper entry, spare's index, rebuild) when the new state's arrays are the spare's.
+    """(wrapper entry, spare's index, state layout) when the new state's arrays are the spare's.
 
     The probe runs on deep copies, so the caller's arguments are not touched. None when the
     step does not return ``(output, state)`` with that property (then the plain entry is used).
@@ -113,30 +152,21 @@ def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple):
     wrapper = _compile_wrapper(step, len(example_args), scalars, output_field is None)
     wrapper.compile(tuple(types))
     wrapper_entry = wrapper.overloads[tuple(types)].entry_point
-    return wrapper_entry, spares[0], _rebuilder(cls, arrays, scalars, output_field)
+    return wrapper_entry, spares[0], (cls, arrays, scalars, output_field)
 
 
 def _compile_wrapper(step, count: int, scalars: list[str], scalar_output: bool):
     """A compiled ``(output or 0.0, *scalar fields of the new state)`` of ``step(*args)``."""
     names = ", ".join(f"a{i}" for i in range(count))
     returned = ["output" if scalar_output else "0.0", *(f"new.{f}" for f in scalars)]
+    views = ", ".join(f"views[{i}]" for i in range(count))
+    # The step runs on borrowed views (no reference counting); only scalars leave the wrapper.
     source = (
         f"def wrapper({names}):\n"
-        f"    output, new = step({names})\n"
+        f"    views = borrowed(({names},))\n"
+        f"    output, new = step({views})\n"
         f"    return ({', '.join(returned)},)\n"
     )
-    namespace = {"step": step}
+    namespace = {"step": step, "borrowed": borrowed}
     exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
     return njit(namespace["wrapper"])
-
-
-def _rebuilder(cls, arrays: list[str], scalars: list[str], output_field: str | None):
-    """``rebuild(spare, returned) -> (output, new state)`` around the spare's arrays."""
-    parts = [
-        f"spare.{f}" if f in arrays else f"returned[{1 + scalars.index(f)}]" for f in cls._fields
-    ]
-    output = f"spare.{output_field}" if output_field else "returned[0]"
-    source = f"def rebuild(spare, returned):\n    return {output}, cls({', '.join(parts)})\n"
-    namespace = {"cls": cls}
-    exec(source, namespace)  # noqa: S102  (generated from field names)
-    return namespace["rebuild"]
