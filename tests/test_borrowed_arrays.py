@@ -18,7 +18,7 @@ from adaptleg.control.sagittal_adaptive import (
     sagittal_adaptive_step,
     sagittal_initial_state,
 )
-from adaptleg.control.sagittal_variants import base_parameter_map
+from adaptleg.control.sagittal_variants import BASE_ENTRIES, base_parameter_map
 from adaptleg.control.state_buffers import spare_state
 
 
@@ -85,7 +85,7 @@ def _sagittal_setups():
     )
     return {
         "full": (full, leg.theta_star()),
-        "reduced": (base, leg.theta_star()[[0, 1, 2, 4, 6, 8]]),
+        "reduced": (base, leg.theta_star()[list(BASE_ENTRIES)]),
     }
 
 
