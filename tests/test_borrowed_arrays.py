@@ -4,7 +4,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pytest
-from numba import njit, typeof
+from numba import njit, typeof, types
 
 from adaptleg import SagittalLeg
 from adaptleg.borrowed_arrays import borrowed
@@ -151,3 +151,34 @@ def test_knee_steps_on_views_match_steps_from_python():
         state, spare = new, state
     assert compiled[:2] == (force, state.reference_position)
     np.testing.assert_array_equal(compiled[2], state.theta)
+
+
+def _holds_an_array(numba_type) -> bool:
+    if isinstance(numba_type, types.Array):
+        return True
+    return isinstance(numba_type, types.BaseTuple) and any(
+        _holds_an_array(t) for t in numba_type.types
+    )
+
+
+@pytest.mark.parametrize(
+    ("scenario", "module", "loop"),
+    [
+        ("knee-sim", "knee_loop", "knee_loop"),
+        ("sagittal-tracking", "sagittal_loop", "sagittal_loop"),
+        ("squat", "hybrid_loop", "hybrid_loop"),
+        ("stand-pi-sine", "force_loop", "force_loop"),
+    ],
+)
+def test_no_loop_hands_a_view_back(scenario, module, loop):
+    """The rule of borrowed views: the loops that borrow return no array (a view must not
+    outlive the call that made it)."""
+    import importlib
+
+    from adaptleg.scenarios import get_scenario
+
+    get_scenario(scenario).run({"duration_s": 0.6})
+    kernel = getattr(importlib.import_module(f"adaptleg.simulation.{module}"), loop)
+    assert kernel.nopython_signatures
+    for signature in kernel.nopython_signatures:
+        assert not _holds_an_array(signature.return_type), signature

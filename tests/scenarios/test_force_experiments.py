@@ -50,3 +50,21 @@ def test_unknown_switch_value():
     """A switch value outside its choices is one line naming them."""
     with pytest.raises(ConfigurationError, match="allowed: slow, fast"):
         get_scenario("stand-mrac").run({"trajectory": "medium"})
+
+
+@pytest.mark.parametrize("name", ["stand-pi-sine", "inverted-adppi"])
+def test_a_run_shorter_than_the_metrics_window_is_refused(name):
+    """duration_s ≤ metrics_start_s would leave no samples to measure: one line, before running."""
+    with pytest.raises(ConfigurationError, match="allowed: 0 <= metrics_start_s < duration_s"):
+        get_scenario(name).run({"duration_s": 0.05})
+
+
+def test_a_short_run_from_the_cli_exits_2_and_writes_nothing(tmp_path, capsys):
+    """The CLI says it in one line, exits 2 and leaves no run directory behind."""
+    from adaptleg.cli import main
+
+    out = tmp_path / "run"
+    assert main(["run", "stand-mrac", "--set", "duration_s=0.2", "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "metrics_start_s" in lines[0]
+    assert not out.exists()

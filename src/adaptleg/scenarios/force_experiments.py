@@ -139,7 +139,18 @@ def _gains(kind: int, config: dict):
     return (pi, mrac, adppi)
 
 
+def _check_metrics_window(config: dict) -> None:
+    """The metrics skip the first ``metrics_start_s``: the run must go on past it."""
+    start, duration = config["metrics_start_s"], config["duration_s"]
+    if not (math.isfinite(start) and 0.0 <= start < duration):
+        raise ConfigurationError(
+            f"metrics_start_s = {start!r} s with duration_s = {duration!r} s "
+            f"(allowed: 0 <= metrics_start_s < duration_s)"
+        )
+
+
 def _run(name: str, kind: int, inverted: bool, preset, config: dict):
+    _check_metrics_window(config)
     actuator, rig, q0 = build_force_rig(config, inverted, -1.0 if kind != ADPPI else 1.0)
     chain = actuator.load_cell
     timing = make_timing(
