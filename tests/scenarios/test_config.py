@@ -6,6 +6,7 @@ from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios.config import config_toml, nest, parse_value, resolve_config
 
 DEFAULTS = {"duration_s": 20.0, "ideal": True, "gains.k": [1.0, 2.0], "name": "x", "dirs": ["+x"]}
+DEFAULTS_WITH_SEED = {**DEFAULTS, "seed": 1, "plant.seed": 2}
 
 
 def test_overrides_are_typed():
@@ -33,13 +34,23 @@ def test_overrides_are_typed():
         ("gains.k=[1, true]", "is not a number"),
         ("duration_s", "expected KEY=VALUE"),
         ("duration_s=inf", "finite"),
+        ("seed=1.5", "expected an integer like 1"),
+        ("seed=nan", "expected an integer"),
+        ("seed=-1", "expected an integer >= 0"),
+        ("plant.seed=-3", "expected an integer >= 0"),
     ],
 )
 def test_bad_overrides(override, match):
     """Each malformed override is one line naming the problem (and the valid keys)."""
     with pytest.raises(ConfigurationError, match=match) as info:
-        resolve_config(DEFAULTS, [override])
+        resolve_config(DEFAULTS_WITH_SEED, [override])
     assert "\n" not in str(info.value)
+
+
+def test_a_whole_number_is_an_integer():
+    """seed=3.0 is seed 3, an int (numpy's generators refuse floats)."""
+    resolved = resolve_config(DEFAULTS_WITH_SEED, ["seed=3.0"])
+    assert resolved["seed"] == 3 and isinstance(resolved["seed"], int)
 
 
 def test_unknown_key_lists_valid_keys():

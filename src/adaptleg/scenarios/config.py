@@ -3,8 +3,9 @@
 A scenario declares its defaults as a flat mapping (``"gains.stiffness": [150.0, 50.0]``); an
 override's value is read as a TOML value (``duration_s=10``, ``gains.stiffness=[100, 40]``,
 ``pushes.directions=["+x"]``; a bare word is a string). Its type must match the default's: a
-number for a number (an integer is accepted for a float), a boolean for a boolean, a list of the
-same kind of entries for a list. ``adaptleg show`` prints the resolved mapping as nested TOML.
+number for a number (an integer is accepted for a float, a whole number for an integer; a seed is
+≥ 0), a boolean for a boolean, a list of the same kind of entries for a list. ``adaptleg show``
+prints the resolved mapping as nested TOML.
 """
 
 from __future__ import annotations
@@ -51,6 +52,13 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
         value = float(value)
         if not math.isfinite(value):
             raise ConfigurationError(f"{key}: got {value!r}, expected a finite number")
+    if isinstance(default, int) and not isinstance(default, bool):
+        # An integer setting (a seed, a switch): 3.0 is 3, 1.5 is an error.
+        if not (isinstance(value, int) or (math.isfinite(value) and float(value).is_integer())):
+            raise ConfigurationError(f"{key}: got {value!r}, expected an integer like {default!r}")
+        value = int(value)
+        if key.split(".")[-1] == "seed" and value < 0:
+            raise ConfigurationError(f"{key}: got {value!r}, expected an integer >= 0")
     if isinstance(default, list) and default:
         item_kind = _kind(default[0])
         for item in value:
