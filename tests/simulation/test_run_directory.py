@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios import get_scenario
 from adaptleg.simulation import run_directory
@@ -78,3 +79,23 @@ def test_failure_leaves_nothing_behind(short_run, tmp_path, monkeypatch):
     with pytest.raises(RuntimeError):
         run_directory.write_run_directory(short_run, tmp_path / "r")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_log_larger_than_memory_is_one_line(monkeypatch):
+    """empty_log refuses a log this machine cannot hold, saying what to change."""
+    import adaptleg.simulation.run as run_module
+
+    monkeypatch.setattr(run_module, "_physical_memory_bytes", lambda: 1e6)
+    assert run_module.empty_log(1000, 10).shape == (1000, 10)  # 80 kB: fits
+    with pytest.raises(ConfigurationError, match="shorter duration_s") as info:
+        run_module.empty_log(100_000, 10)  # 8 MB
+    assert "\n" not in str(info.value)
+
+
+def test_an_endless_run_exits_2_and_writes_nothing(tmp_path, capsys):
+    """duration_s = 1e9 s: the CLI says the log cannot fit and leaves no directory."""
+    out = tmp_path / "run"
+    assert main(["run", "knee-sim", "--set", "duration_s=1e9", "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "GiB" in lines[0]
+    assert not out.exists()

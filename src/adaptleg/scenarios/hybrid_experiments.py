@@ -57,7 +57,7 @@ from adaptleg.simulation.actuator_parameters import (
 )
 from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, HybridPlant, hybrid_loop
 from adaptleg.simulation.pushes import push_table
-from adaptleg.simulation.run import Run, run_from_log
+from adaptleg.simulation.run import Run, empty_log, run_from_log
 from adaptleg.simulation.sensors import sensor_noise
 from adaptleg.simulation.timing import make_timing
 from adaptleg.simulation.trajectory import trajectory_from_config
@@ -253,7 +253,7 @@ def _run_hybrid(name: str, config: dict) -> Run:
         config["pushes.starts_s"], config["pushes.directions"],
     )  # fmt: skip
     rows = timing.n_steps // timing.controller_steps + 1
-    log = np.empty((rows, 1 + len(COLUMNS)))
+    log = empty_log(rows, 1 + len(COLUMNS))
     noise = sensor_noise(rows, chain.noise_v_rms, config["seed"])
     start = time.perf_counter()
     written = hybrid_loop(

@@ -208,12 +208,12 @@ def simulate_force_rig(
     """Run a setup and package it as a ``Run`` (metrics are added by the caller)."""
     from adaptleg.control.state_buffers import spare_state
     from adaptleg.estimation.filters import filter_initial_state
-    from adaptleg.simulation.run import run_from_log
+    from adaptleg.simulation.run import empty_log, run_from_log
     from adaptleg.simulation.sensors import sensor_noise
 
     rows = timing.n_steps // timing.controller_steps + 1
+    log = empty_log(rows, 1 + len(COLUMNS))  # first: the noise has as many samples
     noise = sensor_noise(rows, chain.noise_v_rms, seed)
-    log = np.empty((rows, 1 + len(COLUMNS)))
     start = time.perf_counter()
     written = force_loop(
         rig, chain, filter_params, filter_initial_state(), kind, gains, states,

@@ -20,7 +20,7 @@ from adaptleg.control.knee_adaptive import (
 )
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.knee_model import fixed_knee_angular_acceleration
-from adaptleg.simulation.run import Run, run_from_log
+from adaptleg.simulation.run import Run, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -129,7 +129,7 @@ def simulate_knee(
         q0: φ(0) = q2(0) [rad]; φ̇(0) = 0 and q_r(0) = φ(0).
     """
     state = knee_initial_state(q0, theta0)
-    log = np.empty((timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS)))
+    log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS))
     start = time.perf_counter()
     written, _ = knee_loop(
         model, geometry, gravity, gains, state, spare_state(state), np.array([q0, 0.0]), trajectory,

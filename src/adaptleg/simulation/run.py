@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -76,6 +77,38 @@ def _plain(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def _physical_memory_bytes() -> float:
+    """This machine's memory, or infinity where the OS does not say (no POSIX sysconf)."""
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return math.inf
+
+
+def empty_log(samples: int, columns: int) -> np.ndarray:
+    """An uninitialised log of float64 rows, or one line saying why a run this long cannot be.
+
+    Refused when it would need more than this machine's memory (it would fail or swap later,
+    far from the setting that caused it).
+
+    Raises:
+        ConfigurationError: The log does not fit in memory.
+    """
+    needed = 8.0 * samples * columns
+    available = _physical_memory_bytes()
+    message = (
+        f"a log of {samples} samples × {columns} columns needs {needed / 2**30:.3g} GiB, "
+        f"more than this machine's memory (allowed: a shorter duration_s or a lower "
+        f"log or controller rate)"
+    )
+    if needed > available:
+        raise ConfigurationError(message)
+    try:
+        return np.empty((samples, columns))
+    except MemoryError:
+        raise ConfigurationError(message) from None
 
 
 def run_from_log(

@@ -21,7 +21,7 @@ from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars
 from adaptleg.simulation.pushes import hip_force_at, hip_force_into
-from adaptleg.simulation.run import Run, run_from_log
+from adaptleg.simulation.run import Run, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -170,7 +170,7 @@ def simulate_sagittal(
     """
     state = sagittal_initial_state(q0, theta0)
     rows = timing.n_steps // timing.log_steps + 1
-    log = np.empty((rows, 1 + len(COLUMNS)))
+    log = empty_log(rows, 1 + len(COLUMNS))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
     start = time.perf_counter()
     written, _ = sagittal_loop(
