@@ -132,3 +132,37 @@ def test_run_refuses_existing_out(tmp_path, capsys):
     """An existing --out directory is refused before anything runs."""
     assert main(["run", "knee-sim", "--out", str(tmp_path)]) == 2
     assert "exists already" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["compare", "force", "--set", "duration_s=1"], "compare force: --set not allowed"),
+        (["compare", "force", "--samples", "3"], "compare force: --samples not allowed"),
+        (["compare", "squat", "--samples", "1", "--duration-s", "3"], "--set duration_s=S"),
+    ],
+)
+def test_compare_refuses_the_other_kinds_options(tmp_path, capsys, argv, message):
+    """An option the chosen comparison would ignore is an error, and nothing is written."""
+    out = tmp_path / "compare"
+    assert main([*argv, "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["sweep", "squat", "--samples", "1", "--workers", "0"],
+        ["sweep", "squat", "--samples", "1", "--seed", "-1"],
+        ["compare", "squat", "--samples", "1", "--seed", "1.5"],
+        ["bench", "--repeats", "0"],
+    ],
+)
+def test_counts_and_seeds_must_be_whole_numbers_in_range(capsys, argv):
+    """--workers, --repeats ≥ 1 and --seed ≥ 0, refused by the parser with exit code 2."""
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert "allowed a whole number" in capsys.readouterr().err

@@ -15,6 +15,27 @@ from adaptleg import __version__
 from adaptleg.errors import AdaptLegError
 
 EXIT_USER_ERROR = 2
+FORCE_COMPARISON_DURATION_S = 10.0
+
+
+def _whole_number(text: str, minimum: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < minimum:
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed a whole number >= {minimum}")
+    return value
+
+
+def _at_least_one(text: str) -> int:
+    """argparse type of a count: a whole number >= 1."""
+    return _whole_number(text, 1)
+
+
+def _non_negative(text: str) -> int:
+    """argparse type of a seed: a whole number >= 0."""
+    return _whole_number(text, 0)
 
 
 def _command_model(args: argparse.Namespace) -> int:
@@ -114,9 +135,27 @@ def _run_batch(args: argparse.Namespace, scenario) -> int:
     return 0
 
 
+_SCENARIO_COMPARISON_OPTIONS = ("samples", "seed", "controllers", "vary", "set", "workers")
+
+
+def _check_compare_options(args: argparse.Namespace) -> None:
+    """Each kind of comparison refuses the other kind's options instead of ignoring them."""
+    if args.name == "force":
+        given = [f"--{o}" for o in _SCENARIO_COMPARISON_OPTIONS if getattr(args, o) is not None]
+        if given:
+            raise AdaptLegError(
+                f"compare force: {', '.join(given)} not allowed (allowed: --duration-s, --out)"
+            )
+    elif args.duration_s is not None:
+        raise AdaptLegError(
+            f"compare {args.name}: --duration-s is for compare force (here: --set duration_s=S)"
+        )
+
+
 def _command_compare(args: argparse.Namespace) -> int:
     from adaptleg.simulation.run_directory import default_run_directory
 
+    _check_compare_options(args)
     out = default_run_directory(f"compare-{args.name}") if args.out is None else Path(args.out)
     if out.exists():
         raise AdaptLegError(f"{out}: exists already (choose another --out)")
@@ -124,7 +163,8 @@ def _command_compare(args: argparse.Namespace) -> int:
         from adaptleg.analysis.force_comparison import comparison_table, write_comparison
         from adaptleg.scenarios.force_experiments import compare_force_controllers
 
-        results = compare_force_controllers(duration_s=args.duration_s)
+        duration_s = FORCE_COMPARISON_DURATION_S if args.duration_s is None else args.duration_s
+        results = compare_force_controllers(duration_s=duration_s)
         print(comparison_table(results))
         print(f"comparison: {write_comparison(results, out)}")
         return 0
@@ -189,34 +229,41 @@ def build_parser() -> argparse.ArgumentParser:
         help="force: PI, MRAC, ADP-PI (chapter 4); or a scenario: every controller on N draws",
     )  # fmt: skip
     compare.add_argument("--samples", type=int, metavar="N", help="draws (scenario comparisons)")
-    compare.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws")
+    compare.add_argument("--seed", type=_non_negative, metavar="S", help="seed of the draws (0)")
     compare.add_argument("--controllers", metavar="A,B", help="a subset (default: all)")
     compare.add_argument("--vary", action="append", metavar="KEY=DIST", help="as for sweep")
     compare.add_argument("--set", action="append", metavar="KEY=VALUE", help="fix a key")
-    compare.add_argument("--workers", type=int, metavar="W", help="processes (default: all)")
+    compare.add_argument("--workers", type=_at_least_one, metavar="W", help="processes (all)")
     compare.add_argument("--out", metavar="DIR", help="output directory (default: runs/...)")
     compare.add_argument(
-        "--duration-s", type=float, default=10.0, metavar="S", help="run length (force only)"
+        "--duration-s",
+        type=float,
+        metavar="S",
+        help=f"run length (force only; {FORCE_COMPARISON_DURATION_S:g} s)",
     )
     compare.set_defaults(handler=_command_compare)
 
     sweep = commands.add_parser("sweep", help="run N drawn variants of a scenario (robustness)")
     sweep.add_argument("name", metavar="NAME")
     sweep.add_argument("--samples", type=int, required=True, metavar="N", help="how many")
-    sweep.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws")
+    sweep.add_argument(
+        "--seed", type=_non_negative, default=0, metavar="S", help="seed of the draws"
+    )
     sweep.add_argument(
         "--vary", action="append", metavar="KEY=DIST",
         help="uniform(a,b), normal(m,s), integers(a,b), [v1, v2] or a value; overrides a default",
     )  # fmt: skip
     sweep.add_argument("--set", action="append", metavar="KEY=VALUE", help="fix a key")
     sweep.add_argument("--out", metavar="DIR", help="sweep directory (default: runs/NAME-sweep-…)")
-    sweep.add_argument("--workers", type=int, metavar="W", help="processes (default: all cores)")
+    sweep.add_argument("--workers", type=_at_least_one, metavar="W", help="processes (all cores)")
     sweep.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
     sweep.set_defaults(handler=_command_sweep)
 
     bench = commands.add_parser("bench", help="time the compiled simulations and steps")
     bench.add_argument("--json", action="store_true", help="one JSON object per case")
-    bench.add_argument("--repeats", type=int, default=5, metavar="N", help="timed runs per case")
+    bench.add_argument(
+        "--repeats", type=_at_least_one, default=5, metavar="N", help="timed runs per case"
+    )
     bench.add_argument("--quick", action="store_true", help="short runs (a smoke test)")
     bench.set_defaults(handler=_command_bench)
     return parser

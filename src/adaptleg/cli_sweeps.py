@@ -92,7 +92,7 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
     total = args.samples * len(controllers or scenario.controllers)
     with tqdm(total=total, desc=f"compare {args.name}", unit="run", file=sys.stderr) as bar:
         sweeps = compare_controllers(
-            args.name, args.samples, args.seed, controllers, _parse_vary(args.vary), fixed,
+            args.name, args.samples, args.seed or 0, controllers, _parse_vary(args.vary), fixed,
             args.workers, progress=bar.update,
         )  # fmt: skip
     print(comparison_markdown(comparison_rows(sweeps)))
