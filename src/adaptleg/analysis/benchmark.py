@@ -1,8 +1,9 @@
 """``adaptleg bench``: how fast the compiled simulations and controller steps run, measured.
 
-Each case reports the median of several timed runs after a warm-up: the kernel seconds (the
-compiled loop alone, logging at 1 kHz included, ``Run.kernel_s``), the simulated seconds and the
-real-time factor (simulated / kernel); controller steps report nanoseconds per call from Python.
+Each case reports the median of ``--repeats`` timed runs after a warm-up (the empty-cache case:
+each run with a cache of its own, nothing to warm): the kernel seconds (the compiled loop alone,
+logging at 1 kHz included, ``Run.kernel_s``), the simulated seconds and the real-time factor
+(simulated / kernel); controller steps report nanoseconds per call from Python.
 Two references are timed in the same process, never remembered: the plain C programs of
 ``benchmarks/`` doing the same loops (built with the machine's C compiler when there is one),
 and the naive Python way, scipy's ``solve_ivp`` (RK45) between 1 kHz controller updates.
@@ -106,8 +107,22 @@ def step_cases(repeats: int) -> list[dict]:
     return cases
 
 
-def naive_knee_sim(simulated_s: float = 2.0) -> dict:
-    """knee-sim the naive way: solve_ivp (RK45) between 1 kHz controller updates."""
+def _median_wall(timed_once, repeats: int) -> float:
+    """Median of ``repeats`` calls of ``timed_once()`` (each returns its own seconds)."""
+    return statistics.median(timed_once() for _ in range(repeats))
+
+
+def naive_knee_sim(simulated_s: float, repeats: int) -> dict:
+    """knee-sim the naive way, solve_ivp (RK45) between 1 kHz controller updates: the median of
+    ``repeats`` timed runs after a warm-up run."""
+    _naive_knee_sim_seconds(simulated_s)
+    kernel = _median_wall(lambda: _naive_knee_sim_seconds(simulated_s), repeats)
+    return {"case": "knee-sim naive (solve_ivp RK45 at 1 kHz)", "kernel_s": kernel,
+            "simulated_s": simulated_s, "realtime_factor": simulated_s / kernel}  # fmt: skip
+
+
+def _naive_knee_sim_seconds(simulated_s: float) -> float:
+    """Wall seconds of one naive knee-sim run (set-up excluded, as for our kernels)."""
     from adaptleg.control.knee_adaptive import (
         knee_adaptive_step,
         knee_initial_state,
@@ -147,9 +162,7 @@ def naive_knee_sim(simulated_s: float = 2.0) -> dict:
             return [y[1], knee_angular_acceleration(y[0], y[1], y[0], f, zero, model, geometry, g)]
 
         x = solve_ivp(rhs, (t, t + dt), x, method="RK45").y[:, -1]
-    kernel = time.perf_counter() - start
-    return {"case": "knee-sim naive (solve_ivp RK45 at 1 kHz)", "kernel_s": kernel,
-            "simulated_s": simulated_s, "realtime_factor": simulated_s / kernel}  # fmt: skip
+    return time.perf_counter() - start
 
 
 def c_reference(scenario: str, repeats: int) -> dict | None:
@@ -175,8 +188,7 @@ def c_reference(scenario: str, repeats: int) -> dict | None:
             "realtime_factor": 20.0 / kernel}  # fmt: skip
 
 
-def cold_compile() -> dict:
-    """Wall time of a fresh process running knee-sim once with an empty numba cache."""
+def _cold_compile_seconds() -> float:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         code = (
@@ -185,35 +197,55 @@ def cold_compile() -> dict:
         )
         start = time.perf_counter()
         subprocess.run([sys.executable, "-c", code], check=True, env=env, capture_output=True)
-        return {
-            "case": "first call, empty compile cache (process wall time)",
-            "kernel_s": time.perf_counter() - start,
-        }
+        return time.perf_counter() - start
 
 
-def warm_cli_run() -> dict:
-    """Wall time of a whole ``adaptleg run knee-sim --no-plots`` process, cache warm."""
+def cold_compile(repeats: int) -> dict:
+    """Wall time of a fresh process running knee-sim once with an empty numba cache (each of
+    the ``repeats`` runs with a cache of its own, so there is nothing to warm up)."""
+    return {
+        "case": "first call, empty compile cache (process wall time)",
+        "kernel_s": _median_wall(_cold_compile_seconds, repeats),
+    }
+
+
+def warm_cli_run(repeats: int) -> dict:
+    """Wall time of a whole ``adaptleg run knee-sim --no-plots`` process, cache warm: the
+    median of ``repeats`` processes after a warm-up one."""
     with tempfile.TemporaryDirectory() as out:
         command = [sys.executable, "-m", "adaptleg", "run", "knee-sim", "--no-plots"]
         subprocess.run([*command, "--out", f"{out}/warm-up"], check=True, capture_output=True)
-        start = time.perf_counter()
-        subprocess.run([*command, "--out", f"{out}/timed"], check=True, capture_output=True)
+        runs = iter(range(repeats))
+
+        def timed_once() -> float:
+            start = time.perf_counter()
+            subprocess.run([*command, "--out", f"{out}/timed-{next(runs)}"], check=True,
+                           capture_output=True)  # fmt: skip
+            return time.perf_counter() - start
+
         return {
             "case": "adaptleg run knee-sim --no-plots (process wall time)",
-            "kernel_s": time.perf_counter() - start,
+            "kernel_s": _median_wall(timed_once, repeats),
         }
 
 
-def squat_batch(variants: int = 1000) -> dict:
-    """Wall time of a ``variants``-run squat batch (payload 0–80 lb, one seed each), all cores."""
+def squat_batch(variants: int, repeats: int) -> dict:
+    """Wall time of a ``variants``-run squat batch (payload 0–80 lb, one seed each), all cores:
+    the median of ``repeats`` batches after a warm-up (which compiles or loads the cache in the
+    worker processes the same way every later batch does)."""
     from adaptleg.simulation.batch import run_batch
 
     overrides = [
         {"payload_lb": 80.0 * i / max(variants - 1, 1), "seed": i + 1} for i in range(variants)
     ]
-    start = time.perf_counter()
-    run_batch("squat", overrides)
-    wall = time.perf_counter() - start
+
+    def timed_once() -> float:
+        start = time.perf_counter()
+        run_batch("squat", overrides)
+        return time.perf_counter() - start
+
+    run_batch("squat", overrides[: 2 * (os.cpu_count() or 1)])  # warm-up
+    wall = _median_wall(timed_once, repeats)
     return {
         "case": f"squat batch, {variants} variants, {os.cpu_count()} cores (wall time)",
         "kernel_s": wall,
@@ -231,7 +263,7 @@ def run_benchmarks(repeats: int = 5, quick: bool = False) -> list[dict]:
         _median_kernel("squat", {"payload_lb": 70.0, **duration}, repeats),
     ]
     cases += step_cases(repeats)
-    naive = naive_knee_sim(0.2 if quick else 2.0)
+    naive = naive_knee_sim(0.2 if quick else 2.0, repeats)
     naive["ratio_to_ours"] = cases[0]["realtime_factor"] / naive["realtime_factor"]
     cases.append(naive)
     for ours in cases[:2] if not quick else []:
@@ -240,8 +272,8 @@ def run_benchmarks(repeats: int = 5, quick: bool = False) -> list[dict]:
             c["ratio_ours_to_c"] = ours["kernel_s"] / c["kernel_s"]
             cases.append(c)
     if not quick:
-        cases += [cold_compile(), warm_cli_run()]
-    cases.append(squat_batch(20 if quick else 1000))
+        cases += [cold_compile(repeats), warm_cli_run(repeats)]
+    cases.append(squat_batch(20 if quick else 1000, repeats))
     return cases
 
 
