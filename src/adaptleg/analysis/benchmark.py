@@ -108,15 +108,15 @@ def step_cases(repeats: int) -> list[dict]:
 
 
 def _median_wall(timed_once, repeats: int) -> float:
-    """Median of ``repeats`` calls of ``timed_once()`` (each returns its own seconds)."""
-    return statistics.median(timed_once() for _ in range(repeats))
+    """Median of ``timed_once(i)`` for i < ``repeats`` (each call returns its own seconds)."""
+    return statistics.median(timed_once(i) for i in range(repeats))
 
 
 def naive_knee_sim(simulated_s: float, repeats: int) -> dict:
     """knee-sim the naive way, solve_ivp (RK45) between 1 kHz controller updates: the median of
     ``repeats`` timed runs after a warm-up run."""
     _naive_knee_sim_seconds(simulated_s)
-    kernel = _median_wall(lambda: _naive_knee_sim_seconds(simulated_s), repeats)
+    kernel = _median_wall(lambda _: _naive_knee_sim_seconds(simulated_s), repeats)
     return {"case": "knee-sim naive (solve_ivp RK45 at 1 kHz)", "kernel_s": kernel,
             "simulated_s": simulated_s, "realtime_factor": simulated_s / kernel}  # fmt: skip
 
@@ -205,7 +205,7 @@ def cold_compile(repeats: int) -> dict:
     the ``repeats`` runs with a cache of its own, so there is nothing to warm up)."""
     return {
         "case": "first call, empty compile cache (process wall time)",
-        "kernel_s": _median_wall(_cold_compile_seconds, repeats),
+        "kernel_s": _median_wall(lambda _: _cold_compile_seconds(), repeats),
     }
 
 
@@ -215,11 +215,10 @@ def warm_cli_run(repeats: int) -> dict:
     with tempfile.TemporaryDirectory() as out:
         command = [sys.executable, "-m", "adaptleg", "run", "knee-sim", "--no-plots"]
         subprocess.run([*command, "--out", f"{out}/warm-up"], check=True, capture_output=True)
-        runs = iter(range(repeats))
 
-        def timed_once() -> float:
+        def timed_once(run: int) -> float:
             start = time.perf_counter()
-            subprocess.run([*command, "--out", f"{out}/timed-{next(runs)}"], check=True,
+            subprocess.run([*command, "--out", f"{out}/timed-{run}"], check=True,
                            capture_output=True)  # fmt: skip
             return time.perf_counter() - start
 
@@ -239,7 +238,7 @@ def squat_batch(variants: int, repeats: int) -> dict:
         {"payload_lb": 80.0 * i / max(variants - 1, 1), "seed": i + 1} for i in range(variants)
     ]
 
-    def timed_once() -> float:
+    def timed_once(_run: int) -> float:
         start = time.perf_counter()
         run_batch("squat", overrides)
         return time.perf_counter() - start
