@@ -23,7 +23,7 @@ def _first_order(a, b, x, u):
 
 
 def _run_pi(params, target, steps, a=-5.0, b=-20.0):
-    """PI on ẋ = a·x + b·u; b < 0 is the thesis hardware's sign (DESIGN.md erratum 7)."""
+    """PI on ẋ = a·x + b·u; b < 0 is the thesis hardware's sign (docs/design.md E7)."""
     state, x, log = force_pi_initial_state(), 0.0, []
     for _ in range(steps):
         u, state = force_pi_step(params, state, x, target, DT)
@@ -83,7 +83,7 @@ def test_mrac_converges_to_reference_model():
 
 
 def test_mrac_rejects_positive_am():
-    """a_m ≥ 0 is refused (4.3 needs a_m < 0; DESIGN.md erratum 9)."""
+    """a_m ≥ 0 is refused (4.3 needs a_m < 0; docs/design.md E9)."""
     with pytest.raises(InvalidInputError, match="a_m"):
         make_mrac_params(5.0, 5.0, 1e-7, 1e-7)
 

@@ -17,7 +17,7 @@ from adaptleg.models.sagittal_dynamics import forward_dynamics, mass_matrix
 
 from integration_helpers import rk4_step
 
-AMP = np.radians([-20.0, 30.0])  # section 3.4, at 1 rad/s (DESIGN.md erratum 8)
+AMP = np.radians([-20.0, 30.0])  # section 3.4, at 1 rad/s (docs/design.md E8)
 Q0 = np.radians([-4.0, -6.0])  # q(0) of section 3.4
 
 

@@ -1,4 +1,4 @@
-"""AIVSDE (5.38)-(5.40) against the backward difference (DESIGN.md erratum 6)."""
+"""AIVSDE (5.38)-(5.40) against the backward difference (docs/design.md E6)."""
 
 import math
 

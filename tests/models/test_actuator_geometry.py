@@ -84,7 +84,7 @@ def test_zeros_are_where_moment_arm_vanishes(thor):
 
 
 def test_knee_singularity_near_64_6_degrees(thor):
-    """The knee mechanism is singular near q2 = +64.6° (DESIGN.md, conventions)."""
+    """The knee mechanism is singular near q2 = +64.6° (docs/design.md, section 3)."""
     upper = max(moment_arm_zeros(thor.parameters.knee_actuator))
     assert math.degrees(upper) == pytest.approx(64.6, abs=0.1)
 

@@ -46,7 +46,7 @@ def test_payload_leg_equals_three_body_chain(q):
 
 
 def test_twenty_pounds_reproduce_the_knee_simulation_parameters(thor):
-    """DESIGN.md erratum 10: the 5.3 knee model is the thigh with ≈20 lb at the hip."""
+    """docs/design.md E10: the 5.3 knee model is the thigh with ≈20 lb at the hip."""
     model = knee_model_of_thigh(thigh_with_hip_payload(thor.parameters.thigh, 20 * KG_PER_LB))
     thesis = thor.description.knee_model
     assert model.mass_kg == pytest.approx(thesis.mass_kg, rel=0.01)

@@ -9,7 +9,7 @@ With ξ = x_a − [x_d, 0] = [x − x_d, x_I] and e_a = x_a − x_L (4.24):
     dŴ/dt = sign(λ*)·Γ_W·φ·(e_aᵀ·P·[b, 0]ᵀ)                   (4.33)
     A_rᵀ·P + P·A_r + Q = 0   (P from scipy at construction)
 
-Thesis typo (not in DESIGN.md's list; decided here): (4.27) prints u_L = −K*ᵀ(x_L − [x_d, 0]),
+Thesis typo (docs/design.md E12): (4.27) prints u_L = −K*ᵀ(x_L − [x_d, 0]),
 but the step from (4.25) to (4.29) only holds with x_a in place of x_L; we use x_a.
 
 φ(x, t) = [c_1·x, c_2·x², …, sin(ω_1·t), …] with the coefficients ``phi_poly`` and frequencies

@@ -1,6 +1,6 @@
 """Direct MRAC force loop on a first-order actuator model, (4.3)–(4.18).
 
-    ẋ_r = a_m·x_r + b_m·r          (4.3)   reference model, a_m < 0 (DESIGN.md erratum 9)
+    ẋ_r = a_m·x_r + b_m·r          (4.3)   reference model, a_m < 0 (docs/design.md E9)
     u = θ_x·x + θ_r·r              (4.12)  e = x − x_r (4.8)
     θ̇_x = −γ_x·sign(b)·x·e,  θ̇_r = −γ_r·sign(b)·r·e        (4.17)–(4.18)
 
@@ -55,7 +55,9 @@ def make_mrac_params(
     """Validated MRAC gains (4.3), (4.17)–(4.18); a_m must be < 0."""
     a_m = gain_checks.finite("a_m", a_m)
     if a_m >= 0.0:
-        raise gain_checks.InvalidInputError(f"a_m = {a_m}: must be < 0 (4.3); see DESIGN erratum 9")
+        raise gain_checks.InvalidInputError(
+            f"a_m = {a_m}: must be < 0 (4.3); see docs/design.md E9"
+        )
     if sign_b not in (1.0, -1.0):
         raise gain_checks.InvalidInputError(f"sign_b = {sign_b!r}: must be 1 or -1")
     low, high = gain_checks.output_limits("output_limits", output_limits)

@@ -6,7 +6,7 @@
 
 The gains are the thesis's, positive, with e_f = x − x_d: that only stabilizes with the thesis
 hardware's sign between current and measured force, which belongs to the actuator/sensor
-configuration (DESIGN.md erratum 7), not here.
+configuration (docs/design.md E7), not here.
 
 Discretization: the integral includes the current sample (∫ ← ∫ + e_f·dt, then u). The output is
 clipped to [output_min, output_max] (default ±12 A, the AZBDC12A8's peak current) with

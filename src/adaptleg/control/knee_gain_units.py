@@ -9,7 +9,7 @@ position and velocity errors in the encoder's unit, degrees — e [deg] (5.13), 
     K1 = c·K1°,  K2 = c·K2°,  γ_i = c·γ_i°   (i = 1, 2, 3),
 
 and λ_p [1/s], ω_n [rad/s], ζ unchanged. Positive gains stay positive, so the proof (5.31)–(5.35)
-holds as it stands. Our decision (DESIGN.md erratum 8: the thesis does not say), for these reasons:
+holds as it stands. Our decision (docs/design.md E11), for these reasons:
 
 * the encoders deliver degrees (or counts), and the AIVSDE's 5.4.2 values only work in such units
   (``estimation.aivsde``);

@@ -6,8 +6,8 @@ f(θ) = (θᵀθ − θ_max²) / (ε_θ·θ_max²)  (3.75) is convex; Ω_c = {θ
                = y − (∇f/‖∇f‖)·⟨∇f/‖∇f‖, y⟩·f(θ)       otherwise                      (3.76)
 
 Inside Ω_0 the law is untouched; between Ω_0 and Ω_1 the outward component of y is removed
-progressively, all of it on ∂Ω_1, so the continuous law keeps θ in Ω_1 = {f ≤ 1} (DESIGN.md
-erratum 5), i.e. ‖θ‖ ≤ θ_max·√(1 + ε_θ). ∇f = 2θ/(ε_θ·θ_max²) is parallel to θ, so ∇f/‖∇f‖ = θ/‖θ‖.
+progressively, all of it on ∂Ω_1, so the continuous law keeps θ in Ω_1 = {f ≤ 1} (docs/design.md
+E5), i.e. ‖θ‖ ≤ θ_max·√(1 + ε_θ). ∇f = 2θ/(ε_θ·θ_max²) is parallel to θ, so ∇f/‖∇f‖ = θ/‖θ‖.
 
 Discretization (our decision): θ⁺ = θ + dt·Proj(θ, y) (forward Euler). A finite step can overshoot
 ∂Ω_1, so the result is then scaled back radially onto ∂Ω_1 if it left Ω_1; that keeps θ ∈ Ω_1 for

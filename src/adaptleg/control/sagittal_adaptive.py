@@ -8,7 +8,7 @@ At each sample, with the reference of ``reference_model`` and W of (3.54):
 
 Discretization: the output uses θ_k; θ_{k+1} = θ_k + dt·Proj(θ_k, −Γ·Wᵀ·e_v) (forward Euler,
 then the radial safeguard of ``projection``); the reference advances exactly. The ideal controller
-(3.56) is the same step with θ ≡ θ* and no adaptation, using K_d·e_v (DESIGN.md erratum 4).
+(3.56) is the same step with θ ≡ θ* and no adaptation, using K_d·e_v (docs/design.md E4).
 
 Variants (``control.sagittal_variants``) run through the same step: a ``parameter_map`` P
 (10 × n) adapts n parameters θ_p with θ = P·θ_p, so τ = W·P·θ_p and θ̇_p = −Γ_p·Pᵀ·Wᵀ·e_v;

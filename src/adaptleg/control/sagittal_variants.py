@@ -3,7 +3,7 @@
 All run through ``sagittal_adaptive_step`` with the thesis's K_s, K_d, Λ_p and reference model:
 
 * ``adaptive``: the thesis's law, 10 parameters, (3.65)/(3.67).
-* ``adaptive-base``: the same law on the 6 base parameters (DESIGN.md erratum 3). The 10 entries
+* ``adaptive-base``: the same law on the 6 base parameters (docs/design.md E3). The 10 entries
   of θ* obey θ_D2 = 2·θ_C1, θ_D3 = 2·θ_C2, θ_G3 = (g/L1)·θ_C2, θ_G4 = (g/L1)·θ_C1, so θ* = P·θ_b*
   with θ_b = (θ_D1, θ_D4, θ_C1, θ_C2, θ_G1, θ_G2) and P of ``base_parameter_map``. Then
   W·θ* = (W·P)·θ_b*: the control law τ = W_b·θ_b − K_s·e − K_d·e_v with W_b = W·P has the

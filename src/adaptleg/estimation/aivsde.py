@@ -7,7 +7,7 @@ Given r(t), x0 tracks r and x1 = ẋ0 estimates ṙ:
     k̇_r = α_r if |σ| ≥ μ, else 0;  k_r(0) = k_r0                    (5.40)
 
 On σ ≡ 0, x1 = ṙ + (k1/k2)·(r − x0) and r − x0 decays as e^{−(k1/k2)t}, so x1 → ṙ whatever the
-linear term of (5.38) (DESIGN.md erratum 6). Away from it the estimator behaves like a low-pass
+linear term of (5.38) (docs/design.md E6). Away from it the estimator behaves like a low-pass
 differentiator of bandwidth ≈ k_b·k2. The thesis's values (k1 = 10, k2 = 20, k_b = 5, α_r = 0.1,
 μ = 1, k_r0 = 0.1) are in unstated units; the switching amplitude k_r is absolute, so the unit of
 r matters. In encoder counts they work (≥ 10× less noise than a backward difference on the

@@ -22,7 +22,7 @@ class LinkParameters(NamedTuple):
         com_x_m: Centre of mass l_cm,x in the link frame [m].
         com_y_m: Centre of mass l_cm,y in the link frame [m].
         mass_kg: Mass m [kg].
-        inertia_kg_m2: Moment of inertia J about the centre of mass [kg·m²] (DESIGN erratum 2).
+        inertia_kg_m2: Moment of inertia J about the centre of mass [kg·m²] (docs/design.md E2).
     """
 
     length_m: float

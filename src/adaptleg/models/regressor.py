@@ -4,10 +4,10 @@
 
 W = [W_Drv (3.43) | W_Crv (3.49) | W_G (3.52)] ∈ R^{2×10} holds known functions of the state and
 θ* = [θ*_Drv (3.44); θ*_Crv (3.50); θ*_G (3.53)] ∈ R^10 the constant unknowns. The gravity block
-follows DESIGN.md erratum 1 (Appendix A): column 2 of W_G is −sin q1 and
+follows docs/design.md E1 (Appendix A): column 2 of W_G is −sin q1 and
 θ*_G,2 = m2·g·L1 + m1·g·l_cm1y, as (3.27) requires; (3.52)–(3.53) as printed have the sign wrong.
 
-The 10 entries are linearly dependent (DESIGN.md erratum 3): θ_C = (θ_D,2, θ_D,3)/2,
+The 10 entries are linearly dependent (docs/design.md E3): θ_C = (θ_D,2, θ_D,3)/2,
 θ_G,3 = (g/L1)·θ_C,2 and θ_G,4 = (g/L1)·θ_C,1, so only 6 base parameters are identifiable. The
 thesis's 10-parameter form is kept here because the thesis's adaptive law (3.67) uses it.
 """

@@ -4,7 +4,7 @@ The thesis derived its 2-DOF model in Matlab's symbolic toolbox (Appendix A); th
 derivation in sympy, for any number of links N:
 
 * link i has length L_i (joint to joint, along its local +y), centre of mass (l_cmix, l_cmiy) in its
-  frame, mass m_i and centroidal inertia J_i (DESIGN.md erratum 2); the chain starts at the world
+  frame, mass m_i and centroidal inertia J_i (docs/design.md E2); the chain starts at the world
   origin, joint angles are relative (θ_i = q_1 + … + q_i), gravity is −g·ŷ;
 * K = Σ ½·m_i·|v_cmi|² + ½·J_i·θ̇_i², V = g·Σ m_i·y_cmi;  D = ∂²K/∂q̇² (3.10), C by the
   Christoffel form (3.11), G = ∂V/∂q (3.12).

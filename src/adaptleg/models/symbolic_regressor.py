@@ -6,7 +6,7 @@ the factorization be automated for more joints. This does it for any ``PlanarCha
 1. Expand each torque τ_k = (D·q̇_rv + C·q_rv + G)_k, canonical form, as a polynomial in the
    *inertial* unknowns (m_i, l_cmi, J_i); the link lengths L_i and g are known (CAD, physics).
    Each unknown monomial μ_j (e.g. m2·l_cm2x) gets a column w_j(state; L, g) with τ = Σ_j w_j·μ_j.
-2. The columns are linearly dependent (DESIGN.md erratum 3). Order the monomials — second moments
+2. The columns are linearly dependent (docs/design.md E3). Order the monomials — second moments
    and inertias, then first moments m·l_cm, then masses — and keep the first linearly independent
    ones as the base columns (found by an exact rank test at random rational lengths and g).
 3. Each dependent column is a combination of base columns, w_j = Σ_b x_bj·w_b, solved exactly;

@@ -4,7 +4,7 @@ The controllers get the thesis's gains in the thesis's units — filtered ADC co
 current out — through the sensor and actuator models of ``thor_actuator.toml``, so the gains
 apply unchanged. The force loop runs at 1 kHz; the plant (RK4) at 10 kHz.
 
-Sign (DESIGN.md erratum 7): the PI (4.1)–(4.2) and the MRAC of 4.4.1 are run with the actuator
+Sign (docs/design.md E7): the PI (4.1)–(4.2) and the MRAC of 4.4.1 are run with the actuator
 file's ``command_sign = −1`` (a positive output lowers the count; MRAC's sign(b) = −1 follows);
 ADP-PI's law is written u = −K*ᵀξ − … (4.26), the opposite convention, so it gets +1.
 a_m = −5 for MRAC (erratum 9).

@@ -3,7 +3,7 @@
 ``knee-regulation`` (Figs 5.11–5.14), ``knee-regulation-push`` (Figs 5.15–5.18) and ``squat``
 (Figs 5.19–5.33) run the hybrid loop of Fig. 5.9 (``simulation.hybrid_loop``) with the gains of
 5.4.4 and 5.4.3, read with the knee's errors in degrees (``control.knee_gain_units``: K1 = 17
-N·m/deg is 974 N·m/rad). Chosen here, as the thesis does not state them (DESIGN.md erratum 8):
+N·m/deg is 974 N·m/rad). Chosen here, as the thesis does not state them (docs/design.md E8):
 
 * the AIVSDE's unit: encoder counts (its 5.4.2 values work there; see ``estimation.aivsde``);
 * the ankle PID: k_P = 150 A/rad, k_I = 300 A/(rad·s), k_D = 20 A·s/rad for pitch and roll, a

@@ -6,7 +6,7 @@ from adaptleg.simulation.timing import Timing, make_timing
 
 RATE_DEFAULTS = {
     "duration_s": 20.0,
-    "plant_rate_hz": 10_000.0,  # RK4 at 10 kHz (DESIGN.md)
+    "plant_rate_hz": 10_000.0,  # RK4 at 10 kHz (docs/design.md, section 2)
     "ideal": True,  # controller at the plant rate, perfect sensors: the thesis's setting
     "controller_rate_hz": 1000.0,  # used when ideal = false (the hardware's 1 kHz loop)
     "log_rate_hz": 1000.0,

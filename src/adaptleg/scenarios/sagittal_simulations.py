@@ -3,7 +3,7 @@
 Gains of 3.4: K_s = diag(150, 50), K_d = diag(15, 5), Λ_p = I, Γ = diag(0.1, 0.1, 0.1, 0.1, 1, 1,
 0.5, 0.5, 0.5, 0.5), ω_n = 3, ζ = 1; q(0) = (−4°, −6°), q̇(0) = 0, q_r(0) = q(0).
 
-Chosen here because the thesis does not state them (DESIGN.md erratum 8):
+Chosen here because the thesis does not state them (docs/design.md E8):
 * the sinusoids' frequency: 1 rad/s (q_d,1 = −20°·sin t, q_d,2 = 30°·sin t);
 * θ(0) = 0.5·θ* of the leg as drawn (the leg file, no payload, no ``plant.*`` variation): the
   controller starts with half the nominal parameters;

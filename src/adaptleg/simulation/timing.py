@@ -1,6 +1,6 @@
 """Rates of a simulation: plant step, controller period, logging period, duration.
 
-Every period must be a whole number of plant steps (DESIGN.md: "periods that are not integer
+Every period must be a whole number of plant steps (docs/design.md D9: "periods that are not integer
 multiples of the plant step are an error, said loudly"). Ideal mode runs the controller at the
 plant step with perfect sensors, the setting of the thesis's own simulations (ode45 / Simulink).
 """
