@@ -66,14 +66,25 @@ def test_gains_of_another_controller_are_refused(knee_args):
         step(*args[:-1])
 
 
-def test_wrong_array_kind_raises_type_error(knee_args):
-    """An array argument given as a list is refused by numba's unboxing."""
+def test_array_arguments_of_another_kind_or_shape_are_refused(knee_args):
+    """An array argument given as a list, or of another shape, dtype or layout, is one clear
+    error naming it (numba's entry point itself would read an int array's bits as floats)."""
     params, state, spare = knee_args
     z = np.zeros(2)
     args = (params, state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, spare)
     step = direct_step(knee_adaptive_step, *args)
-    with pytest.raises(TypeError):
+    with pytest.raises(InvalidInputError, match="argument 7 is a list, expected a contiguous"):
         step(params, state, 0.0, -0.3, 0.0, 0.1, [0.0, 0.0], -0.2, 0.0, 0.0, 1e-2, spare)
+    for wrong in (np.zeros(3), np.zeros(2, int), np.zeros(4)[::2]):
+        with pytest.raises(InvalidInputError, match="argument 7 is a .* array of shape"):
+            step(params, state, 0.0, -0.3, 0.0, 0.1, wrong, -0.2, 0.0, 0.0, 1e-2, spare)
+
+
+def test_one_call_per_kind_of_arguments(knee_args):
+    """A second direct_step for the same step and argument types is the same callable."""
+    z = np.zeros(2)
+    args = (*knee_args[:2], 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, knee_args[2])
+    assert direct_step(knee_adaptive_step, *args) is direct_step(knee_adaptive_step, *args)
 
 
 def test_only_compiled_steps():

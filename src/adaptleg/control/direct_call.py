@@ -22,6 +22,12 @@ and rebuilds the state around the spare's arrays in Python. The results have the
 borrowed views of its arguments (``adaptleg.borrowed_arrays``), and when the new state's scalars
 equal the spare's the spare itself is the new state. What is left of a sagittal call (≈ 1.7 µs)
 is mostly numba unboxing its 27 arrays (≈ 1.3 µs for a compiled function that does nothing).
+
+Array arguments given directly (measurements such as q, not the arrays inside gains and
+states) are checked on every call to have the example's shape: numba's unboxing checks kind and
+dtype but not shape, and a q of shape (3,) would silently be read as its first two entries. The
+callable is made once per step and argument types, and shared by every later ``direct_step`` of
+the same kind (so a second controller object does not compile its wrapper again).
 """
 
 from __future__ import annotations
@@ -58,13 +64,25 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
     if not isinstance(step, CPUDispatcher):
         raise InvalidInputError(f"direct_step: {step!r} is not a compiled step function")
     types = tuple(step.typeof_pyval(a) for a in example_args)
-    step.compile(types)
-    entry = step.overloads[types].entry_point
-    checked = tuple((i, type(a)) for i, a in enumerate(example_args) if _is_named_tuple(a))
-    fast = _scalar_return(step, example_args, types)
-    call = _generated_call(step.__name__, len(example_args), checked, entry, fast)
-    call.__doc__ = f"{step.__name__} for fixed argument types, without per-call type dispatch."
-    return call
+    shapes = tuple(
+        (i, (a.shape, a.dtype, a.strides if types[i].layout == "C" else None))
+        for i, a in enumerate(example_args)
+        if isinstance(a, np.ndarray)
+    )
+    key = (step, types, shapes)
+    if key not in _CALLS:
+        step.compile(types)
+        entry = step.overloads[types].entry_point
+        checked = tuple((i, type(a)) for i, a in enumerate(example_args) if _is_named_tuple(a))
+        fast = _scalar_return(step, example_args, types)
+        call = _generated_call(step.__name__, len(example_args), checked, shapes, entry, fast)
+        call.__doc__ = f"{step.__name__} for fixed argument types, without per-call type dispatch."
+        _CALLS[key] = call
+    return _CALLS[key]
+
+
+# (step, argument types, array shapes) -> its direct call: one generated wrapper per kind.
+_CALLS: dict[tuple, Callable[..., Any]] = {}
 
 
 def _class_error(name: str, args: tuple, checked: tuple) -> InvalidInputError:
@@ -75,14 +93,40 @@ def _class_error(name: str, args: tuple, checked: tuple) -> InvalidInputError:
     )
 
 
-def _generated_call(name: str, count: int, checked: tuple, entry, fast):
+def _shape_error(name: str, args: tuple, shapes: tuple) -> InvalidInputError:
+    """The one-line error for the first array argument unlike the example's."""
+    for i, (shape, dtype, strides) in shapes:
+        value = args[i]
+        expected = f"a contiguous {dtype} array of shape {shape}"
+        if not isinstance(value, np.ndarray):
+            return InvalidInputError(
+                f"{name}: argument {i + 1} is a {type(value).__name__}, expected {expected}"
+            )
+        layout_differs = strides is not None and value.strides != strides
+        if value.shape != shape or value.dtype is not dtype or layout_differs:
+            got = f"a {value.dtype} array of shape {value.shape}, strides {value.strides}"
+            return InvalidInputError(f"{name}: argument {i + 1} is {got}, expected {expected}")
+    raise AssertionError("no array argument differs from the example")  # pragma: no cover
+
+
+def _generated_call(name: str, count: int, checked: tuple, shapes: tuple, entry, fast):
     """``call(*args)`` written out for this step: its checks in one expression, the state
     rebuilt inline (a loop over the checks and a separate rebuild function cost a sagittal
     call ≈ 0.2 µs of its 2.6)."""
     namespace = {"entry": entry, "InvalidInputError": InvalidInputError, "name": name,
-                 "checked": checked, "class_error": _class_error}  # fmt: skip
+                 "checked": checked, "class_error": _class_error, "shapes": shapes,
+                 "shape_error": _shape_error, "ndarray": np.ndarray}  # fmt: skip
     namespace.update({f"C{i}": cls for i, cls in checked})
+    for i, (shape, dtype, strides) in shapes:
+        namespace.update({f"S{i}": shape, f"D{i}": dtype, f"T{i}": strides})
     wrong_class = " or ".join(f"type(args[{i}]) is not C{i}" for i, _ in checked) or "False"
+    # numba's entry point reads any array as the compiled kind: dtype and strides are ours to check.
+    unlike = [
+        f"type(args[{i}]) is not ndarray or args[{i}].shape != S{i} or args[{i}].dtype is not D{i}"
+        + (f" or args[{i}].strides != T{i}" if strides is not None else "")
+        for i, (_, _, strides) in shapes
+    ]
+    wrong_shape = " or ".join(unlike) or "False"
     body = "    return entry(*args)\n" if fast is None else _rebuild_source(fast, namespace)
     source = (
         "def call(*args):\n"
@@ -91,6 +135,8 @@ def _generated_call(name: str, count: int, checked: tuple, entry, fast):
         "                                f'got {len(args)}')\n"
         f"    if {wrong_class}:\n"
         "        raise class_error(name, args, checked)\n"
+        f"    if {wrong_shape}:\n"
+        "        raise shape_error(name, args, shapes)\n"
         f"{body}"
     )
     exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
