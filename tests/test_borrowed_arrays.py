@@ -111,9 +111,9 @@ def test_sagittal_steps_on_views_match_steps_from_python(law):
     q, dq = np.array([0.05, -0.3]), np.array([0.2, -0.1])
     qd, dqd, ddqd = np.array([0.0, -0.2]), np.array([0.1, 0.0]), np.zeros(2)
     args = (q, dq, qd, dqd, ddqd)
-    state = sagittal_initial_state(q, 0.5 * theta_star)
+    state = sagittal_initial_state(q, 0.5 * theta_star, theta_size=theta_star.size)
     compiled_out, compiled_theta = _steps_through_views(params, state, spare_state(state), *args, 5)
-    state = sagittal_initial_state(q, 0.5 * theta_star)
+    state = sagittal_initial_state(q, 0.5 * theta_star, theta_size=theta_star.size)
     spare = spare_state(state)
     for _ in range(5):
         forces, new = sagittal_adaptive_step(params, state, *args, 1e-3, spare)

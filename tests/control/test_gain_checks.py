@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from adaptleg import InvalidInputError, SagittalLeg
@@ -33,6 +34,15 @@ def test_bad_gain_rejected(build, name):
 
 
 def test_bad_initial_theta_rejected():
-    """θ(0) must have 10 finite entries."""
+    """θ(0) must have 10 finite entries (or the mapped law's n), q(0) and q̇(0) two each."""
     with pytest.raises(InvalidInputError, match="theta0"):
         sagittal_initial_state([0.0, 0.0], [math.nan] * 10)
+    with pytest.raises(InvalidInputError, match="theta0: expected 10 finite values"):
+        sagittal_initial_state([0.0, 0.0], [1.0, 2.0, 3.0])
+    with pytest.raises(InvalidInputError, match="theta0: expected 6 finite values"):
+        sagittal_initial_state([0.0, 0.0], np.ones(10), theta_size=6)
+    with pytest.raises(InvalidInputError, match="q0: expected 2 finite values"):
+        sagittal_initial_state([0.0, 0.0, 0.0], np.ones(10))
+    with pytest.raises(InvalidInputError, match="dq0: expected 2 finite values"):
+        sagittal_initial_state([0.0, 0.0], np.ones(10), dq0=[0.0, math.inf])
+    assert sagittal_initial_state([0.0, 0.0], np.ones(6), theta_size=6).theta.size == 6

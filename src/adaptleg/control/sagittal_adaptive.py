@@ -148,15 +148,27 @@ def make_ideal_params(params: SagittalAdaptiveParams) -> SagittalAdaptiveParams:
     )
 
 
-def sagittal_initial_state(q0, theta0, dq0=(0.0, 0.0)) -> SagittalAdaptiveState:
-    """State at t = 0: q_r(0) = q(0), q̇_r(0) = q̇(0) (section 3.4), θ(0) = θ0."""
+def sagittal_initial_state(q0, theta0, dq0=(0.0, 0.0), theta_size=THETA_SIZE):
+    """State at t = 0: q_r(0) = q(0), q̇_r(0) = q̇(0) (section 3.4), θ(0) = θ0.
+
+    Args:
+        q0, dq0: Joint angles [rad] and rates [rad/s] at t = 0, 2 values each.
+        theta0: θ(0), ``theta_size`` finite values (10 for the thesis's law; n of a mapped
+            variant: ``gains.adaptation_gain.size``).
+
+    Raises:
+        InvalidInputError: A shape or a value that is not allowed (one line).
+    """
+    q0 = _joint_vector("q0", q0)
+    dq0 = _joint_vector("dq0", dq0)
     theta = np.array(theta0, dtype=float)
-    if theta.ndim != 1 or theta.size == 0 or not np.all(np.isfinite(theta)):
+    if theta.shape != (theta_size,) or not np.all(np.isfinite(theta)):
         raise gain_checks.InvalidInputError(
-            f"theta0: expected finite values ({THETA_SIZE}, or n of a mapped variant)"
+            f"theta0: expected {theta_size} finite values (the law's parameters), "
+            f"got shape {theta.shape}"
         )
     return SagittalAdaptiveState(
-        reference=np.column_stack([np.asarray(q0, float), np.asarray(dq0, float)]),
+        reference=np.column_stack([q0, dq0]),
         theta=theta,
         regressor=np.zeros((2, THETA_SIZE)),
         velocity_reference=np.zeros((2, 2)),
@@ -166,6 +178,16 @@ def sagittal_initial_state(q0, theta0, dq0=(0.0, 0.0)) -> SagittalAdaptiveState:
         torques=np.zeros(2),
         fault_count=0,
     )
+
+
+def _joint_vector(name: str, value) -> np.ndarray:
+    """Two finite values [ankle, knee], or one line saying what is wrong."""
+    array = np.array(value, dtype=float)
+    if array.shape != (2,) or not np.all(np.isfinite(array)):
+        raise gain_checks.InvalidInputError(
+            f"{name}: expected 2 finite values (ankle, knee), got {np.asarray(value).tolist()}"
+        )
+    return array
 
 
 @kernel(inline="always")

@@ -168,7 +168,7 @@ def simulate_sagittal(
         plant: ``SagittalParameters`` of the true leg (payload included).
         gains: ``SagittalAdaptiveParams``; theta0: θ(0); q0: q(0) [rad] (q̇(0) = 0, q_r(0) = q(0)).
     """
-    state = sagittal_initial_state(q0, theta0)
+    state = sagittal_initial_state(q0, theta0, theta_size=gains.adaptation_gain.size)
     rows = timing.n_steps // timing.log_steps + 1
     log = empty_log(rows, 1 + len(COLUMNS))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
