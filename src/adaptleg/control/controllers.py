@@ -1,0 +1,145 @@
+"""The thesis's controllers as objects: what a notebook or a hardware host holds.
+
+Each owns its gains (a private copy), its state and buffers, and its period, and its ``step``
+takes the measurements by name and returns values the caller owns — never a buffer a later step
+overwrites (docs/design.md, section 4). ``state`` is a snapshot, ``reset()`` starts again. The
+gains come from each law's ``make_*_params`` (validated there; NaN, or infinity outside a bound,
+is refused here too); underneath runs the same compiled step as the simulator's loops.
+
+    leg = adaptleg.SagittalLeg.thor()
+    ctl = SagittalAdaptiveController(make_sagittal_adaptive_params(leg.parameters),
+                                     q0=[0.0, -0.1], theta0=0.5 * leg.theta_star(), period_s=1e-3)
+    forces = ctl.step(q, dq, qd, dqd, ddqd)                       # u [N], a new array every step
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_initial_state, ankle_pid_step
+from adaptleg.control.force_adppi import ADPPIParams, adppi_initial_state, adppi_step
+from adaptleg.control.force_mrac import MRACParams, mrac_initial_state, mrac_step
+from adaptleg.control.force_pi import ForcePIParams, force_pi_initial_state, force_pi_step
+from adaptleg.control.knee_adaptive import (
+    KneeAdaptiveParams,
+    knee_adaptive_step,
+    knee_initial_state,
+)
+from adaptleg.control.sagittal_adaptive import (
+    SagittalAdaptiveParams,
+    sagittal_adaptive_step,
+    sagittal_initial_state,
+)
+from adaptleg.control.stepped import SteppedAlgorithm
+
+_JOINTS = np.zeros(2)
+
+
+class SagittalAdaptiveController(SteppedAlgorithm):
+    """The adaptive impedance controller (3.65), (3.67) of the 2-DOF leg (or a variant's gains).
+
+    Args:
+        gains: ``make_sagittal_adaptive_params(...)`` (a mapped variant adapts its n parameters).
+        q0, dq0: Joint angles [rad] and rates [rad/s] at t = 0 (q_r(0) = q0).
+        theta0: θ(0), as many entries as ``gains.adaptation_gain``.
+        period_s: The controller's period [s].
+    """
+
+    STEP = staticmethod(sagittal_adaptive_step)
+    GAINS = SagittalAdaptiveParams
+    INPUTS = ("q", "dq", "qd", "dqd", "ddqd")
+
+    def __init__(self, gains, q0, theta0, period_s: float, dq0=(0.0, 0.0)) -> None:
+        def make_state():
+            size = gains.adaptation_gain.size
+            return sagittal_initial_state(q0, theta0, dq0, theta_size=size)
+
+        super().__init__(gains, make_state, period_s, (_JOINTS,) * 5)
+
+    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
+        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
+        return self._advance((q, dq, qd, dqd, ddqd)).copy()
+
+
+class KneeAdaptiveController(SteppedAlgorithm):
+    """The knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2.
+
+    Args:
+        gains: ``make_knee_adaptive_params(...)``; q0: q2(0) [rad]; theta0: (θ1, θ2, θ3)(0);
+        period_s: The controller's period [s]; dq0: q̇2(0) [rad/s].
+    """
+
+    STEP = staticmethod(knee_adaptive_step)
+    GAINS = KneeAdaptiveParams
+    INPUTS = ("q1", "q2", "dq1", "dq2", "knee_velocity", "qd", "dqd", "ddqd")
+
+    def __init__(self, gains, q0: float, theta0, period_s: float, dq0: float = 0.0) -> None:
+        def make_state():
+            return knee_initial_state(q0, theta0, dq0)
+
+        super().__init__(gains, make_state, period_s, (0.0, 0.0, 0.0, 0.0, _JOINTS, 0.0, 0.0, 0.0))
+
+    def step(self, q1, q2, dq1, dq2, qd, dqd, ddqd, knee_velocity=_JOINTS) -> float:
+        """One sample: ankle and knee angles [rad] and rates [rad/s], the desired knee angle and
+        its derivatives, the knee's velocity v_K [m/s] (only with the v_K × P term) → F_A [N]."""
+        return self._advance((q1, q2, dq1, dq2, knee_velocity, qd, dqd, ddqd))
+
+
+class ForcePIController(SteppedAlgorithm):
+    """The (gain-scheduled) PI force loop (4.1)–(4.2), (5.41)–(5.42), output-limited."""
+
+    STEP = staticmethod(force_pi_step)
+    GAINS = ForcePIParams
+    INPUTS = ("measured", "desired")
+
+    def __init__(self, gains, period_s: float) -> None:
+        super().__init__(gains, force_pi_initial_state, period_s, (0.0, 0.0))
+
+    def step(self, measured, desired) -> float:
+        """One sample: measured and desired force (the gains' unit, e.g. counts) → current [A]."""
+        return self._advance((measured, desired))
+
+
+class ForceMRACController(SteppedAlgorithm):
+    """The direct MRAC force loop (4.3)–(4.18)."""
+
+    STEP = staticmethod(mrac_step)
+    GAINS = MRACParams
+    INPUTS = ("measured", "desired")
+
+    def __init__(self, gains, period_s: float, x0: float = 0.0) -> None:
+        super().__init__(gains, lambda: mrac_initial_state(x0), period_s, (0.0, 0.0))
+
+    def step(self, measured, desired) -> float:
+        """One sample: measured and desired force → the command."""
+        return self._advance((measured, desired))
+
+
+class ForceADPPIController(SteppedAlgorithm):
+    """The ADP-PI force loop (4.19)–(4.38)."""
+
+    STEP = staticmethod(adppi_step)
+    GAINS = ADPPIParams
+    INPUTS = ("measured", "desired")
+
+    def __init__(self, gains, period_s: float, x0: float = 0.0) -> None:
+        super().__init__(gains, lambda: adppi_initial_state(gains, x0), period_s, (0.0, 0.0))
+
+    def step(self, measured, desired) -> float:
+        """One sample: measured and desired force → the command."""
+        return self._advance((measured, desired))
+
+
+class AnklePIDController(SteppedAlgorithm):
+    """The ankle's pitch/roll PID (5.36) with the two-actuator mixing (5.37)."""
+
+    STEP = staticmethod(ankle_pid_step)
+    GAINS = AnklePIDParams
+    INPUTS = ("q", "qd")
+
+    def __init__(self, gains, period_s: float) -> None:
+        super().__init__(gains, ankle_pid_initial_state, period_s, (_JOINTS, _JOINTS))
+
+    def step(self, q, qd) -> np.ndarray:
+        """One sample: measured and desired (pitch, roll) [rad] → motor currents [A] (2,)."""
+        return self._advance((q, qd)).copy()

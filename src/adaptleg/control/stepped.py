@@ -1,0 +1,152 @@
+"""The base of the controller and estimator objects: one compiled step, its gains, state, buffers.
+
+The compiled steps (``*_step``) are pure and double-buffered, which is what the simulator's 10 kHz
+loops want and not what a caller holding results wants: an array a step returns is a buffer the
+step after next overwrites (docs/design.md, section 4). A ``SteppedAlgorithm`` owns everything a
+step needs — a private copy of the gains, the state, the spare state, the period — and its
+subclasses' ``step`` methods return values the caller owns. Underneath, the compiled step is
+called through ``direct_step`` (resolved once per kind of arguments), so a step from Python costs
+about a microsecond, not numba's dispatch.
+
+Inputs given in another form than the compiled one (a list, an int, an int array) are converted
+on a second try; what cannot be converted, or has the wrong shape, is one ``InvalidInputError``
+naming the input and what it must be.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+import numpy as np
+
+from adaptleg.control import gain_checks
+from adaptleg.control.direct_call import direct_step
+from adaptleg.errors import InvalidInputError
+
+
+def snapshot(state):
+    """``state`` with fresh copies of its arrays (a NamedTuple of arrays and numbers)."""
+    return type(state)(*(v.copy() if isinstance(v, np.ndarray) else v for v in state))
+
+
+def _has_arrays(state) -> bool:
+    return any(isinstance(v, np.ndarray) for v in state)
+
+
+def _check_finite_gains(gains, path: str) -> None:
+    """NaN anywhere, or infinity outside a bound (a field named ``*max*``/``*min*``), is refused."""
+    for name, value in zip(type(gains)._fields, gains, strict=True):
+        where = f"{path}.{name}"
+        if isinstance(value, tuple) and hasattr(type(value), "_fields"):
+            _check_finite_gains(value, where)
+            continue
+        if isinstance(value, bool) or not isinstance(value, (float, int, np.ndarray)):
+            continue
+        values = np.asarray(value, dtype=float)
+        is_bound = "max" in name or "min" in name
+        if np.any(np.isnan(values)) or (not is_bound and not np.all(np.isfinite(values))):
+            allowed = "finite values or inf (no bound)" if is_bound else "finite values"
+            raise InvalidInputError(f"{where} = {value!r}: not allowed (allowed: {allowed})")
+
+
+class SteppedAlgorithm:
+    """One controller or estimator: gains, state and buffers of a compiled step.
+
+    Subclasses set ``STEP`` (the compiled step), ``GAINS`` (its gains' class) and ``INPUTS``
+    (the names of the measurements between the state and the period, in the step's order), and
+    write a ``step`` method with those names that calls ``_advance``.
+    """
+
+    STEP: ClassVar[Any]
+    GAINS: ClassVar[type]
+    INPUTS: ClassVar[tuple[str, ...]]
+
+    def __init__(self, gains, make_state: Callable[[], Any], period_s: float,
+                 example_inputs: tuple) -> None:  # fmt: skip
+        """``make_state()`` builds the initial state (called once the gains are checked)."""
+        if type(gains) is not self.GAINS:
+            raise InvalidInputError(
+                f"{type(self).__name__}: gains are a {type(gains).__name__}, expected a "
+                f"{self.GAINS.__name__} (make one with its make_*_params)"
+            )
+        _check_finite_gains(gains, "gains")
+        self._gains = copy.deepcopy(gains)  # the object's own: a caller's later edit can't reach
+        self._period_s = gain_checks.positive("period_s", period_s)
+        initial_state = make_state()
+        self._initial = snapshot(initial_state)
+        self._buffered = _has_arrays(initial_state)
+        self._state = snapshot(initial_state)
+        self._spare = snapshot(initial_state) if self._buffered else None
+        self._shapes = tuple(np.shape(v) if isinstance(v, np.ndarray) else None
+                             for v in example_inputs)  # fmt: skip
+        self._call: Callable[..., Any] = direct_step(self.STEP, *self._arguments(example_inputs))
+
+    @property
+    def gains(self):
+        """A copy of the gains (the object keeps its own)."""
+        return copy.deepcopy(self._gains)
+
+    @property
+    def period_s(self) -> float:
+        """The step's period [s]."""
+        return self._period_s
+
+    @property
+    def state(self):
+        """A snapshot of the state after the last step (arrays are copies)."""
+        return snapshot(self._state)
+
+    @property
+    def fault_count(self) -> int:
+        """Consecutive steps with non-finite input (0 after a good one)."""
+        return self._state.fault_count
+
+    def reset(self) -> None:
+        """Back to the initial state."""
+        self._state = snapshot(self._initial)
+        self._spare = snapshot(self._initial) if self._buffered else None
+
+    def _arguments(self, inputs: tuple) -> tuple:
+        tail = (self._period_s, self._spare) if self._buffered else (self._period_s,)
+        return (self._gains, self._state, *inputs, *tail)
+
+    def _advance(self, inputs: tuple):
+        """One compiled step on ``inputs``: its output (a buffer for array outputs)."""
+        try:
+            output, new = self._call(*self._arguments(inputs))
+        except (InvalidInputError, TypeError):
+            output, new = self._call(*self._arguments(self._converted(inputs)))
+        if self._buffered:
+            self._spare = self._state
+        self._state = new
+        return output
+
+    def _converted(self, inputs: tuple) -> tuple:
+        """``inputs`` in the compiled form, or one line naming the first that cannot be."""
+        if len(inputs) != len(self.INPUTS):
+            raise InvalidInputError(
+                f"{type(self).__name__}.step: expected {len(self.INPUTS)} inputs "
+                f"({', '.join(self.INPUTS)}), got {len(inputs)}"
+            )
+        return tuple(
+            self._converted_one(name, value, shape)
+            for name, value, shape in zip(self.INPUTS, inputs, self._shapes, strict=True)
+        )
+
+    def _converted_one(self, name: str, value, shape):
+        where = f"{type(self).__name__}.step: {name}"
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            wanted = "a number" if shape is None else f"an array of shape {shape}"
+            raise InvalidInputError(f"{where} = {value!r}: expected {wanted}") from None
+        if shape is None:
+            if array.shape != ():
+                raise InvalidInputError(f"{where}: expected a number, got shape {array.shape}")
+            return float(array)
+        if array.shape != shape:
+            raise InvalidInputError(f"{where}: expected shape {shape}, got {array.shape}")
+        return np.ascontiguousarray(array)
+
