@@ -2,10 +2,13 @@
 
 import json
 
+import pytest
+
 from adaptleg.analysis.benchmark import format_benchmarks, run_benchmarks
 from adaptleg.cli import main
 
 
+@pytest.mark.slow
 def test_quick_bench_cases_and_keys():
     """Kernel cases carry kernel_s, simulated_s, realtime_factor; step cases ns_per_call."""
     cases = run_benchmarks(repeats=1, quick=True)

@@ -5,7 +5,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 
+
+@pytest.mark.slow
 def test_steps_allocate_nothing_in_a_compiled_loop():
     """1000 extra steps in a compiled loop make zero NRT allocations, for every controller."""
     probe = Path(__file__).with_name("allocation_probe.py")
