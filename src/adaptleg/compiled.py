@@ -15,9 +15,38 @@ plain C versions to 12 digits.
 
 from __future__ import annotations
 
+import numba
 from numba import njit
 
+from adaptleg.errors import AdaptLegError
+
 COMPILE_OPTIONS = {"cache": True, "error_model": "numpy"}
+
+# borrowed_arrays.py and direct_call.py use numba's internals (array structs, compiled entry
+# points), which change between releases: only the releases they were tested with are accepted.
+SUPPORTED_NUMBA = ((0, 68), (0, 69))  # [lowest, highest) as (major, minor)
+
+
+def check_numba_version(version: str) -> None:
+    """Refuse a numba outside ``SUPPORTED_NUMBA`` with one line that says what to install.
+
+    Raises:
+        AdaptLegError: The version is outside the supported range.
+    """
+    (low_major, low_minor), (high_major, high_minor) = SUPPORTED_NUMBA
+    wanted = f"numba>={low_major}.{low_minor},<{high_major}.{high_minor}"
+    try:
+        major, minor = (int(part) for part in version.split(".")[:2])
+    except ValueError:
+        major, minor = -1, -1
+    if not (low_major, low_minor) <= (major, minor) < (high_major, high_minor):
+        raise AdaptLegError(
+            f"numba {version} is installed; adaptleg needs {wanted} (it uses numba internals): "
+            f"pip install '{wanted}'"
+        )
+
+
+check_numba_version(numba.__version__)
 
 
 def kernel(function=None, **options):

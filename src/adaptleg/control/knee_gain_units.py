@@ -28,7 +28,10 @@ holds as it stands. Our decision (docs/design.md E11), for these reasons:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
+
+import numpy as np
 
 DEG_PER_RAD = 180.0 / math.pi
 
@@ -44,7 +47,7 @@ class KneeGainsSI(NamedTuple):
 def knee_gains_from_degree_units(
     stiffness_n_m_per_deg: float,
     damping_n_m_s_per_deg: float,
-    adaptation_gain_per_deg: tuple[float, float, float] | list[float],
+    adaptation_gain_per_deg: Sequence[float] | np.ndarray,
 ) -> KneeGainsSI:
     """SI gains equal to the law (5.22)–(5.28) with e, e_v in degrees (see the module docstring).
 

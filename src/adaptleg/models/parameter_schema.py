@@ -19,7 +19,7 @@ from adaptleg.errors import ParameterFileError
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - exercised on Python 3.10 only
-    import tomli as tomllib
+    import tomli as tomllib  # pyright: ignore[reportMissingImports]
 
 MM = 1e-3
 DEG = math.pi / 180.0
@@ -68,7 +68,9 @@ def number(value: Any, source: str, name: str, check: Check) -> float:
     return converted
 
 
-def section(table: Any, source: str, name: str, cls: type, fields: tuple[Field, ...]):
+def section(
+    table: Any, source: str, name: str, cls: Callable[..., Any], fields: tuple[Field, ...]
+):
     """The typed object ``cls`` of one table, every field checked and converted to SI."""
     if not isinstance(table, dict):
         allowed = "a table with " + ", ".join(f.key for f in fields)

@@ -57,7 +57,8 @@ def squat_ankle_angle(q2_rad: float, shin_length_m: float, thigh_length_m: float
         )
     if low == high:
         return 0.0
-    return brentq(residual, low, high, xtol=1e-14, rtol=1e-14)
+    root = brentq(residual, low, high, xtol=1e-14, rtol=1e-14)  # pyright: ignore[reportArgumentType]
+    return float(root)  # pyright: ignore[reportArgumentType]
 
 
 class SquatLine(NamedTuple):

@@ -99,6 +99,14 @@ class PlanarChain:
         return expr.applyfunc(lambda e: canonical(e, self.sin_q, self.cos_q))
 
 
+
+def _matrix_sum(terms, zero: sp.Matrix) -> sp.Matrix:
+    """``zero + t1 + t2 + …`` of sympy matrices (what ``sum(terms, zero)`` does, typed)."""
+    total = zero
+    for term in terms:
+        total = total + term
+    return total
+
 def canonical(expr: sp.Expr, sin_q, cos_q) -> sp.Expr:
     """Expand and replace every c_i^k (k ≥ 2) by c_i^(k mod 2)·(1 − s_i²)^(k // 2)."""
     expr = sp.expand(expr)
@@ -137,7 +145,7 @@ def _energies(links, dq, sin_q, cos_q, g):
     for i, link in enumerate(links):
         rotation = _rotation(*_absolute_trig(sin_q, cos_q, i + 1))
         com = joint + rotation * sp.Matrix([link.com_x, link.com_y])
-        v_com = sum(
+        v_com = _matrix_sum(
             (partial_q(com, sin_q[j], cos_q[j]) * dq[j] for j in range(len(links))), sp.zeros(2, 1)
         )
         omega = sum(dq[: i + 1])
@@ -185,7 +193,7 @@ def derive_planar_chain(n_links: int) -> PlanarChain:
     kinetic, potential = canon(kinetic), canon(potential)
     mass = sp.hessian(kinetic, dq).applyfunc(canon)  # D = ∂²K/∂q̇², (3.10)
     d_mass = [mass.applyfunc(lambda e, i=i: partial_q(e, sin_q[i], cos_q[i])) for i in range(n)]
-    rate = sum((d_mass[i] * dq[i] for i in range(n)), sp.zeros(n, n))
+    rate = _matrix_sum((d_mass[i] * dq[i] for i in range(n)), sp.zeros(n, n))
     return PlanarChain(
         q=q,
         dq=dq,

@@ -21,6 +21,7 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import sympy as sp
 
@@ -41,7 +42,7 @@ class ChainRegressor:
         return self.theta.shape[0]
 
 
-def _monomial_rank(monomial: sp.Expr, chain: PlanarChain) -> tuple[int, int]:
+def _monomial_rank(monomial: sp.Expr, chain: PlanarChain) -> tuple[int, Any]:
     """Sort key: inertias and second moments first, first moments next, masses last."""
     inertias = {link.inertia for link in chain.links}
     coms = {s for link in chain.links for s in (link.com_x, link.com_y)}
@@ -79,7 +80,7 @@ def _coefficient_matrix(chain: PlanarChain, columns: list[list[sp.Expr]]) -> sp.
     return sp.Matrix(len(keys), len(columns), lambda r, j: rows[keys[r]].get(j, sp.Integer(0)))
 
 
-def _generic_values(chain: PlanarChain, seed: int) -> dict[sp.Symbol, sp.Rational]:
+def _generic_values(chain: PlanarChain, seed: int) -> dict[sp.Symbol, sp.Expr]:
     """Random rational lengths and g: an exact rank test there gives the generic rank."""
     rng = random.Random(seed)
     known = [link.length for link in chain.links] + [chain.gravity]

@@ -23,15 +23,17 @@ import numpy as np
 
 from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
-from adaptleg.control.ankle_pid import ankle_pid_step
-from adaptleg.control.force_pi import force_pi_step
-from adaptleg.control.knee_adaptive import knee_adaptive_step
+from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_step
+from adaptleg.control.force_pi import ForcePIParams, force_pi_step
+from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_adaptive_step
 from adaptleg.control.reference_model import reference_advance, reference_input
-from adaptleg.estimation.aivsde import aivsde_step
-from adaptleg.estimation.filters import low_pass_step
+from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
+from adaptleg.estimation.filters import LowPassParams, low_pass_step
 from adaptleg.models.actuator_geometry import length_and_moment_arm
 from adaptleg.models.ankle_3d import ankle_actuator_terms
+from adaptleg.models.parameters import AnkleLateralOffsets, SagittalParameters
 from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques, hip_position_entries
+from adaptleg.simulation.actuator_parameters import LoadCellChain, MotorDrive, Transmission
 from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
 from adaptleg.simulation.pushes import hip_force_at, hip_force_into
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading
@@ -44,11 +46,11 @@ STATE_SIZE = 12
 class HybridPlant(NamedTuple):
     """Everything the hybrid plant needs (SI)."""
 
-    leg: object  # SagittalParameters, payload included
-    ankle_offsets: object  # AnkleLateralOffsets
-    knee_motor: object
-    ankle_motor: object
-    transmission: object
+    leg: SagittalParameters  # payload included
+    ankle_offsets: AnkleLateralOffsets
+    knee_motor: MotorDrive
+    ankle_motor: MotorDrive
+    transmission: Transmission
     force_per_amp: float
     nut_mass_kg: float
     roll_inertia_kg_m2: float
@@ -127,12 +129,12 @@ def _rk4(x, currents, t, dt, pushes, plant, work):
 class HybridControllers(NamedTuple):
     """Gains of every loop and the sensor models."""
 
-    knee: object  # KneeAdaptiveParams
-    force: object  # ForcePIParams
-    ankle: object  # AnklePIDParams
-    estimator: object  # AIVSDEParams (in encoder counts)
-    load_cell: object  # LoadCellChain
-    force_filter: object  # LowPassParams
+    knee: KneeAdaptiveParams
+    force: ForcePIParams
+    ankle: AnklePIDParams
+    estimator: AIVSDEParams  # in encoder counts
+    load_cell: LoadCellChain
+    force_filter: LowPassParams
     encoder_bits: int
     squat_slope: float  # q_1,d = slope·q2 measured (5.47); 0 holds the ankle at q_1,d = 0
 
