@@ -2,8 +2,8 @@
 
 import pytest
 
+from adaptleg.config import config_toml, nest, parse_value, resolve_config
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.config import config_toml, nest, parse_value, resolve_config
 
 DEFAULTS = {"duration_s": 20.0, "ideal": True, "gains.k": [1.0, 2.0], "name": "x", "dirs": ["+x"]}
 DEFAULTS_WITH_SEED = {**DEFAULTS, "seed": 1, "plant.seed": 2}

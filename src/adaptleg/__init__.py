@@ -1,38 +1,111 @@
 """adaptleg: adaptive torque control of robot legs driven by linear ball-screw actuators.
 
-The public names other code depends on are re-exported here.
+The workflow, in the names this package hands out:
+
+* the leg: ``SagittalLeg`` (its dynamics, regressor and actuator geometry; ``moment_arm``);
+* controllers and estimators that own their state: ``SagittalAdaptiveController``,
+  ``KneeAdaptiveController``, ``ForcePIController``, ``ForceMRACController``,
+  ``ForceADPPIController``, ``AnklePIDController``, ``AIVSDEEstimator``, ``LowPassFilter``;
+* the thesis's simulations and experiments: ``scenarios()`` lists them, ``run(name, ...)``
+  runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``).
+
+Importing is light: the controllers, scenarios and runs are imported when first used.
 """
 
-import numpy as np
+from __future__ import annotations
 
-from adaptleg.errors import AdaptLegError, InvalidInputError, ParameterFileError
-from adaptleg.models.actuator_geometry import moment_arm as _moment_arm_kernel
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from adaptleg.errors import AdaptLegError, ConfigurationError, InvalidInputError, ParameterFileError
+from adaptleg.models.actuator_geometry import moment_arm_at as moment_arm
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.parameters import ActuatorGeometry, LegDescription, SagittalParameters
 from adaptleg.models.sagittal_leg import SagittalLeg
 
+if TYPE_CHECKING:  # what type checkers and editors see of the names imported on first use
+    from adaptleg.control.controllers import (
+        AnklePIDController,
+        ForceADPPIController,
+        ForceMRACController,
+        ForcePIController,
+        KneeAdaptiveController,
+        SagittalAdaptiveController,
+    )
+    from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+    from adaptleg.simulation.run import Run
+
 __version__ = "0.1.0"
 
+# Name → module, imported on first access (numba's compiled steps load when used, not here).
+_LAZY = {
+    "SagittalAdaptiveController": "adaptleg.control.controllers",
+    "KneeAdaptiveController": "adaptleg.control.controllers",
+    "ForcePIController": "adaptleg.control.controllers",
+    "ForceMRACController": "adaptleg.control.controllers",
+    "ForceADPPIController": "adaptleg.control.controllers",
+    "AnklePIDController": "adaptleg.control.controllers",
+    "AIVSDEEstimator": "adaptleg.estimation.estimators",
+    "LowPassFilter": "adaptleg.estimation.estimators",
+    "Run": "adaptleg.simulation.run",
+}
 
-def moment_arm(q, geometry: ActuatorGeometry):
-    """Moment arm f_m(q) of (3.8) [m] for a joint angle q [rad], scalar or array.
 
-    Returns a float for a scalar ``q`` and an array of the same shape otherwise.
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'adaptleg' has no attribute {name!r}")
+
+
+def scenarios() -> list[str]:
+    """The names of the thesis's scenarios, in the thesis's order (``adaptleg list``)."""
+    from adaptleg.scenarios import scenario_names
+
+    return scenario_names()
+
+
+def run(scenario: str, settings: dict[str, Any] | None = None, /, **keys: Any) -> Run:
+    """Run the scenario ``scenario`` and return its ``Run`` (nothing is written to disk).
+
+    Args:
+        scenario: A name of ``scenarios()``.
+        settings: Overrides of the scenario's defaults, by key (``adaptleg show NAME`` lists
+            them), for keys that are not Python names (``{"gains.stiffness": [100, 40]}``).
+        keys: Overrides whose keys are Python names (``payload_lb=45``).
+
+    Raises:
+        ConfigurationError: An unknown scenario or key, or a value of the wrong type (one line).
     """
-    array = np.asarray(q, dtype=float)
-    result = _moment_arm_kernel(array.ravel(), geometry).reshape(array.shape)
-    return float(result) if array.ndim == 0 else result
+    from adaptleg.scenarios import get_scenario
+
+    return get_scenario(scenario).run({**(settings or {}), **keys})
 
 
 __all__ = [
+    "AIVSDEEstimator",
     "ActuatorGeometry",
     "AdaptLegError",
+    "AnklePIDController",
+    "ConfigurationError",
+    "ForceADPPIController",
+    "ForceMRACController",
+    "ForcePIController",
     "InvalidInputError",
+    "KneeAdaptiveController",
     "LegDescription",
+    "LowPassFilter",
     "ParameterFileError",
+    "Run",
+    "SagittalAdaptiveController",
     "SagittalLeg",
     "SagittalParameters",
     "load_leg_description",
     "moment_arm",
+    "run",
+    "scenarios",
     "__version__",
 ]

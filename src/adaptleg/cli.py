@@ -61,8 +61,8 @@ def _command_list(args: argparse.Namespace) -> int:
 
 
 def _command_show(args: argparse.Namespace) -> int:
+    from adaptleg.config import config_toml, resolve_config
     from adaptleg.scenarios import get_scenario
-    from adaptleg.scenarios.config import config_toml, resolve_config
 
     scenario = get_scenario(args.name)
     print(config_toml(resolve_config(scenario.defaults, args.set or [])), end="")
@@ -89,9 +89,9 @@ def metrics_table(run) -> str:
 
 
 def _command_run(args: argparse.Namespace) -> int:
+    from adaptleg.config import resolve_config
     from adaptleg.scenarios import get_scenario
-    from adaptleg.scenarios.config import resolve_config
-    from adaptleg.simulation.run_directory import default_run_directory, write_run_directory
+    from adaptleg.simulation.run_directory import default_run_directory
 
     scenario = get_scenario(args.name)
     if args.batch is not None:
@@ -105,21 +105,21 @@ def _command_run(args: argparse.Namespace) -> int:
     out = default_run_directory(scenario.name) if args.out is None else Path(args.out)
     if out.exists():
         raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    run = scenario.runner(config)
+    run = scenario.run_config(config)
     print(metrics_table(run))
-    path = write_run_directory(run, out, plots=not args.no_plots)
+    path = run.save(out, plots=not args.no_plots)
     print(f"run directory: {path}")
     return 0
 
 
 def _run_batch(args: argparse.Namespace, scenario) -> int:
-    from adaptleg.simulation.batch import (
+    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.studies.batch import (
         read_batch_file,
         run_batch,
         summary_table,
         write_batch_summary,
     )
-    from adaptleg.simulation.run_directory import default_run_directory
 
     if args.set or args.ideal or args.rate_hz is not None:
         raise AdaptLegError(
@@ -182,7 +182,7 @@ def _command_sweep(args: argparse.Namespace) -> int:
 def _command_bench(args: argparse.Namespace) -> int:
     import json
 
-    from adaptleg.analysis.benchmark import format_benchmarks, run_benchmarks
+    from adaptleg.studies.benchmark import format_benchmarks, run_benchmarks
 
     cases = run_benchmarks(repeats=args.repeats, quick=args.quick)
     print(json.dumps(cases, indent=2) if args.json else format_benchmarks(cases))
@@ -191,7 +191,7 @@ def _command_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``adaptleg`` command."""
-    parser = argparse.ArgumentParser(prog="adaptleg", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="adaptleg", description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--version", action="version", version=f"adaptleg {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 

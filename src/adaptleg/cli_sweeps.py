@@ -10,7 +10,7 @@ from adaptleg.errors import AdaptLegError
 
 
 def _parse_vary(items: list[str] | None) -> dict:
-    from adaptleg.simulation.distributions import FORMS, parse_distribution
+    from adaptleg.studies.distributions import FORMS, parse_distribution
 
     vary = {}
     for item in items or []:
@@ -46,13 +46,13 @@ def command_sweep(args: argparse.Namespace) -> int:
 
     from adaptleg.scenarios import get_scenario
     from adaptleg.simulation.run_directory import default_run_directory
-    from adaptleg.simulation.sweep import (
+    from adaptleg.studies.sweep import (
         draw_variants,
         run_sweep,
         sweep_distributions,
         sweep_summary,
     )
-    from adaptleg.simulation.sweep_directory import write_sweep_directory
+    from adaptleg.studies.sweep_directory import write_sweep_directory
 
     scenario = get_scenario(args.name)
     fixed = _fixed_overrides(scenario, args.set)
@@ -74,13 +74,13 @@ def command_sweep(args: argparse.Namespace) -> int:
 def compare_scenario(args: argparse.Namespace, out: Path) -> int:
     from tqdm import tqdm
 
-    from adaptleg.analysis.controller_comparison import (
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.studies.controller_comparison import (
         compare_controllers,
         comparison_markdown,
         comparison_rows,
         write_controller_comparison,
     )
-    from adaptleg.scenarios import get_scenario
 
     if args.samples is None:
         raise AdaptLegError(f"compare {args.name}: --samples N is required")
@@ -102,7 +102,7 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
 
 def _fixed_overrides(scenario, items: list[str] | None) -> dict:
     """The --set overrides as typed values (checked against the scenario's keys)."""
-    from adaptleg.scenarios.config import resolve_config
+    from adaptleg.config import resolve_config
 
     resolved = resolve_config(scenario.defaults, items or [])
     return {key: resolved[key] for key in (item.partition("=")[0].strip() for item in items or [])}

@@ -14,6 +14,7 @@ import math
 import sys
 from typing import Any
 
+import numpy as np
 import tomli_w
 
 from adaptleg.errors import ConfigurationError
@@ -21,7 +22,7 @@ from adaptleg.errors import ConfigurationError
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
-    import tomli as tomllib
+    import tomli as tomllib  # pyright: ignore[reportMissingImports]
 
 
 def parse_value(text: str) -> Any:
@@ -45,6 +46,8 @@ def _kind(value: Any) -> str:
 
 
 def _coerce(key: str, value: Any, default: Any) -> Any:
+    if isinstance(value, (tuple, np.ndarray, np.generic)):  # from Python: numpy and tuples too
+        value = np.asarray(value).tolist()
     expected = _kind(default)
     if _kind(value) != expected:
         raise ConfigurationError(f"{key}: got {value!r}, expected {expected} like {default!r}")
@@ -59,7 +62,7 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
         value = int(value)
         if key.split(".")[-1] == "seed" and value < 0:
             raise ConfigurationError(f"{key}: got {value!r}, expected an integer >= 0")
-    if isinstance(default, list) and default:
+    if isinstance(default, list) and default and isinstance(value, list):
         item_kind = _kind(default[0])
         for item in value:
             if _kind(item) != item_kind:

@@ -6,7 +6,7 @@ import pytest
 from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios import get_scenario
-from adaptleg.simulation.batch import read_batch_file, run_batch, summary_table
+from adaptleg.studies.batch import read_batch_file, run_batch, summary_table
 
 VARIANTS = [
     {"payload_kg": 0.0, "duration_s": 1.0},

@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from adaptleg.analysis.benchmark import format_benchmarks, run_benchmarks
 from adaptleg.cli import main
+from adaptleg.studies.benchmark import format_benchmarks, run_benchmarks
 
 
 @pytest.mark.slow
@@ -25,7 +25,7 @@ def test_quick_bench_cases_and_keys():
 
 def test_bench_json_from_the_cli(capsys, monkeypatch):
     """--json prints one object per case."""
-    import adaptleg.analysis.benchmark as benchmark
+    import adaptleg.studies.benchmark as benchmark
 
     monkeypatch.setattr(
         benchmark, "run_benchmarks", lambda repeats, quick: [{"case": "x", "kernel_s": 1.0}]

@@ -3,9 +3,9 @@
 import pyarrow.parquet as pq
 import pytest
 
-from adaptleg.analysis.controller_comparison import compare_controllers, comparison_rows
 from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
+from adaptleg.studies.controller_comparison import compare_controllers, comparison_rows
 
 SHORT = {"duration_s": 2.0}
 

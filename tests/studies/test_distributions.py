@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from adaptleg.errors import ConfigurationError
-from adaptleg.simulation.distributions import (
+from adaptleg.studies.distributions import (
     Distribution,
     describe,
     draw,

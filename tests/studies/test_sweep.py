@@ -8,8 +8,8 @@ import pytest
 from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios import get_scenario
-from adaptleg.simulation.distributions import Distribution
-from adaptleg.simulation.sweep import (
+from adaptleg.studies.distributions import Distribution
+from adaptleg.studies.sweep import (
     default_distributions,
     draw_variants,
     run_sweep,

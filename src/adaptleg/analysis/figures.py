@@ -1,7 +1,7 @@
 """PNG figures of a ``Run``, like the thesis's: tracking, errors, adaptive parameters, forces.
 
 Each function takes a ``Run`` and a path and writes one figure; ``write_figures`` writes the set
-the run's ``figure_layout`` calls for. Matplotlib runs headless (Agg).
+the run's ``layout`` calls for. Matplotlib runs headless (Agg).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ def save_figure(figure, path: Path) -> None:
 
 
 def _push_marks(axis, run: Run) -> None:
-    pushes = run.figure_layout.get("pushes")
+    pushes = run.layout.pushes
     if pushes is None:
         return
     for start, duration, _, _ in pushes:
@@ -36,7 +36,7 @@ def _push_marks(axis, run: Run) -> None:
 
 def position_tracking(run: Run, path: Path) -> None:
     """q, q_r and q_d of each joint [deg] (Figs 3.6, 5.4)."""
-    joints = run.figure_layout["joints"]
+    joints = run.layout.joints
     figure, axes = plt.subplots(len(joints), 1, figsize=(8, 3 * len(joints)), squeeze=False)
     for axis, joint in zip(axes[:, 0], joints):
         for name, label, style in (
@@ -54,7 +54,7 @@ def position_tracking(run: Run, path: Path) -> None:
 
 def tracking_errors(run: Run, path: Path) -> None:
     """Position error q − q_r [deg] and velocity error q̇ − q̇_r [deg/s] (Figs 3.7, 5.6)."""
-    joints = run.figure_layout["joints"]
+    joints = run.layout.joints
     figure, axes = plt.subplots(len(joints), 2, figsize=(11, 3 * len(joints)), squeeze=False)
     for row, joint in enumerate(joints):
         e = np.degrees(run.signal(f"q_{joint}_rad") - run.signal(f"qr_{joint}_rad"))
@@ -73,7 +73,7 @@ def tracking_errors(run: Run, path: Path) -> None:
 
 def adaptive_parameters(run: Run, path: Path) -> None:
     """Each θ_i over time (Figs 3.8, 5.7)."""
-    names = run.figure_layout["theta"]
+    names = run.layout.theta
     figure, axes = plt.subplots(
         len(names), 1, figsize=(8, 1.4 * len(names) + 1), sharex=True, squeeze=False
     )
@@ -89,7 +89,7 @@ def adaptive_parameters(run: Run, path: Path) -> None:
 
 def forces_and_torques(run: Run, path: Path) -> None:
     """Actuator force [N] and joint torque [N·m] of each joint (Figs 3.9, 5.8)."""
-    joints = run.figure_layout["joints"]
+    joints = run.layout.joints
     figure, axes = plt.subplots(len(joints), 2, figsize=(11, 3 * len(joints)), squeeze=False)
     for row, joint in enumerate(joints):
         axes[row, 0].plot(run.time_s, run.signal(f"force_{joint}_n"))
@@ -143,7 +143,7 @@ def force_loop_gains(run: Run, path: Path) -> None:
         "PI": ("∫e_f [counts·s]",),
         "MRAC": ("θ_x", "θ_r", "x_r [counts]"),
         "ADP-PI": ("K̂1", "K̂2", "Ŵ1", "Ŵ2"),
-    }[run.figure_layout["controller"]]
+    }[str(run.layout.force_controller)]
     figure, axes = plt.subplots(
         len(labels), 1, figsize=(8, 1.8 * len(labels) + 1), sharex=True, squeeze=False
     )
@@ -191,8 +191,7 @@ HYBRID_FIGURES = {
 
 def write_figures(run: Run, directory: Path) -> list[Path]:
     """Write the run's figures (joint tracking, force loop, or hybrid) into ``directory``."""
-    kind = run.figure_layout.get("kind")
-    figures = {"force": FORCE_FIGURES, "hybrid": HYBRID_FIGURES}.get(kind, FIGURES)
+    figures = {"force": FORCE_FIGURES, "hybrid": HYBRID_FIGURES}.get(run.layout.family, FIGURES)
     paths = []
     for filename, draw in figures.items():
         path = Path(directory) / filename

@@ -74,7 +74,7 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
         step.compile(types)
         entry = step.overloads[types].entry_point
         checked = tuple((i, type(a)) for i, a in enumerate(example_args) if _is_named_tuple(a))
-        fast = _scalar_return(step, example_args, types)
+        fast = _scalar_return(step, example_args, types, shapes)
         call = _generated_call(step.__name__, len(example_args), checked, shapes, entry, fast)
         call.__doc__ = f"{step.__name__} for fixed argument types, without per-call type dispatch."
         _CALLS[key] = call
@@ -112,7 +112,13 @@ def _shape_error(name: str, args: tuple, shapes: tuple) -> InvalidInputError:
 def _generated_call(name: str, count: int, checked: tuple, shapes: tuple, entry, fast):
     """``call(*args)`` written out for this step: its checks in one expression, the state
     rebuilt inline (a loop over the checks and a separate rebuild function cost a sagittal
-    call ≈ 0.2 µs of its 2.6)."""
+    call ≈ 0.2 µs of its 2.6).
+
+    numba's entry point reads any array as the compiled kind (an int64 array's bits as floats,
+    a strided or 2-D array as a contiguous vector), so the array arguments are checked here: the
+    dtype in Python, shape and strides inside the compiled wrapper when there is one (a
+    Python-side check of all four cost a sagittal call ≈ 2 µs on a slow machine).
+    """
     namespace = {"entry": entry, "InvalidInputError": InvalidInputError, "name": name,
                  "checked": checked, "class_error": _class_error, "shapes": shapes,
                  "shape_error": _shape_error, "ndarray": np.ndarray}  # fmt: skip
@@ -120,14 +126,18 @@ def _generated_call(name: str, count: int, checked: tuple, shapes: tuple, entry,
     for i, (shape, dtype, strides) in shapes:
         namespace.update({f"S{i}": shape, f"D{i}": dtype, f"T{i}": strides})
     wrong_class = " or ".join(f"type(args[{i}]) is not C{i}" for i, _ in checked) or "False"
-    # numba's entry point reads any array as the compiled kind: dtype and strides are ours to check.
-    unlike = [
-        f"type(args[{i}]) is not ndarray or args[{i}].shape != S{i} or args[{i}].dtype is not D{i}"
-        + (f" or args[{i}].strides != T{i}" if strides is not None else "")
-        for i, (_, _, strides) in shapes
-    ]
-    wrong_shape = " or ".join(unlike) or "False"
-    body = "    return entry(*args)\n" if fast is None else _rebuild_source(fast, namespace)
+    if fast is None:
+        unlike = [
+            f"type(args[{i}]) is not ndarray or args[{i}].dtype is not D{i} "
+            f"or args[{i}].shape != S{i}"
+            + (f" or args[{i}].strides != T{i}" if strides is not None else "")
+            for i, (_, _, strides) in shapes
+        ]
+        body = "        return entry(*args)\n"
+    else:
+        unlike = [f"args[{i}].dtype is not D{i}" for i, _ in shapes]  # the rest: compiled
+        body = _rebuild_source(fast, namespace)
+    wrong_array = " or ".join(unlike) or "False"
     source = (
         "def call(*args):\n"
         f"    if len(args) != {count}:\n"
@@ -135,9 +145,12 @@ def _generated_call(name: str, count: int, checked: tuple, shapes: tuple, entry,
         "                                f'got {len(args)}')\n"
         f"    if {wrong_class}:\n"
         "        raise class_error(name, args, checked)\n"
-        f"    if {wrong_shape}:\n"
-        "        raise shape_error(name, args, shapes)\n"
+        "    try:\n"
+        f"        if {wrong_array}:\n"
+        "            raise shape_error(name, args, shapes)\n"
         f"{body}"
+        "    except (AttributeError, ValueError):  # not an array; or shape, strides (compiled)\n"
+        "        raise shape_error(name, args, shapes) from None\n"
     )
     exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
     return namespace["call"]
@@ -161,10 +174,10 @@ def _rebuild_source(fast, namespace: dict) -> str:
     if unchanged:
         lines += [f"if {unchanged}:", f"    return {output}, spare"]
     lines.append(f"return {output}, new_tuple(cls, ({parts},))")
-    return "".join(f"    {line}\n" for line in lines)
+    return "".join(f"        {line}\n" for line in lines)
 
 
-def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple):
+def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple, shapes: tuple):
     """(wrapper entry, spare's index, state layout) when the new state's arrays are the spare's.
 
     The probe runs on deep copies, so the caller's arguments are not touched. None when the
@@ -195,24 +208,33 @@ def _scalar_return(step: CPUDispatcher, example_args: tuple, types: tuple):
             return None
     elif not isinstance(output, (bool, int, float, np.number)):
         return None
-    wrapper = _compile_wrapper(step, len(example_args), scalars, output_field is None)
+    wrapper = _compile_wrapper(step, len(example_args), scalars, output_field is None, shapes)
     wrapper.compile(tuple(types))
     wrapper_entry = wrapper.overloads[tuple(types)].entry_point
     return wrapper_entry, spares[0], (cls, arrays, scalars, output_field)
 
 
-def _compile_wrapper(step, count: int, scalars: list[str], scalar_output: bool):
-    """A compiled ``(output or 0.0, *scalar fields of the new state)`` of ``step(*args)``."""
+def _compile_wrapper(step, count: int, scalars: list[str], scalar_output: bool, shapes: tuple):
+    """A compiled ``(output or 0.0, *scalar fields of the new state)`` of ``step(*args)``; it
+    raises ``ValueError`` when an array argument's shape or strides differ from the example's."""
     names = ", ".join(f"a{i}" for i in range(count))
     returned = ["output" if scalar_output else "0.0", *(f"new.{f}" for f in scalars)]
     views = ", ".join(f"views[{i}]" for i in range(count))
+    unlike = [
+        f"a{i}.shape != S{i}" + (f" or a{i}.strides != T{i}" if strides is not None else "")
+        for i, (_, _, strides) in shapes
+    ]
     # The step runs on borrowed views (no reference counting); only scalars leave the wrapper.
     source = (
         f"def wrapper({names}):\n"
+        f"    if {' or '.join(unlike) or 'False'}:\n"
+        "        raise ValueError('an array argument of another shape or layout')\n"
         f"    views = borrowed(({names},))\n"
         f"    output, new = step({views})\n"
         f"    return ({', '.join(returned)},)\n"
     )
     namespace = {"step": step, "borrowed": borrowed}
+    for i, (shape, _, strides) in shapes:
+        namespace.update({f"S{i}": shape, f"T{i}": strides})
     exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
     return njit(namespace["wrapper"])

@@ -91,6 +91,16 @@ def actuator_velocity(q_rad, dq_rad_per_s, geometry):
     return moment_arm(q_rad, geometry) * dq_rad_per_s
 
 
+def moment_arm_at(q, geometry: ActuatorGeometry):
+    """f_m(q) of (3.8) [m] for a joint angle q [rad], scalar or array, from Python.
+
+    Returns a float for a scalar ``q`` and an array of the same shape otherwise.
+    """
+    array = np.asarray(q, dtype=float)
+    result = moment_arm(array.ravel(), geometry).reshape(array.shape)
+    return float(result) if array.ndim == 0 else result
+
+
 def moment_arm_zeros(geometry: ActuatorGeometry) -> tuple[float, float]:
     """The two joint angles in (−π, π] where f_m = 0: the mechanism's singularities [rad].
 

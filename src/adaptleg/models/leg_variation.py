@@ -4,7 +4,7 @@
 centre of mass moved. ``vary_leg`` applies such a variation to a ``LegDescription``: each link's
 mass and centroidal inertia are scaled and its centre of mass offset in the link frame. It changes
 the *plant*; what a controller is told (θ(0), gains) still comes from the unvaried description.
-Not in the thesis: the robustness sweeps of ``simulation.sweep`` are built on it.
+Not in the thesis: the robustness sweeps of ``studies.sweep`` are built on it.
 """
 
 from __future__ import annotations

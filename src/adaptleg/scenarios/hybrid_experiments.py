@@ -57,7 +57,7 @@ from adaptleg.simulation.actuator_parameters import (
 )
 from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, HybridPlant, hybrid_loop
 from adaptleg.simulation.pushes import push_table
-from adaptleg.simulation.run import Run, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.sensors import sensor_noise
 from adaptleg.simulation.timing import make_timing
 from adaptleg.simulation.trajectory import trajectory_from_config
@@ -262,7 +262,7 @@ def _run_hybrid(name: str, config: dict) -> Run:
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
     log = log[:written]
-    layout = {"kind": "hybrid", "pushes": pushes, "joints": ("knee",), "theta": THETA_NAMES}
+    layout = RunLayout("hybrid", joints=("knee",), theta=tuple(THETA_NAMES), pushes=pushes)
     run = run_from_log(name, config, log, COLUMNS, kernel_s, layout)
     run.metrics.update(
         hybrid_metrics(run, pushes, actuator.motor.continuous_current_a, leg.joint_range, name)

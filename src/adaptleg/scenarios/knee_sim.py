@@ -62,7 +62,7 @@ def run_knee_sim(config: dict):
         config["initial.theta"], config["initial.q_rad"], trajectory, timing_from_config(config),
     )  # fmt: skip
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
-    run.metrics.update(force_and_theta_metrics(run, ("knee",), run.figure_layout["theta"]))
+    run.metrics.update(force_and_theta_metrics(run, ("knee",), run.layout.theta))
     return run
 
 

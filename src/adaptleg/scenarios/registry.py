@@ -6,8 +6,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from adaptleg.config import resolve_config
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.config import resolve_config
 from adaptleg.simulation.run import Run
 
 
@@ -41,12 +41,22 @@ class Scenario:
         return all(float(metrics[key]) <= bound for key, bound in self.success)
 
     def run(self, overrides=()) -> Run:
-        """Resolve ``overrides`` against the defaults and run."""
-        return self.runner(
-            resolve_config(
-                self.defaults, list(overrides) if not isinstance(overrides, dict) else overrides
-            )
-        )
+        """Resolve ``overrides`` (a dict, or ``KEY=VALUE`` strings) against the defaults and run."""
+        listed = overrides if isinstance(overrides, dict) else list(overrides)
+        return self.run_config(resolve_config(self.defaults, listed))
+
+    def run_config(self, config: dict[str, Any]) -> Run:
+        """Run a resolved configuration; the ``Run`` knows how to draw its figures."""
+        run = self.runner(config)
+        run.draw_figures = draw_figures
+        return run
+
+
+def draw_figures(run: Run, directory) -> None:
+    """The thesis-style figures of ``run`` (matplotlib is imported only when drawing)."""
+    from adaptleg.analysis.figures import write_figures
+
+    write_figures(run, directory)
 
 
 _REGISTRY: dict[str, Scenario] = {}

@@ -18,6 +18,7 @@ Chosen here because the thesis does not state them (docs/design.md E8):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -125,7 +126,7 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
         for joint in JOINTS:
             result.metrics.update(joint_tracking_metrics(result, joint, thesis))
         result.metrics.update(
-            force_and_theta_metrics(result, JOINTS, result.figure_layout["theta"])
+            force_and_theta_metrics(result, JOINTS, result.layout.theta)
         )
         result.metrics.update(joint_range_metric(result, drawn.joint_range))
         if with_pushes and len(pushes):
@@ -134,7 +135,7 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
             baseline = _simulate(name, config, np.zeros((0, 4)), drawn) if tracking else None
             for joint in JOINTS:
                 result.metrics.update(push_metrics(result, joint, pushes, baseline))
-        result.figure_layout["pushes"] = pushes
+        result.layout = dataclasses.replace(result.layout, pushes=pushes)
         return result
 
     return run

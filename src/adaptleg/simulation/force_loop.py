@@ -28,6 +28,8 @@ from adaptleg.control.force_pi import force_pi_step
 from adaptleg.estimation.filters import low_pass_step
 from adaptleg.models.actuator_geometry import actuator_length, moment_arm
 from adaptleg.models.knee_model import knee_gravity_torque
+from adaptleg.models.parameters import ActuatorGeometry, KneeModelParameters
+from adaptleg.simulation.actuator_parameters import MotorDrive, Transmission
 from adaptleg.simulation.force_trajectory import desired_force
 from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
 from adaptleg.simulation.sensors import adc_counts, counts_from_force
@@ -63,13 +65,13 @@ class ForceRig(NamedTuple):
     """
 
     fixed_output: bool
-    motor: object
-    transmission: object
+    motor: MotorDrive
+    transmission: Transmission
     force_per_amp: float
     mass_kg: float
-    thigh: object
+    thigh: KneeModelParameters
     gravity_m_per_s2: float
-    geometry: object
+    geometry: ActuatorGeometry
     joint_damping_n_m_s: float
     rod_length_0_m: float
 
@@ -208,7 +210,7 @@ def simulate_force_rig(
     """Run a setup and package it as a ``Run`` (metrics are added by the caller)."""
     from adaptleg.control.state_buffers import spare_state
     from adaptleg.estimation.filters import filter_initial_state
-    from adaptleg.simulation.run import empty_log, run_from_log
+    from adaptleg.simulation.run import RunLayout, empty_log, run_from_log
     from adaptleg.simulation.sensors import sensor_noise
 
     rows = timing.n_steps // timing.controller_steps + 1
@@ -228,5 +230,5 @@ def simulate_force_rig(
         log,
         COLUMNS,
         kernel_s,
-        {"kind": "force", "controller": ("PI", "MRAC", "ADP-PI")[kind]},
+        RunLayout("force", force_controller=("PI", "MRAC", "ADP-PI")[kind]),
     )

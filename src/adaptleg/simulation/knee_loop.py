@@ -20,7 +20,7 @@ from adaptleg.control.knee_adaptive import (
 )
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.knee_model import fixed_knee_angular_acceleration
-from adaptleg.simulation.run import Run, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -143,5 +143,5 @@ def simulate_knee(
         log,
         COLUMNS,
         kernel_s,
-        {"joints": ("knee",), "theta": [f"theta_{i + 1}" for i in range(3)]},
+        RunLayout(joints=("knee",), theta=tuple(f"theta_{i + 1}" for i in range(3))),
     )

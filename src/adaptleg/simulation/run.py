@@ -4,12 +4,34 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from adaptleg.errors import ConfigurationError
+
+
+@dataclass(frozen=True)
+class RunLayout:
+    """What a run's signals are, for its metrics and figures (set by the loop that made it).
+
+    Attributes:
+        family: ``"joints"`` (chapter 3 and 5.3: q, q_r, q_d, forces and θ per joint),
+            ``"force"`` (chapter 4's force loops) or ``"hybrid"`` (5.4's loops of Fig. 5.9).
+        joints: The joints with tracking signals (``q_<joint>_rad`` …), in order.
+        theta: The signal names of the adaptive parameters θ.
+        pushes: Rows (start [s], duration [s], F_x [N], F_y [N]) of the hip pushes, if any.
+        force_controller: The force controller of a ``"force"`` run (its registry name).
+    """
+
+    family: str = "joints"
+    joints: tuple[str, ...] = ()
+    theta: tuple[str, ...] = ()
+    pushes: np.ndarray | None = None
+    force_controller: str | None = None
 
 
 class Metric(NamedTuple):
@@ -31,9 +53,11 @@ class Run:
         units: Signal name → unit.
         config: The resolved configuration (what ``adaptleg show`` prints).
         metrics: Metric key → ``Metric``.
-        figure_layout: Which signals the figures plot (set by the loop that made the run).
+        layout: What the signals are (``RunLayout``): joints, θ names, pushes, controller.
         kernel_s: Wall time of the compiled simulation loop alone [s] (what ``adaptleg bench``
             reports: no set-up, metrics, I/O or plotting).
+        draw_figures: ``draw_figures(run, directory)`` writes the run's PNG figures; set by the
+            layer that knows them (the scenarios), so this layer never imports the figures.
     """
 
     scenario: str
@@ -42,8 +66,21 @@ class Run:
     units: dict[str, str]
     config: dict[str, Any]
     metrics: dict[str, Metric] = field(default_factory=dict)
-    figure_layout: dict[str, Any] = field(default_factory=dict)
+    layout: RunLayout = field(default_factory=RunLayout)
     kernel_s: float = float("nan")
+    draw_figures: Callable[[Run, Path], Any] | None = field(default=None, repr=False)
+
+    def save(self, directory: str | Path, plots: bool = True) -> Path:
+        """Write the run directory (``metrics.json``, ``signals.parquet``, ``config.toml`` and,
+        with ``plots``, the figures) atomically; ``directory`` must not exist yet.
+
+        Raises:
+            ConfigurationError: ``directory`` exists already, or lies where nothing can be
+                written (nothing is written).
+        """
+        from adaptleg.simulation.run_directory import write_run_directory  # pyarrow: when saving
+
+        return write_run_directory(self, directory, plots)
 
     def signal(self, name: str) -> np.ndarray:
         """One signal by name, or a one-line error listing the names."""
@@ -112,7 +149,7 @@ def empty_log(samples: int, columns: int) -> np.ndarray:
 
 
 def run_from_log(
-    scenario: str, config: dict, log: np.ndarray, columns, kernel_s: float, layout: dict
+    scenario: str, config: dict, log: np.ndarray, columns, kernel_s: float, layout: RunLayout
 ) -> Run:
     """A ``Run`` from a loop's log: column 0 is time, then one column per (name, unit)."""
     return Run(
@@ -122,5 +159,5 @@ def run_from_log(
         units=dict(columns),
         config=config,
         kernel_s=kernel_s,
-        figure_layout=layout,
+        layout=layout,
     )

@@ -17,13 +17,16 @@ import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from adaptleg.config import config_toml
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.config import config_toml
-from adaptleg.simulation.run import Run
+
+if TYPE_CHECKING:
+    from adaptleg.simulation.run import Run
 
 DEFAULT_ROOT = Path("runs")
 
@@ -82,8 +85,6 @@ def write_run_directory(run: Run, directory: str | Path, plots: bool = True) -> 
         (partial / "metrics.json").write_text(json.dumps(run.metrics_document(), indent=2) + "\n")
         pq.write_table(signals_table(run), partial / "signals.parquet")
         (partial / "config.toml").write_text(config_toml(run.config))
-        if plots:
-            from adaptleg.analysis.figures import write_figures  # matplotlib only when plotting
-
-            write_figures(run, partial)
+        if plots and run.draw_figures is not None:
+            run.draw_figures(run, partial)
     return Path(directory)

@@ -21,7 +21,7 @@ from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars
 from adaptleg.simulation.pushes import hip_force_at, hip_force_into
-from adaptleg.simulation.run import Run, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -179,5 +179,5 @@ def simulate_sagittal(
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
     log = log[:written]
-    layout = {"joints": JOINTS, "theta": [f"theta_{i + 1}" for i in range(THETA_SIZE)]}
+    layout = RunLayout(joints=JOINTS, theta=tuple(f"theta_{i + 1}" for i in range(THETA_SIZE)))
     return run_from_log(scenario, config, log, COLUMNS, kernel_s, layout)

@@ -19,8 +19,8 @@ import pyarrow as pa
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
+from adaptleg.config import parse_value, resolve_config
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.config import parse_value, resolve_config
 
 
 def read_batch_file(path: str | Path) -> list[dict]:
@@ -61,7 +61,7 @@ def run_batch(
     name: str,
     variants: list[dict],
     workers: int | None = None,
-    progress: Callable[[], None] | None = None,
+    progress: Callable[[], object] | None = None,
 ) -> list[dict]:
     """Metrics of each variant (``{key: {value, unit, thesis}}``), in the variants' order.
 

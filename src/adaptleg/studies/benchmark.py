@@ -98,13 +98,39 @@ def step_cases(repeats: int) -> list[dict]:
         ),
         "PI force loop": (force_pi_step, (pi, p_state, 2210.0, 2200.0, 1e-3)),
     }  # fmt: skip
-    cases = []
+    objects = _controller_objects(leg, sag, knee, pi)
+    # The machine's own scale: the steps' figures read best as multiples of an empty call.
+    cases = [{"case": "step: a Python call that does nothing", "ns_per_call": _ns_per_call(
+        lambda: None, repeats)}]  # fmt: skip
     for name, (step, args) in steps.items():
         direct = direct_step(step, *args)
-        for label, call in ((name, step), (f"{name}, direct_step", direct)):
-            ns = _ns_per_call(lambda call=call, args=args: call(*args), repeats)
-            cases.append({"case": f"step: {label}", "ns_per_call": ns})
+        algorithm, inputs = objects[name]
+        calls = (
+            (name, lambda step=step, args=args: step(*args)),
+            (f"{name}, direct_step", lambda direct=direct, args=args: direct(*args)),
+            (f"{name}, object", lambda step=algorithm.step, inputs=inputs: step(*inputs)),
+        )
+        for label, call in calls:
+            cases.append({"case": f"step: {label}", "ns_per_call": _ns_per_call(call, repeats)})
     return cases
+
+
+def _controller_objects(leg, sagittal_gains, knee_gains, pi_gains) -> dict:
+    """The controller objects of the same three laws, with the inputs of each case."""
+    from adaptleg.control.controllers import (
+        ForcePIController,
+        KneeAdaptiveController,
+        SagittalAdaptiveController,
+    )
+
+    z, q = np.zeros(2), np.array([0.05, -0.3])
+    sagittal = SagittalAdaptiveController(sagittal_gains, q, 0.5 * leg.theta_star(), 1e-3)
+    knee = KneeAdaptiveController(knee_gains, -0.3, (0.9, -45.0, 1.9), 1e-2)
+    return {
+        "sagittal adaptive": (sagittal, (q, z, z, z, z)),
+        "knee adaptive": (knee, (0.0, -0.3, 0.0, 0.1, -0.2, 0.0, 0.0)),
+        "PI force loop": (ForcePIController(pi_gains, 1e-3), (2210.0, 2200.0)),
+    }
 
 
 def _median_wall(timed_once, repeats: int) -> float:
@@ -144,6 +170,10 @@ def _naive_knee_sim_seconds(simulated_s: float) -> float:
     state = knee_initial_state(0.05, (0.9, -45.0, 1.9))
     spare = spare_state(state)
     zero = np.zeros(2)
+
+    def rhs(_t: float, y: np.ndarray, force: float) -> list[float]:
+        return [y[1], knee_angular_acceleration(y[0], y[1], y[0], force, zero, model, geometry, g)]
+
     x, dt, amp = np.array([0.05, 0.0]), 1e-3, math.radians(20.0)
     start = time.perf_counter()
     for k in range(int(round(simulated_s / dt))):
@@ -157,11 +187,7 @@ def _naive_knee_sim_seconds(simulated_s: float) -> float:
             gains, state, 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd, dt, spare
         )
         state, spare = new, state
-
-        def rhs(_t, y, f=force):
-            return [y[1], knee_angular_acceleration(y[0], y[1], y[0], f, zero, model, geometry, g)]
-
-        x = solve_ivp(rhs, (t, t + dt), x, method="RK45").y[:, -1]
+        x = solve_ivp(rhs, (t, t + dt), x, method="RK45", args=(force,)).y[:, -1]
     return time.perf_counter() - start
 
 
@@ -232,7 +258,7 @@ def squat_batch(variants: int, repeats: int) -> dict:
     """Wall time of a ``variants``-run squat batch (payload 0–80 lb, one seed each), all cores:
     the median of ``repeats`` batches after a warm-up (which compiles or loads the cache in the
     worker processes the same way every later batch does)."""
-    from adaptleg.simulation.batch import run_batch
+    from adaptleg.studies.batch import run_batch
 
     overrides = [
         {"payload_lb": 80.0 * i / max(variants - 1, 1), "seed": i + 1} for i in range(variants)

@@ -1,6 +1,6 @@
 """Every controller of a scenario on the same drawn variants: what adaptation buys.
 
-``compare_controllers`` runs one sweep per controller (``simulation.sweep``) with the same seed,
+``compare_controllers`` runs one sweep per controller (``studies.sweep``) with the same seed,
 so each controller meets exactly the same printed legs, payloads and noise (the draws of a key
 depend only on the seed and the key, and ``controller`` is fixed, not drawn). The table gives,
 per controller, the success rate against the scenario's thesis criterion, the median and worst
@@ -21,7 +21,7 @@ import pyarrow.parquet as pq
 
 from adaptleg.errors import ConfigurationError
 from adaptleg.simulation.run_directory import atomic_directory
-from adaptleg.simulation.sweep import Sweep, run_sweep, sweep_summary
+from adaptleg.studies.sweep import Sweep, run_sweep, sweep_summary
 
 EFFORT_METRICS = ("current.max_abs", "max_abs_actuator_force")  # hybrid / sagittal scenarios
 
@@ -34,7 +34,7 @@ def compare_controllers(
     vary: dict | None = None,
     fixed: dict | None = None,
     workers: int | None = None,
-    progress: Callable[[], None] | None = None,
+    progress: Callable[[], object] | None = None,
 ) -> dict[str, Sweep]:
     """One sweep per controller on the same draws; ``controllers`` defaults to all of them.
 

@@ -22,8 +22,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from adaptleg.config import parse_value
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.config import parse_value
 
 FORMS = "uniform(a, b), normal(m, s), integers(a, b), [v1, v2, ...] or a value"
 _CALL = re.compile(r"^\s*(uniform|normal|integers)\s*\((.*)\)\s*$")

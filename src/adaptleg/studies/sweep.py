@@ -4,7 +4,7 @@ The thesis's claim is that the adaptive controller tracks whatever the leg's ine
 measures it over distributions: by default those of 3D printing — each link's mass and inertia
 scaled by a factor in [0.7, 1.3], its centre of mass moved by up to ±15 mm (the ``plant.*``
 keys), the payload anywhere in 0–80 lb, and the sensor-noise seed — and any scenario key a user
-adds or overrides with ``vary`` (``simulation.distributions``). Draws are reproducible from the
+adds or overrides with ``vary`` (``studies.distributions``). Draws are reproducible from the
 sweep's seed. A sample succeeds when it meets its scenario's ``success`` criterion (the thesis's
 figure).
 """
@@ -18,11 +18,11 @@ from typing import Any, NamedTuple
 import numpy as np
 import pyarrow as pa
 
+from adaptleg.config import resolve_config
 from adaptleg.errors import ConfigurationError
 from adaptleg.models.payload import KG_PER_LB
-from adaptleg.scenarios.config import resolve_config
-from adaptleg.simulation.batch import run_batch
-from adaptleg.simulation.distributions import (
+from adaptleg.studies.batch import run_batch
+from adaptleg.studies.distributions import (
     Distribution,
     describe,
     draw,
@@ -135,7 +135,7 @@ def run_sweep(
     vary: dict[str, Distribution] | None = None,
     fixed: dict[str, Any] | None = None,
     workers: int | None = None,
-    progress: Callable[[], None] | None = None,
+    progress: Callable[[], object] | None = None,
 ) -> Sweep:
     """Draw ``samples`` variants of scenario ``name`` and run them as a batch.
 
@@ -187,7 +187,7 @@ def sweep_summary(sweep: Sweep) -> dict[str, Any]:
             continue
         values = np.array([float(m[key]) for m in sweep.metrics])
         finite = values[np.isfinite(values)]
-        entry = {"unit": sweep.units.get(key, "")}
+        entry: dict[str, Any] = {"unit": sweep.units.get(key, "")}
         if finite.size:
             p5, median, p95 = np.percentile(finite, [5, 50, 95])
             entry.update(median=float(median), p5=float(p5), p95=float(p95),

@@ -14,9 +14,9 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import tomli_w
 
-from adaptleg.simulation.distributions import describe
 from adaptleg.simulation.run_directory import atomic_directory
-from adaptleg.simulation.sweep import Sweep, sweep_summary, sweep_table
+from adaptleg.studies.distributions import describe
+from adaptleg.studies.sweep import Sweep, sweep_summary, sweep_table
 
 
 def sweep_toml(sweep: Sweep) -> str:
@@ -43,7 +43,7 @@ def write_sweep_directory(sweep: Sweep, directory: str | Path, plots: bool = Tru
         (partial / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
         (partial / "sweep.toml").write_text(sweep_toml(sweep))
         if plots:
-            from adaptleg.analysis.sweep_figures import write_sweep_figures
+            from adaptleg.studies.sweep_figures import write_sweep_figures
 
             write_sweep_figures(sweep, partial)
     return Path(directory)

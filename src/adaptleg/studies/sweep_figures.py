@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from adaptleg.analysis.figures import plt, save_figure
-from adaptleg.simulation.sweep import Sweep
+from adaptleg.studies.sweep import Sweep
 
 
 def figure_metrics(sweep: Sweep) -> list[str]:
