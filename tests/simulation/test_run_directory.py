@@ -10,7 +10,6 @@ import pytest
 from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios import get_scenario
-from adaptleg.simulation import run_directory
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -25,7 +24,7 @@ def short_run():
 
 def test_contents(short_run, tmp_path):
     """metrics.json, signals.parquet, config.toml and the four figures."""
-    path = run_directory.write_run_directory(short_run, tmp_path / "r")
+    path = short_run.save(tmp_path / "r")
     names = sorted(p.name for p in path.iterdir())
     assert names == sorted(
         ["metrics.json", "signals.parquet", "config.toml", "position_tracking.png",
@@ -39,7 +38,7 @@ def test_contents(short_run, tmp_path):
 
 def test_signals_read_back_with_pandas(short_run, tmp_path):
     """pandas reads the signals exactly; units are in the file's metadata."""
-    path = run_directory.write_run_directory(short_run, tmp_path / "r", plots=False)
+    path = short_run.save(tmp_path / "r", plots=False)
     frame = pd.read_parquet(path / "signals.parquet")
     np.testing.assert_array_equal(frame["time_s"], short_run.time_s)
     np.testing.assert_array_equal(frame["q_knee_rad"], short_run.signal("q_knee_rad"))
@@ -51,7 +50,7 @@ def test_signals_read_back_with_pandas(short_run, tmp_path):
 
 def test_config_round_trips(short_run, tmp_path):
     """config.toml holds the resolved configuration, key for key."""
-    path = run_directory.write_run_directory(short_run, tmp_path / "r", plots=False)
+    path = short_run.save(tmp_path / "r", plots=False)
     nested = tomllib.loads((path / "config.toml").read_text())
     assert nested["duration_s"] == 3.0
     assert nested["gains"]["stiffness"] == short_run.config["gains.stiffness"]
@@ -64,7 +63,7 @@ def test_existing_directory_is_refused(short_run, tmp_path):
     target.mkdir()
     (target / "keep.txt").write_text("mine")
     with pytest.raises(ConfigurationError, match="exists"):
-        run_directory.write_run_directory(short_run, target)
+        short_run.save(target)
     assert [p.name for p in target.iterdir()] == ["keep.txt"]
 
 
@@ -77,7 +76,7 @@ def test_failure_leaves_nothing_behind(short_run, tmp_path, monkeypatch):
 
     monkeypatch.setattr(figures, "write_figures", broken)
     with pytest.raises(RuntimeError):
-        run_directory.write_run_directory(short_run, tmp_path / "r")
+        short_run.save(tmp_path / "r")
     assert list(tmp_path.iterdir()) == []
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import os
 from collections.abc import Callable
@@ -71,16 +72,38 @@ class Run:
     draw_figures: Callable[[Run, Path], Any] | None = field(default=None, repr=False)
 
     def save(self, directory: str | Path, plots: bool = True) -> Path:
-        """Write the run directory (``metrics.json``, ``signals.parquet``, ``config.toml`` and,
-        with ``plots``, the figures) atomically; ``directory`` must not exist yet.
+        """Write the run directory, atomically; ``directory`` must not exist yet.
+
+        It holds ``metrics.json``, ``signals.parquet`` (Apache Parquet: ``pandas.read_parquet``
+        and MATLAB's ``parquetread`` read it; column names carry their unit, the units are also
+        in the file's metadata), ``config.toml`` (the resolved configuration: ``adaptleg run
+        NAME --set`` accepts its keys) and, with ``plots``, the PNG figures.
 
         Raises:
-            ConfigurationError: ``directory`` exists already, or lies where nothing can be
-                written (nothing is written).
+            ConfigurationError: ``directory`` exists already (nothing is written).
         """
-        from adaptleg.simulation.run_directory import write_run_directory  # pyarrow: when saving
+        import pyarrow.parquet as pq  # when saving, not for every run
 
-        return write_run_directory(self, directory, plots)
+        from adaptleg.config import config_toml
+        from adaptleg.simulation.run_directory import atomic_directory
+
+        with atomic_directory(directory) as partial:
+            document = json.dumps(self.metrics_document(), indent=2) + "\n"
+            (partial / "metrics.json").write_text(document)
+            pq.write_table(self.signals_table(), partial / "signals.parquet")
+            (partial / "config.toml").write_text(config_toml(self.config))
+            if plots and self.draw_figures is not None:
+                self.draw_figures(self, partial)
+        return Path(directory)
+
+    def signals_table(self):
+        """The signals as an Arrow table: ``time_s`` then every signal, units in the metadata."""
+        import pyarrow as pa
+
+        units = {"time_s": "s", **self.units}
+        return pa.table({"time_s": self.time_s, **self.signals}).replace_schema_metadata(
+            {"units": json.dumps(units), "scenario": self.scenario}
+        )
 
     def signal(self, name: str) -> np.ndarray:
         """One signal by name, or a one-line error listing the names."""
