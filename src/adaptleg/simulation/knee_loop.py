@@ -1,8 +1,9 @@
 """Closed loop of the knee model with the shin fixed (section 5.3): knee controller, RK4.
 
-The plant is (5.7) with v_K = 0 and q1 ≡ 0 (so φ = q2), integrated with fixed-step RK4; the
-knee controller (``knee_adaptive_step``) runs every ``controller_steps`` plant steps with F_A held.
-Sensors are perfect and sampled when the controller runs.
+The plant is ``knee_plant.FixedShinKnee`` ((5.7) with v_K = 0 and q1 ≡ 0, so φ = q2),
+integrated with the shared ``rk4_step``; the knee controller (``knee_adaptive_step``) runs every
+``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
+controller runs.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from adaptleg.control.knee_adaptive import (
     knee_initial_state,
 )
 from adaptleg.control.state_buffers import spare_state
-from adaptleg.models.knee_model import fixed_knee_angular_acceleration
+from adaptleg.simulation.knee_plant import FixedShinKnee
+from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
@@ -35,34 +37,9 @@ COLUMNS = (
 ) + tuple((f"theta_{i + 1}", "") for i in range(KNEE_THETA_SIZE))
 
 
-@kernel(inline="always")
-def _acceleration(phi, force, model, geometry, gravity):
-    # The shin is fixed (5.3): q1 = 0, so φ = q2, and v_K = 0.
-    return fixed_knee_angular_acceleration(phi, phi, force, model, geometry, gravity)
-
-
-@kernel(inline="always")
-def _rk4(x, force, model, geometry, gravity, dt):
-    """One RK4 step of [φ, φ̇] in place, without allocation."""
-    # Each plant keeps its own four-stage step: numba cannot cache a loop that passes a
-    # derivative function as an argument, and the cache is what keeps a second run fast.
-    h = 0.5 * dt
-    a0, a1 = x[1], _acceleration(x[0], force, model, geometry, gravity)
-    b0 = x[1] + h * a1
-    b1 = _acceleration(x[0] + h * a0, force, model, geometry, gravity)
-    c0 = x[1] + h * b1
-    c1 = _acceleration(x[0] + h * b0, force, model, geometry, gravity)
-    d0 = x[1] + dt * c1
-    d1 = _acceleration(x[0] + dt * c0, force, model, geometry, gravity)
-    x[0] += dt / 6.0 * (a0 + 2.0 * b0 + 2.0 * c0 + d0)
-    x[1] += dt / 6.0 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-
-
 @kernel
 def knee_loop(
-    model,
-    geometry,
-    gravity,
+    plant,
     gains,
     state,
     spare,
@@ -105,7 +82,7 @@ def knee_loop(
             log[row, 8:] = state.theta
             row += 1
         if k < n_steps:
-            _rk4(x, force, model, geometry, gravity, dt)
+            rk4_step(plant, x, (force,), t, dt)
     return row, state.fault_count
 
 
@@ -132,7 +109,8 @@ def simulate_knee(
     log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS))
     start = time.perf_counter()
     written, _ = knee_loop(
-        model, geometry, gravity, gains, state, spare_state(state), np.array([q0, 0.0]), trajectory,
+        FixedShinKnee(model, geometry, gravity), gains, state, spare_state(state),
+        np.array([q0, 0.0]), trajectory,
         timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start

@@ -1,6 +1,7 @@
 """Closed loop of the sagittal 2-DOF leg (chapter 3): adaptive/ideal controller, pushes, RK4.
 
-The plant (3.14)–(3.16) with the hip force (3.81) is integrated with fixed-step RK4; the
+The plant (``sagittal_plant.SagittalLegPlant``: (3.14)–(3.16) with the hip force (3.81)) is
+integrated with the shared ``rk4_step``; the
 controller (``sagittal_adaptive_step``) runs every ``controller_steps`` plant steps with its forces
 held in between (zero-order hold); in ideal mode it runs every step. Sensors are perfect here
 (the sensor models belong to the hardware scenarios) and sampled when the controller runs.
@@ -19,9 +20,10 @@ from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_
 from adaptleg.control.sagittal_law import theta_into
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
-from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars
-from adaptleg.simulation.pushes import hip_force_at, hip_force_into
+from adaptleg.simulation.pushes import hip_force_into
+from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -45,55 +47,6 @@ COLUMNS = (
 )
 
 
-@kernel(inline="always")
-def _derivative(q1, q2, dq1, dq2, u1, u2, t, pushes, plant):
-    fx, fy = hip_force_at(pushes, t)
-    ddq1, ddq2 = forward_dynamics_scalars(q1, q2, dq1, dq2, u1, u2, fx, fy, plant)
-    return dq1, dq2, ddq1, ddq2
-
-
-@kernel(inline="always")
-def _rk4(x, u, t, dt, pushes, plant):
-    """One RK4 step of the 4-state plant, in place on ``x``, without allocation."""
-    h = 0.5 * dt
-    a = _derivative(x[0], x[1], x[2], x[3], u[0], u[1], t, pushes, plant)
-    b = _derivative(
-        x[0] + h * a[0],
-        x[1] + h * a[1],
-        x[2] + h * a[2],
-        x[3] + h * a[3],
-        u[0],
-        u[1],
-        t + h,
-        pushes,
-        plant,
-    )
-    c = _derivative(
-        x[0] + h * b[0],
-        x[1] + h * b[1],
-        x[2] + h * b[2],
-        x[3] + h * b[3],
-        u[0],
-        u[1],
-        t + h,
-        pushes,
-        plant,
-    )
-    d = _derivative(
-        x[0] + dt * c[0],
-        x[1] + dt * c[1],
-        x[2] + dt * c[2],
-        x[3] + dt * c[3],
-        u[0],
-        u[1],
-        t + dt,
-        pushes,
-        plant,
-    )
-    for i in range(4):
-        x[i] += dt / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i])
-
-
 @kernel
 def sagittal_loop(
     plant,
@@ -102,7 +55,6 @@ def sagittal_loop(
     spare,
     x0,
     trajectory,
-    pushes,
     dt,
     controller_steps,
     log_steps,
@@ -111,7 +63,7 @@ def sagittal_loop(
 ):
     """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
-    plant, gains, trajectory, pushes = borrowed((plant, gains, trajectory, pushes))
+    plant, gains, trajectory = borrowed((plant, gains, trajectory))
     state, spare = borrowed(state), borrowed(spare)
     x = x0.copy()
     u = np.zeros(2)
@@ -132,7 +84,7 @@ def sagittal_loop(
             u[:] = forces
             state, spare = new, state
         if k % log_steps == 0 and row < log.shape[0]:
-            hip_force_into(force, pushes, t)
+            hip_force_into(force, plant.pushes, t)
             log[row, 0] = t
             for j in range(2):
                 log[row, 1 + j] = x[j]
@@ -147,7 +99,7 @@ def sagittal_loop(
             theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
             row += 1
         if k < n_steps:
-            _rk4(x, u, t, dt, pushes, plant)
+            rk4_step(plant, x, (u[0], u[1]), t, dt)
     return row, state.fault_count
 
 
@@ -174,7 +126,8 @@ def simulate_sagittal(
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
     start = time.perf_counter()
     written, _ = sagittal_loop(
-        plant, gains, state, spare_state(state), x0, trajectory, pushes, timing.plant_dt_s,
+        SagittalLegPlant(plant, pushes), gains, state, spare_state(state), x0, trajectory,
+        timing.plant_dt_s,
         timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
