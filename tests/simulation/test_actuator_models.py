@@ -106,13 +106,15 @@ def test_nut_balance(actuator):
 def test_drive_bandwidth_is_first_order(actuator):
     """With a drive bandwidth f, di/dt = (i_cmd − i)·2π·f; at 0 Hz the current follows at once."""
     from adaptleg.scenarios.force_experiments import build_force_rig
-    from adaptleg.simulation.force_loop import rig_derivative
+    from adaptleg.simulation.force_rig import rig_derivative
 
     config = {"actuator_file": "", "leg_file": "", "payload_kg": 0.0, "joint_damping_n_m_s": 0.0}
     _, rig, _ = build_force_rig(config, inverted=False, command_sign=-1.0)
     slow = rig._replace(motor=rig.motor._replace(current_bandwidth_hz=200.0))
-    x = np.array([0.0, 0.0, 0.0, 0.0, 1.0])
-    assert rig_derivative(x, 3.0, slow)[4] == pytest.approx((3.0 - 1.0) * 2 * math.pi * 200.0)
+    x, command = (0.0, 0.0, 0.0, 0.0, 1.0), (3.0,)
+    lagging = rig_derivative(slow, x, command, 0.0)
+    assert lagging[4] == pytest.approx((3.0 - 1.0) * 2 * math.pi * 200.0)
     # The nut feels the lagging current (1 A), not the command (3 A).
-    assert rig_derivative(x, 3.0, slow)[1] == pytest.approx(rig.force_per_amp * 1.0 / rig.mass_kg)
-    assert rig_derivative(x, 3.0, rig)[1] == pytest.approx(rig.force_per_amp * 3.0 / rig.mass_kg)
+    assert lagging[1] == pytest.approx(rig.force_per_amp * 1.0 / rig.mass_kg)
+    instant = rig_derivative(rig, x, command, 0.0)
+    assert instant[1] == pytest.approx(rig.force_per_amp * 3.0 / rig.mass_kg)

@@ -41,7 +41,8 @@ from adaptleg.simulation.actuator_parameters import (
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.force_loop import ADPPI, MRAC, PI, ForceRig, simulate_force_rig
+from adaptleg.simulation.force_loop import ADPPI, MRAC, PI, simulate_force_rig
+from adaptleg.simulation.force_rig import ForceRig
 from adaptleg.simulation.force_trajectory import force_trajectory
 from adaptleg.simulation.sensors import counts_per_newton
 from adaptleg.simulation.timing import make_timing

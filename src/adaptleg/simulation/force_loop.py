@@ -1,13 +1,7 @@
-"""The force-control setups of 4.4 as plants, with a force controller at its own rate.
+"""The force-control setups of 4.4 (``force_rig.ForceRig``) with a force controller at its rate.
 
-* Test stand (4.4.1): the actuator's rod end is fixed to a stiff mount; the load-cell force is the
-  compliance's k·s + c·ṡ (a preload is an initial nut offset).
-* Inverted leg (4.4.2): shin clamped, the leg upside down, the knee actuator driving the hanging
-  thigh, an open-loop stable pendulum: J·q̈ = f_m(q)·F + (gravity torque with g reversed) − d·q̇,
-  the compliance stretched by the nut's travel less the actuator's length change since q0.
-
-Plant state x = [s, ṡ, q, q̇, i] (nut position, its rate, knee angle, rate, drive current), RK4 at
-the plant step. At each controller sample the load cell is read through the sensor chain
+The plant state x = [s, ṡ, q, q̇, i] is integrated with the shared ``rk4_step``. At each
+controller sample the load cell is read through the sensor chain
 (``sensors.adc_counts``, seeded noise), filtered (``low_pass_step``), and one of the chapter-4
 force controllers (PI / gain-scheduled PI, MRAC, ADP-PI: ``controller_kind`` 0, 1, 2) turns the
 measured and desired counts into a current command, held until the next sample.
@@ -16,7 +10,6 @@ measured and desired counts into a current command, held until the next sample.
 from __future__ import annotations
 
 import time
-from typing import NamedTuple
 
 import numpy as np
 
@@ -26,12 +19,10 @@ from adaptleg.control.force_adppi import adppi_step
 from adaptleg.control.force_mrac import mrac_step
 from adaptleg.control.force_pi import force_pi_step
 from adaptleg.estimation.filters import low_pass_step
-from adaptleg.models.actuator_geometry import actuator_length, moment_arm
-from adaptleg.models.knee_model import knee_gravity_torque
-from adaptleg.models.parameters import ActuatorGeometry, KneeModelParameters
-from adaptleg.simulation.actuator_parameters import MotorDrive, Transmission
+from adaptleg.simulation.force_rig import ForceRig, load_force
 from adaptleg.simulation.force_trajectory import desired_force
-from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
+from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.sensors import adc_counts, counts_from_force
 
 PI, MRAC, ADPPI = 0, 1, 2
@@ -50,70 +41,6 @@ COLUMNS = (
     ("gain_3", ""),
     ("gain_4", ""),
 )
-
-
-class ForceRig(NamedTuple):
-    """A setup: the actuator, and what its rod end is attached to.
-
-    Attributes:
-        fixed_output: True for the test stand, False for the inverted leg.
-        motor, transmission: Actuator parameters; force_per_amp [N/A], mass_kg: reflected m_r.
-        thigh: ``KneeModelParameters`` of the hanging thigh (payload included).
-        gravity_m_per_s2: Gravity in the leg's frame (negative: the leg is upside down).
-        geometry: Knee ``ActuatorGeometry``; joint_damping_n_m_s: viscous knee damping.
-        rod_length_0_m: ‖l_A(q0)‖, the length at which the compliance is relaxed.
-    """
-
-    fixed_output: bool
-    motor: MotorDrive
-    transmission: Transmission
-    force_per_amp: float
-    mass_kg: float
-    thigh: KneeModelParameters
-    gravity_m_per_s2: float
-    geometry: ActuatorGeometry
-    joint_damping_n_m_s: float
-    rod_length_0_m: float
-
-
-@kernel
-def load_force(x, rig):
-    """The load-cell force F [N] of plant state x."""
-    if rig.fixed_output:
-        return compliance_force(x[0], x[1], rig.transmission)
-    stretch = x[0] - (actuator_length(x[2], rig.geometry) - rig.rod_length_0_m)
-    rate = x[1] - moment_arm(x[2], rig.geometry) * x[3]
-    return compliance_force(stretch, rate, rig.transmission)
-
-
-@kernel
-def rig_derivative(x, current_command, rig):
-    """ẋ of the setup for a held current command [A] (already signed and limited)."""
-    bandwidth = rig.motor.current_bandwidth_hz
-    current = x[4] if bandwidth > 0.0 else current_command
-    force = load_force(x, rig)
-    out = np.zeros(5)
-    out[0] = x[1]
-    out[1] = nut_acceleration(
-        current, x[1], force, rig.force_per_amp, rig.mass_kg, rig.transmission
-    )
-    if not rig.fixed_output:
-        torque = moment_arm(x[2], rig.geometry) * force
-        torque += knee_gravity_torque(x[2], rig.thigh, rig.gravity_m_per_s2)
-        out[2] = x[3]
-        out[3] = (torque - rig.joint_damping_n_m_s * x[3]) / rig.thigh.inertia_kg_m2
-    if bandwidth > 0.0:
-        out[4] = (current_command - x[4]) * 2.0 * np.pi * bandwidth
-    return out
-
-
-@kernel
-def _rk4(x, command, rig, dt):
-    k1 = rig_derivative(x, command, rig)
-    k2 = rig_derivative(x + 0.5 * dt * k1, command, rig)
-    k3 = rig_derivative(x + 0.5 * dt * k2, command, rig)
-    k4 = rig_derivative(x + dt * k3, command, rig)
-    return x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 @kernel
@@ -189,7 +116,7 @@ def force_loop(
                 log[row, 9 + j] = logged[j]
             row += 1
         if k < n_steps:
-            x = _rk4(x, command, rig, dt)
+            rk4_step(rig, x, (command,), t, dt)
     return row
 
 
