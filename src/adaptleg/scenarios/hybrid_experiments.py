@@ -55,7 +55,8 @@ from adaptleg.simulation.actuator_parameters import (
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, HybridPlant, hybrid_loop
+from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, hybrid_loop
+from adaptleg.simulation.hybrid_plant import HybridPlant
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.sensors import sensor_noise
@@ -159,7 +160,11 @@ def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
         roll_damping_n_m_s=config["roll.damping_n_m_s"],
         knee_rod_length_0_m=float(actuator_length(q0[1], p.knee_actuator)),
         ankle_rod_length_0_m=ankle_actuator_lengths(q0[0], 0.0, p.ankle_actuator, offsets),
-    )
+        pushes=push_table(
+            config["pushes.magnitude_n"], config["pushes.duration_s"],
+            config["pushes.starts_s"], config["pushes.directions"],
+        ),
+    )  # fmt: skip
 
 
 def _equilibrium(plant: HybridPlant, q0: np.ndarray):
@@ -248,16 +253,13 @@ def _run_hybrid(name: str, config: dict) -> Run:
     )
     spares = (spare_state(states[0]), spare_state(states[2]))
     trajectory = trajectory_from_config(config)
-    pushes = push_table(
-        config["pushes.magnitude_n"], config["pushes.duration_s"],
-        config["pushes.starts_s"], config["pushes.directions"],
-    )  # fmt: skip
+    pushes = plant.pushes
     rows = timing.n_steps // timing.controller_steps + 1
     log = empty_log(rows, 1 + len(COLUMNS))
     noise = sensor_noise(rows, chain.noise_v_rms, config["seed"])
     start = time.perf_counter()
     written = hybrid_loop(
-        plant, ctl, states, spares, x0, trajectory, pushes, timing.plant_dt_s,
+        plant, ctl, states, spares, x0, trajectory, timing.plant_dt_s,
         timing.controller_steps, knee_steps, timing.n_steps, noise, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start

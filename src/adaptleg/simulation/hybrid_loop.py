@@ -1,11 +1,7 @@
 """The hybrid closed loop of Fig. 5.9: knee torque control with ankle position control.
 
-Plant (RK4, 10 kHz): the sagittal 2-DOF leg *with* its shin dynamics (3.9) and the payload at the
-hip, a decoupled ankle-roll rotation (J_roll·q̈_r = τ_r + k_g·sin q_r − d·q̇_r, an inverted
-pendulum sideways), and three actuators, each the ``linear_actuator`` model (nut, friction,
-series compliance): the knee's, whose length follows q2 (3.4), and the two ankle actuators, whose
-lengths and torques follow the 3-D ankle of Appendix B ((B.1)–(B.8): the sum of their forces
-drives pitch, the difference roll). Hip pushes enter through J_Hᵀ·F_d (3.81).
+Plant: ``hybrid_plant.HybridPlant`` (the leg with its shin, ankle roll, three actuators, hip
+pushes), integrated at 10 kHz with the shared ``rk4_step``.
 
 Controllers, as on the hardware (5.4):
 * 100 Hz: the knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2, v_K × P neglected,
@@ -29,101 +25,14 @@ from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_adaptive_ste
 from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
 from adaptleg.estimation.filters import LowPassParams, low_pass_step
-from adaptleg.models.actuator_geometry import length_and_moment_arm
-from adaptleg.models.ankle_3d import ankle_actuator_terms
-from adaptleg.models.parameters import AnkleLateralOffsets, SagittalParameters
-from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques, hip_position_entries
-from adaptleg.simulation.actuator_parameters import LoadCellChain, MotorDrive, Transmission
-from adaptleg.simulation.linear_actuator import compliance_force, drive_current, nut_acceleration
-from adaptleg.simulation.pushes import hip_force_at, hip_force_into
+from adaptleg.models.sagittal_dynamics import hip_position_entries
+from adaptleg.simulation.actuator_parameters import LoadCellChain
+from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.pushes import hip_force_into
+from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading
 from adaptleg.simulation.trajectory import desired_at
-
-# Plant state: q1, q2, dq1, dq2, roll, droll, then (nut position, rate) of knee, ankle 1, ankle 2.
-STATE_SIZE = 12
-
-
-class HybridPlant(NamedTuple):
-    """Everything the hybrid plant needs (SI)."""
-
-    leg: SagittalParameters  # payload included
-    ankle_offsets: AnkleLateralOffsets
-    knee_motor: MotorDrive
-    ankle_motor: MotorDrive
-    transmission: Transmission
-    force_per_amp: float
-    nut_mass_kg: float
-    roll_inertia_kg_m2: float
-    roll_gravity_n_m: float  # k_g of the roll pendulum
-    roll_damping_n_m_s: float
-    knee_rod_length_0_m: float
-    ankle_rod_length_0_m: np.ndarray  # (2,)
-
-
-@kernel(inline="always")
-def actuator_forces_and_torques(x, plant):
-    """Load-cell forces (knee, ankle 1, ankle 2) [N], and the ankle's (pitch, roll) and the knee's
-    torques [N·m]."""
-    length, arm = length_and_moment_arm(x[1], plant.leg.knee_actuator)
-    stretch = x[6] - (length - plant.knee_rod_length_0_m)
-    knee = compliance_force(stretch, x[7] - arm * x[3], plant.transmission)
-    f1, pitch1, roll1 = _ankle_actuator(0, x, plant)
-    f2, pitch2, roll2 = _ankle_actuator(1, x, plant)
-    # (B.8): τ = J_iᵀ·F_i summed over both actuators; (3.8) at the knee.
-    return knee, f1, f2, pitch1 * f1 + pitch2 * f2, roll1 * f1 + roll2 * f2, arm * knee
-
-
-@kernel(inline="always")
-def _ankle_actuator(i, x, plant):
-    """(load-cell force [N], pitch and roll torque per newton [m]) of ankle actuator i."""
-    length, arm_pitch, arm_roll = ankle_actuator_terms(
-        i, x[0], x[4], plant.leg.ankle_actuator, plant.ankle_offsets
-    )
-    stretch = x[8 + 2 * i] - (length - plant.ankle_rod_length_0_m[i])
-    rate = x[9 + 2 * i] - (arm_pitch * x[2] + arm_roll * x[5])  # the actuator's extension rate
-    return compliance_force(stretch, rate, plant.transmission), arm_pitch, arm_roll
-
-
-@kernel(inline="always")
-def hybrid_derivative_into(out, x, currents, fx, fy, plant):
-    """ẋ for held motor currents [knee, ankle 1, ankle 2] [A] and a hip force [N], into ``out``."""
-    knee, ankle1, ankle2, pitch, roll, knee_torque = actuator_forces_and_torques(x, plant)
-    out[0], out[1] = x[2], x[3]
-    out[2], out[3] = forward_dynamics_from_torques(
-        x[0], x[1], x[2], x[3], pitch, knee_torque, fx, fy, plant.leg
-    )
-    out[4] = x[5]
-    out[5] = (roll + plant.roll_gravity_n_m * np.sin(x[4]) - plant.roll_damping_n_m_s * x[5]) / (
-        plant.roll_inertia_kg_m2
-    )
-    loads = (knee, ankle1, ankle2)
-    for j in range(3):
-        out[6 + 2 * j] = x[7 + 2 * j]
-        out[7 + 2 * j] = nut_acceleration(
-            currents[j], x[7 + 2 * j], loads[j], plant.force_per_amp, plant.nut_mass_kg,
-            plant.transmission,
-        )  # fmt: skip
-
-
-@kernel(inline="always")
-def _rk4(x, currents, t, dt, pushes, plant, work):
-    """One RK4 step in place on ``x``; ``work`` is a (5, STATE_SIZE) scratch array."""
-    k1, k2, k3, k4, stage = work[0], work[1], work[2], work[3], work[4]
-    fx, fy = hip_force_at(pushes, t)
-    hybrid_derivative_into(k1, x, currents, fx, fy, plant)
-    fx, fy = hip_force_at(pushes, t + 0.5 * dt)
-    for i in range(STATE_SIZE):
-        stage[i] = x[i] + 0.5 * dt * k1[i]
-    hybrid_derivative_into(k2, stage, currents, fx, fy, plant)
-    for i in range(STATE_SIZE):
-        stage[i] = x[i] + 0.5 * dt * k2[i]
-    hybrid_derivative_into(k3, stage, currents, fx, fy, plant)
-    fx, fy = hip_force_at(pushes, t + dt)
-    for i in range(STATE_SIZE):
-        stage[i] = x[i] + dt * k3[i]
-    hybrid_derivative_into(k4, stage, currents, fx, fy, plant)
-    for i in range(STATE_SIZE):
-        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 class HybridControllers(NamedTuple):
@@ -159,7 +68,6 @@ def hybrid_loop(
     spares,
     x0,
     trajectory,
-    pushes,
     dt,
     fast_steps,
     slow_steps,
@@ -169,13 +77,12 @@ def hybrid_loop(
 ):
     """Run Fig. 5.9's loops; one row of ``COLUMNS`` per 1 kHz sample. Returns the rows written."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
-    plant, ctl, trajectory, pushes = borrowed((plant, ctl, trajectory, pushes))
+    plant, ctl, trajectory = borrowed((plant, ctl, trajectory))
     states, spares = borrowed(states), borrowed(spares)
     knee_state, pi_state, ankle_state, est1, est2, filt = states
     knee_spare, ankle_spare = spares
     x = x0.copy()
     currents = np.zeros(3)
-    work = np.empty((5, STATE_SIZE))
     force = np.zeros(2)
     zero2 = np.zeros(2)
     q_meas = np.zeros(2)
@@ -244,7 +151,7 @@ def hybrid_loop(
             limited = hit0 or hit1 or hit2
             faults = max(knee_state.fault_count, pi_state.fault_count, ankle_state.fault_count)
             hip_x, _ = hip_position_entries(x[0], x[1], plant.leg)
-            hip_force_into(force, pushes, t)
+            hip_force_into(force, plant.pushes, t)
             values = (
                 x[0], x[1], x[2], x[3], x[4], q2, dq2, reference_position, reference_velocity, qd,
                 q_desired_ankle[0], knee_force, desired_force,
@@ -257,5 +164,5 @@ def hybrid_loop(
                 log[row, 1 + j] = values[j]
             row += 1
         if k < n_steps:
-            _rk4(x, currents, t, dt, pushes, plant, work)
+            rk4_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
     return row
