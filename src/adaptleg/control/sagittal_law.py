@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numba.extending import overload
 
+from adaptleg.compiled import kernel
 from adaptleg.models.regressor import THETA_SIZE
 
 
@@ -92,3 +93,11 @@ def _theta_into(law, theta, out):
             out[j] = theta[j]
 
     return full
+
+
+@kernel
+def thesis_parameters(law, theta):
+    """θ in the thesis's 10 parameters (θ itself, or P·θ_p), a new array (from Python)."""
+    out = np.empty(THETA_SIZE)
+    theta_into(law, theta, out)
+    return out

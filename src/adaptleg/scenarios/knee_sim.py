@@ -13,8 +13,9 @@ import math
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
 from adaptleg.models.parameter_file import load_leg_description
-from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
+from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.simulation.composed_loops import simulate_knee_composed
 from adaptleg.simulation.knee_loop import simulate_knee
 from adaptleg.simulation.trajectory import trajectory_from_config
 
@@ -57,7 +58,8 @@ def run_knee_sim(config: dict):
         gravity_m_per_s2=gravity,
     )
     trajectory = trajectory_from_config(config)
-    run = simulate_knee(
+    simulate = engine_from_config(config, simulate_knee, simulate_knee_composed)
+    run = simulate(
         NAME, config, leg.knee_model, leg.sagittal.knee_actuator, gravity, gains,
         config["initial.theta"], config["initial.q_rad"], trajectory, timing_from_config(config),
     )  # fmt: skip

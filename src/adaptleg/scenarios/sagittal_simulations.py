@@ -34,8 +34,9 @@ from adaptleg.control.sagittal_variants import CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
-from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
+from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.simulation.composed_loops import simulate_sagittal_composed
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sagittal_loop import JOINTS, simulate_sagittal
 from adaptleg.simulation.trajectory import trajectory_from_config
@@ -109,7 +110,8 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
     gains, theta0 = _gains(config, nominal, plant)
     trajectory = trajectory_from_config(config)
-    return simulate_sagittal(
+    simulate = engine_from_config(config, simulate_sagittal, simulate_sagittal_composed)
+    return simulate(
         name, config, plant.parameters, gains, theta0, np.radians(config["initial.q_deg"]),
         trajectory, pushes, timing_from_config(config),
     )  # fmt: skip

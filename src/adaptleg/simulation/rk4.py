@@ -23,6 +23,7 @@ from __future__ import annotations
 from numba.extending import overload
 
 from adaptleg.compiled import kernel
+from adaptleg.errors import InvalidInputError
 
 # Plant class -> its derivative kernel ``(plant, x, u, t) -> ẋ``.
 _DERIVATIVES: dict[type, object] = {}
@@ -34,6 +35,16 @@ def register_plant(plant_class: type, derivative) -> None:
     if not isinstance(getattr(plant_class, "STATE_SIZE", None), int):
         raise TypeError(f"{plant_class.__name__} needs an integer STATE_SIZE")
     _DERIVATIVES[plant_class] = derivative
+
+
+def registered_plant(plant) -> type:
+    """The class of ``plant``, or a one-line error when it has no registered derivative."""
+    if type(plant) not in _DERIVATIVES:
+        known = ", ".join(c.__name__ for c in _DERIVATIVES)
+        raise InvalidInputError(
+            f"{type(plant).__name__} is not a registered plant (registered: {known})"
+        )
+    return type(plant)
 
 
 def rk4_step(plant, x, u, t, dt):

@@ -1,0 +1,118 @@
+"""The chapter-3 and 5.3 closed loops composed of components: a plant, controller objects, a
+scheduler and a declared log — the same runs as the fused compiled loops, written the way a
+user composes a loop of their own.
+
+``simulate_knee_composed`` and ``simulate_sagittal_composed`` take the arguments of
+``knee_loop.simulate_knee`` and ``sagittal_loop.simulate_sagittal`` and return a ``Run`` with the
+same columns; ``engine = "composed"`` in a scenario's configuration runs them. The equivalence
+test (tests/simulation/test_composed_loops.py) requires their signals to equal the fused loops'
+to the bit, so neither can drift from the other. Perfect sensors, as in the fused loops: the
+controller reads the plant's state when it runs.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from adaptleg.control.controllers import KneeAdaptiveController, SagittalAdaptiveController
+from adaptleg.control.sagittal_law import thesis_parameters
+from adaptleg.simulation.knee_loop import COLUMNS as KNEE_COLUMNS
+from adaptleg.simulation.knee_plant import FixedShinKnee
+from adaptleg.simulation.logger import Column, Logger
+from adaptleg.simulation.plant import Plant
+from adaptleg.simulation.pushes import hip_force_at
+from adaptleg.simulation.run import Run, RunLayout, run_from_log
+from adaptleg.simulation.sagittal_loop import COLUMNS as SAGITTAL_COLUMNS
+from adaptleg.simulation.sagittal_loop import JOINTS
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant
+from adaptleg.simulation.scheduler import Scheduler, Task
+from adaptleg.simulation.timing import Timing
+from adaptleg.simulation.trajectory import desired_at
+
+
+def simulate_knee_composed(
+    scenario, config, model, geometry, gravity, gains, theta0, q0, trajectory, timing: Timing
+) -> Run:
+    """knee-sim (5.3) from components: ``FixedShinKnee``, ``KneeAdaptiveController``."""
+    plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
+    knee = KneeAdaptiveController(gains, q0, theta0, timing.controller_period_s)
+    seen = {"reference": (float(q0), 0.0), "desired": 0.0, "force": 0.0, "state": knee.state}
+
+    def control(t: float) -> None:
+        q, dq = plant.state
+        qd, dqd, ddqd = desired_at(trajectory, 0, t)
+        before = seen["state"]
+        seen["reference"] = (before.reference_position, before.reference_velocity)
+        seen["desired"] = qd
+        seen["force"] = knee.step(0.0, q, 0.0, dq, qd, dqd, ddqd)
+        seen["state"] = knee.state  # what the log reads until the next sample
+        plant.actuation = (seen["force"],)
+
+    values = {
+        "q_knee_rad": lambda: plant.state[0],
+        "dq_knee_rad_per_s": lambda: plant.state[1],
+        "qr_knee_rad": lambda: seen["reference"][0],
+        "dqr_knee_rad_per_s": lambda: seen["reference"][1],
+        "qd_knee_rad": lambda: seen["desired"],
+        "force_knee_n": lambda: seen["force"],
+        "torque_knee_n_m": lambda: seen["state"].desired_torque,
+        **{f"theta_{i + 1}": (lambda i=i: seen["state"].theta[i]) for i in range(3)},
+    }
+    log = Logger([Column(n, u, values[n]) for n, u in KNEE_COLUMNS], _log_period(timing))
+    layout = RunLayout(joints=("knee",), theta=tuple(f"theta_{i + 1}" for i in range(3)))
+    return _run(scenario, config, Scheduler(plant, [Task(knee.period_s, control)], log),
+                timing, layout)  # fmt: skip
+
+
+def simulate_sagittal_composed(
+    scenario, config, plant_parameters, gains, theta0, q0, trajectory, pushes, timing: Timing
+) -> Run:
+    """A chapter-3 run from components: ``SagittalLegPlant``, ``SagittalAdaptiveController``."""
+    x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
+    dynamics = SagittalLegPlant(plant_parameters, pushes)
+    plant = Plant(dynamics, x0, timing.plant_dt_s, 2)
+    controller = SagittalAdaptiveController(gains, q0, theta0, timing.controller_period_s)
+    state = controller.state
+    seen = {"state": state, "desired": np.zeros(2), "reference": state.reference,
+            "theta": thesis_parameters(gains.law, state.theta)}  # fmt: skip
+
+    def control(t: float) -> None:
+        x = plant.state
+        desired = [desired_at(trajectory, j, t) for j in range(2)]
+        qd, dqd, ddqd = (np.array([d[i] for d in desired]) for i in range(3))
+        seen["reference"], seen["desired"] = seen["state"].reference, qd
+        plant.actuation = controller.step(x[:2], x[2:], qd, dqd, ddqd)
+        seen["state"] = controller.state  # what the log reads until the next sample
+        seen["theta"] = thesis_parameters(gains.law, seen["state"].theta)  # P·θ_p if reduced
+
+    values = {"hip_force_x_n": lambda: hip_force_at(pushes, plant.time_s)[0],
+              "hip_force_y_n": lambda: hip_force_at(pushes, plant.time_s)[1]}  # fmt: skip
+    for j, joint in enumerate(JOINTS):
+        values |= {
+            f"q_{joint}_rad": lambda j=j: plant.state[j],
+            f"dq_{joint}_rad_per_s": lambda j=j: plant.state[2 + j],
+            f"qr_{joint}_rad": lambda j=j: seen["reference"][j, 0],
+            f"dqr_{joint}_rad_per_s": lambda j=j: seen["reference"][j, 1],
+            f"qd_{joint}_rad": lambda j=j: seen["desired"][j],
+            f"force_{joint}_n": lambda j=j: plant.actuation[j],
+            f"torque_{joint}_n_m": lambda j=j: seen["state"].torques[j],
+        }
+    values |= {f"theta_{i + 1}": (lambda i=i: seen["theta"][i]) for i in range(10)}
+    log = Logger([Column(n, u, values[n]) for n, u in SAGITTAL_COLUMNS], _log_period(timing))
+    layout = RunLayout(joints=JOINTS, theta=tuple(f"theta_{i + 1}" for i in range(10)))
+    scheduler = Scheduler(plant, [Task(controller.period_s, control)], log)
+    return _run(scenario, config, scheduler, timing, layout)
+
+
+def _log_period(timing: Timing) -> float:
+    return timing.plant_dt_s * timing.log_steps
+
+
+def _run(scenario, config, scheduler: Scheduler, timing: Timing, layout: RunLayout) -> Run:
+    start = time.perf_counter()
+    table = scheduler.run(timing.n_steps * timing.plant_dt_s)
+    elapsed = time.perf_counter() - start
+    assert scheduler.logger is not None
+    return run_from_log(scenario, config, table, scheduler.logger.units, elapsed, layout)

@@ -1,0 +1,76 @@
+"""A plant as a component: its dynamics, its state, its held actuation, one integration step.
+
+The dynamics are a plant NamedTuple registered with ``rk4.register_plant`` (``FixedShinKnee``,
+``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``, or one of your own). ``Plant`` holds the state
+and the actuation (held between controller samples: zero-order hold) and advances with the shared
+RK4, step k starting at t = k·dt exactly as the compiled loops do, so a loop composed of
+components integrates to the bit what the fused loop integrates.
+
+    plant = Plant(SagittalLegPlant(leg.parameters, no_pushes), x0=[0, 0, 0, 0], dt_s=1e-4)
+    plant.actuation = (400.0, 900.0)          # actuator forces [N], held
+    plant.advance()                           # one RK4 step
+    q_ankle, q_knee, dq_ankle, dq_knee = plant.state
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptleg.control import gain_checks
+from adaptleg.errors import InvalidInputError
+from adaptleg.simulation.rk4 import registered_plant, rk4_advance
+
+
+class Plant:
+    """State, actuation and time of one plant, integrated with RK4 at ``dt_s``.
+
+    Args:
+        dynamics: A registered plant NamedTuple (its parameters).
+        x0: The initial state, ``STATE_SIZE`` finite values.
+        dt_s: The integration step [s].
+        actuation_size: How many actuation values the dynamics read (held, zero at first).
+    """
+
+    def __init__(self, dynamics, x0, dt_s: float, actuation_size: int) -> None:
+        registered_plant(dynamics)
+        size = type(dynamics).STATE_SIZE
+        state = np.array(x0, dtype=float)
+        if state.shape != (size,) or not np.all(np.isfinite(state)):
+            raise InvalidInputError(
+                f"x0: expected {size} finite values for {type(dynamics).__name__}, "
+                f"got shape {state.shape}"
+            )
+        self.dynamics = dynamics
+        self.dt_s = gain_checks.positive("dt_s", dt_s)
+        self._x = state
+        self._actuation = (0.0,) * actuation_size
+        self.steps = 0
+
+    @property
+    def state(self) -> np.ndarray:
+        """A copy of the state."""
+        return self._x.copy()
+
+    @property
+    def time_s(self) -> float:
+        """The time of the state: steps·dt [s]."""
+        return self.steps * self.dt_s
+
+    @property
+    def actuation(self) -> tuple[float, ...]:
+        """The held actuation (what the dynamics read until it is set again)."""
+        return self._actuation
+
+    @actuation.setter
+    def actuation(self, values) -> None:
+        held = tuple(float(v) for v in values)
+        if len(held) != len(self._actuation):
+            raise InvalidInputError(
+                f"actuation: expected {len(self._actuation)} values, got {len(held)}"
+            )
+        self._actuation = held
+
+    def advance(self, steps: int = 1) -> None:
+        """Integrate ``steps`` RK4 steps with the actuation held."""
+        rk4_advance(self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
+        self.steps += steps

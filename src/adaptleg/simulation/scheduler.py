@@ -1,0 +1,87 @@
+"""A multi-rate scheduler: a plant, tasks at their own periods, a log with declared columns.
+
+Every period must be a whole number of plant steps (docs/design.md, D9): a task at 1 kHz over a
+10 kHz plant runs every 10 steps, and what it sets (the plant's actuation, a set point another
+task reads) is held until it runs again — zero-order hold. At plant step k (t = k·dt) the due
+tasks run in the order given, then the log takes its row if due, then the plant advances one
+step: the order of the compiled loops, so a composition reproduces them to the bit.
+
+    plant = Plant(...)
+    ctl = KneeAdaptiveController(gains, q0=0.05, theta0=theta0, period_s=1e-3)
+    def control(t):
+        q, dq = plant.state
+        plant.actuation = (ctl.step(0.0, q, 0.0, dq, *desired(t)),)
+    log = Logger([Column("q_knee_rad", "rad", lambda: plant.state[0])], period_s=1e-3)  # logger.py
+    table = Scheduler(plant, [Task(1e-3, control)], log).run(duration_s=5.0)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from adaptleg.errors import ConfigurationError
+from adaptleg.simulation.logger import Logger
+from adaptleg.simulation.plant import Plant
+
+_RATIO_TOLERANCE = 1e-9
+
+
+class Task(NamedTuple):
+    """``run(t)`` every ``period_s`` [s], from t = 0."""
+
+    period_s: float
+    run: Callable[[float], object]
+
+
+def steps_per_period(name: str, period_s: float, dt_s: float) -> int:
+    """Plant steps in one period, or a one-line error when the period does not divide."""
+    if not math.isfinite(period_s) or period_s <= 0:
+        raise ConfigurationError(f"{name} = {period_s!r}: must be a period > 0 [s]")
+    ratio = period_s / dt_s
+    steps = round(ratio)
+    if steps < 1 or abs(ratio - steps) > _RATIO_TOLERANCE * ratio:
+        raise ConfigurationError(
+            f"{name} = {period_s:g} s is not a whole number of plant steps of {dt_s:g} s "
+            f"(allowed: a multiple of {dt_s:g} s)"
+        )
+    return steps
+
+
+class Scheduler:
+    """Runs ``tasks`` at their periods over ``plant``, logging with ``logger``.
+
+    Raises:
+        ConfigurationError: A task's or the log's period is not a whole number of plant steps.
+    """
+
+    def __init__(self, plant: Plant, tasks: Sequence[Task], logger: Logger | None = None) -> None:
+        self.plant = plant
+        self.tasks = tuple(tasks)
+        self.logger = logger
+        self._task_steps = tuple(
+            steps_per_period(f"task {i + 1} period_s", task.period_s, plant.dt_s)
+            for i, task in enumerate(self.tasks)
+        )
+        self._log_steps = (
+            steps_per_period("log period_s", logger.period_s, plant.dt_s) if logger else 0
+        )
+
+    def run(self, duration_s: float) -> np.ndarray:
+        """Run for ``duration_s`` from the plant's current step; returns the log's table (the
+        rows at every log period, both ends included)."""
+        n_steps = int(round(duration_s / self.plant.dt_s))
+        first = self.plant.steps
+        for k in range(first, first + n_steps + 1):
+            t = k * self.plant.dt_s
+            for task, steps in zip(self.tasks, self._task_steps, strict=True):
+                if k % steps == 0:
+                    task.run(t)
+            if self.logger is not None and k % self._log_steps == 0:
+                self.logger.take(t)
+            if k < first + n_steps:
+                self.plant.advance()
+        return self.logger.table() if self.logger is not None else np.empty((0, 1))
