@@ -6,6 +6,9 @@ The workflow, in the names this package hands out:
 * controllers and estimators that own their state: ``SagittalAdaptiveController``,
   ``KneeAdaptiveController``, ``ForcePIController``, ``ForceMRACController``,
   ``ForceADPPIController``, ``AnklePIDController``, ``AIVSDEEstimator``, ``LowPassFilter``;
+* plants and the loop around them: ``Plant`` (state, held actuation, RK4) over a registered
+  plant (``FixedShinKnee``, ``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``),
+  ``Scheduler`` and its ``Task`` (each at its own period), ``Logger`` of declared ``Column``;
 * the thesis's simulations and experiments: ``scenarios()`` lists them, ``run(name, ...)``
   runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``).
 
@@ -33,7 +36,14 @@ if TYPE_CHECKING:  # what type checkers and editors see of the names imported on
         SagittalAdaptiveController,
     )
     from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+    from adaptleg.simulation.force_rig import ForceRig
+    from adaptleg.simulation.hybrid_plant import HybridPlant
+    from adaptleg.simulation.knee_plant import FixedShinKnee
+    from adaptleg.simulation.logger import Column, Logger
+    from adaptleg.simulation.plant import Plant
     from adaptleg.simulation.run import Run
+    from adaptleg.simulation.sagittal_plant import SagittalLegPlant
+    from adaptleg.simulation.scheduler import Scheduler, Task
 
 __version__ = "0.1.0"
 
@@ -48,6 +58,15 @@ _LAZY = {
     "AIVSDEEstimator": "adaptleg.estimation.estimators",
     "LowPassFilter": "adaptleg.estimation.estimators",
     "Run": "adaptleg.simulation.run",
+    "Plant": "adaptleg.simulation.plant",
+    "FixedShinKnee": "adaptleg.simulation.knee_plant",
+    "SagittalLegPlant": "adaptleg.simulation.sagittal_plant",
+    "ForceRig": "adaptleg.simulation.force_rig",
+    "HybridPlant": "adaptleg.simulation.hybrid_plant",
+    "Scheduler": "adaptleg.simulation.scheduler",
+    "Task": "adaptleg.simulation.scheduler",
+    "Logger": "adaptleg.simulation.logger",
+    "Column": "adaptleg.simulation.logger",
 }
 
 
@@ -90,7 +109,16 @@ __all__ = [
     "ActuatorGeometry",
     "AdaptLegError",
     "AnklePIDController",
+    "Column",
     "ConfigurationError",
+    "FixedShinKnee",
+    "ForceRig",
+    "HybridPlant",
+    "Logger",
+    "Plant",
+    "SagittalLegPlant",
+    "Scheduler",
+    "Task",
     "ForceADPPIController",
     "ForceMRACController",
     "ForcePIController",
