@@ -93,3 +93,23 @@ def test_velocity_reference_rate_is_its_time_derivative():
     t0 = 0.5
     fd = (qrv_at(t0 + h)[2] - qrv_at(t0 - h)[2]) / (2 * h)
     assert qrv_at(t0)[3] == pytest.approx(fd, rel=1e-6)
+
+
+@pytest.mark.parametrize("zeta", [0.5, 1.0, 2.0])  # the three closed forms of zoh_2x2
+def test_transition_computed_once_equals_the_one_computed_at_each_step(zeta):
+    """At its period the precomputed transition gives the closed form's numbers to the bit; at
+    another period the closed form is computed then; without a period it always is."""
+    from adaptleg.control.reference_model import (
+        for_period,
+        make_reference_params,
+        reference_advance_joint,
+    )
+
+    params = make_reference_params([3.0, 7.0], zeta, 1.0, 2)
+    prepared = for_period(params, 1e-3)
+    for joint, wn in enumerate((3.0, 7.0)):
+        for dt in (1e-3, 2.5e-3):
+            expected = reference_advance(wn, zeta, 0.3, -1.2, 4.0, dt)
+            assert reference_advance_joint(prepared, joint, 0.3, -1.2, 4.0, dt) == expected
+            assert reference_advance_joint(params, joint, 0.3, -1.2, 4.0, dt) == expected
+    assert prepared.period_s == 1e-3 and params.period_s == 0.0

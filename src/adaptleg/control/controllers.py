@@ -25,6 +25,7 @@ from adaptleg.control.knee_adaptive import (
     knee_adaptive_step,
     knee_initial_state,
 )
+from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.sagittal_adaptive import (
     SagittalAdaptiveParams,
     sagittal_adaptive_step,
@@ -56,6 +57,9 @@ class SagittalAdaptiveController(SteppedAlgorithm):
 
         super().__init__(gains, make_state, period_s, (_JOINTS,) * 5)
 
+    def _prepared(self, gains):
+        return gains_for_period(gains, self._period_s)  # the reference's transition, once
+
     def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
         """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
         return self._advance((q, dq, qd, dqd, ddqd)).copy()
@@ -78,6 +82,9 @@ class KneeAdaptiveController(SteppedAlgorithm):
             return knee_initial_state(q0, theta0, dq0)
 
         super().__init__(gains, make_state, period_s, (0.0, 0.0, 0.0, 0.0, _JOINTS, 0.0, 0.0, 0.0))
+
+    def _prepared(self, gains):
+        return gains_for_period(gains, self._period_s)  # the reference's transition, once
 
     def step(self, q1, q2, dq1, dq2, qd, dqd, ddqd, knee_velocity=_JOINTS) -> float:
         """One sample: ankle and knee angles [rad] and rates [rad/s], the desired knee angle and

@@ -30,7 +30,7 @@ from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
     make_reference_params,
-    reference_advance,
+    reference_advance_joint,
     reference_input,
     velocity_reference,
 )
@@ -160,8 +160,8 @@ def knee_adaptive_step(params, state, q1, q2, dq1, dq2, knee_velocity, qd, dqd, 
         state.reference_velocity,
         r,
     )
-    position, velocity = reference_advance(
-        wn, zeta, state.reference_position, state.reference_velocity, r, dt
+    position, velocity = reference_advance_joint(
+        ref, 0, state.reference_position, state.reference_velocity, r, dt
     )
     phi = q1 + q2
     c, s = math.cos(phi), math.sin(phi)

@@ -3,7 +3,9 @@
 Each joint i has a second-order reference [q_r,i, q̇_r,i] driven by
 r_i = ω_n,i²·q_i,d + 2ζ_i·ω_n,i·q̇_i,d + q̈_i,d (3.32), (5.10), with
 A_r,i = [[0, 1], [−ω_n,i², −2ζ_i·ω_n,i]] (3.30), (5.9). It is advanced exactly with r held over
-the controller period (``linear_discretization.zoh_2x2``), so it converges at any period.
+the controller period (``linear_discretization.zoh_2x2``), so it converges at any period. The
+transition (Φ, Γ) for the controller's own period is computed once (``for_period``), not at every
+step: a step at that period reads it, any other period computes its own, with the same numbers.
 
 From it, with the measured q and q̇:
     e = q − q_r (3.35), (5.13);  q_rv = q̇_r − Λ_p·e (3.36), (5.14);  e_v = q̇ − q_rv (3.37), (5.15);
@@ -34,21 +36,54 @@ class ReferenceModelParams(NamedTuple):
     omega_n_rad_per_s: np.ndarray
     zeta: np.ndarray
     lambda_p_per_s: np.ndarray
+    period_s: float  # the period ``transition`` is for (0: none; a step's dt is > 0)
+    transition: np.ndarray  # (n_joints, 6): Φ row-major (4), Γ (2) for period_s
 
 
 def make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, n_joints: int):
-    """Validated ``ReferenceModelParams``; scalars apply to every joint."""
+    """Validated ``ReferenceModelParams``; scalars apply to every joint. No period yet."""
     return ReferenceModelParams(
         gain_checks.vector("omega_n_rad_per_s", omega_n_rad_per_s, n_joints),
         gain_checks.vector("zeta", zeta, n_joints),
         gain_checks.vector("lambda_p_per_s", lambda_p_per_s, n_joints),
+        0.0,
+        np.zeros((n_joints, 6)),
     )
+
+
+def for_period(params: ReferenceModelParams, period_s: float) -> ReferenceModelParams:
+    """``params`` with the exact transition over ``period_s`` [s] computed once."""
+    period = gain_checks.positive("period_s", period_s)
+    rows = []
+    for wn, zeta in zip(params.omega_n_rad_per_s, params.zeta, strict=True):
+        phi, gamma = zoh_2x2(0.0, 1.0, -wn * wn, -2.0 * zeta * wn, 0.0, 1.0, period)
+        rows.append((*phi, *gamma))
+    return params._replace(period_s=period, transition=np.array(rows, dtype=float))
+
+
+def gains_for_period(gains, period_s: float):
+    """Controller gains (any NamedTuple with a ``reference`` field) discretized for ``period_s``."""
+    return gains._replace(reference=for_period(gains.reference, period_s))
 
 
 @kernel
 def reference_input(omega_n, zeta, qd, dqd, ddqd):
     """r = ω_n²·q_d + 2ζω_n·q̇_d + q̈_d, (3.32), (5.10) [rad/s²]."""
     return omega_n * omega_n * qd + 2.0 * zeta * omega_n * dqd + ddqd
+
+
+@kernel(inline="always")
+def reference_advance_joint(params, joint, position, velocity, r, dt):
+    """[q_r, q̇_r] of ``joint`` one period later: the precomputed transition when dt is its
+    period, the same closed form computed now otherwise."""
+    if dt == params.period_s:
+        m = params.transition[joint]
+        return m[0] * position + m[1] * velocity + m[4] * r, m[2] * position + m[3] * velocity + (
+            m[5] * r
+        )
+    return reference_advance(
+        params.omega_n_rad_per_s[joint], params.zeta[joint], position, velocity, r, dt
+    )
 
 
 @kernel

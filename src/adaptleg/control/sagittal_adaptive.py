@@ -30,7 +30,7 @@ from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
     make_reference_params,
-    reference_advance,
+    reference_advance_joint,
     reference_input,
     velocity_reference,
 )
@@ -243,8 +243,8 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         errors[i], errors[2 + i], qrv[i], dqrv[i] = velocity_reference(
             wn, zeta, ref.lambda_p_per_s[i], q[i], dq[i], position, velocity, r
         )
-        spare.reference[i, 0], spare.reference[i, 1] = reference_advance(
-            wn, zeta, position, velocity, r, dt
+        spare.reference[i, 0], spare.reference[i, 1] = reference_advance_joint(
+            ref, i, position, velocity, r, dt
         )
     if params.diagonal_inertia:
         diagonal_inertia_regressor_into(spare.regressor, q, dq, qrv, dqrv)

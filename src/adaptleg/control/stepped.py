@@ -72,8 +72,9 @@ class SteppedAlgorithm:
                 f"{self.GAINS.__name__} (make one with its make_*_params)"
             )
         _check_finite_gains(gains, "gains")
-        self._gains = copy.deepcopy(gains)  # the object's own: a caller's later edit can't reach
         self._period_s = gain_checks.positive("period_s", period_s)
+        # The object's own copy (a caller's later edit can't reach it), prepared for the period.
+        self._gains = self._prepared(copy.deepcopy(gains))
         initial_state = make_state()
         self._initial = snapshot(initial_state)
         self._buffered = _has_arrays(initial_state)
@@ -82,6 +83,10 @@ class SteppedAlgorithm:
         self._shapes = tuple(np.shape(v) if isinstance(v, np.ndarray) else None
                              for v in example_inputs)  # fmt: skip
         self._call: Callable[..., Any] = direct_step(self.STEP, *self._arguments(example_inputs))
+
+    def _prepared(self, gains):
+        """The gains as the step runs them (a subclass may precompute for ``period_s``)."""
+        return gains
 
     @property
     def gains(self):

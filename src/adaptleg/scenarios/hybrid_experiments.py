@@ -37,6 +37,7 @@ from adaptleg.control.force_pi import force_pi_initial_state, make_force_pi_para
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
 from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
+from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
@@ -236,6 +237,7 @@ def _run_hybrid(name: str, config: dict) -> Run:
             f"force-loop periods (force_rate_hz = {config['force_rate_hz']:g})"
         )
     knee_steps = timing.controller_steps * round(ratio)
+    ctl = ctl._replace(knee=gains_for_period(ctl.knee, timing.plant_dt_s * knee_steps))
     step = 2 * math.pi / 2**actuator.encoder_bits
     knee_current = knee_force / plant.force_per_amp
     ankle_current = ankle_force / plant.force_per_amp

@@ -19,6 +19,7 @@ from adaptleg.control.knee_adaptive import (
     knee_adaptive_step,
     knee_initial_state,
 )
+from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.rk4 import rk4_step
@@ -106,6 +107,7 @@ def simulate_knee(
         q0: φ(0) = q2(0) [rad]; φ̇(0) = 0 and q_r(0) = φ(0).
     """
     state = knee_initial_state(q0, theta0)
+    gains = gains_for_period(gains, timing.controller_period_s)
     log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS))
     start = time.perf_counter()
     written, _ = knee_loop(

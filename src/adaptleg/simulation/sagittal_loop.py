@@ -16,6 +16,7 @@ import numpy as np
 
 from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
+from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_initial_state
 from adaptleg.control.sagittal_law import theta_into
 from adaptleg.control.state_buffers import spare_state
@@ -121,6 +122,7 @@ def simulate_sagittal(
         gains: ``SagittalAdaptiveParams``; theta0: θ(0); q0: q(0) [rad] (q̇(0) = 0, q_r(0) = q(0)).
     """
     state = sagittal_initial_state(q0, theta0, theta_size=gains.adaptation_gain.size)
+    gains = gains_for_period(gains, timing.controller_period_s)
     rows = timing.n_steps // timing.log_steps + 1
     log = empty_log(rows, 1 + len(COLUMNS))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
