@@ -28,5 +28,5 @@ def test_fixed_variants_do_not_adapt(name):
 
 def test_reduced_laws_are_refused_for_the_knee():
     """The sagittal-only variants are one line saying what the knee law allows."""
-    with pytest.raises(ConfigurationError, match="allowed here adaptive, pd"):
+    with pytest.raises(ConfigurationError, match=r"not a knee controller .*allowed: adaptive, pd"):
         get_scenario("squat").run({"controller": "adaptive-base", "duration_s": 0.1})

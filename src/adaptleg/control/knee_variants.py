@@ -15,13 +15,13 @@ inertia and two gravity terms, all of them base parameters.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
-from adaptleg.errors import ConfigurationError
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameters import LinkParameters
-
-KNEE_CONTROLLERS = ("adaptive", "pd", "computed-torque", "ideal")
+from adaptleg.registry import Registry
 
 
 def knee_theta_star(thigh: LinkParameters, gravity_m_per_s2: float) -> np.ndarray:
@@ -31,23 +31,42 @@ def knee_theta_star(thigh: LinkParameters, gravity_m_per_s2: float) -> np.ndarra
     return np.array([weight * model.com_x_m, -weight * model.com_y_m, model.inertia_kg_m2])
 
 
+# name -> setup(Γ, θ(0) of the configuration, thigh, g) -> (adaptation gains, θ(0))
+KNEE_CONTROLLERS: Registry[Callable[..., tuple[np.ndarray, np.ndarray]]] = Registry(
+    "knee controller (the knee law has three base parameters; the reduced laws are for the "
+    "sagittal scenarios)"
+)
+
+
 def knee_controller_setup(name: str, adaptation_gain, theta0, thigh, gravity_m_per_s2: float):
-    """(adaptation gains, θ(0)) of controller ``name``.
+    """(adaptation gains, θ(0)) of controller ``name`` (a name of ``KNEE_CONTROLLERS``).
 
     Raises:
-        ConfigurationError: A controller this law does not have (the allowed ones are listed).
+        ConfigurationError: A controller this law does not have (the registered ones are listed).
     """
-    gamma = np.asarray(adaptation_gain, dtype=float)
-    if name == "adaptive":
-        return gamma, np.asarray(theta0, dtype=float)
-    zero = np.zeros(3)
-    if name == "pd":
-        return zero, zero
-    if name == "computed-torque":
-        return zero, np.asarray(theta0, dtype=float)
-    if name == "ideal":
-        return zero, knee_theta_star(thigh, gravity_m_per_s2)
-    raise ConfigurationError(
-        f"controller={name!r}: allowed here {', '.join(KNEE_CONTROLLERS)} (the knee law has "
-        "three base parameters; the reduced laws are for the sagittal scenarios)"
-    )
+    setup = KNEE_CONTROLLERS.get(name)
+    gamma, start = np.asarray(adaptation_gain, dtype=float), np.asarray(theta0, dtype=float)
+    return setup(gamma, start, thigh, gravity_m_per_s2)
+
+
+_ZERO = np.zeros(3)
+
+
+@KNEE_CONTROLLERS.register("adaptive")
+def _adaptive(gamma, theta0, thigh, gravity_m_per_s2):
+    return gamma, theta0
+
+
+@KNEE_CONTROLLERS.register("pd")
+def _pd(gamma, theta0, thigh, gravity_m_per_s2):
+    return _ZERO, _ZERO
+
+
+@KNEE_CONTROLLERS.register("computed-torque")
+def _computed_torque(gamma, theta0, thigh, gravity_m_per_s2):
+    return _ZERO, theta0
+
+
+@KNEE_CONTROLLERS.register("ideal")
+def _ideal(gamma, theta0, thigh, gravity_m_per_s2):
+    return _ZERO, knee_theta_star(thigh, gravity_m_per_s2)

@@ -24,14 +24,14 @@ entries kept; ``no-coriolis`` keeps the thesis's Γ without its θ_C entries.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import NamedTuple
+
 import numpy as np
 
-from adaptleg.errors import ConfigurationError
 from adaptleg.models.regressor import THETA_SIZE, theta_star
+from adaptleg.registry import Registry
 
-CONTROLLERS = (
-    "adaptive", "adaptive-base", "diagonal-d", "no-coriolis", "pd", "computed-torque", "ideal",
-)  # fmt: skip
 BASE_ENTRIES = (0, 3, 4, 5, 6, 7)  # θ_D1, θ_D4, θ_C1, θ_C2, θ_G1, θ_G2
 NO_CORIOLIS_ENTRIES = (0, 1, 2, 3, 6, 7, 8, 9)
 
@@ -57,8 +57,22 @@ def selection_map(entries) -> np.ndarray:
     return p
 
 
+class SagittalSetup(NamedTuple):
+    """What a sagittal controller runs: P of a reduced law (None: the thesis's 10 parameters),
+    a diagonal D, the adaptation gains and θ(0) of the parameters it adapts."""
+
+    parameter_map: np.ndarray | None
+    diagonal_inertia: bool
+    adaptation_gain: np.ndarray
+    theta0: np.ndarray
+
+
+# name -> setup(nominal, plant, Γ (10), θ*_nominal·fraction) -> SagittalSetup
+SAGITTAL_CONTROLLERS: Registry[Callable[..., SagittalSetup]] = Registry("sagittal controller")
+
+
 def controller_setup(name: str, nominal, plant, adaptation_gain, theta_fraction: float):
-    """(parameter_map or None, diagonal_inertia, adaptation gain, θ(0)) of controller ``name``.
+    """The ``SagittalSetup`` of controller ``name`` (a name of ``SAGITTAL_CONTROLLERS``).
 
     Args:
         nominal: ``SagittalParameters`` as drawn (what the controller knows).
@@ -67,25 +81,51 @@ def controller_setup(name: str, nominal, plant, adaptation_gain, theta_fraction:
         theta_fraction: θ(0) = fraction·θ*_nominal for the adaptive laws.
 
     Raises:
-        ConfigurationError: An unknown controller (the allowed ones are listed).
+        ConfigurationError: An unknown controller (the registered ones are listed).
     """
+    setup = SAGITTAL_CONTROLLERS.get(name)
     gamma = np.asarray(adaptation_gain, dtype=float)
-    start = theta_fraction * theta_star(nominal)
-    zero = np.zeros(THETA_SIZE)
-    if name == "adaptive":
-        return None, False, gamma, start
-    if name == "adaptive-base":
-        p = base_parameter_map(nominal.shin.length_m, nominal.gravity_m_per_s2)
-        return p, False, gamma[list(BASE_ENTRIES)], start[list(BASE_ENTRIES)]
-    if name == "diagonal-d":
-        return None, True, gamma, start
-    if name == "no-coriolis":
-        entries = list(NO_CORIOLIS_ENTRIES)
-        return selection_map(entries), False, gamma[entries], start[entries]
-    if name == "pd":
-        return None, False, zero, zero
-    if name == "computed-torque":
-        return None, False, zero, theta_star(nominal)
-    if name == "ideal":
-        return None, False, zero, theta_star(plant)
-    raise ConfigurationError(f"controller={name!r}: allowed {', '.join(CONTROLLERS)}")
+    return setup(nominal, plant, gamma, theta_fraction * theta_star(nominal))
+
+
+_ZERO = np.zeros(THETA_SIZE)
+
+
+@SAGITTAL_CONTROLLERS.register("adaptive")
+def _adaptive(nominal, plant, gamma, start) -> SagittalSetup:
+    return SagittalSetup(None, False, gamma, start)
+
+
+@SAGITTAL_CONTROLLERS.register("adaptive-base")
+def _adaptive_base(nominal, plant, gamma, start) -> SagittalSetup:
+    p = base_parameter_map(nominal.shin.length_m, nominal.gravity_m_per_s2)
+    return SagittalSetup(p, False, gamma[list(BASE_ENTRIES)], start[list(BASE_ENTRIES)])
+
+
+@SAGITTAL_CONTROLLERS.register("diagonal-d")
+def _diagonal_d(nominal, plant, gamma, start) -> SagittalSetup:
+    return SagittalSetup(None, True, gamma, start)
+
+
+@SAGITTAL_CONTROLLERS.register("no-coriolis")
+def _no_coriolis(nominal, plant, gamma, start) -> SagittalSetup:
+    entries = list(NO_CORIOLIS_ENTRIES)
+    return SagittalSetup(selection_map(entries), False, gamma[entries], start[entries])
+
+
+@SAGITTAL_CONTROLLERS.register("pd")
+def _pd(nominal, plant, gamma, start) -> SagittalSetup:
+    return SagittalSetup(None, False, _ZERO, _ZERO)
+
+
+@SAGITTAL_CONTROLLERS.register("computed-torque")
+def _computed_torque(nominal, plant, gamma, start) -> SagittalSetup:
+    return SagittalSetup(None, False, _ZERO, theta_star(nominal))
+
+
+@SAGITTAL_CONTROLLERS.register("ideal")
+def _ideal(nominal, plant, gamma, start) -> SagittalSetup:
+    return SagittalSetup(None, False, _ZERO, theta_star(plant))
+
+
+CONTROLLERS = SAGITTAL_CONTROLLERS.names()  # the built-in ones, in the thesis's order

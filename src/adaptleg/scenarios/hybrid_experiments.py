@@ -67,7 +67,7 @@ from adaptleg.simulation.trajectory import trajectory_from_config
 THETA_NAMES = ["theta_1", "theta_2", "theta_3"]
 COMMON = {
     **PLANT_VARIATION_DEFAULTS,
-    "controller": "adaptive",  # or one of control.knee_variants.KNEE_CONTROLLERS
+    "controller": "adaptive",  # or a name of control.knee_variants.KNEE_CONTROLLERS
     "duration_s": 10.0,
     "plant_rate_hz": 10_000.0,
     "force_rate_hz": 1000.0,  # force loops, ankle PID, estimators

@@ -8,6 +8,7 @@ from typing import Any
 
 from adaptleg.config import resolve_config
 from adaptleg.errors import ConfigurationError
+from adaptleg.registry import Registry
 from adaptleg.simulation.run import Run
 
 
@@ -23,7 +24,7 @@ class Scenario:
         runner: Resolved configuration → ``Run`` with metrics.
         success: (metric, bound) pairs: a run succeeds when every metric is ≤ its bound
             (booleans count as 0 and 1): the thesis's figure, what a sweep's success rate counts.
-        controllers: The values its ``controller`` key takes (empty: no choice of controller).
+        controller_choices: The registry its ``controller`` key names (None: no choice).
     """
 
     name: str
@@ -32,7 +33,12 @@ class Scenario:
     defaults: dict[str, Any]
     runner: Callable[[dict[str, Any]], Run]
     success: tuple[tuple[str, float], ...] = ()
-    controllers: tuple[str, ...] = ()
+    controller_choices: Registry | None = None
+
+    @property
+    def controllers(self) -> tuple[str, ...]:
+        """The values its ``controller`` key takes now (registered later ones included)."""
+        return self.controller_choices.names() if self.controller_choices else ()
 
     def passed(self, metrics: dict[str, Any]) -> bool | None:
         """Whether ``metrics`` (``{key: value}``) meet ``success``; None without a criterion."""

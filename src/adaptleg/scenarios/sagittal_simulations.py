@@ -30,7 +30,7 @@ from adaptleg.analysis.tracking_metrics import (
     push_metrics,
 )
 from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params
-from adaptleg.control.sagittal_variants import CONTROLLERS, controller_setup
+from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
@@ -49,7 +49,7 @@ TRACKING_SUCCESS = tuple((f"{j}.max_abs_position_error", 1.0) for j in JOINTS)
 COMMON = {
     **RATE_DEFAULTS,
     **PLANT_VARIATION_DEFAULTS,
-    "controller": "adaptive",  # or one of control.sagittal_variants.CONTROLLERS
+    "controller": "adaptive",  # or a name of control.sagittal_variants.SAGITTAL_CONTROLLERS
     "leg_file": "",  # empty: the built-in THOR leg
     "payload_kg": 0.0,
     "initial.q_deg": [-4.0, -6.0],
@@ -146,15 +146,15 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
 register(Scenario(
     "sagittal-tracking", "2-DOF leg, -20°/30° sinusoids at 1 rad/s, adaptive impedance control",
     "3.4, Figs 3.6-3.9", TRACKING, _runner("sagittal-tracking", False, TRACKING_THESIS),
-    TRACKING_SUCCESS, CONTROLLERS,
+    TRACKING_SUCCESS, SAGITTAL_CONTROLLERS,
 ))  # fmt: skip
 register(Scenario(
     "sagittal-regulation-push", "2-DOF leg holding q = 0, 100 N 0.25 s pushes at the hip ±x, ±y",
     "3.4, Figs 3.10-3.12", REGULATION_PUSH, _runner("sagittal-regulation-push", True, {}),
-    controllers=CONTROLLERS,
+    controller_choices=SAGITTAL_CONTROLLERS,
 ))  # fmt: skip
 register(Scenario(
     "sagittal-tracking-push", "2-DOF tracking with the same pushes at the hip",
     "3.4, Figs 3.13-3.15", TRACKING_PUSH, _runner("sagittal-tracking-push", True, {}),
-    controllers=CONTROLLERS,
+    controller_choices=SAGITTAL_CONTROLLERS,
 ))  # fmt: skip

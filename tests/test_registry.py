@@ -1,0 +1,43 @@
+"""Registries: a controller added by one registration is run, listed and compared by name."""
+
+import numpy as np
+import pytest
+
+from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, SagittalSetup
+from adaptleg.errors import ConfigurationError
+from adaptleg.registry import Registry
+from adaptleg.scenarios import get_scenario
+
+
+def test_names_in_order_duplicates_refused_unknown_is_one_line():
+    """Registration order is kept; a second registration of a name and an unknown name fail."""
+    registry: Registry[int] = Registry("thing", key="choice")
+    registry.register("b")(2)
+    registry.register("a")(1)
+    assert registry.names() == ("b", "a") and registry.get("a") == 1
+    with pytest.raises(ValueError, match="registered twice"):
+        registry.register("a")(3)
+    with pytest.raises(ConfigurationError, match=r"choice='c': not a thing \(allowed: b, a\)"):
+        registry.get("c")
+
+
+def test_a_registered_sagittal_controller_runs_by_name():
+    """A user's controller (here: the thesis's law from θ*·0.9, no adaptation of the gravity
+    terms) is one registration: the scenarios list it and run it with controller=NAME."""
+
+    def half_adaptive(nominal, plant, gamma, start):
+        gains = gamma.copy()
+        gains[6:] = 0.0
+        return SagittalSetup(None, False, gains, start)
+
+    SAGITTAL_CONTROLLERS.register("no-gravity-adaptation")(half_adaptive)
+    try:
+        scenario = get_scenario("sagittal-tracking")
+        assert "no-gravity-adaptation" in scenario.controllers
+        run = scenario.run({"controller": "no-gravity-adaptation", "duration_s": 0.5})
+        theta = np.array([run.signals[f"theta_{i}"] for i in range(1, 11)])
+        assert np.ptp(theta[6:], axis=1).max() == 0.0  # the gravity terms stay put
+        assert np.ptp(theta[:6], axis=1).max() > 0.0  # the others adapt
+    finally:
+        SAGITTAL_CONTROLLERS._entries.pop("no-gravity-adaptation")
+    assert "no-gravity-adaptation" not in get_scenario("sagittal-tracking").controllers
