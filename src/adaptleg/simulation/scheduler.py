@@ -26,8 +26,7 @@ import numpy as np
 from adaptleg.errors import ConfigurationError
 from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
-
-_RATIO_TOLERANCE = 1e-9
+from adaptleg.simulation.timing import whole_steps
 
 
 class Task(NamedTuple):
@@ -41,9 +40,8 @@ def steps_per_period(name: str, period_s: float, dt_s: float) -> int:
     """Plant steps in one period, or a one-line error when the period does not divide."""
     if not math.isfinite(period_s) or period_s <= 0:
         raise ConfigurationError(f"{name} = {period_s!r}: must be a period > 0 [s]")
-    ratio = period_s / dt_s
-    steps = round(ratio)
-    if steps < 1 or abs(ratio - steps) > _RATIO_TOLERANCE * ratio:
+    steps = whole_steps(period_s / dt_s)
+    if steps is None:
         raise ConfigurationError(
             f"{name} = {period_s:g} s is not a whole number of plant steps of {dt_s:g} s "
             f"(allowed: a multiple of {dt_s:g} s)"

@@ -36,12 +36,20 @@ class Timing(NamedTuple):
         return self.plant_dt_s * self.controller_steps
 
 
+def whole_steps(ratio: float) -> int | None:
+    """``ratio`` (a period over the plant step) as a whole number ≥ 1, or None when it is not
+    one (to a relative 1e-9)."""
+    steps = round(ratio)
+    if steps < 1 or abs(ratio - steps) > _RATIO_TOLERANCE * ratio:
+        return None
+    return steps
+
+
 def _whole_steps(name: str, rate_hz: float, plant_rate_hz: float) -> int:
     if not math.isfinite(rate_hz) or rate_hz <= 0:
         raise ConfigurationError(f"{name} = {rate_hz!r}: must be a rate > 0 [Hz]")
-    ratio = plant_rate_hz / rate_hz
-    steps = round(ratio)
-    if steps < 1 or abs(ratio - steps) > _RATIO_TOLERANCE * ratio:
+    steps = whole_steps(plant_rate_hz / rate_hz)
+    if steps is None:
         raise ConfigurationError(
             f"{name} = {rate_hz:g} Hz does not divide the plant rate {plant_rate_hz:g} Hz "
             f"(allowed: {plant_rate_hz:g} Hz divided by a whole number)"
