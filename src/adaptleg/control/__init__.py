@@ -1,5 +1,9 @@
 """Discrete-time controllers: immutable gains, explicit state, a pure compiled ``step``.
 
+What a user holds is the object of each (``controllers``: ``SagittalAdaptiveController`` …),
+which owns gains, state and buffers and returns values the caller owns; below are the pure steps
+the compiled loops run.
+
 Conventions shared by every controller and estimator here:
 
 * ``make_*_params(...)`` validates gains on the Python side and returns an immutable NamedTuple;
