@@ -14,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the headless backend)
 import numpy as np  # noqa: E402
 
+from adaptleg.control.force_laws import FORCE_CONTROLLERS  # noqa: E402
 from adaptleg.simulation.run import Run  # noqa: E402
 
 _DPI = 120
@@ -138,17 +139,14 @@ def current_and_angle(run: Run, path: Path) -> None:
 
 
 def force_loop_gains(run: Run, path: Path) -> None:
-    """The force controller's adaptive gains (or the PI's integral) over time (Figs 4.11, 4.18)."""
-    labels = {
-        "PI": ("∫e_f [counts·s]",),
-        "MRAC": ("θ_x", "θ_r", "x_r [counts]"),
-        "ADP-PI": ("K̂1", "K̂2", "Ŵ1", "Ŵ2"),
-    }[str(run.layout.force_controller)]
+    """The force controller's adaptive gains (or the PI's integral) over time (Figs 4.11, 4.18):
+    the values its ``force_laws`` entry declares it logs."""
+    logged = FORCE_CONTROLLERS.get(str(run.layout.force_controller)).logged_columns
     figure, axes = plt.subplots(
-        len(labels), 1, figsize=(8, 1.8 * len(labels) + 1), sharex=True, squeeze=False
+        len(logged), 1, figsize=(8, 1.8 * len(logged) + 1), sharex=True, squeeze=False
     )
-    for i, (axis, label) in enumerate(zip(axes[:, 0], labels)):
-        axis.plot(run.time_s, run.signal(f"gain_{i + 1}"))
+    for axis, (name, _, label) in zip(axes[:, 0], logged):
+        axis.plot(run.time_s, run.signal(name))
         axis.set_ylabel(label)
     axes[-1, 0].set_xlabel("time [s]")
     save_figure(figure, path)

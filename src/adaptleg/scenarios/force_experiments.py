@@ -26,9 +26,7 @@ from __future__ import annotations
 import math
 
 from adaptleg.analysis.force_metrics import force_metrics, knee_angle_range
-from adaptleg.control.force_adppi import adppi_initial_state, make_adppi_params
-from adaptleg.control.force_mrac import make_mrac_params, mrac_initial_state
-from adaptleg.control.force_pi import force_pi_initial_state, make_force_pi_params
+from adaptleg.control.force_laws import FORCE_CONTROLLERS
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.filters import make_low_pass_params
 from adaptleg.models.actuator_geometry import actuator_length
@@ -41,7 +39,7 @@ from adaptleg.simulation.actuator_parameters import (
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.force_loop import ADPPI, MRAC, PI, simulate_force_rig
+from adaptleg.simulation.force_loop import simulate_force_rig
 from adaptleg.simulation.force_rig import ForceRig
 from adaptleg.simulation.force_trajectory import force_trajectory
 from adaptleg.simulation.sensors import counts_per_newton
@@ -114,32 +112,6 @@ def build_force_rig(config: dict, inverted: bool, command_sign: float):
     return actuator, rig, q0
 
 
-def _gains(kind: int, config: dict):
-    none = (-math.inf, math.inf)
-    pi = make_force_pi_params(
-        config.get("gains.kp", 0.6) if kind == PI else 0.6,
-        config.get("gains.ki", 0.5) if kind == PI else 0.5,
-        kp_slope=config.get("gains.kp_slope", 0.0) if kind == PI else 0.0,
-        kp_max=config.get("gains.kp_max", 1e9) if kind == PI else 1e9,
-        output_limits=none,  # the drive limits the current (the thesis had no software limit)
-    )
-    mrac = make_mrac_params(
-        config.get("gains.a_m", -5.0), config.get("gains.b_m", 5.0),
-        config.get("gains.gamma_x", 5e-7), config.get("gains.gamma_r", 5e-7),
-        sign_b=-1.0, output_limits=none,
-    )  # fmt: skip
-    adppi = make_adppi_params(
-        config.get("gains.kp", 0.6), config.get("gains.ki", 0.5),
-        a=config.get("gains.a", -0.01), b=config.get("gains.b", 100.0),
-        gamma_k=config.get("gains.gamma_k", [0.001, 0.01]),
-        gamma_w=config.get("gains.gamma_w", [1e-6]),
-        phi_poly=config.get("gains.phi_poly", [0.012]),
-        phi_sine_rad_per_s=config.get("gains.phi_sine_rad_per_s", []),
-        k_bounds=config.get("gains.k_bounds", [1e9, 1e9]), output_limits=none,
-    )  # fmt: skip
-    return (pi, mrac, adppi)
-
-
 def _check_metrics_window(config: dict) -> None:
     """The metrics skip the first ``metrics_start_s``: the run must go on past it."""
     start, duration = config["metrics_start_s"], config["duration_s"]
@@ -150,33 +122,27 @@ def _check_metrics_window(config: dict) -> None:
         )
 
 
-def _run(name: str, kind: int, inverted: bool, preset, config: dict):
+def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     _check_metrics_window(config)
-    actuator, rig, q0 = build_force_rig(config, inverted, -1.0 if kind != ADPPI else 1.0)
+    law = FORCE_CONTROLLERS.get(law_name)
+    actuator, rig, q0 = build_force_rig(config, inverted, law.command_sign)
     chain = actuator.load_cell
     timing = make_timing(
         config["duration_s"], config["plant_rate_hz"], config["controller_rate_hz"],
         config["controller_rate_hz"],
     )  # fmt: skip
     trajectory = force_trajectory(*preset)
-    gains = _gains(kind, config)
+    gains = law.gains_from_config(config)
     start_force = PRELOAD_N if not inverted else 0.0
-    # Start at rest holding the initial force: the nut offset carries it, the integrators the
-    # current that holds it (so the loop starts in equilibrium, as the thesis's runs did).
+    # Start at rest holding the initial force: the nut offset carries it, the controller's
+    # integral the current that holds it (so the loop starts in equilibrium, as the thesis's did).
     x0 = [start_force / rig.transmission.stiffness_n_per_m, 0.0, q0, 0.0, 0.0]
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
-    output0 = holding_current / rig.motor.command_sign
-    pi_state = force_pi_initial_state()._replace(integral=output0 / gains[0].ki)
-    mrac_state = mrac_initial_state(count0)
-    adppi_state = adppi_initial_state(gains[2], count0)
-    # ADP-PI's holding current comes from its integral state: u = −k_I·x_I at zero error.
-    integral0 = -output0 / gains[2].ki
-    adppi_state = adppi_state._replace(integral=integral0)
-    adppi_state.reference[1] = integral0
+    states = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
     run = simulate_force_rig(
-        name, config, rig, chain, make_low_pass_params(chain.filter_cutoff_hz), kind, gains,
-        (pi_state, mrac_state, adppi_state), trajectory, x0, timing, config["seed"],
+        name, config, rig, chain, make_low_pass_params(chain.filter_cutoff_hz), law_name, gains,
+        states, trajectory, x0, timing, config["seed"],
     )  # fmt: skip
     run.metrics.update(
         force_metrics(run, config["metrics_start_s"], actuator.motor.continuous_current_a)
@@ -190,11 +156,7 @@ COMPARISON_TRAJECTORIES = {
     "stand": ([0.0], [PRELOAD_N], 63.5, 1.0, COSINE),  # the 127 N, 1 rad/s cosine of Fig. 4.10
     "inverted leg": ([0.0], [0.0], 56.5, 1.0, COSINE),  # the 113 N, 1 rad/s cosine of Fig. 4.17
 }
-COMPARISON_CONTROLLERS = {
-    "PI": (PI, PI_GAINS),
-    "MRAC": (MRAC, MRAC_GAINS),
-    "ADP-PI": (ADPPI, ADPPI_GAINS),
-}
+COMPARISON_GAINS = {"PI": PI_GAINS, "MRAC": MRAC_GAINS, "ADP-PI": ADPPI_GAINS}
 
 
 def compare_force_controllers(duration_s: float = 10.0) -> list[tuple[str, str, object]]:
@@ -206,13 +168,13 @@ def compare_force_controllers(duration_s: float = 10.0) -> list[tuple[str, str, 
     results = []
     for setup, preset in COMPARISON_TRAJECTORIES.items():
         inverted = setup != "stand"
-        for label, (kind, gains) in COMPARISON_CONTROLLERS.items():
+        for label, gains in COMPARISON_GAINS.items():
             config = {**RIG_DEFAULTS, **(INVERTED if inverted else {}), **gains}
-            if inverted and kind == ADPPI:
+            if inverted and label == "ADP-PI":
                 config.update({"gains.gamma_k": [0.01, 0.01], "gains.k_bounds": [0.8, 1.6]})
             config["duration_s"] = duration_s
             results.append(
-                (setup, label, _run(f"compare-{setup}-{label}", kind, inverted, preset, config))
+                (setup, label, _run(f"compare-{setup}-{label}", label, inverted, preset, config))
             )
     return results
 
@@ -224,9 +186,9 @@ def _switch(config: dict, key: str, choices: dict[str, str]):
     return choices[value]
 
 
-def _scenario(name, description, thesis, kind, inverted, defaults, preset_of):
+def _scenario(name, description, thesis, law_name, inverted, defaults, preset_of):
     def runner(config):
-        return _run(name, kind, inverted, preset_of(config), config)
+        return _run(name, law_name, inverted, preset_of(config), config)
 
     register(Scenario(name, description, thesis, defaults, runner))
 
@@ -240,7 +202,7 @@ _scenario(
     "stand-pi-step",
     "test stand, PI (k_p 0.2, k_I 0.4), a 40-count (56.5 N) step",
     "4.4.1, Fig 4.6",
-    PI, False,
+    "PI", False,
     {**STAND_PI, "duration_s": 3.0, "metrics_start_s": 0.0, "gains.kp": 0.2, "gains.ki": 0.4},
     lambda config: STAND_TRAJECTORIES["step"],
 )  # fmt: skip
@@ -248,28 +210,28 @@ _scenario(
     "stand-pi-sine",
     "test stand, PI (k_p 0.6, k_I 0.5), 10 rad/s sine, 212 N peak-to-peak",
     "4.4.1, Fig 4.7",
-    PI, False, {**STAND_PI, "duration_s": 4.0},
+    "PI", False, {**STAND_PI, "duration_s": 4.0},
     lambda config: STAND_TRAJECTORIES["sine"],
 )  # fmt: skip
 _scenario(
     "stand-mrac",
     "test stand, MRAC of 4.4.1; trajectory=slow (1 rad/s, 83 N) | fast (3 rad/s, 157 N)",
     "4.4.1, Figs 4.8-4.9",
-    MRAC, False, {**RIG_DEFAULTS, **MRAC_GAINS, "duration_s": 15.0, "trajectory": "slow"},
+    "MRAC", False, {**RIG_DEFAULTS, **MRAC_GAINS, "duration_s": 15.0, "trajectory": "slow"},
     _preset(STAND_TRAJECTORIES, "trajectory", {"slow": "mrac-slow", "fast": "mrac-fast"}),
 )  # fmt: skip
 _scenario(
     "stand-adppi",
     "test stand, ADP-PI of 4.4.1; trajectory=slow (1 rad/s, 127 N) | fast (13 rad/s, 170 N)",
     "4.4.1, Figs 4.10-4.13",
-    ADPPI, False, {**RIG_DEFAULTS, **ADPPI_GAINS, "trajectory": "slow"},
+    "ADP-PI", False, {**RIG_DEFAULTS, **ADPPI_GAINS, "trajectory": "slow"},
     _preset(STAND_TRAJECTORIES, "trajectory", {"slow": "adppi-slow", "fast": "adppi-fast"}),
 )  # fmt: skip
 _scenario(
     "inverted-pi",
     "inverted leg, PI (k_p 0.6, k_I 0.5); trajectory=ramp | cosine (1 rad/s, 140 N)",
     "4.4.2, Figs 4.15-4.16",
-    PI, True, {**RIG_DEFAULTS, **INVERTED, **PI_GAINS, "trajectory": "cosine"},
+    "PI", True, {**RIG_DEFAULTS, **INVERTED, **PI_GAINS, "trajectory": "cosine"},
     _preset(LEG_TRAJECTORIES, "trajectory", {"ramp": "ramp", "cosine": "cosine"}),
 )  # fmt: skip
 
@@ -295,7 +257,7 @@ def _run_inverted_adppi(config):
         ):  # fmt: skip
             if config[key] == defaults[key]:
                 config[key] = value
-    return _run("inverted-adppi", ADPPI, True, _inverted_adppi_preset(config), config)
+    return _run("inverted-adppi", "ADP-PI", True, _inverted_adppi_preset(config), config)
 
 
 register(Scenario(

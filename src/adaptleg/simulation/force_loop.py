@@ -3,7 +3,7 @@
 The plant state x = [s, ṡ, q, q̇, i] is integrated with the shared ``rk4_step``. At each
 controller sample the load cell is read through the sensor chain
 (``sensors.adc_counts``, seeded noise), filtered (``low_pass_step``), and one of the chapter-4
-force controllers (PI / gain-scheduled PI, MRAC, ADP-PI: ``controller_kind`` 0, 1, 2) turns the
+force controllers (a ``control.force_laws.FORCE_CONTROLLERS`` entry, by its gains) turns the
 measured and desired counts into a current command, held until the next sample.
 """
 
@@ -15,9 +15,7 @@ import numpy as np
 
 from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
-from adaptleg.control.force_adppi import adppi_step
-from adaptleg.control.force_mrac import mrac_step
-from adaptleg.control.force_pi import force_pi_step
+from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, force_law_step
 from adaptleg.estimation.filters import low_pass_step
 from adaptleg.simulation.force_rig import ForceRig, load_force
 from adaptleg.simulation.force_trajectory import desired_force
@@ -25,8 +23,7 @@ from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.sensors import adc_counts, counts_from_force
 
-PI, MRAC, ADPPI = 0, 1, 2
-
+# What every run logs; each force law then declares its own logged values (``force_laws``).
 COLUMNS = (
     ("force_n", "N"),
     ("desired_force_n", "N"),
@@ -36,29 +33,7 @@ COLUMNS = (
     ("current_a", "A"),
     ("current_limited", "-"),
     ("q_knee_rad", "rad"),
-    ("gain_1", ""),
-    ("gain_2", ""),
-    ("gain_3", ""),
-    ("gain_4", ""),
 )
-
-
-@kernel
-def _controller_step(kind, gains, states, spare_adppi, measured, desired, dt):
-    """Dispatch to the chosen force controller; returns (output, new states, four logged gains)."""
-    pi_state, mrac_state, adppi_state = states
-    if kind == PI:
-        u, pi_state = force_pi_step(gains[0], pi_state, measured, desired, dt)
-        logged = (pi_state.integral, 0.0, 0.0, 0.0)
-    elif kind == MRAC:
-        u, mrac_state = mrac_step(gains[1], mrac_state, measured, desired, dt)
-        logged = (mrac_state.theta_x, mrac_state.theta_r, mrac_state.reference, 0.0)
-    else:
-        u, new = adppi_step(gains[2], adppi_state, measured, desired, dt, spare_adppi)
-        spare_adppi, adppi_state = adppi_state, new
-        w2 = new.w_hat[1] if new.w_hat.size > 1 else 0.0
-        logged = (new.k_hat[0], new.k_hat[1], new.w_hat[0], w2)
-    return u, (pi_state, mrac_state, adppi_state), spare_adppi, logged
 
 
 @kernel
@@ -67,10 +42,9 @@ def force_loop(
     chain,
     filter_params,
     filter_state,
-    kind,
     gains,
-    states,
-    spare_adppi,
+    state,
+    spare,
     trajectory,
     noise_v,
     x0,
@@ -82,12 +56,11 @@ def force_loop(
     """Run a setup with a force controller; one row of ``COLUMNS`` per controller sample."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     rig, chain, filter_params, gains = borrowed((rig, chain, filter_params, gains))
-    states, spare_adppi, trajectory = borrowed((states, spare_adppi, trajectory))
+    state, spare, trajectory = borrowed((state, spare, trajectory))
     x = x0.copy()
     command = 0.0
     u = 0.0
     limited = False
-    logged = (0.0, 0.0, 0.0, 0.0)
     period = dt * controller_steps
     row = 0
     for k in range(n_steps + 1):
@@ -98,9 +71,8 @@ def force_loop(
             measured, filter_state = low_pass_step(filter_params, filter_state, raw, period)
             target = desired_force(trajectory, t)
             desired = counts_from_force(target, chain)
-            u, states, spare_adppi, logged = _controller_step(
-                kind, gains, states, spare_adppi, measured, desired, period
-            )
+            u, state, spare = force_law_step(gains, state, spare, measured, desired, period)
+            logged = force_law_logged(gains, state)
             command, limited = drive_current(u, rig.motor)
             current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
             log[row, 0] = t
@@ -112,8 +84,8 @@ def force_loop(
             log[row, 6] = current
             log[row, 7] = 1.0 if limited else 0.0
             log[row, 8] = x[2]
-            for j in range(4):
-                log[row, 9 + j] = logged[j]
+            for j in range(len(logged)):
+                log[row, 9 + j] = logged[j]  # after the time and the 8 COLUMNS
             row += 1
         if k < n_steps:
             rk4_step(rig, x, (command,), t, dt)
@@ -126,27 +98,28 @@ def simulate_force_rig(
     rig: ForceRig,
     chain,
     filter_params,
-    kind: int,
-    gains: tuple,
+    law_name: str,
+    gains,
     states: tuple,
     trajectory,
     x0,
     timing,
     seed: int,
 ):
-    """Run a setup and package it as a ``Run`` (metrics are added by the caller)."""
-    from adaptleg.control.state_buffers import spare_state
+    """Run a setup with the force law ``law_name`` and package it as a ``Run`` (metrics are added
+    by the caller); ``states`` is the law's (state, spare)."""
     from adaptleg.estimation.filters import filter_initial_state
     from adaptleg.simulation.run import RunLayout, empty_log, run_from_log
     from adaptleg.simulation.sensors import sensor_noise
 
+    columns = COLUMNS + tuple((n, u) for n, u, _ in FORCE_CONTROLLERS.get(law_name).logged_columns)
     rows = timing.n_steps // timing.controller_steps + 1
-    log = empty_log(rows, 1 + len(COLUMNS))  # first: the noise has as many samples
+    log = empty_log(rows, 1 + len(columns))  # first: the noise has as many samples
     noise = sensor_noise(rows, chain.noise_v_rms, seed)
     start = time.perf_counter()
     written = force_loop(
-        rig, chain, filter_params, filter_initial_state(), kind, gains, states,
-        spare_state(states[2]), trajectory, noise, np.asarray(x0, float), timing.plant_dt_s,
+        rig, chain, filter_params, filter_initial_state(), gains, states[0], states[1],
+        trajectory, noise, np.asarray(x0, float), timing.plant_dt_s,
         timing.controller_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
@@ -155,7 +128,7 @@ def simulate_force_rig(
         scenario,
         config,
         log,
-        COLUMNS,
+        columns,
         kernel_s,
-        RunLayout("force", force_controller=("PI", "MRAC", "ADP-PI")[kind]),
+        RunLayout("force", force_controller=law_name),
     )
