@@ -1,58 +1,28 @@
 """Force laws by name: a new one is one registration, run by the force rigs' compiled loop."""
 
-from typing import NamedTuple
 
-import numpy as np
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
-from adaptleg.compiled import kernel
-from adaptleg.control.force_laws import _BY_GAINS, FORCE_CONTROLLERS, ForceLaw, register_force_law
+from adaptleg.control.force_laws import _BY_GAINS, FORCE_CONTROLLERS, register_force_law
 from adaptleg.errors import ConfigurationError
-from adaptleg.estimation.filters import make_low_pass_params
-from adaptleg.scenarios.force_experiments import PRELOAD_N, build_force_rig
-from adaptleg.simulation.force_loop import simulate_force_rig
-from adaptleg.simulation.force_trajectory import force_trajectory
-from adaptleg.simulation.timing import make_timing
 
 
-class ProportionalGains(NamedTuple):
-    kp: float
-
-
-@kernel(inline="always")
-def _proportional_step(gains, state, spare, measured, desired, dt):
-    output = gains.kp * (measured - desired)  # e_f = x − x_d (4.1), the PI's convention
-    return output, (output,), spare
-
-
-@kernel(inline="always")
-def _proportional_logged(state):
-    return (state[0], 2.0 * state[0])
-
-
-def test_a_registered_force_law_runs_and_logs_what_it_declares():
-    """A proportional law: one registration; the loop logs its two declared values."""
-    law = ForceLaw(lambda config: ProportionalGains(0.3), lambda g, c, o: ((o,), (o,)), -1.0,
-                   _proportional_step, _proportional_logged,
-                   (("output_a", "A", "u"), ("twice_a", "A", "2u")))  # fmt: skip
-    register_force_law("P", ProportionalGains, law)
-    try:
-        config = {"actuator_file": "", "leg_file": "", "payload_kg": 0.0,
-                  "joint_damping_n_m_s": 0.0, "gains.kp": 0.3}  # fmt: skip
-        actuator, rig, _ = build_force_rig(config, inverted=False, command_sign=-1.0)
-        timing = make_timing(0.5, 10_000.0, 1000.0, 1000.0)
-        x0 = [PRELOAD_N / rig.transmission.stiffness_n_per_m, 0.0, 0.0, 0.0, 0.0]
-        run = simulate_force_rig(
-            "p-test", config, rig, actuator.load_cell, make_low_pass_params(50.0), "P",
-            ProportionalGains(0.3), ((0.0,), (0.0,)),
-            force_trajectory([0.0], [PRELOAD_N], 20.0, 5.0, 0.0), x0, timing, 1,
-        )  # fmt: skip
-        np.testing.assert_array_equal(run.signals["twice_a"], 2.0 * run.signals["output_a"])
-        np.testing.assert_array_equal(run.signals["output_a"], run.signals["controller_output_a"])
-        assert run.layout.force_controller == "P" and run.units["output_a"] == "A"
-    finally:
-        FORCE_CONTROLLERS._entries.pop("P")
-        _BY_GAINS.pop(ProportionalGains)
+@pytest.mark.slow
+def test_a_registered_force_law_runs_and_logs_what_it_declares(tmp_path):
+    """A proportional law of the user's: one registration; the rig's compiled loop runs it and
+    logs its two declared values. In a process with a compile cache of its own: a cached kernel's
+    index records the classes it was compiled for, and another process that cannot import a
+    test module's class could not load that kernel from the shared cache any more."""
+    probe = Path(__file__).with_name("custom_force_law_probe.py")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    result = subprocess.run([sys.executable, str(probe)], env=env, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stdout.split() == ["ok"]
 
 
 def test_the_built_in_laws_and_one_line_for_an_unknown_one():

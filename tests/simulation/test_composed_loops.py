@@ -42,6 +42,19 @@ def test_composed_engine_reproduces_the_fused_loop_to_the_bit(name, ideal):
     assert composed.config["engine"] == "composed"
 
 
+FORCE_RIGS = ("stand-pi-step", "stand-pi-sine", "stand-mrac", "stand-adppi", "inverted-pi",
+              "inverted-adppi")  # fmt: skip
+
+
+@pytest.mark.parametrize("name", FORCE_RIGS)
+def test_composed_force_rigs_reproduce_the_fused_loop_to_the_bit(name):
+    """Chapter 4's rigs from components (ForceRig, LoadCellADC, LowPassFilter, the force law):
+    every signal and metric equal to the fused loop's, noise included."""
+    scenario = get_scenario(name)
+    settings = {"duration_s": 0.8, "metrics_start_s": 0.5}
+    _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
+
+
 @pytest.mark.parametrize("controller", ["adaptive-base", "computed-torque"])
 def test_composed_engine_runs_the_variants_alike(controller):
     """A reduced law (θ logged as P·θ_p) and a fixed model give the fused loop's signals too."""

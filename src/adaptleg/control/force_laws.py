@@ -72,12 +72,12 @@ def register_force_law(name: str, gains_class: type, law: ForceLaw) -> ForceLaw:
     return law
 
 
-def force_law_step(gains, state, spare, measured, desired, dt):
+def force_law_step(gains, state, spare, measured, desired, dt) -> tuple:
     """One sample of the law whose gains these are (compiled only)."""
     raise NotImplementedError("called from compiled code only")
 
 
-def force_law_logged(gains, state):
+def force_law_logged(gains, state) -> tuple:
     """The logged values of the law whose gains these are (compiled only)."""
     raise NotImplementedError("called from compiled code only")
 
@@ -210,3 +210,15 @@ register_force_law("ADP-PI", ADPPIParams, ForceLaw(
     (("k_hat_1", "-", "K̂1"), ("k_hat_2", "-", "K̂2"), ("w_hat_1", "-", "Ŵ1"),
      ("w_hat_2", "-", "Ŵ2")),
 ))  # fmt: skip
+
+
+@kernel
+def force_law_sample(gains, state, spare, measured, desired, dt) -> tuple:
+    """``force_law_step`` callable from Python: (output, state, spare) of one sample."""
+    return force_law_step(gains, state, spare, measured, desired, dt)
+
+
+@kernel
+def force_law_values(gains, state) -> tuple:
+    """``force_law_logged`` callable from Python: the law's logged values."""
+    return force_law_logged(gains, state)

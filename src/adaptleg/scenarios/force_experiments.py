@@ -33,12 +33,14 @@ from adaptleg.models.actuator_geometry import actuator_length
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.payload import thigh_with_hip_payload
+from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.actuator_parameters import (
     load_actuator_description,
     reflected_mass,
     screw_force_per_amp,
 )
+from adaptleg.simulation.composed_loops import simulate_force_rig_composed
 from adaptleg.simulation.force_loop import simulate_force_rig
 from adaptleg.simulation.force_rig import ForceRig
 from adaptleg.simulation.force_trajectory import force_trajectory
@@ -55,6 +57,7 @@ RIG_DEFAULTS = {
     "actuator_file": "",  # empty: the built-in THOR actuator
     "seed": 1,  # sensor noise
     "metrics_start_s": 0.5,
+    "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
 }
 INVERTED = {"leg_file": "", "payload_kg": 5.0, "joint_damping_n_m_s": 1.0}
 
@@ -140,7 +143,8 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
     states = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
-    run = simulate_force_rig(
+    simulate = engine_from_config(config, simulate_force_rig, simulate_force_rig_composed)
+    run = simulate(
         name, config, rig, chain, make_low_pass_params(chain.filter_cutoff_hz), law_name, gains,
         states, trajectory, x0, timing, config["seed"],
     )  # fmt: skip

@@ -1,13 +1,14 @@
-"""The chapter-3 and 5.3 closed loops composed of components: a plant, controller objects, a
-scheduler and a declared log — the same runs as the fused compiled loops, written the way a
-user composes a loop of their own.
+"""The closed loops of chapters 3, 4 and 5.3 composed of components: a plant, controllers,
+sensors, a scheduler and a declared log — the same runs as the fused compiled loops, written the
+way a user composes a loop of their own.
 
-``simulate_knee_composed`` and ``simulate_sagittal_composed`` take the arguments of
-``knee_loop.simulate_knee`` and ``sagittal_loop.simulate_sagittal`` and return a ``Run`` with the
-same columns; ``engine = "composed"`` in a scenario's configuration runs them. The equivalence
-test (tests/simulation/test_composed_loops.py) requires their signals to equal the fused loops'
-to the bit, so neither can drift from the other. Perfect sensors, as in the fused loops: the
-controller reads the plant's state when it runs.
+``simulate_knee_composed``, ``simulate_sagittal_composed`` and ``simulate_force_rig_composed``
+take the arguments of ``knee_loop.simulate_knee``, ``sagittal_loop.simulate_sagittal`` and
+``force_loop.simulate_force_rig`` and return a ``Run`` with the same columns;
+``engine = "composed"`` in a scenario's configuration runs them. The equivalence test
+(tests/simulation/test_composed_loops.py) requires their signals to equal the fused loops' to
+the bit, so neither can drift from the other. Joint sensors are perfect, as in the fused loops;
+the force rigs read the load cell through ``LoadCellADC`` and the software ``LowPassFilter``.
 """
 
 from __future__ import annotations
@@ -17,9 +18,16 @@ import time
 import numpy as np
 
 from adaptleg.control.controllers import KneeAdaptiveController, SagittalAdaptiveController
+from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_sample, force_law_values
 from adaptleg.control.sagittal_law import thesis_parameters
+from adaptleg.estimation.estimators import LowPassFilter
+from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
+from adaptleg.simulation.force_rig import load_force
+from adaptleg.simulation.force_trajectory import desired_force
 from adaptleg.simulation.knee_loop import COLUMNS as KNEE_COLUMNS
 from adaptleg.simulation.knee_plant import FixedShinKnee
+from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.logger import Column, Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
@@ -104,6 +112,41 @@ def simulate_sagittal_composed(
     layout = RunLayout(joints=JOINTS, theta=tuple(f"theta_{i + 1}" for i in range(10)))
     scheduler = Scheduler(plant, [Task(controller.period_s, control)], log)
     return _run(scenario, config, scheduler, timing, layout)
+
+
+def simulate_force_rig_composed(
+    scenario, config, rig, chain, filter_params, law_name, gains, states, trajectory, x0,
+    timing: Timing, seed: int,
+) -> Run:
+    """A chapter-4 run from components: ``ForceRig``, ``LoadCellADC``, ``LowPassFilter`` and the
+    force law's compiled step (``force_laws``), a row per controller sample."""
+    period = timing.controller_period_s
+    plant = Plant(rig, x0, timing.plant_dt_s, 1)
+    load_cell = LoadCellADC(chain, timing.n_steps // timing.controller_steps + 1, seed)
+    low_pass = LowPassFilter(filter_params, period)
+    law = FORCE_CONTROLLERS.get(law_name)
+    seen: dict = {"state": states, "logged": (0.0,) * len(law.logged_columns)}
+
+    def control(t: float) -> None:
+        x = plant.state
+        force = load_force(x, rig)
+        measured = low_pass.step(load_cell.read(force, t))
+        target = desired_force(trajectory, t)
+        desired = load_cell.counts_of(target)
+        state, spare = seen["state"]
+        u, state, spare = force_law_sample(gains, state, spare, measured, desired, period)
+        command, limited = drive_current(u, rig.motor)
+        current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
+        seen.update(state=(state, spare), logged=force_law_values(gains, state))
+        seen["row"] = (force, target, measured, desired, u, current, 1.0 if limited else 0.0, x[2])
+        plant.actuation = (command,)
+
+    columns = [Column(n, u, lambda i=i: seen["row"][i]) for i, (n, u) in enumerate(FORCE_COLUMNS)]
+    columns += [Column(n, u, lambda i=i: seen["logged"][i])
+                for i, (n, u, _) in enumerate(law.logged_columns)]  # fmt: skip
+    log = Logger(columns, period)
+    layout = RunLayout("force", force_controller=law_name)
+    return _run(scenario, config, Scheduler(plant, [Task(period, control)], log), timing, layout)
 
 
 def _log_period(timing: Timing) -> float:
