@@ -55,6 +55,32 @@ def test_composed_force_rigs_reproduce_the_fused_loop_to_the_bit(name):
     _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
 
 
+HARDWARE = {  # 5.4: short, the push scenario with one push inside the run
+    "squat": {"duration_s": 0.4},
+    "knee-regulation": {"duration_s": 0.4},
+    "knee-regulation-push": {"duration_s": 0.4, "pushes.starts_s": [0.1],
+                             "pushes.directions": ["+x"], "pushes.duration_s": 0.2},
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", list(HARDWARE))
+def test_composed_hardware_loops_reproduce_the_fused_loop_to_the_bit(name):
+    """Fig. 5.9's loops from components (encoders, AIVSDE, the knee controller at 100 Hz over
+    the PI force loop at 1 kHz, the ankle PID, the drives): every signal and metric equal."""
+    scenario = get_scenario(name)
+    settings = HARDWARE[name]
+    _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
+
+
+def test_every_scenario_has_both_engines():
+    """The equivalence tests above cover every registered scenario."""
+    from adaptleg.scenarios import scenario_names
+
+    covered = set(JOINT_SPACE) | set(FORCE_RIGS) | set(HARDWARE)
+    assert covered == set(scenario_names())
+    assert all(get_scenario(n).defaults["engine"] == "compiled" for n in covered)
+
+
 @pytest.mark.parametrize("controller", ["adaptive-base", "computed-torque"])
 def test_composed_engine_runs_the_variants_alike(controller):
     """A reduced law (θ logged as P·θ_p) and a fixed model give the fused loop's signals too."""

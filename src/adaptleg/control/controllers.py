@@ -99,8 +99,10 @@ class ForcePIController(SteppedAlgorithm):
     GAINS = ForcePIParams
     INPUTS = ("measured", "desired")
 
-    def __init__(self, gains, period_s: float) -> None:
-        super().__init__(gains, force_pi_initial_state, period_s, (0.0, 0.0))
+    def __init__(self, gains, period_s: float, state=None) -> None:
+        """``state``: a ``ForcePIState`` to start from (default: zero integral and output)."""
+        start = force_pi_initial_state if state is None else (lambda: state)
+        super().__init__(gains, start, period_s, (0.0, 0.0))
 
     def step(self, measured, desired) -> float:
         """One sample: measured and desired force (the gains' unit, e.g. counts) → current [A]."""
@@ -144,8 +146,10 @@ class AnklePIDController(SteppedAlgorithm):
     GAINS = AnklePIDParams
     INPUTS = ("q", "qd")
 
-    def __init__(self, gains, period_s: float) -> None:
-        super().__init__(gains, ankle_pid_initial_state, period_s, (_JOINTS, _JOINTS))
+    def __init__(self, gains, period_s: float, state=None) -> None:
+        """``state``: an ``AnklePIDState`` to start from (default: zero integrals)."""
+        start = ankle_pid_initial_state if state is None else (lambda: state)
+        super().__init__(gains, start, period_s, (_JOINTS, _JOINTS))
 
     def step(self, q, qd) -> np.ndarray:
         """One sample: measured and desired (pitch, roll) [rad] → motor currents [A] (2,)."""

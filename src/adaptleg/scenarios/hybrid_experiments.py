@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import functools
 import math
-import time
 
 import numpy as np
 
@@ -38,7 +37,6 @@ from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptiv
 from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
 from adaptleg.estimation.filters import filter_initial_state, make_low_pass_params
@@ -50,17 +48,18 @@ from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.models.squat_kinematics import fit_squat_line
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
+from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.actuator_parameters import (
     load_actuator_description,
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.hybrid_loop import COLUMNS, HybridControllers, hybrid_loop
+from adaptleg.simulation.composed_loops import simulate_hybrid_composed
+from adaptleg.simulation.hybrid_loop import HybridControllers, simulate_hybrid
 from adaptleg.simulation.hybrid_plant import HybridPlant
 from adaptleg.simulation.pushes import push_table
-from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
-from adaptleg.simulation.sensors import sensor_noise
+from adaptleg.simulation.run import Run
 from adaptleg.simulation.timing import make_timing
 from adaptleg.simulation.trajectory import trajectory_from_config
 
@@ -75,6 +74,7 @@ COMMON = {
     "leg_file": "",
     "actuator_file": "",
     "seed": 1,
+    "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
     "payload_lb": 20.0,
     "squat": False,
     "initial.q2_deg": 0.0,
@@ -253,24 +253,14 @@ def _run_hybrid(name: str, config: dict) -> Run:
         aivsde_initial_state(q0[1] / step, config["aivsde.k_r0"]),
         filter_initial_state(),
     )
-    spares = (spare_state(states[0]), spare_state(states[2]))
     trajectory = trajectory_from_config(config)
-    pushes = plant.pushes
-    rows = timing.n_steps // timing.controller_steps + 1
-    log = empty_log(rows, 1 + len(COLUMNS))
-    noise = sensor_noise(rows, chain.noise_v_rms, config["seed"])
-    start = time.perf_counter()
-    written = hybrid_loop(
-        plant, ctl, states, spares, x0, trajectory, timing.plant_dt_s,
-        timing.controller_steps, knee_steps, timing.n_steps, noise, log,
-    )  # fmt: skip
-    kernel_s = time.perf_counter() - start
-    log = log[:written]
-    layout = RunLayout("hybrid", joints=("knee",), theta=tuple(THETA_NAMES), pushes=pushes)
-    run = run_from_log(name, config, log, COLUMNS, kernel_s, layout)
-    run.metrics.update(
-        hybrid_metrics(run, pushes, actuator.motor.continuous_current_a, leg.joint_range, name)
+    simulate = engine_from_config(config, simulate_hybrid, simulate_hybrid_composed)
+    run = simulate(
+        name, config, plant, ctl, states, x0, trajectory, timing, knee_steps, config["seed"]
     )
+    run.metrics.update(hybrid_metrics(
+        run, plant.pushes, actuator.motor.continuous_current_a, leg.joint_range, name
+    ))  # fmt: skip
     return run
 
 

@@ -13,17 +13,28 @@ the force rigs read the load cell through ``LoadCellADC`` and the software ``Low
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 
-from adaptleg.control.controllers import KneeAdaptiveController, SagittalAdaptiveController
+from adaptleg.control.controllers import (
+    AnklePIDController,
+    ForcePIController,
+    KneeAdaptiveController,
+    SagittalAdaptiveController,
+)
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_sample, force_law_values
+from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.control.sagittal_law import thesis_parameters
-from adaptleg.estimation.estimators import LowPassFilter
+from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
 from adaptleg.simulation.force_rig import load_force
 from adaptleg.simulation.force_trajectory import desired_force
+from adaptleg.simulation.hybrid_loop import COLUMNS as HYBRID_COLUMNS
+from adaptleg.simulation.hybrid_loop import THETA_NAMES
+from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.knee_loop import COLUMNS as KNEE_COLUMNS
 from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.linear_actuator import drive_current
@@ -36,6 +47,7 @@ from adaptleg.simulation.sagittal_loop import COLUMNS as SAGITTAL_COLUMNS
 from adaptleg.simulation.sagittal_loop import JOINTS
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.scheduler import Scheduler, Task
+from adaptleg.simulation.sensors import encoder_reading
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -147,6 +159,85 @@ def simulate_force_rig_composed(
     log = Logger(columns, period)
     layout = RunLayout("force", force_controller=law_name)
     return _run(scenario, config, Scheduler(plant, [Task(period, control)], log), timing, layout)
+
+
+def simulate_hybrid_composed(
+    scenario, config, plant_parameters, ctl, states, x0, trajectory, timing: Timing,
+    knee_steps: int, seed: int,
+) -> Run:
+    """5.4's loops of Fig. 5.9 from components: ``HybridPlant``; encoders and ``AIVSDEEstimator``
+    at 1 kHz; the ``KneeAdaptiveController`` at the knee's rate, its force the set point of the
+    ``ForcePIController`` on ``LoadCellADC`` counts through the ``LowPassFilter``; the
+    ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee."""
+    fast, slow = timing.controller_period_s, timing.plant_dt_s * knee_steps
+    plant = Plant(plant_parameters, x0, timing.plant_dt_s, 3)
+    knee0, pi0, ankle0, ankle_estimate0, knee_estimate0, _ = states
+    knee = KneeAdaptiveController(
+        ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
+    )
+    force = ForcePIController(ctl.force, fast, state=pi0)
+    ankle = AnklePIDController(ctl.ankle, fast, state=ankle0)
+    estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
+                  for s in (ankle_estimate0, knee_estimate0)]  # fmt: skip
+    low_pass = LowPassFilter(ctl.force_filter, fast)
+    load_cell = LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1, seed)
+    count = 2.0 * math.pi / 2.0**ctl.encoder_bits  # an encoder step [rad]
+    wn, zeta = ctl.knee.reference.omega_n_rad_per_s[0], ctl.knee.reference.zeta[0]
+    s: dict = {"held": (knee0.reference_position, knee0.reference_velocity, 0.0), "held_r": 0.0,
+               "set_point": 0.0, "knee": knee.state}  # fmt: skip
+
+    def sense(t: float) -> None:  # 1 kHz: encoders, AIVSDE (in counts), the desired knee angle
+        x = plant.state
+        s["q1"], s["q2"], s["roll"] = (encoder_reading(x[i], ctl.encoder_bits) for i in (0, 1, 4))
+        s["dq1"] = estimators[0].step(s["q1"] / count) * count
+        s["dq2"] = estimators[1].step(s["q2"] / count) * count
+        s["desired"] = desired_at(trajectory, 0, t)
+
+    def knee_loop(t: float) -> None:  # the knee's rate: (5.22)-(5.28)
+        before = s["knee"]
+        s["held"] = (before.reference_position, before.reference_velocity, t)
+        s["held_r"] = reference_input(wn, zeta, *s["desired"])
+        s["set_point"] = knee.step(s["q1"], s["q2"], s["dq1"], s["dq2"], *s["desired"])
+        s["knee"] = knee.state
+
+    def act(t: float) -> None:  # 1 kHz: the knee's force loop, the ankle PID, the drives
+        x = plant.state
+        held = s["held"]
+        s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
+        s["force"] = actuator_forces_and_torques(x, plant_parameters)[0]
+        measured = low_pass.step(load_cell.read(s["force"], t))
+        u_knee = force.step(measured, load_cell.counts_of(s["set_point"]))
+        s["qd_ankle"] = ctl.squat_slope * s["q2"]
+        mixed = ankle.step(np.array([s["q1"], s["roll"]]), np.array([s["qd_ankle"], 0.0]))
+        drives = (drive_current(u_knee, plant_parameters.knee_motor),
+                  drive_current(mixed[1], plant_parameters.ankle_motor),  # the thesis's
+                  drive_current(mixed[0], plant_parameters.ankle_motor))  # actuator 1: −offset
+        s["currents"] = tuple(current for current, _ in drives)
+        s["limited"] = 1.0 if any(hit for _, hit in drives) else 0.0
+        s["faults"] = float(max(knee.fault_count, force.fault_count, ankle.fault_count))
+        s["hip_x"] = hip_position_entries(x[0], x[1], plant_parameters.leg)[0]
+        plant.actuation = s["currents"]
+
+    states_logged = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s",
+                     "q_roll_rad")  # fmt: skip
+    read = {
+        **{n: (lambda i=i: plant.state[i]) for i, n in enumerate(states_logged)},
+        "qm_knee_rad": lambda: s["q2"], "dq_knee_estimate_rad_per_s": lambda: s["dq2"],
+        "qr_knee_rad": lambda: s["reference"][0], "dqr_knee_rad_per_s": lambda: s["reference"][1],
+        "qd_knee_rad": lambda: s["desired"][0], "qd_ankle_rad": lambda: s["qd_ankle"],
+        "force_knee_n": lambda: s["force"], "desired_force_knee_n": lambda: s["set_point"],
+        "current_knee_a": lambda: s["currents"][0], "current_ankle_1_a": lambda: s["currents"][1],
+        "current_ankle_2_a": lambda: s["currents"][2], "current_limited": lambda: s["limited"],
+        "hip_x_m": lambda: s["hip_x"],
+        "hip_force_x_n": lambda: hip_force_at(plant_parameters.pushes, plant.time_s)[0],
+        **{f"theta_{i + 1}": (lambda i=i: s["knee"].theta[i]) for i in range(3)},
+        "fault_count": lambda: s["faults"],
+    }  # fmt: skip
+    log = Logger([Column(n, u, read[n]) for n, u in HYBRID_COLUMNS], fast)
+    tasks = [Task(fast, sense), Task(slow, knee_loop), Task(fast, act)]
+    layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
+                       pushes=plant_parameters.pushes)  # fmt: skip
+    return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
 
 
 def _log_period(timing: Timing) -> float:

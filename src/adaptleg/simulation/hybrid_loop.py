@@ -13,6 +13,7 @@ Controllers, as on the hardware (5.4):
 
 from __future__ import annotations
 
+import time
 from typing import NamedTuple
 
 import numpy as np
@@ -23,6 +24,7 @@ from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, force_pi_step
 from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_adaptive_step
 from adaptleg.control.reference_model import reference_advance, reference_input
+from adaptleg.control.state_buffers import spare_state
 from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
 from adaptleg.estimation.filters import LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries
@@ -31,7 +33,8 @@ from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.rk4 import rk4_step
-from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading
+from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading, sensor_noise
 from adaptleg.simulation.trajectory import desired_at
 
 
@@ -48,6 +51,7 @@ class HybridControllers(NamedTuple):
     squat_slope: float  # q_1,d = slope·q2 measured (5.47); 0 holds the ankle at q_1,d = 0
 
 
+THETA_NAMES = ("theta_1", "theta_2", "theta_3")
 COLUMNS = (
     ("q_ankle_rad", "rad"), ("q_knee_rad", "rad"), ("dq_ankle_rad_per_s", "rad/s"),
     ("dq_knee_rad_per_s", "rad/s"), ("q_roll_rad", "rad"), ("qm_knee_rad", "rad"),
@@ -166,3 +170,26 @@ def hybrid_loop(
         if k < n_steps:
             rk4_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
     return row
+
+
+def simulate_hybrid(
+    scenario, config, plant, ctl, states, x0, trajectory, timing, knee_steps: int, seed: int
+) -> Run:
+    """Run Fig. 5.9's loops compiled and package them as a ``Run`` (metrics added by the caller).
+
+    Args:
+        states: Initial (knee, force PI, ankle PID, AIVSDE ankle, AIVSDE knee, low-pass) states.
+        timing: Plant step and the 1 kHz loops' period; knee_steps: plant steps per knee sample.
+    """
+    rows = timing.n_steps // timing.controller_steps + 1
+    log = empty_log(rows, 1 + len(COLUMNS))
+    noise = sensor_noise(rows, ctl.load_cell.noise_v_rms, seed)
+    spares = (spare_state(states[0]), spare_state(states[2]))
+    start = time.perf_counter()
+    written = hybrid_loop(
+        plant, ctl, states, spares, x0, trajectory, timing.plant_dt_s,
+        timing.controller_steps, knee_steps, timing.n_steps, noise, log,
+    )  # fmt: skip
+    kernel_s = time.perf_counter() - start
+    layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES, pushes=plant.pushes)
+    return run_from_log(scenario, config, log[:written], COLUMNS, kernel_s, layout)
