@@ -80,3 +80,18 @@ def test_interference_tone(chain):
     toned = chain._replace(tone_v=0.05, tone_hz=60.0)
     shift = adc_counts(0.0, 0.0, 1 / 240, toned) - adc_counts(0.0, 0.0, 0.0, toned)
     assert shift == pytest.approx(0.05 / chain.amplifier_limit_v * chain.adc_levels / 2, abs=1.0)
+
+
+def test_encoder_component_rounds_to_its_step_and_counts_whole_steps():
+    """A 15-bit encoder reads the nearest multiple of 2π/2^15, a whole number of counts."""
+    import math
+
+    from adaptleg.simulation.encoder import Encoder
+
+    encoder = Encoder(15)
+    step = 2 * math.pi / 2**15
+    assert encoder.step_rad == step
+    for q in (0.3, -1.2345, 3.4 * step, 3.6 * step):
+        reading = encoder.read(q)
+        assert abs(reading - q) <= step / 2 + 1e-15
+        assert encoder.counts(reading) == pytest.approx(round(q / step), abs=1e-9)

@@ -13,7 +13,6 @@ the force rigs read the load cell through ``LoadCellADC`` and the software ``Low
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -29,6 +28,7 @@ from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.control.sagittal_law import thesis_parameters
 from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
 from adaptleg.models.sagittal_dynamics import hip_position_entries
+from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
 from adaptleg.simulation.force_rig import load_force
 from adaptleg.simulation.force_trajectory import desired_force
@@ -47,7 +47,6 @@ from adaptleg.simulation.sagittal_loop import COLUMNS as SAGITTAL_COLUMNS
 from adaptleg.simulation.sagittal_loop import JOINTS
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.scheduler import Scheduler, Task
-from adaptleg.simulation.sensors import encoder_reading
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -181,16 +180,17 @@ def simulate_hybrid_composed(
                   for s in (ankle_estimate0, knee_estimate0)]  # fmt: skip
     low_pass = LowPassFilter(ctl.force_filter, fast)
     load_cell = LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1, seed)
-    count = 2.0 * math.pi / 2.0**ctl.encoder_bits  # an encoder step [rad]
+    encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders
+    count = encoder.step_rad
     wn, zeta = ctl.knee.reference.omega_n_rad_per_s[0], ctl.knee.reference.zeta[0]
     s: dict = {"held": (knee0.reference_position, knee0.reference_velocity, 0.0), "held_r": 0.0,
                "set_point": 0.0, "knee": knee.state}  # fmt: skip
 
     def sense(t: float) -> None:  # 1 kHz: encoders, AIVSDE (in counts), the desired knee angle
         x = plant.state
-        s["q1"], s["q2"], s["roll"] = (encoder_reading(x[i], ctl.encoder_bits) for i in (0, 1, 4))
-        s["dq1"] = estimators[0].step(s["q1"] / count) * count
-        s["dq2"] = estimators[1].step(s["q2"] / count) * count
+        s["q1"], s["q2"], s["roll"] = (encoder.read(x[i]) for i in (0, 1, 4))
+        s["dq1"] = estimators[0].step(encoder.counts(s["q1"])) * count
+        s["dq2"] = estimators[1].step(encoder.counts(s["q2"])) * count
         s["desired"] = desired_at(trajectory, 0, t)
 
     def knee_loop(t: float) -> None:  # the knee's rate: (5.22)-(5.28)
