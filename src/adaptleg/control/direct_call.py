@@ -6,8 +6,8 @@ works out the numba type of every argument, and for NamedTuple gains and states 
 the call: ≈ 6.7 µs of a knee-controller step, where the compiled code itself takes ≈ 0.1 µs.
 
 ``direct_step(step, *example_args)`` resolves the compiled code once, for the argument types of
-the example, and returns a callable that goes straight to it. Arrays and numbers of the wrong
-kind still raise ``TypeError`` (numba's unboxing checks them); a NamedTuple of another class
+the example, and returns a callable that goes straight to it. A number of the wrong kind still
+raises numba's ``TypeError``; arrays are checked here (see below); a NamedTuple of another class
 would be read field by field as if it were the expected one, so those arguments are checked by
 class on every call (a few tens of nanoseconds each).
 
@@ -58,8 +58,9 @@ def direct_step(step: CPUDispatcher, *example_args: Any) -> Callable[..., Any]:
 
     Returns:
         ``call(*args)``: the same results as ``step(*args)``. It raises ``InvalidInputError`` when
-        a NamedTuple argument is not of the example's class, and numba's ``TypeError`` when an
-        array or number is of the wrong kind.
+        a NamedTuple argument is not of the example's class or an array argument differs from
+        the example's in dtype, shape or layout, and numba's ``TypeError`` for a number of the
+        wrong kind.
     """
     if not isinstance(step, CPUDispatcher):
         raise InvalidInputError(f"direct_step: {step!r} is not a compiled step function")

@@ -23,12 +23,11 @@ import numpy as np
 
 from adaptleg.control import gain_checks
 from adaptleg.control.direct_call import direct_step
+from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import InvalidInputError
 
-
-def snapshot(state):
-    """``state`` with fresh copies of its arrays (a NamedTuple of arrays and numbers)."""
-    return type(state)(*(v.copy() if isinstance(v, np.ndarray) else v for v in state))
+# A snapshot is what the spare buffer of a double-buffered loop is: the state with fresh arrays.
+snapshot = spare_state
 
 
 def _has_arrays(state) -> bool:

@@ -63,7 +63,6 @@ from adaptleg.simulation.run import Run
 from adaptleg.simulation.timing import make_timing
 from adaptleg.simulation.trajectory import trajectory_from_config
 
-THETA_NAMES = ["theta_1", "theta_2", "theta_3"]
 COMMON = {
     **PLANT_VARIATION_DEFAULTS,
     "controller": "adaptive",  # or a name of control.knee_variants.KNEE_CONTROLLERS

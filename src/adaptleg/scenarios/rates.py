@@ -1,4 +1,5 @@
-"""The run keys the joint-space scenarios share: rates (their ``Timing``) and the engine.
+"""Run keys the scenarios share: the joint-space scenarios' rates (their ``Timing``), and the
+engine every scenario takes.
 
 ``engine`` chooses how the closed loop runs: ``"compiled"``, the fused numba loop (the default,
 ≈ 100× faster), or ``"composed"``, the same loop built from the Python components (plant,

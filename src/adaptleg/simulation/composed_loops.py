@@ -1,14 +1,16 @@
-"""The closed loops of chapters 3, 4 and 5.3 composed of components: a plant, controllers,
-sensors, a scheduler and a declared log — the same runs as the fused compiled loops, written the
-way a user composes a loop of their own.
+"""Every scenario's closed loop composed of components: a plant, controllers, sensors, a
+scheduler and a declared log — the same runs as the fused compiled loops, written the way a user
+composes a loop of their own.
 
-``simulate_knee_composed``, ``simulate_sagittal_composed`` and ``simulate_force_rig_composed``
-take the arguments of ``knee_loop.simulate_knee``, ``sagittal_loop.simulate_sagittal`` and
-``force_loop.simulate_force_rig`` and return a ``Run`` with the same columns;
-``engine = "composed"`` in a scenario's configuration runs them. The equivalence test
-(tests/simulation/test_composed_loops.py) requires their signals to equal the fused loops' to
-the bit, so neither can drift from the other. Joint sensors are perfect, as in the fused loops;
-the force rigs read the load cell through ``LoadCellADC`` and the software ``LowPassFilter``.
+``simulate_knee_composed``, ``simulate_sagittal_composed``, ``simulate_force_rig_composed`` and
+``simulate_hybrid_composed`` take the arguments of the fused loops' ``simulate_knee``,
+``simulate_sagittal``, ``simulate_force_rig`` and ``simulate_hybrid`` and return a ``Run`` with
+the same columns; ``engine = "composed"`` in a scenario's configuration runs them. The
+equivalence test (tests/simulation/test_composed_loops.py) requires their signals to equal the
+fused loops' to the bit, so neither can drift from the other. Joint sensors are perfect in
+chapters 3 and 5.3, as in the fused loops; the force rigs read the load cell through
+``LoadCellADC`` and the software ``LowPassFilter``; the hardware loops of 5.4 add the
+``Encoder`` and the AIVSDE.
 """
 
 from __future__ import annotations

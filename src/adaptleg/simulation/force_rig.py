@@ -24,9 +24,6 @@ from adaptleg.simulation.actuator_parameters import MotorDrive, Transmission
 from adaptleg.simulation.linear_actuator import compliance_force, nut_acceleration
 from adaptleg.simulation.rk4 import register_plant
 
-STATE_NAMES = ("nut_position_m", "nut_velocity_m_per_s", "q_knee_rad", "dq_knee_rad_per_s",
-               "current_a")  # fmt: skip
-
 
 class ForceRig(NamedTuple):
     """A setup: the actuator, and what its rod end is attached to.

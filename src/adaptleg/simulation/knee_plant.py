@@ -13,9 +13,6 @@ from adaptleg.models.knee_model import fixed_knee_angular_acceleration
 from adaptleg.models.parameters import ActuatorGeometry, KneeModelParameters
 from adaptleg.simulation.rk4 import register_plant
 
-STATE_NAMES = ("q_knee_rad", "dq_knee_rad_per_s")
-ACTUATION_NAMES = ("force_knee_n",)
-
 
 class FixedShinKnee(NamedTuple):
     """The thigh (5.3's knee model) and the knee actuator's geometry, gravity [m/s²]."""

@@ -17,9 +17,6 @@ from adaptleg.models.sagittal_dynamics import forward_dynamics_scalars
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.rk4 import register_plant
 
-STATE_NAMES = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s")
-ACTUATION_NAMES = ("force_ankle_n", "force_knee_n")
-
 
 class SagittalLegPlant(NamedTuple):
     """The true leg (payload included) and its pushes (rows of start, duration, F_x, F_y)."""
