@@ -67,33 +67,40 @@ def _base_gains():
     return make_sagittal_adaptive_params(p, adaptation_gain=np.full(6, 0.3), parameter_map=mapping)
 
 
+SAGITTAL_GAINS = make_sagittal_adaptive_params(LEG.parameters)
+KNEE_GAINS = make_knee_adaptive_params(LEG.parameters.knee_actuator)
+
+# name: (gains, the object made with them, inputs of step k)
 CASES = {
-    "sagittal": (lambda: SagittalAdaptiveController(
-        make_sagittal_adaptive_params(LEG.parameters), q0=[0.05, -0.3],
-        theta0=0.5 * LEG.theta_star(), period_s=1e-3), _sagittal_inputs),
-    "sagittal-base": (lambda: SagittalAdaptiveController(
-        _base_gains(), q0=[0.05, -0.3], theta0=0.5 * LEG.theta_star()[list(BASE_ENTRIES)],
-        period_s=1e-3), _sagittal_inputs),
-    "knee": (lambda: KneeAdaptiveController(
-        make_knee_adaptive_params(LEG.parameters.knee_actuator), q0=-0.3,
-        theta0=(0.9, -45.0, 1.9), period_s=1e-2), _knee_inputs),
-    "pi": (lambda: ForcePIController(make_force_pi_params(0.6, 0.5, kp_slope=1e-3, kp_max=1.0),
-                                     period_s=1e-3), _force_inputs),
-    "mrac": (lambda: ForceMRACController(make_mrac_params(-5.0, 5.0, 1e-4, 1e-4),
-                                         period_s=1e-3, x0=2200.0), _force_inputs),
-    "adppi": (lambda: ForceADPPIController(make_adppi_params(0.6, 0.5, a=-0.01, b=100.0),
-                                           period_s=1e-3, x0=2200.0), _force_inputs),
-    "ankle": (lambda: AnklePIDController(make_ankle_pid_params(20.0, 5.0, 0.5), period_s=1e-3),
-              _ankle_inputs),
-    "aivsde": (lambda: AIVSDEEstimator(make_aivsde_params(), r0=2200.0, period_s=1e-3),
+    "sagittal": (SAGITTAL_GAINS, lambda g: SagittalAdaptiveController(
+        g, q0=[0.05, -0.3], theta0=0.5 * LEG.theta_star(), period_s=1e-3), _sagittal_inputs),
+    "sagittal-base": (_base_gains(), lambda g: SagittalAdaptiveController(
+        g, q0=[0.05, -0.3], theta0=0.5 * LEG.theta_star()[list(BASE_ENTRIES)], period_s=1e-3),
+        _sagittal_inputs),
+    "knee": (KNEE_GAINS, lambda g: KneeAdaptiveController(
+        g, q0=-0.3, theta0=(0.9, -45.0, 1.9), period_s=1e-2), _knee_inputs),
+    "pi": (make_force_pi_params(0.6, 0.5, kp_slope=1e-3, kp_max=1.0),
+           lambda g: ForcePIController(g, period_s=1e-3), _force_inputs),
+    "mrac": (make_mrac_params(-5.0, 5.0, 1e-4, 1e-4),
+             lambda g: ForceMRACController(g, period_s=1e-3, x0=2200.0), _force_inputs),
+    "adppi": (make_adppi_params(0.6, 0.5, a=-0.01, b=100.0),
+              lambda g: ForceADPPIController(g, period_s=1e-3, x0=2200.0), _force_inputs),
+    "ankle": (make_ankle_pid_params(20.0, 5.0, 0.5),
+              lambda g: AnklePIDController(g, period_s=1e-3), _ankle_inputs),
+    "aivsde": (make_aivsde_params(), lambda g: AIVSDEEstimator(g, r0=2200.0, period_s=1e-3),
                lambda k: (_force_inputs(k)[0],)),
-    "low-pass": (lambda: LowPassFilter(make_low_pass_params(50.0), period_s=1e-3),
+    "low-pass": (make_low_pass_params(50.0), lambda g: LowPassFilter(g, period_s=1e-3),
                  lambda k: (_force_inputs(k)[0],)),
 }  # fmt: skip
 
 
+def _make(case):
+    gains, make, _ = CASES[case]
+    return make(gains)
+
+
 def _inputs(case, k):
-    inputs = CASES[case][1](k)
+    inputs = CASES[case][2](k)
     return _with_fault(inputs) if k in FAULTS else inputs
 
 
@@ -103,20 +110,23 @@ def _step(algorithm, inputs):
 
 
 def _from_the_object(case):
-    algorithm = CASES[case][0]()
+    algorithm = _make(case)
     return algorithm, [(_step(algorithm, _inputs(case, k)), algorithm.state) for k in range(STEPS)]
 
 
 def _recomputed(algorithm, case):
-    """The same steps through the pure step (numba's dispatcher) on buffers of its own."""
+    """The same steps through the pure step (numba's dispatcher) on buffers of its own, with
+    the gains as given (prepared for the period as the object does), not the object's copy."""
     state = snapshot(algorithm._initial)
     spare = snapshot(state)
+    buffered = any(isinstance(v, np.ndarray) for v in state)
+    gains = algorithm._prepared(CASES[case][0])
     rows = []
     for k in range(STEPS):
-        tail = (spare,) if algorithm._buffered else ()
-        args = (algorithm.gains, state, *_inputs(case, k), algorithm.period_s, *tail)
+        tail = (spare,) if buffered else ()
+        args = (gains, state, *_inputs(case, k), algorithm.period_s, *tail)
         output, new = type(algorithm).STEP(*args)
-        if algorithm._buffered:
+        if buffered:
             spare = state
         state = new
         rows.append((np.copy(output) if isinstance(output, np.ndarray) else output, snapshot(new)))
@@ -147,7 +157,7 @@ def test_kept_outputs_and_states_equal_a_fresh_recomputation(case):
 
 def test_four_sagittal_forces_kept_in_a_list_are_four_results():
     """The defect of the bare step: keeping forces gave [f3, f4, f3, f4]; the object's are four."""
-    algorithm = CASES["sagittal"][0]()
+    algorithm = _make("sagittal")
     forces = [algorithm.step(*_sagittal_inputs(k)) for k in range(4)]
     assert len({tuple(f) for f in forces}) == 4
 
@@ -155,7 +165,7 @@ def test_four_sagittal_forces_kept_in_a_list_are_four_results():
 @pytest.mark.parametrize("case", ["sagittal", "knee", "adppi"])
 def test_reset_starts_again(case):
     """After reset() the same inputs give the same outputs as the first time."""
-    algorithm = CASES[case][0]()
+    algorithm = _make(case)
     first = [np.copy(_step(algorithm, _inputs(case, k))) for k in range(50)]
     algorithm.reset()
     again = [np.copy(_step(algorithm, _inputs(case, k))) for k in range(50)]
@@ -176,13 +186,13 @@ def test_gains_and_snapshots_are_the_objects_own():
 
 def test_inputs_in_other_forms_are_converted():
     """Lists and integers are accepted and give the float arrays' results."""
-    a, b = CASES["sagittal"][0](), CASES["sagittal"][0]()
+    a, b = _make("sagittal"), _make("sagittal")
     q, dq, qd, dqd, ddqd = _sagittal_inputs(3)
     np.testing.assert_array_equal(
         a.step(q.tolist(), dq.tolist(), qd, dqd, [0, 0]), b.step(q, dq, qd, dqd, np.zeros(2))
     )
-    pi = CASES["pi"][0]()
-    assert pi.step(2210, 2200) == CASES["pi"][0]().step(2210.0, 2200.0)
+    pi = _make("pi")
+    assert pi.step(2210, 2200) == _make("pi").step(2210.0, 2200.0)
 
 
 @pytest.mark.parametrize(
@@ -198,7 +208,7 @@ def test_inputs_in_other_forms_are_converted():
 )  # fmt: skip
 def test_wrong_inputs_are_one_line_errors(inputs, message):
     """A wrong shape or a non-number names the input and what it must be; the state is kept."""
-    algorithm = CASES["sagittal"][0]()
+    algorithm = _make("sagittal")
     before = algorithm.state
     with pytest.raises(InvalidInputError, match=message) as info:
         algorithm.step(*inputs)
@@ -209,9 +219,9 @@ def test_wrong_inputs_are_one_line_errors(inputs, message):
 def test_wrong_scalar_input_is_one_line_error():
     """A scalar input given an array or text is refused with its name."""
     with pytest.raises(InvalidInputError, match="ForcePIController.step: measured"):
-        CASES["pi"][0]().step(np.zeros(2), 2200.0)
+        _make("pi").step(np.zeros(2), 2200.0)
     with pytest.raises(InvalidInputError, match="AIVSDEEstimator.step: r = 'x'"):
-        CASES["aivsde"][0]().step("x")
+        _make("aivsde").step("x")
 
 
 def test_wrong_construction_is_one_line_errors():
@@ -248,3 +258,50 @@ def test_unbounded_bounds_are_allowed():
     gains = make_force_pi_params(0.6, 0.5, output_limits=None)
     assert math.isinf(gains.kp_max) and math.isinf(gains.output_max)
     assert math.isfinite(ForcePIController(gains, period_s=1e-3).step(2210.0, 2200.0))
+
+
+def test_arrays_of_another_kind_give_the_float_arrays_results():
+    """An int64 array (numba's entry would read its bits as floats), a strided view and a
+    float32 array are converted: the same forces as contiguous float64 inputs."""
+    q, dq, qd, dqd, ddqd = _sagittal_inputs(3)
+    expected = _make("sagittal").step(q, dq, qd, dqd, ddqd)
+    strided = np.repeat(qd, 2)[::2]
+    for others in [(np.array([0, 0]),), (np.zeros(4)[::2],)]:
+        a, b = _make("sagittal"), _make("sagittal")
+        np.testing.assert_array_equal(
+            a.step(q, dq, strided, dqd, *others), b.step(q, dq, qd, dqd, np.zeros(2))
+        )
+    np.testing.assert_allclose(
+        _make("sagittal").step(q.astype(np.float32), dq, qd, dqd, ddqd), expected, rtol=1e-6
+    )
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_flat_vectors_hold_gains_and_state_exactly(case):
+    """Flattening and rebuilding every law's gains and initial state gives them back."""
+    from adaptleg.control.flat_state import FlatLayout, flatten, unflatten
+
+    algorithm = _make(case)
+    for value in (algorithm._prepared(CASES[case][0]), algorithm._initial):
+        layout = FlatLayout.of(value)
+        _assert_same_tree(unflatten(flatten(value, layout), layout), value)
+
+
+def _assert_same_tree(a, b):
+    """Equal classes, field kinds and values, recursing into nested NamedTuples."""
+    assert type(a) is type(b)
+    if isinstance(a, tuple):
+        for x, y in zip(a, b, strict=True):
+            _assert_same_tree(x, y)
+    elif isinstance(a, np.ndarray):
+        assert a.shape == b.shape
+        np.testing.assert_array_equal(a, b)
+    else:
+        assert a == b
+
+
+def test_gains_that_cannot_be_held_are_one_line_errors():
+    """A field of a kind the flat vectors cannot hold (text here) names the field."""
+    gains = make_force_pi_params(0.6, 0.5)._replace(kp_slope="steep")
+    with pytest.raises(InvalidInputError, match=r"gains.kp_slope is a str"):
+        ForcePIController(gains, period_s=1e-3)

@@ -62,7 +62,7 @@ class SagittalAdaptiveController(SteppedAlgorithm):
 
     def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
         """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
-        return self._advance((q, dq, qd, dqd, ddqd)).copy()
+        return self._advance((q, dq, qd, dqd, ddqd))
 
 
 class KneeAdaptiveController(SteppedAlgorithm):
@@ -153,4 +153,4 @@ class AnklePIDController(SteppedAlgorithm):
 
     def step(self, q, qd) -> np.ndarray:
         """One sample: measured and desired (pitch, roll) [rad] → motor currents [A] (2,)."""
-        return self._advance((q, qd)).copy()
+        return self._advance((q, qd))

@@ -4,9 +4,10 @@ The compiled steps (``*_step``) are pure and double-buffered, which is what the 
 loops want and not what a caller holding results wants: an array a step returns is a buffer the
 step after next overwrites (docs/design.md, section 4). A ``SteppedAlgorithm`` owns everything a
 step needs — a private copy of the gains, the state, the spare state, the period — and its
-subclasses' ``step`` methods return values the caller owns. Underneath, the compiled step is
-called through ``direct_step`` (resolved once per kind of arguments), so a step from Python costs
-about a microsecond, not numba's dispatch.
+subclasses' ``step`` methods return values the caller owns. It holds gains and state as flat
+float64 vectors (``adaptleg.control.flat_state``) and calls the compiled step through a wrapper
+that rebuilds them as views inside compiled code (``adaptleg.control.flat_step``), so a step
+from Python costs about what converting the measurements costs, not numba's dispatch.
 
 Inputs given in another form than the compiled one (a list, an int, an int array) are converted
 on a second try; what cannot be converted, or has the wrong shape, is one ``InvalidInputError``
@@ -22,7 +23,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from adaptleg.control import gain_checks
-from adaptleg.control.direct_call import direct_step
+from adaptleg.control.flat_state import FlatLayout, flatten, unflatten
+from adaptleg.control.flat_step import flat_step
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import InvalidInputError
 
@@ -73,15 +75,30 @@ class SteppedAlgorithm:
         _check_finite_gains(gains, "gains")
         self._period_s = gain_checks.positive("period_s", period_s)
         # The object's own copy (a caller's later edit can't reach it), prepared for the period.
-        self._gains = self._prepared(copy.deepcopy(gains))
+        prepared = self._prepared(copy.deepcopy(gains))
         initial_state = make_state()
         self._initial = snapshot(initial_state)
-        self._buffered = _has_arrays(initial_state)
-        self._state = snapshot(initial_state)
-        self._spare = snapshot(initial_state) if self._buffered else None
         self._shapes = tuple(np.shape(v) if isinstance(v, np.ndarray) else None
                              for v in example_inputs)  # fmt: skip
-        self._call: Callable[..., Any] = direct_step(self.STEP, *self._arguments(example_inputs))
+        try:
+            gains_layout = FlatLayout.of(prepared, "gains")
+            self._layout = FlatLayout.of(initial_state, "state")
+        except TypeError as error:
+            raise InvalidInputError(f"{type(self).__name__}: {error}") from None
+        buffered = _has_arrays(initial_state)
+        array_output = isinstance(self._probe(prepared, example_inputs, buffered), np.ndarray)
+        self._gains_vector = flatten(prepared, gains_layout)
+        self._gains = unflatten(self._gains_vector, gains_layout)
+        self.reset()
+        self._call = flat_step(self.STEP, gains_layout, self._layout, example_inputs, buffered,
+                               array_output)  # fmt: skip
+
+    def _probe(self, gains, example_inputs: tuple, buffered: bool):
+        """The output of one step on copies of the initial state (to know its kind)."""
+        state = snapshot(self._initial)
+        tail = (self._period_s, snapshot(state)) if buffered else (self._period_s,)
+        output, _ = self.STEP(gains, state, *example_inputs, *tail)
+        return output
 
     def _prepared(self, gains):
         """The gains as the step runs them (a subclass may precompute for ``period_s``)."""
@@ -100,31 +117,27 @@ class SteppedAlgorithm:
     @property
     def state(self):
         """A snapshot of the state after the last step (arrays are copies)."""
-        return snapshot(self._state)
+        return unflatten(self._state_vector, self._layout)
 
     @property
     def fault_count(self) -> int:
         """Consecutive steps with non-finite input (0 after a good one)."""
-        return self._state.fault_count
+        return int(self._state_vector[self._layout.leaf("fault_count").offset])
 
     def reset(self) -> None:
         """Back to the initial state."""
-        self._state = snapshot(self._initial)
-        self._spare = snapshot(self._initial) if self._buffered else None
-
-    def _arguments(self, inputs: tuple) -> tuple:
-        tail = (self._period_s, self._spare) if self._buffered else (self._period_s,)
-        return (self._gains, self._state, *inputs, *tail)
+        self._state_vector = flatten(self._initial, self._layout)
+        self._spare_vector = self._state_vector.copy()
 
     def _advance(self, inputs: tuple):
-        """One compiled step on ``inputs``: its output (a buffer for array outputs)."""
+        """One compiled step on ``inputs``: its output (a new array for array outputs)."""
+        state, spare = self._state_vector, self._spare_vector
         try:
-            output, new = self._call(*self._arguments(inputs))
-        except (InvalidInputError, TypeError):
-            output, new = self._call(*self._arguments(self._converted(inputs)))
-        if self._buffered:
-            self._spare = self._state
-        self._state = new
+            output = self._call(self._gains_vector, state, spare, *inputs, self._period_s)
+        except (AttributeError, TypeError, ValueError):
+            converted = self._converted(inputs)
+            output = self._call(self._gains_vector, state, spare, *converted, self._period_s)
+        self._state_vector, self._spare_vector = spare, state
         return output
 
     def _converted(self, inputs: tuple) -> tuple:
@@ -153,4 +166,3 @@ class SteppedAlgorithm:
         if array.shape != shape:
             raise InvalidInputError(f"{where}: expected shape {shape}, got {array.shape}")
         return np.ascontiguousarray(array)
-
