@@ -10,7 +10,8 @@ The workflow, in the names this package hands out:
   plant (``FixedShinKnee``, ``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``),
   ``Scheduler`` and its ``Task`` (each at its own period), ``Logger`` of declared ``Column``;
 * the thesis's simulations and experiments: ``scenarios()`` lists them, ``run(name, ...)``
-  runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``).
+  runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``);
+  ``hybrid_setup(name, ...)`` gives the start of a 5.4 experiment to compose a loop from.
 
 Importing is light: the controllers, scenarios and runs are imported when first used.
 """
@@ -36,6 +37,7 @@ if TYPE_CHECKING:  # what type checkers and editors see of the names imported on
         SagittalAdaptiveController,
     )
     from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+    from adaptleg.scenarios.hybrid_setup import HybridSetup
     from adaptleg.simulation.force_rig import ForceRig
     from adaptleg.simulation.hybrid_plant import HybridPlant
     from adaptleg.simulation.knee_plant import FixedShinKnee
@@ -58,6 +60,7 @@ _LAZY = {
     "AIVSDEEstimator": "adaptleg.estimation.estimators",
     "LowPassFilter": "adaptleg.estimation.estimators",
     "Run": "adaptleg.simulation.run",
+    "HybridSetup": "adaptleg.scenarios.hybrid_setup",
     "Plant": "adaptleg.simulation.plant",
     "FixedShinKnee": "adaptleg.simulation.knee_plant",
     "SagittalLegPlant": "adaptleg.simulation.sagittal_plant",
@@ -104,6 +107,34 @@ def run(scenario: str, settings: dict[str, Any] | None = None, /, **keys: Any) -
     return get_scenario(scenario).run({**(settings or {}), **keys})
 
 
+def hybrid_setup(
+    scenario: str = "knee-regulation", settings: dict[str, Any] | None = None, /, **keys: Any
+) -> HybridSetup:
+    """Fig. 5.9's leg as a 5.4 scenario starts it: the ``HybridPlant`` and its start in static
+    equilibrium, every loop's gains, the controllers' initial states, the desired knee angle —
+    what a loop of your own composes (README, "Composing a closed loop").
+
+    Args:
+        scenario: ``knee-regulation``, ``knee-regulation-push`` or ``squat``.
+        settings, keys: Overrides of its configuration, as for ``run``.
+
+    Raises:
+        ConfigurationError: Another scenario, an unknown key or a value it refuses (one line).
+    """
+    from adaptleg.config import resolve_config
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.hybrid_experiments import HYBRID_SCENARIOS
+    from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+
+    if scenario not in HYBRID_SCENARIOS:
+        raise ConfigurationError(
+            f"hybrid_setup: {scenario!r} is not a scenario of Fig. 5.9's leg "
+            f"(allowed: {', '.join(HYBRID_SCENARIOS)})"
+        )
+    defaults = get_scenario(scenario).defaults
+    return hybrid_setup_from_config(resolve_config(defaults, {**(settings or {}), **keys}))
+
+
 __all__ = [
     "AIVSDEEstimator",
     "ActuatorGeometry",
@@ -114,6 +145,7 @@ __all__ = [
     "FixedShinKnee",
     "ForceRig",
     "HybridPlant",
+    "HybridSetup",
     "Logger",
     "Plant",
     "SagittalLegPlant",
@@ -131,6 +163,7 @@ __all__ = [
     "SagittalAdaptiveController",
     "SagittalLeg",
     "SagittalParameters",
+    "hybrid_setup",
     "load_leg_description",
     "moment_arm",
     "run",

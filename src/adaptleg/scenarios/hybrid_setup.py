@@ -1,0 +1,227 @@
+"""Fig. 5.9's leg ready to run: the hybrid plant, every loop's gains, the start in equilibrium.
+
+``hybrid_setup_from_config(config)`` turns a resolved configuration of the 5.4 scenarios
+(``knee-regulation``, ``knee-regulation-push``, ``squat``) into a ``HybridSetup``: what the
+fused and the composed loops run, and what a user composing a loop of their own starts from
+(``adaptleg.hybrid_setup``). The choices behind the values are in ``hybrid_experiments``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from adaptleg.control.ankle_pid import AnklePIDState, ankle_pid_initial_state, make_ankle_pid_params
+from adaptleg.control.force_pi import ForcePIState, force_pi_initial_state, make_force_pi_params
+from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
+from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
+from adaptleg.control.knee_variants import knee_controller_setup
+from adaptleg.control.reference_model import gains_for_period
+from adaptleg.errors import ConfigurationError
+from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
+from adaptleg.estimation.filters import filter_initial_state, make_low_pass_params
+from adaptleg.models.actuator_geometry import actuator_length, moment_arm
+from adaptleg.models.ankle_3d import ankle_actuator_lengths
+from adaptleg.models.parameter_file import load_leg_description
+from adaptleg.models.payload import KG_PER_LB
+from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
+from adaptleg.models.sagittal_leg import SagittalLeg
+from adaptleg.models.squat_kinematics import fit_squat_line
+from adaptleg.scenarios.plant_variation import plant_description
+from adaptleg.simulation.actuator_parameters import (
+    ActuatorDescription,
+    load_actuator_description,
+    reflected_mass,
+    screw_force_per_amp,
+)
+from adaptleg.simulation.hybrid_loop import HybridControllers
+from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
+from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.pushes import push_table
+from adaptleg.simulation.sensors import counts_from_force
+from adaptleg.simulation.timing import Timing, make_timing
+from adaptleg.simulation.trajectory import SineTrajectory, desired_at, trajectory_from_config
+
+
+class HybridSetup(NamedTuple):
+    """Everything a run of Fig. 5.9's loops starts from (SI units; forces of the PI in counts)."""
+
+    plant: HybridPlant
+    x0: np.ndarray  # (12,): q1, q2, q̇1, q̇2, roll, roll rate, nut offsets and rates
+    controllers: HybridControllers  # the knee's gains prepared for its period
+    theta0: np.ndarray  # (θ1, θ2, θ3)(0) of the knee law
+    force_state: ForcePIState  # its integral holds the knee current of the equilibrium
+    ankle_state: AnklePIDState  # its pitch integral holds the ankle currents
+    states: tuple  # the initial states in the loops' order (knee, PI, ankle, 2 AIVSDE, filter)
+    knee_force_n: float  # the knee actuator's force holding the leg at q(0)
+    trajectory: SineTrajectory  # the knee's desired angle
+    timing: Timing
+    knee_steps: int  # plant steps per knee-controller period
+    actuator: ActuatorDescription
+    leg: SagittalLeg
+
+    @property
+    def knee_period_s(self) -> float:
+        """The knee controller's period [s]."""
+        return self.timing.plant_dt_s * self.knee_steps
+
+    def desired(self, t: float) -> tuple[float, float, float]:
+        """The knee's q_d, q̇_d, q̈_d at t [rad, rad/s, rad/s²]."""
+        return desired_at(self.trajectory, 0, t)
+
+    def knee_load_n(self, x: np.ndarray) -> float:
+        """The knee load cell's force in state x [N]."""
+        return float(actuator_forces_and_torques(x, self.plant)[0])
+
+    def knee_load_counts(self, x: np.ndarray) -> float:
+        """The knee load cell's reading in state x without noise or rounding [counts]."""
+        return self.counts(self.knee_load_n(x))
+
+    def counts(self, force_n: float) -> float:
+        """The load-cell calibration: the count a force reads [counts] (the PI's unit)."""
+        return float(counts_from_force(force_n, self.controllers.load_cell))
+
+    def drive_currents(self, knee_command_a: float, ankle_mixed_a) -> tuple[float, float, float]:
+        """The plant's actuation from the knee PI's command and the ankle PID's mixed (5.37)
+        currents: each drive's sign and peak limit applied (knee, ankle 1, ankle 2) [A]."""
+        knee_motor, ankle_motor = self.plant.knee_motor, self.plant.ankle_motor
+        return (drive_current(knee_command_a, knee_motor)[0],
+                drive_current(ankle_mixed_a[1], ankle_motor)[0],  # the thesis's actuator 1:
+                drive_current(ankle_mixed_a[0], ankle_motor)[0])  # the −offset one  # fmt: skip
+
+
+def hybrid_setup_from_config(config: dict) -> HybridSetup:
+    """The setup of a resolved 5.4 configuration; ``ConfigurationError`` for a payload outside
+    0–80 lb or a knee rate whose period is not a whole number of force-loop periods."""
+    if not 0.0 <= config["payload_lb"] <= 80.0:
+        raise ConfigurationError(f"payload_lb = {config['payload_lb']}: allowed 0 to 80 lb")
+    drawn = load_leg_description(config["leg_file"] or None)
+    leg = SagittalLeg(plant_description(config, drawn), config["payload_lb"] * KG_PER_LB)
+    q0 = np.array([0.0, math.radians(config["initial.q2_deg"])])
+    actuator, plant = _plant(config, leg, q0)
+    knee_force, ankle_force, x0 = _equilibrium(plant, q0)
+    timing = make_timing(config["duration_s"], config["plant_rate_hz"],
+                         config["force_rate_hz"], config["force_rate_hz"])  # fmt: skip
+    knee_steps = timing.controller_steps * _force_periods_per_knee_period(config)
+    controllers, theta0 = _controllers(config, leg, actuator)
+    knee_gains = gains_for_period(controllers.knee, timing.plant_dt_s * knee_steps)
+    controllers = controllers._replace(knee=knee_gains)
+    pi_state = force_pi_initial_state()._replace(
+        integral=knee_force / plant.force_per_amp / plant.knee_motor.command_sign
+        / controllers.force.ki
+    )  # fmt: skip
+    ankle_state = _ankle_holding_state(controllers.ankle, ankle_force / plant.force_per_amp)
+    step = 2 * math.pi / 2**actuator.encoder_bits
+    states = (
+        knee_initial_state(q0[1], theta0),
+        pi_state,
+        ankle_state,
+        aivsde_initial_state(q0[0] / step, config["aivsde.k_r0"]),
+        aivsde_initial_state(q0[1] / step, config["aivsde.k_r0"]),
+        filter_initial_state(),
+    )
+    return HybridSetup(plant, x0, controllers, np.asarray(theta0, dtype=float), pi_state,
+                       ankle_state, states, float(knee_force), trajectory_from_config(config),
+                       timing, knee_steps, actuator, leg)  # fmt: skip
+
+
+def _force_periods_per_knee_period(config: dict) -> int:
+    ratio = config["force_rate_hz"] / config["knee_rate_hz"]
+    if config["knee_rate_hz"] <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise ConfigurationError(
+            f"knee_rate_hz = {config['knee_rate_hz']:g}: its period must be a whole number of "
+            f"force-loop periods (force_rate_hz = {config['force_rate_hz']:g})"
+        )
+    return round(ratio)
+
+
+def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridControllers, np.ndarray]:
+    """The gains of every loop and the sensor models, and the knee law's θ(0)."""
+    p = leg.parameters
+    gamma, theta0 = knee_controller_setup(
+        config["controller"], config["knee.adaptation_gain_per_deg"], config["initial.theta"],
+        p.thigh, p.gravity_m_per_s2,
+    )  # fmt: skip
+    gains = knee_gains_from_degree_units(
+        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"], gamma
+    )
+    slope = fit_squat_line(p.shin.length_m, p.thigh.length_m).slope
+    chain = actuator.load_cell
+    controllers = HybridControllers(
+        knee=make_knee_adaptive_params(
+            p.knee_actuator, stiffness=gains.stiffness, damping=gains.damping,
+            adaptation_gain=gains.adaptation_gain,
+            omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
+            lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
+        ),
+        force=make_force_pi_params(
+            config["force.kp"], config["force.ki"], kp_slope=config["force.kp_slope"],
+            kp_max=config["force.kp_max"], output_limits=None,  # the drive limits the current
+        ),
+        ankle=make_ankle_pid_params(
+            config["ankle.kp"], config["ankle.ki"], config["ankle.kd"],
+            config["ankle.derivative_time_constant_s"], current_limits=None,
+        ),
+        estimator=make_aivsde_params(
+            config["aivsde.k1"], config["aivsde.k2"], config["aivsde.kb"],
+            config["aivsde.alpha_r"], config["aivsde.mu"],
+        ),
+        load_cell=chain,
+        force_filter=make_low_pass_params(chain.filter_cutoff_hz),
+        encoder_bits=actuator.encoder_bits,
+        squat_slope=slope if config["squat"] else 0.0,
+    )  # fmt: skip
+    return controllers, theta0
+
+
+def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
+    actuator = load_actuator_description(config["actuator_file"] or None)
+    transmission = actuator.transmission
+    p = leg.parameters
+    # Toppling stiffness sideways: m·g·h = −∂G1/∂q1 at upright (the sagittal analogue).
+    h = 1e-6
+    k_g = float(
+        -(gravity_vector(np.array([h, 0.0]), p)[0] - gravity_vector(np.array([-h, 0.0]), p)[0])
+        / (2 * h)
+    )
+    offsets = leg.description.ankle_lateral
+    return actuator, HybridPlant(
+        leg=p,
+        ankle_offsets=offsets,
+        knee_motor=actuator.motor,  # command_sign −1: the PI of (4.2) with the stand's sign
+        ankle_motor=actuator.motor._replace(command_sign=1.0),  # (5.37) carries the sign
+        transmission=transmission,
+        force_per_amp=screw_force_per_amp(actuator.motor, transmission),
+        nut_mass_kg=reflected_mass(actuator.motor, transmission),
+        roll_inertia_kg_m2=float(mass_matrix(np.zeros(2), p)[0, 0]),
+        roll_gravity_n_m=k_g,
+        roll_damping_n_m_s=config["roll.damping_n_m_s"],
+        knee_rod_length_0_m=float(actuator_length(q0[1], p.knee_actuator)),
+        ankle_rod_length_0_m=ankle_actuator_lengths(q0[0], 0.0, p.ankle_actuator, offsets),
+        pushes=push_table(
+            config["pushes.magnitude_n"], config["pushes.duration_s"],
+            config["pushes.starts_s"], config["pushes.directions"],
+        ),
+    )  # fmt: skip
+
+
+def _equilibrium(plant: HybridPlant, q0: np.ndarray):
+    """Actuator forces holding the leg still at q0 (G = B·u) and the nut offsets that carry them."""
+    g = gravity_vector(q0, plant.leg)
+    knee_force = g[1] / moment_arm(q0[1], plant.leg.knee_actuator)
+    ankle_force = g[0] / (2.0 * moment_arm(q0[0], plant.leg.ankle_actuator))
+    k = plant.transmission.stiffness_n_per_m
+    x0 = np.zeros(12)
+    x0[0:2] = q0
+    x0[6], x0[8], x0[10] = knee_force / k, ankle_force / k, ankle_force / k
+    return knee_force, ankle_force, x0
+
+
+def _ankle_holding_state(params, ankle_current: float):
+    """Ankle PID state whose pitch integral holds both actuators at ``ankle_current``."""
+    state = ankle_pid_initial_state()
+    # (5.37): i = −(u_p ± u_r), so holding i needs u_p = −i, carried by k_I·∫e.
+    state.integral[0] = -ankle_current / params.ki[0]
+    return state
