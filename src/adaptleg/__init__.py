@@ -13,7 +13,7 @@ The workflow, in the names this package hands out:
   runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``);
   ``hybrid_setup(name, ...)`` gives the start of a 5.4 experiment to compose a loop from.
 
-Importing is light: the controllers, scenarios and runs are imported when first used.
+Importing is light: the leg, controllers, scenarios and runs are imported when first used.
 """
 
 from __future__ import annotations
@@ -22,10 +22,6 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 from adaptleg.errors import AdaptLegError, ConfigurationError, InvalidInputError, ParameterFileError
-from adaptleg.models.actuator_geometry import moment_arm_at as moment_arm
-from adaptleg.models.parameter_file import load_leg_description
-from adaptleg.models.parameters import ActuatorGeometry, LegDescription, SagittalParameters
-from adaptleg.models.sagittal_leg import SagittalLeg
 
 if TYPE_CHECKING:  # what type checkers and editors see of the names imported on first use
     from adaptleg.control.controllers import (
@@ -37,6 +33,10 @@ if TYPE_CHECKING:  # what type checkers and editors see of the names imported on
         SagittalAdaptiveController,
     )
     from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+    from adaptleg.models.actuator_geometry import moment_arm_at as moment_arm
+    from adaptleg.models.parameter_file import load_leg_description
+    from adaptleg.models.parameters import ActuatorGeometry, LegDescription, SagittalParameters
+    from adaptleg.models.sagittal_leg import SagittalLeg
     from adaptleg.scenarios.hybrid_setup import HybridSetup
     from adaptleg.simulation.force_rig import ForceRig
     from adaptleg.simulation.hybrid_plant import HybridPlant
@@ -49,8 +49,16 @@ if TYPE_CHECKING:  # what type checkers and editors see of the names imported on
 
 __version__ = "0.1.0"
 
-# Name → module, imported on first access (numba's compiled steps load when used, not here).
+# Name → module (or "module:name" when it is called otherwise there), imported on first access:
+# numba and the compiled steps load when used, so ``adaptleg --help`` and a Ctrl-C at start-up
+# are immediate.
 _LAZY = {
+    "SagittalLeg": "adaptleg.models.sagittal_leg",
+    "ActuatorGeometry": "adaptleg.models.parameters",
+    "LegDescription": "adaptleg.models.parameters",
+    "SagittalParameters": "adaptleg.models.parameters",
+    "load_leg_description": "adaptleg.models.parameter_file",
+    "moment_arm": "adaptleg.models.actuator_geometry:moment_arm_at",
     "SagittalAdaptiveController": "adaptleg.control.controllers",
     "KneeAdaptiveController": "adaptleg.control.controllers",
     "ForcePIController": "adaptleg.control.controllers",
@@ -79,7 +87,8 @@ def __dir__() -> list[str]:
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
+        module, _, attribute = _LAZY[name].partition(":")
+        return getattr(importlib.import_module(module), attribute or name)
     raise AttributeError(f"module 'adaptleg' has no attribute {name!r}")
 
 

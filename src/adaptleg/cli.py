@@ -1,4 +1,4 @@
-"""Command line: ``adaptleg model | list | show | run | compare force | bench``.
+"""Command line: adaptleg model | list | show | run | compare | sweep | bench | warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.
@@ -11,10 +11,12 @@ import math
 import sys
 from pathlib import Path
 
-from adaptleg import __version__
+from adaptleg import __version__, interrupts
 from adaptleg.errors import AdaptLegError
 
 EXIT_USER_ERROR = 2
+EXIT_DIVERGED = 3  # the command ran, and a run it made diverged (its results are kept)
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, what a shell reports for Ctrl-C
 FORCE_COMPARISON_DURATION_S = 10.0
 
 
@@ -61,11 +63,11 @@ def _command_list(args: argparse.Namespace) -> int:
 
 
 def _command_show(args: argparse.Namespace) -> int:
-    from adaptleg.config import config_toml, resolve_config
+    from adaptleg.config import config_toml
     from adaptleg.scenarios import get_scenario
 
     scenario = get_scenario(args.name)
-    print(config_toml(resolve_config(scenario.defaults, args.set or [])), end="")
+    print(config_toml(scenario.check(args.set or [])), end="")  # checked as `run` checks it
     return 0
 
 
@@ -91,7 +93,7 @@ def metrics_table(run) -> str:
 def _command_run(args: argparse.Namespace) -> int:
     from adaptleg.config import resolve_config
     from adaptleg.scenarios import get_scenario
-    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.run_directory import claimed_directory
 
     scenario = get_scenario(args.name)
     if args.batch is not None:
@@ -102,18 +104,32 @@ def _command_run(args: argparse.Namespace) -> int:
     if args.rate_hz is not None:
         overrides += ["ideal=false", f"controller_rate_hz={args.rate_hz!r}"]
     config = resolve_config(scenario.defaults, overrides)  # fails before anything runs
-    out = default_run_directory(scenario.name) if args.out is None else Path(args.out)
-    if out.exists():
-        raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    run = scenario.run_config(config)
-    print(metrics_table(run))
-    path = run.save(out, plots=not args.no_plots)
+    with claimed_directory(args.out, scenario.name) as out:  # claimed before the run
+        run = scenario.run_config(config)
+        print(metrics_table(run))
+        path = run.save(out, plots=not args.no_plots)
     print(f"run directory: {path}")
+    if run.metrics["run.diverged"].value:
+        at_s = run.metrics["run.diverged_at_s"].value
+        why = run.metrics["run.divergence"].value
+        print(f"adaptleg: error: the run diverged at t = {at_s:.4g} s ({why}); kept in {path}",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_DIVERGED
     return 0
 
 
+def diverged_exit(diverged: list, what: str, path: Path) -> int:
+    """0, or ``EXIT_DIVERGED`` with one line when any of the runs diverged."""
+    count = sum(bool(d) for d in diverged)
+    if not count:
+        return 0
+    print(f"adaptleg: error: {count} of {len(diverged)} {what} diverged (run.diverged in "
+          f"{path}); the others are complete", file=sys.stderr)  # fmt: skip
+    return EXIT_DIVERGED
+
+
 def _run_batch(args: argparse.Namespace, scenario) -> int:
-    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.run_directory import claimed_directory
     from adaptleg.studies.batch import (
         read_batch_file,
         run_batch,
@@ -126,13 +142,11 @@ def _run_batch(args: argparse.Namespace, scenario) -> int:
             "--batch: put every override in the batch file (no --set/--ideal/--rate-hz)"
         )
     variants = read_batch_file(args.batch)
-    out = default_run_directory(f"{scenario.name}-batch") if args.out is None else Path(args.out)
-    if out.exists():
-        raise AdaptLegError(f"{out}: exists already (choose another --out)")
-    table = summary_table(variants, run_batch(scenario.name, variants))
-    path = write_batch_summary(table, out)
+    with claimed_directory(args.out, f"{scenario.name}-batch") as out:
+        table = summary_table(variants, run_batch(scenario.name, variants))
+        path = write_batch_summary(table, out)
     print(f"{len(variants)} variants of {scenario.name}: {path / 'summary.csv'}")
-    return 0
+    return diverged_exit(table.column("run.diverged").to_pylist(), "variants", path)
 
 
 _SCENARIO_COMPARISON_OPTIONS = ("samples", "seed", "controllers", "vary", "set", "workers")
@@ -153,12 +167,14 @@ def _check_compare_options(args: argparse.Namespace) -> None:
 
 
 def _command_compare(args: argparse.Namespace) -> int:
-    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.run_directory import claimed_directory
 
     _check_compare_options(args)
-    out = default_run_directory(f"compare-{args.name}") if args.out is None else Path(args.out)
-    if out.exists():
-        raise AdaptLegError(f"{out}: exists already (choose another --out)")
+    with claimed_directory(args.out, f"compare-{args.name}") as out:
+        return _compare(args, out)
+
+
+def _compare(args: argparse.Namespace, out: Path) -> int:
     if args.name == "force":
         from adaptleg.analysis.force_comparison import comparison_table, write_comparison
         from adaptleg.scenarios.force_experiments import compare_force_controllers
@@ -182,16 +198,42 @@ def _command_sweep(args: argparse.Namespace) -> int:
 def _command_bench(args: argparse.Namespace) -> int:
     import json
 
-    from adaptleg.studies.benchmark import format_benchmarks, run_benchmarks
+    from adaptleg.studies.benchmark import BENCHMARK_HEADER, format_case, run_benchmarks
 
-    cases = run_benchmarks(repeats=args.repeats, quick=args.quick)
-    print(json.dumps(cases, indent=2) if args.json else format_benchmarks(cases))
+    # Each case as it finishes (a bench takes minutes): the table on stdout, or with --json on
+    # stderr, the JSON array on stdout at the end.
+    table = sys.stderr if args.json else sys.stdout
+    print(BENCHMARK_HEADER, file=table, flush=True)
+
+    def show(case: dict) -> None:
+        print(format_case(case), file=table, flush=True)
+
+    cases = run_benchmarks(repeats=args.repeats, quick=args.quick, on_case=show)
+    if args.json:
+        print(json.dumps(cases, indent=2))
+    return 0
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse, with its usage errors in the one-line form of every other error (exit 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_USER_ERROR, f"adaptleg: error: {self.prog}: {message} (see --help)\n")
+
+
+def _command_warmup(args: argparse.Namespace) -> int:
+    from adaptleg.studies.warmup import warm_up
+
+    def done(label: str, seconds: float) -> None:
+        print(f"{label}: ready ({seconds:.1f} s)", flush=True)
+
+    print(f"{warm_up(done)} scenario runs: every kernel compiled and cached")
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``adaptleg`` command."""
-    parser = argparse.ArgumentParser(prog="adaptleg", description=(__doc__ or "").splitlines()[0])
+    parser = _OneLineParser(prog="adaptleg", description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--version", action="version", version=f"adaptleg {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -266,17 +308,29 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("--quick", action="store_true", help="short runs (a smoke test)")
     bench.set_defaults(handler=_command_bench)
+
+    warmup = commands.add_parser("warmup", help="compile every kernel ahead (once per install)")
+    warmup.set_defaults(handler=_command_warmup)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
-    args = build_parser().parse_args(argv)
+    previous = interrupts.install()
     try:
-        return args.handler(args)
+        args = build_parser().parse_args(argv)
+        from adaptleg.compile_notice import compile_notice
+
+        with compile_notice():
+            return args.handler(args)
     except AdaptLegError as exc:
         print(f"adaptleg: error: {exc}", file=sys.stderr)
         return EXIT_USER_ERROR
+    except KeyboardInterrupt:
+        print("adaptleg: interrupted (nothing written)", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        interrupts.restore(previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -45,7 +45,7 @@ def command_sweep(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from adaptleg.scenarios import get_scenario
-    from adaptleg.simulation.run_directory import default_run_directory
+    from adaptleg.simulation.run_directory import claimed_directory
     from adaptleg.studies.sweep import (
         draw_variants,
         run_sweep,
@@ -55,20 +55,22 @@ def command_sweep(args: argparse.Namespace) -> int:
     from adaptleg.studies.sweep_directory import write_sweep_directory
 
     scenario = get_scenario(args.name)
+    check_samples(args.samples)
     fixed = _fixed_overrides(scenario, args.set)
     vary = _parse_vary(args.vary)
-    out = default_run_directory(f"{scenario.name}-sweep") if args.out is None else Path(args.out)
-    if out.exists():
-        raise AdaptLegError(f"{out}: exists already (choose another --out)")
     # Every error before anything runs (run_sweep makes the same checks).
     distributions = sweep_distributions(scenario.name, scenario.defaults, fixed, vary)
     draw_variants(scenario.defaults, distributions, args.samples, args.seed)
-    with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
-        sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
-                          progress=bar.update)  # fmt: skip
-    print(sweep_report(sweep_summary(sweep)))
-    print(f"sweep directory: {write_sweep_directory(sweep, out, plots=not args.no_plots)}")
-    return 0
+    with claimed_directory(args.out, f"{scenario.name}-sweep") as out:
+        with tqdm(total=args.samples, desc=scenario.name, unit="run", file=sys.stderr) as bar:
+            sweep = run_sweep(scenario.name, args.samples, args.seed, vary, fixed, args.workers,
+                              progress=bar.update)  # fmt: skip
+        print(sweep_report(sweep_summary(sweep)))
+        path = write_sweep_directory(sweep, out, plots=not args.no_plots)
+    print(f"sweep directory: {path}")
+    from adaptleg.cli import diverged_exit
+
+    return diverged_exit([m.get("run.diverged") for m in sweep.metrics], "samples", path)
 
 
 def compare_scenario(args: argparse.Namespace, out: Path) -> int:
@@ -85,10 +87,19 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
     if args.samples is None:
         raise AdaptLegError(f"compare {args.name}: --samples N is required")
     scenario = get_scenario(args.name)
+    if not scenario.controllers:
+        raise AdaptLegError(f"compare: {args.name} has no controller= key to compare")
+    check_samples(args.samples)
     fixed = _fixed_overrides(scenario, args.set)
     if "controller" in fixed:
         raise AdaptLegError("compare: choose controllers with --controllers A,B, not --set")
     controllers = args.controllers.split(",") if args.controllers else None
+    unknown = [c for c in controllers or () if c not in scenario.controllers]
+    if unknown:  # before the progress bar
+        raise AdaptLegError(
+            f"compare {args.name}: unknown controller {unknown[0]!r} "
+            f"(allowed: {', '.join(scenario.controllers)})"
+        )
     total = args.samples * len(controllers or scenario.controllers)
     with tqdm(total=total, desc=f"compare {args.name}", unit="run", file=sys.stderr) as bar:
         sweeps = compare_controllers(
@@ -98,6 +109,15 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
     print(comparison_markdown(comparison_rows(sweeps)))
     print(f"comparison: {write_controller_comparison(sweeps, out)}")
     return 0
+
+
+MAX_SAMPLES = 1_000_000  # a day of squats on 2 cores; beyond it the draws alone exhaust memory
+
+
+def check_samples(samples: int) -> None:
+    """``--samples``: a whole number from 1 to ``MAX_SAMPLES``, or a one-line error."""
+    if not 1 <= samples <= MAX_SAMPLES:
+        raise AdaptLegError(f"--samples {samples}: allowed 1 to {MAX_SAMPLES:,}")
 
 
 def _fixed_overrides(scenario, items: list[str] | None) -> dict:

@@ -10,6 +10,7 @@ prints the resolved mapping as nested TOML.
 
 from __future__ import annotations
 
+import difflib
 import math
 import sys
 from typing import Any
@@ -45,12 +46,21 @@ def _kind(value: Any) -> str:
     return type(value).__name__
 
 
+def _shown(value: Any) -> str:
+    """A value as a user typed it: numpy values and tuples as plain numbers and lists."""
+    if isinstance(value, (tuple, np.ndarray, np.generic)):
+        value = np.asarray(value).tolist()
+    return repr(value)
+
+
 def _coerce(key: str, value: Any, default: Any) -> Any:
     if isinstance(value, (tuple, np.ndarray, np.generic)):  # from Python: numpy and tuples too
         value = np.asarray(value).tolist()
     expected = _kind(default)
     if _kind(value) != expected:
-        raise ConfigurationError(f"{key}: got {value!r}, expected {expected} like {default!r}")
+        raise ConfigurationError(
+            f"{key}: got {_shown(value)}, expected {expected} like {_shown(default)}"
+        )
     if isinstance(default, float) and not isinstance(value, bool):
         value = float(value)
         if not math.isfinite(value):
@@ -58,7 +68,9 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
     if isinstance(default, int) and not isinstance(default, bool):
         # An integer setting (a seed, a switch): 3.0 is 3, 1.5 is an error.
         if not (isinstance(value, int) or (math.isfinite(value) and float(value).is_integer())):
-            raise ConfigurationError(f"{key}: got {value!r}, expected an integer like {default!r}")
+            raise ConfigurationError(
+                f"{key}: got {_shown(value)}, expected an integer like {_shown(default)}"
+            )
         value = int(value)
         if key.split(".")[-1] == "seed" and value < 0:
             raise ConfigurationError(f"{key}: got {value!r}, expected an integer >= 0")
@@ -70,6 +82,14 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
         if isinstance(default[0], float):
             value = [float(v) for v in value]
     return value
+
+
+def unknown_key_message(key: str, defaults: dict[str, Any]) -> str:
+    """One line for a key the configuration does not have: the near ones, or every key."""
+    near = difflib.get_close_matches(key, list(defaults), n=3, cutoff=0.6)
+    if near:
+        return f"unknown key {key!r} (did you mean {' or '.join(repr(k) for k in near)}?)"
+    return f"unknown key {key!r} (valid keys: {', '.join(defaults)})"
 
 
 def resolve_config(
@@ -91,12 +111,17 @@ def resolve_config(
         for item in overrides:
             key, sep, text = item.partition("=")
             if not sep or not key.strip():
-                raise ConfigurationError(f"--set {item!r}: expected KEY=VALUE")
+                hint = ""
+                if isinstance(defaults.get(item.strip()), bool):
+                    hint = f" (e.g. {item.strip()}=true" + (
+                        "; or the flag --ideal)" if item.strip() == "ideal" else ")"
+                    )
+                raise ConfigurationError(f"--set {item!r}: expected KEY=VALUE{hint}")
             pairs[key.strip()] = parse_value(text.strip())
     resolved = dict(defaults)
     for key, value in pairs.items():
         if key not in defaults:
-            raise ConfigurationError(f"unknown key {key!r} (valid keys: {', '.join(defaults)})")
+            raise ConfigurationError(unknown_key_message(key, defaults))
         resolved[key] = _coerce(key, value, defaults[key])
     return resolved
 

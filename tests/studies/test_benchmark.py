@@ -27,8 +27,29 @@ def test_bench_json_from_the_cli(capsys, monkeypatch):
     """--json prints one object per case."""
     import adaptleg.studies.benchmark as benchmark
 
-    monkeypatch.setattr(
-        benchmark, "run_benchmarks", lambda repeats, quick: [{"case": "x", "kernel_s": 1.0}]
-    )
+    def fake(repeats, quick, on_case):
+        on_case({"case": "x", "kernel_s": 1.0})
+        return [{"case": "x", "kernel_s": 1.0}]
+
+    monkeypatch.setattr(benchmark, "run_benchmarks", fake)
     assert main(["bench", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out) == [{"case": "x", "kernel_s": 1.0}]
+    printed = capsys.readouterr()
+    assert json.loads(printed.out) == [{"case": "x", "kernel_s": 1.0}]
+    assert "x" in printed.err.splitlines()[1]  # the case's line as it finished, on stderr
+
+
+def test_bench_prints_each_case_as_it_finishes(capsys, monkeypatch):
+    """The table's lines appear while the bench runs, not all at the end."""
+    import adaptleg.studies.benchmark as benchmark
+
+    seen_before_second = []
+
+    def fake(repeats, quick, on_case):
+        on_case({"case": "first", "kernel_s": 1.0})
+        seen_before_second.append(capsys.readouterr().out)
+        on_case({"case": "second", "kernel_s": 2.0})
+        return []
+
+    monkeypatch.setattr(benchmark, "run_benchmarks", fake)
+    assert main(["bench"]) == 0
+    assert "first" in seen_before_second[0] and "second" not in seen_before_second[0]

@@ -104,7 +104,7 @@ def test_cli_sweep_writes_its_directory(tmp_path, capsys):
         (["--vary", "no_such_key=uniform(0, 1)"], "unknown key"),
         (["--vary", "payload_lb=uniform(1, 0)"], "needs a < b"),
         (["--vary", "payload_lb"], "expected KEY=DIST"),
-        (["--samples", "0"], "allowed 1 or more"),
+        (["--samples", "0"], "allowed 1 to 1,000,000"),
         (["--set", "payload_lb=20", "--vary", "payload_lb=[1, 2]"], "both fixed"),
     ],
 )

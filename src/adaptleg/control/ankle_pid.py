@@ -21,7 +21,7 @@ import numpy as np
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
-from adaptleg.control.nonfinite import all_finite, next_fault_count
+from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
 
 
@@ -84,7 +84,7 @@ def ankle_pid_step(params, state, q, qd, dt, spare):
     Args:
         q, qd: Measured and desired (pitch, roll) [rad], shape (2,).
     """
-    if not (all_finite(q) and all_finite(qd)):
+    if not (all_finite(q) and all_finite(qd) and valid_period(dt)):
         spare.integral[:] = state.integral
         spare.previous_error[:] = state.previous_error
         spare.derivative[:] = state.derivative

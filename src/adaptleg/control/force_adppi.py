@@ -34,7 +34,7 @@ from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
 from adaptleg.control.linear_discretization import zoh_2x2
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.saturation import integration_allowed, saturate
 
@@ -183,7 +183,7 @@ def _output(params, k_hat, w_hat, phi, xi0, xi1):
 @kernel
 def adppi_step(params, state, measured, desired, dt, spare):
     """One sample of (4.19)–(4.38): returns (output, new state). Allocation-free."""
-    if not math.isfinite(measured - desired):
+    if not (math.isfinite(measured - desired) and valid_period(dt)):
         spare.reference[:] = state.reference
         spare.k_hat[:] = state.k_hat
         spare.w_hat[:] = state.w_hat

@@ -18,7 +18,7 @@ from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
 from adaptleg.control.linear_discretization import zoh_1x1
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
 
 
@@ -75,11 +75,8 @@ def mrac_initial_state(x0: float = 0.0, theta_x0: float = 0.0, theta_r0: float =
 @kernel
 def mrac_step(params, state, measured, desired, dt):
     """One sample of (4.3)–(4.18): returns (output, new state)."""
-    if not math.isfinite(measured - desired):
-        return state.output, MRACState(
-            state.reference, state.theta_x, state.theta_r, state.output,
-            next_fault_count(state.fault_count, False),
-        )  # fmt: skip
+    if not (math.isfinite(measured - desired) and valid_period(dt)):
+        return _held(state)
     x, r = measured, desired
     error = x - state.reference  # (4.8)
     output, side = saturate(
@@ -93,4 +90,15 @@ def mrac_step(params, state, measured, desired, dt):
         theta_r += d_theta_r
     phi, gamma = zoh_1x1(params.a_m, params.b_m, dt)
     reference = phi * state.reference + gamma * r  # (4.3)
+    if not math.isfinite(output + theta_x + theta_r + reference):  # finite inputs overflowed
+        return _held(state)
     return output, MRACState(reference, theta_x, theta_r, output, 0)
+
+
+@kernel(inline="always")
+def _held(state):
+    """(output, state) of a fault: the last output, gains and reference frozen, one more fault."""
+    return state.output, MRACState(
+        state.reference, state.theta_x, state.theta_r, state.output,
+        next_fault_count(state.fault_count, False),
+    )  # fmt: skip

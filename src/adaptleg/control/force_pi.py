@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
 
 DRIVE_PEAK_CURRENT_A = 12.0  # AMC AZBDC12A8 datasheet: 12 A peak, 6 A continuous
@@ -83,10 +83,8 @@ def force_pi_initial_state() -> ForcePIState:
 @kernel
 def force_pi_step(params, state, measured, desired, dt):
     """One sample of (4.1)–(4.2) / (5.41)–(5.42): returns (output, new state)."""
-    if not math.isfinite(measured - desired):
-        return state.output, ForcePIState(
-            state.integral, state.output, next_fault_count(state.fault_count, False)
-        )
+    if not (math.isfinite(measured - desired) and valid_period(dt)):
+        return _held(state)
     error = measured - desired  # (4.1)
     kp = min(params.kp + params.kp_slope * abs(error), params.kp_max)  # (5.42)
     integral = state.integral + error * dt
@@ -96,4 +94,14 @@ def force_pi_step(params, state, measured, desired, dt):
         output, _ = saturate(
             kp * error + params.ki * integral, params.output_min, params.output_max
         )
+    if not math.isfinite(output):  # finite inputs that overflowed
+        return _held(state)
     return output, ForcePIState(integral, output, 0)
+
+
+@kernel(inline="always")
+def _held(state):
+    """(output, state) of a fault: the last output and the integral frozen, one more fault."""
+    return state.output, ForcePIState(
+        state.integral, state.output, next_fault_count(state.fault_count, False)
+    )

@@ -25,7 +25,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
@@ -139,14 +139,8 @@ def knee_adaptive_step(params, state, q1, q2, dq1, dq2, knee_velocity, qd, dqd, 
     """
     # A sum is non-finite when any term is (or overflows, itself a fault).
     inputs = q1 + q2 + dq1 + dq2 + qd + dqd + ddqd + knee_velocity[0] + knee_velocity[1]
-    if not math.isfinite(inputs):
-        spare.theta[:] = state.theta
-        spare.adaptation_rate[:] = state.adaptation_rate
-        return state.force, KneeAdaptiveState(
-            state.reference_position, state.reference_velocity, spare.theta,
-            spare.adaptation_rate, state.error, state.velocity_error, state.desired_torque,
-            state.force, next_fault_count(state.fault_count, False),
-        )  # fmt: skip
+    if not (math.isfinite(inputs) and valid_period(dt)):
+        return _held(state, spare)
     ref, theta = params.reference, state.theta
     wn, zeta = ref.omega_n_rad_per_s[0], ref.zeta[0]
     r = reference_input(wn, zeta, qd, dqd, ddqd)
@@ -178,5 +172,19 @@ def knee_adaptive_step(params, state, q1, q2, dq1, dq2, knee_velocity, qd, dqd, 
     rate[1] = -params.adaptation_gain[1] * ev * s  # (5.27)
     rate[2] = -params.adaptation_gain[2] * ev * dqrv  # (5.28)
     projected_euler_step_into(spare.theta, theta, rate, dt, params.theta_max, params.theta_epsilon)
+    if not (math.isfinite(force) and all_finite(spare.theta)):  # finite inputs that overflowed
+        return _held(state, spare)
     new = KneeAdaptiveState(position, velocity, spare.theta, rate, e, ev, tau_d, force, 0)
     return force, new
+
+
+@kernel(inline="always")
+def _held(state, spare):
+    """(F_A, state) of a fault: the last force, θ and the reference frozen, one more fault."""
+    spare.theta[:] = state.theta
+    spare.adaptation_rate[:] = state.adaptation_rate
+    return state.force, KneeAdaptiveState(
+        state.reference_position, state.reference_velocity, spare.theta,
+        spare.adaptation_rate, state.error, state.velocity_error, state.desired_torque,
+        state.force, next_fault_count(state.fault_count, False),
+    )  # fmt: skip

@@ -16,6 +16,16 @@ def all_finite(values) -> bool:
     return True
 
 
+# A period above this is no controller's: a raw step given one counts a fault (docs/design.md D10).
+MAX_PERIOD_S = 1.0
+
+
+@kernel
+def valid_period(dt) -> bool:
+    """True for a step period that can be one: finite, > 0 and at most ``MAX_PERIOD_S`` [s]."""
+    return math.isfinite(dt) and 0.0 < dt <= MAX_PERIOD_S
+
+
 @kernel
 def next_fault_count(fault_count, inputs_finite):
     """Consecutive faulty steps: +1 on non-finite input, 0 after a good step."""

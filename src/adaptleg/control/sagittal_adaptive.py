@@ -25,7 +25,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.nonfinite import all_finite, next_fault_count
+from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
@@ -231,7 +231,7 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """
     # One return path for both cases: returning the held state early made every step 1.4× slower.
     finite = all_finite(q) and all_finite(dq) and all_finite(qd) and all_finite(dqd)
-    finite = finite and all_finite(ddqd)
+    finite = finite and all_finite(ddqd) and valid_period(dt)
     ref = params.reference
     qrv = spare.velocity_reference[0]
     dqrv = spare.velocity_reference[1]
@@ -263,6 +263,9 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
     )
     faults = 0
+    # A finite input can still overflow (a velocity of 1e200): the result is a fault too.
+    # (One sum, not a test per entry: a sum is non-finite when any term is.)
+    finite = finite and math.isfinite(spare.forces[0] + spare.forces[1] + np.sum(spare.theta))
     if not finite:  # hold: the last output, θ and the references frozen, one more fault
         _copy_state(state, spare)
         faults = next_fault_count(state.fault_count, False)

@@ -154,6 +154,9 @@ class SteppedAlgorithm:
 
     def _converted_one(self, name: str, value, shape):
         where = f"{type(self).__name__}.step: {name}"
+        if value is None:  # numpy would make it NaN: a fault, not the mistake it is
+            wanted = "a number" if shape is None else f"an array of shape {shape}"
+            raise InvalidInputError(f"{where} = None: expected {wanted}")
         try:
             array = np.asarray(value, dtype=float)
         except (TypeError, ValueError):

@@ -24,7 +24,7 @@ from typing import NamedTuple
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import next_fault_count, valid_period
 
 
 class AIVSDEParams(NamedTuple):
@@ -66,7 +66,7 @@ def aivsde_initial_state(r0: float, k_r0: float = 0.1) -> AIVSDEState:
 @kernel
 def aivsde_step(params, state, r, dt):
     """One sample of (5.38)–(5.40): returns (estimate of ṙ, new state)."""
-    if not math.isfinite(r):
+    if not (math.isfinite(r) and valid_period(dt)):
         return state.estimate, AIVSDEState(
             state.x0, state.integral, state.k_r, state.estimate,
             next_fault_count(state.fault_count, False),

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.nonfinite import next_fault_count
+from adaptleg.control.nonfinite import next_fault_count, valid_period
 
 
 class LowPassParams(NamedTuple):
@@ -44,7 +44,7 @@ def filter_initial_state() -> FilterState:
 @kernel
 def low_pass_step(params, state, x, dt):
     """One sample of the single-pole filter: returns (y, new state)."""
-    if not math.isfinite(x):
+    if not (math.isfinite(x) and valid_period(dt)):
         return state.output, FilterState(
             state.value, state.output, state.primed, next_fault_count(state.fault_count, False)
         )
@@ -58,7 +58,7 @@ def low_pass_step(params, state, x, dt):
 @kernel
 def backward_difference_step(state, x, dt):
     """(x_k − x_{k−1})/dt: returns (derivative, new state)."""
-    if not math.isfinite(x):
+    if not (math.isfinite(x) and valid_period(dt)):
         return state.output, FilterState(
             state.value, state.output, state.primed, next_fault_count(state.fault_count, False)
         )

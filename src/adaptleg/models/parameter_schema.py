@@ -8,6 +8,7 @@ its check; missing and unknown keys are errors naming the file and the field.
 from __future__ import annotations
 
 import math
+import stat
 import sys
 from collections.abc import Callable
 from importlib import resources
@@ -85,6 +86,25 @@ def section(
     return cls(*values)
 
 
+MAX_FILE_BYTES = 1_000_000  # a parameter file is a few kB; more is not one
+
+
+def regular_file_problem(path: str | Path) -> str | None:
+    """Why ``path`` cannot be read as a small text file (a device, a FIFO, a directory — which
+    would block or never end — or a huge file), or None when it can."""
+    try:
+        info = Path(path).stat()
+    except OSError as exc:
+        return f"cannot read file ({exc.strerror})"
+    if stat.S_ISDIR(info.st_mode):
+        return "cannot read file (a directory)"
+    if not stat.S_ISREG(info.st_mode):
+        return "cannot read file (not a regular file: a device, a pipe or a socket)"
+    if info.st_size > MAX_FILE_BYTES:
+        return f"cannot read file ({info.st_size:,} bytes; allowed up to {MAX_FILE_BYTES:,})"
+    return None
+
+
 def read_toml_document(path: str | Path | None, builtin: str) -> tuple[dict, str]:
     """(parsed document, source name) of ``path``, or of the built-in file ``builtin`` if None.
 
@@ -96,6 +116,9 @@ def read_toml_document(path: str | Path | None, builtin: str) -> tuple[dict, str
         text = resources.files("adaptleg.data").joinpath(builtin).read_text("utf-8")
     else:
         source = str(path)
+        problem = regular_file_problem(path)
+        if problem:
+            raise ParameterFileError(source, None, problem)
         try:
             text = Path(path).read_text("utf-8")
         except OSError as exc:

@@ -30,6 +30,22 @@ def as_vector2(name: str, value) -> np.ndarray:
     return array
 
 
+MAX_PAYLOAD_KG = 500.0  # far above any leg's rating: a larger value is a unit mistake
+
+
+def _payload(payload_kg) -> float:
+    """A payload [kg]: a real number from 0 to ``MAX_PAYLOAD_KG``, or a one-line error."""
+    if isinstance(payload_kg, bool) or not isinstance(payload_kg, (int, float, np.floating)):
+        raise InvalidInputError(
+            f"payload_kg = {payload_kg!r}: expected a number of kilograms, "
+            f"not a {type(payload_kg).__name__}"
+        )
+    value = float(payload_kg)
+    if not 0.0 <= value <= MAX_PAYLOAD_KG:
+        raise InvalidInputError(f"payload_kg = {value:g}: allowed 0 to {MAX_PAYLOAD_KG:g} kg")
+    return value
+
+
 class SagittalLeg:
     """The leg in the sagittal plane: shin and thigh, ankle and knee pitch, (3.9)–(3.28).
 
@@ -39,8 +55,13 @@ class SagittalLeg:
     """
 
     def __init__(self, description: LegDescription, payload_kg: float = 0.0) -> None:
+        if not isinstance(description, LegDescription):
+            raise InvalidInputError(
+                f"SagittalLeg: description is a {type(description).__name__}, expected a "
+                "LegDescription (SagittalLeg.thor() or SagittalLeg.from_file(path))"
+            )
         self._description = description
-        self._payload_kg = float(payload_kg)
+        self._payload_kg = _payload(payload_kg)
         sagittal = description.sagittal
         self._parameters = sagittal._replace(
             thigh=thigh_with_hip_payload(sagittal.thigh, self._payload_kg)
@@ -54,6 +75,11 @@ class SagittalLeg:
     @classmethod
     def from_file(cls, path: str | Path, payload_kg: float = 0.0) -> SagittalLeg:
         """A leg from a TOML parameter file of the same shape as ``thor_leg.toml``."""
+        if not isinstance(path, (str, Path)):
+            raise InvalidInputError(
+                f"SagittalLeg.from_file: path is a {type(path).__name__}, expected a file path "
+                "(the built-in leg: SagittalLeg.thor())"
+            )
         return cls(load_leg_description(path), payload_kg)
 
     def with_payload(self, payload_kg: float) -> SagittalLeg:

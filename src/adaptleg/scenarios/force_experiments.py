@@ -169,6 +169,12 @@ def compare_force_controllers(duration_s: float = 10.0) -> list[tuple[str, str, 
     On the leg ADP-PI uses the gains and bounds of 4.4.2's first experiment. Returns
     (setup, controller, Run) for each pair.
     """
+    start = RIG_DEFAULTS["metrics_start_s"]
+    if not (math.isfinite(duration_s) and duration_s > start):
+        raise ConfigurationError(
+            f"duration_s = {duration_s:g} s: allowed more than {start:g} s (the metrics skip "
+            f"the first {start:g} s)"
+        )
     results = []
     for setup, preset in COMPARISON_TRAJECTORIES.items():
         inverted = setup != "stand"

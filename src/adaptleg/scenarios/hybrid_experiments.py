@@ -28,6 +28,7 @@ from __future__ import annotations
 import functools
 import math
 
+from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
@@ -120,6 +121,9 @@ def _run_hybrid(name: str, config: dict) -> Run:
         run, setup.plant.pushes, setup.actuator.motor.continuous_current_a,
         setup.leg.joint_range, name,
     ))  # fmt: skip
+    arms = setup.leg.parameters
+    run.metrics.update(divergence_metrics(run, {
+        "q_ankle_rad": arms.ankle_actuator, "q_knee_rad": arms.knee_actuator}))  # fmt: skip
     return run
 
 

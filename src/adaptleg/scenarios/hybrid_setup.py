@@ -30,6 +30,7 @@ from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.models.squat_kinematics import fit_squat_line
 from adaptleg.scenarios.plant_variation import plant_description
+from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.actuator_parameters import (
     ActuatorDescription,
     load_actuator_description,
@@ -98,6 +99,7 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
     if not 0.0 <= config["payload_lb"] <= 80.0:
         raise ConfigurationError(f"payload_lb = {config['payload_lb']}: allowed 0 to 80 lb")
     drawn = load_leg_description(config["leg_file"] or None)
+    check_start("initial.q2_deg", None, math.radians(config["initial.q2_deg"]), drawn.joint_range)
     leg = SagittalLeg(plant_description(config, drawn), config["payload_lb"] * KG_PER_LB)
     q0 = np.array([0.0, math.radians(config["initial.q2_deg"])])
     actuator, plant = _plant(config, leg, q0)

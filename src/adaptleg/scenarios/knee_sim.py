@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import math
 
+from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
-from adaptleg.control.knee_adaptive import make_knee_adaptive_params
+from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_knee_composed
 from adaptleg.simulation.knee_loop import simulate_knee
 from adaptleg.simulation.trajectory import trajectory_from_config
@@ -47,6 +49,7 @@ def run_knee_sim(config: dict):
     """Run ``knee-sim`` with a resolved configuration; returns the ``Run`` with its metrics."""
     leg = load_leg_description(config["leg_file"] or None)
     gravity = leg.sagittal.gravity_m_per_s2
+    check_start("initial.q_rad", None, config["initial.q_rad"], leg.joint_range)
     gains = make_knee_adaptive_params(
         leg.sagittal.knee_actuator,
         stiffness=config["gains.stiffness"],
@@ -58,6 +61,7 @@ def run_knee_sim(config: dict):
         gravity_m_per_s2=gravity,
     )
     trajectory = trajectory_from_config(config)
+    knee_initial_state(config["initial.q_rad"], config["initial.theta"])  # checked before it runs
     simulate = engine_from_config(config, simulate_knee, simulate_knee_composed)
     run = simulate(
         NAME, config, leg.knee_model, leg.sagittal.knee_actuator, gravity, gains,
@@ -65,6 +69,7 @@ def run_knee_sim(config: dict):
     )  # fmt: skip
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
     run.metrics.update(force_and_theta_metrics(run, ("knee",), run.layout.theta))
+    run.metrics.update(divergence_metrics(run, {"q_knee_rad": leg.sagittal.knee_actuator}))
     return run
 
 

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.config import resolve_config
 from adaptleg.errors import ConfigurationError
 from adaptleg.registry import Registry
+from adaptleg.scenarios.rates import ChecksPassedSignal, checks_only
 from adaptleg.simulation.run import Run
 
 
@@ -41,9 +44,12 @@ class Scenario:
         return self.controller_choices.names() if self.controller_choices else ()
 
     def passed(self, metrics: dict[str, Any]) -> bool | None:
-        """Whether ``metrics`` (``{key: value}``) meet ``success``; None without a criterion."""
+        """Whether ``metrics`` (``{key: value}``) meet ``success`` (a diverged run never does);
+        None without a criterion."""
         if not self.success:
             return None
+        if metrics.get("run.diverged"):
+            return False
         return all(float(metrics[key]) <= bound for key, bound in self.success)
 
     def run(self, overrides=()) -> Run:
@@ -51,9 +57,20 @@ class Scenario:
         listed = overrides if isinstance(overrides, dict) else list(overrides)
         return self.run_config(resolve_config(self.defaults, listed))
 
+    def check(self, overrides=()) -> dict[str, Any]:
+        """The resolved configuration, checked exactly as ``run`` checks it (the runner's own
+        checks, up to where it would simulate), without running; errors as ``run``'s."""
+        listed = overrides if isinstance(overrides, dict) else list(overrides)
+        config = resolve_config(self.defaults, listed)
+        with checks_only(), contextlib.suppress(ChecksPassedSignal):
+            self.runner(config)
+        return config
+
     def run_config(self, config: dict[str, Any]) -> Run:
         """Run a resolved configuration; the ``Run`` knows how to draw its figures."""
         run = self.runner(config)
+        if "run.diverged" not in run.metrics:  # a runner that knows the actuators checks more
+            run.metrics.update(divergence_metrics(run))
         run.draw_figures = draw_figures
         return run
 

@@ -23,19 +23,21 @@ import math
 
 import numpy as np
 
+from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import (
     force_and_theta_metrics,
     joint_range_metric,
     joint_tracking_metrics,
     push_metrics,
 )
-from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params
+from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params, sagittal_initial_state
 from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
 from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_sagittal_composed
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sagittal_loop import JOINTS, simulate_sagittal
@@ -110,6 +112,8 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
     gains, theta0 = _gains(config, nominal, plant)
     trajectory = trajectory_from_config(config)
+    q0 = np.radians(config["initial.q_deg"])
+    sagittal_initial_state(q0, theta0, theta_size=gains.adaptation_gain.size)  # checked here
     simulate = engine_from_config(config, simulate_sagittal, simulate_sagittal_composed)
     return simulate(
         name, config, plant.parameters, gains, theta0, np.radians(config["initial.q_deg"]),
@@ -124,6 +128,10 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
             config["pushes.starts_s"], config["pushes.directions"],
         )  # fmt: skip
         drawn = load_leg_description(config["leg_file"] or None)  # read once per run
+        q0_deg = config["initial.q_deg"]
+        if len(q0_deg) == 2:  # (another length: the controller's one-line error)
+            ankle_rad, knee_rad = np.radians(q0_deg)
+            check_start("initial.q_deg", float(ankle_rad), float(knee_rad), drawn.joint_range)
         result = _simulate(name, config, pushes, drawn)
         for joint in JOINTS:
             result.metrics.update(joint_tracking_metrics(result, joint, thesis))
@@ -131,6 +139,9 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
             force_and_theta_metrics(result, JOINTS, result.layout.theta)
         )
         result.metrics.update(joint_range_metric(result, drawn.joint_range))
+        arms = drawn.sagittal
+        actuators = {"q_ankle_rad": arms.ankle_actuator, "q_knee_rad": arms.knee_actuator}
+        result.metrics.update(divergence_metrics(result, actuators))
         if with_pushes and len(pushes):
             tracking = np.any(np.asarray(config["trajectory.amplitude_deg"]) != 0.0)
             # While tracking, measure what the pushes add to the unpushed run (tracking_metrics).

@@ -3,6 +3,13 @@
 Everything is written into a hidden temporary directory beside the target, which is renamed into
 place only when complete; on any error it is removed, so a half-written directory never exists.
 What a run directory holds is ``Run.save``'s.
+
+A command claims its output directory *before* the work (``claimed_directory``): the name is
+created, empty, at once — with ``mkdir``, which fails for the second of two processes asking for
+the same name, so two runs started in the same second or with the same ``--out`` never race —
+and a place that cannot be written (a path through a regular file, a read-only directory) is
+refused before anything runs. The finished directory is then renamed onto the empty claim; if the
+work fails or is interrupted, the claim is removed.
 """
 
 from __future__ import annotations
@@ -11,6 +18,7 @@ import os
 import shutil
 import tempfile
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -18,9 +26,13 @@ from adaptleg.errors import ConfigurationError
 
 DEFAULT_ROOT = Path("runs")
 
+# Directories this process claimed and has not filled yet: atomic_directory may replace them.
+_CLAIMED: set[Path] = set()
+
 
 def default_run_directory(scenario: str, root: Path = DEFAULT_ROOT) -> Path:
-    """``runs/<scenario>-<YYYYmmdd-HHMMSS>``, with a suffix if that exists already."""
+    """``runs/<scenario>-<YYYYmmdd-HHMMSS>``, with a suffix if that exists already (a name
+    only: ``claimed_directory(None, scenario)`` claims one without a race)."""
     stamp = time.strftime("%Y%m%d-%H%M%S")
     candidate = root / f"{scenario}-{stamp}"
     n = 1
@@ -30,25 +42,110 @@ def default_run_directory(scenario: str, root: Path = DEFAULT_ROOT) -> Path:
     return candidate
 
 
+def _claim(target: Path) -> bool:
+    """Create ``target`` empty; False when it exists already; a one-line error when it cannot
+    be created."""
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.mkdir()
+    except FileExistsError:
+        if target.parent.is_dir():
+            return False
+        reason = f"{target.parent} is a file"
+        raise ConfigurationError(f"{target}: cannot create it ({reason})") from None
+    except NotADirectoryError:
+        reason = "a part of the path is a file"
+        raise ConfigurationError(f"{target}: cannot create it ({reason})") from None
+    except OSError as exc:
+        raise ConfigurationError(f"{target}: cannot create it ({exc.strerror})") from None
+    return True
+
+
 @contextmanager
-def atomic_directory(directory: str | Path):
-    """Yield a hidden temporary directory beside ``directory``; rename it into place on success,
-    remove it on any error, so ``directory`` is either complete or absent.
+def claimed_directory(directory: str | Path | None, default_name: str = "run") -> Iterator[Path]:
+    """Claim ``directory`` (or a new ``runs/<default_name>-<time>[-n]``) now, for the block.
+
+    Yields the claimed path; the block writes it with ``atomic_directory`` (``Run.save`` and the
+    other writers do). If the block fails or is interrupted, the claim is removed again.
 
     Raises:
-        ConfigurationError: ``directory`` exists already (nothing is written).
+        ConfigurationError: ``directory`` exists already, or cannot be created (one line).
+    """
+    created = _missing_ancestors(Path(directory) if directory is not None else DEFAULT_ROOT / "x")
+    if directory is None:
+        target = default_run_directory(default_name)
+        while not _claim(target):  # another process took the name since: the next suffix
+            target = default_run_directory(default_name)
+    else:
+        target = Path(directory)
+        if not _claim(target):
+            raise ConfigurationError(f"{target}: exists already (choose another --out)")
+    key = target.resolve()
+    _CLAIMED.add(key)
+    try:
+        yield target
+    except BaseException:
+        _remove_if_empty(target, created)
+        raise
+    finally:
+        _CLAIMED.discard(key)
+    _remove_if_empty(target, created)  # claimed but never written (the block wrote nothing)
+
+
+def _missing_ancestors(target: Path) -> list[Path]:
+    """The parents of ``target`` that do not exist yet, nearest first."""
+    return [parent for parent in target.parents if not parent.exists()]
+
+
+def _remove_if_empty(target: Path, created: list[Path]) -> None:
+    """Remove the claim and the parents it created, as long as they are empty."""
+    for directory in (target, *created):
+        try:
+            directory.rmdir()
+        except OSError:
+            return  # written (complete), or not empty: not ours to remove
+
+
+@contextmanager
+def atomic_directory(directory: str | Path) -> Iterator[Path]:
+    """Yield a hidden temporary directory beside ``directory``; rename it into place on success,
+    remove it on any error, so ``directory`` is either complete or absent (or, when claimed by
+    ``claimed_directory``, complete or still the empty claim).
+
+    Raises:
+        ConfigurationError: ``directory`` exists already and is not this process's claim, or
+            cannot be created (nothing is written).
     """
     target = Path(directory)
-    if target.exists():
-        raise ConfigurationError(f"{target}: exists already (choose another --out)")
-    target.parent.mkdir(parents=True, exist_ok=True)
+    claimed = target.resolve() in _CLAIMED
+    if not claimed:
+        if target.exists():
+            raise ConfigurationError(f"{target}: exists already (choose another --out)")
+        if not _claim(target):
+            raise ConfigurationError(f"{target}: exists already (choose another --out)")
+        target.rmdir()  # checked writable; the rename below creates it
     partial = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=target.parent))
     try:
         yield partial
         mask = os.umask(0)
         os.umask(mask)
         os.chmod(partial, 0o777 & ~mask)  # mkdtemp makes it private; a run directory is not
-        os.rename(partial, target)
+        _rename_into_place(partial, target, claimed)
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
         raise
+    if claimed:
+        _CLAIMED.discard(target.resolve())
+
+
+def _rename_into_place(partial: Path, target: Path, claimed: bool) -> None:
+    """Rename ``partial`` to ``target``: onto the empty claim, or to a name that must be free
+    (a directory that appeared meanwhile is an error, never replaced)."""
+    try:
+        if not claimed and target.exists():
+            raise FileExistsError
+        os.rename(partial, target)  # onto an empty directory: replaced (POSIX rename)
+    except OSError:
+        raise ConfigurationError(
+            f"{target}: exists already and is not empty (written by another process?)"
+        ) from None

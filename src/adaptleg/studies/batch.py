@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import os
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -21,27 +20,42 @@ import pyarrow.parquet as pq
 
 from adaptleg.config import parse_value, resolve_config
 from adaptleg.errors import ConfigurationError
+from adaptleg.models.parameter_schema import regular_file_problem
+from adaptleg.studies.worker_pool import map_in_workers
 
 
 def read_batch_file(path: str | Path) -> list[dict]:
     """The variants of a CSV batch file (header: keys; rows: values).
 
+    A byte-order mark (Excel's UTF-8 CSV) and blank lines are accepted.
+
     Raises:
-        ConfigurationError: The file cannot be read, has no header or no rows, or a row has
-            a different number of cells than the header.
+        ConfigurationError: The file cannot be read or is not UTF-8 text, has no header or no
+            rows, names a key twice, or a row has a different number of cells than the header.
     """
+    problem = regular_file_problem(path)
+    if problem:
+        raise ConfigurationError(f"{path}: {problem.replace('file', 'batch file', 1)}")
     try:
-        with open(path, newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
+        with open(path, newline="", encoding="utf-8-sig") as handle:
+            reader = csv.reader(handle)
+            rows = [(reader.line_num, row) for row in reader if any(c.strip() for c in row)]
     except OSError as exc:
         raise ConfigurationError(f"{path}: cannot read batch file ({exc.strerror})") from None
+    except (UnicodeDecodeError, csv.Error):
+        raise ConfigurationError(f"{path}: not a CSV text file (UTF-8 expected)") from None
     if len(rows) < 2:
         raise ConfigurationError(
             f"{path}: a batch file needs a header of keys and at least one row"
         )
-    header = [key.strip() for key in rows[0]]
+    header = [key.strip() for key in rows[0][1]]
+    repeated = sorted({key for key in header if header.count(key) > 1})
+    if repeated:
+        raise ConfigurationError(
+            f"{path}: the header names {repeated[0]!r} twice (allowed: one column per key)"
+        )
     variants = []
-    for number, row in enumerate(rows[1:], start=2):
+    for number, row in rows[1:]:
         if len(row) != len(header):
             raise ConfigurationError(
                 f"{path}: line {number} has {len(row)} cells, the header {len(header)}"
@@ -75,8 +89,8 @@ def run_batch(
         resolve_config(scenario.defaults, overrides)
     jobs = [(name, overrides) for overrides in variants]
     workers = workers or os.cpu_count() or 1
-    results = []
     if workers == 1 or len(jobs) == 1:
+        results = []
         for job in jobs:
             results.append(_run_variant(job))
             if progress:
@@ -84,12 +98,12 @@ def run_batch(
         return results
     # Small chunks keep a progress bar moving; 30 per worker still amortize the hand-over.
     chunk = max(1, len(jobs) // (30 * workers))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        for result in pool.map(_run_variant, jobs, chunksize=chunk):
-            results.append(result)
-            if progress:
-                progress()
-    return results
+    # The first variant runs here: it compiles (or loads) the kernels once, and the workers,
+    # forked after it, start with them in memory instead of each loading the cache.
+    first = _run_variant(jobs[0])
+    if progress:
+        progress()
+    return [first, *map_in_workers(_run_variant, jobs[1:], workers, chunk, progress)]
 
 
 def summary_table(variants: list[dict], results: list[dict]) -> pa.Table:

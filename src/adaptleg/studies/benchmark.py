@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -279,46 +280,61 @@ def squat_batch(variants: int, repeats: int) -> dict:
     }
 
 
-def run_benchmarks(repeats: int = 5, quick: bool = False) -> list[dict]:
-    """Every case; ``quick`` shortens the simulations (for a smoke test, not for figures)."""
+def run_benchmarks(
+    repeats: int = 5, quick: bool = False, on_case: Callable[[dict], object] | None = None
+) -> list[dict]:
+    """Every case; ``quick`` shortens the simulations (for a smoke test, not for figures);
+    ``on_case(case)`` is called as each case finishes (a bench takes minutes)."""
     duration = {"duration_s": 2.0} if quick else {}
-    cases = [
-        _median_kernel("knee-sim", {"ideal": True, **duration}, repeats),
-        _median_kernel("sagittal-tracking", {"ideal": True, **duration}, repeats),
-        _median_kernel("squat", {"payload_lb": 70.0, **duration}, repeats),
-    ]
-    cases += step_cases(repeats)
+    cases: list[dict] = []
+
+    def done(*finished: dict) -> None:
+        for case in finished:
+            cases.append(case)
+            if on_case:
+                on_case(case)
+
+    done(_median_kernel("knee-sim", {"ideal": True, **duration}, repeats))
+    done(_median_kernel("sagittal-tracking", {"ideal": True, **duration}, repeats))
+    done(_median_kernel("squat", {"payload_lb": 70.0, **duration}, repeats))
+    done(*step_cases(repeats))
     naive = naive_knee_sim(0.2 if quick else 2.0, repeats)
     naive["ratio_to_ours"] = cases[0]["realtime_factor"] / naive["realtime_factor"]
-    cases.append(naive)
+    done(naive)
     for ours in cases[:2] if not quick else []:
         c = c_reference(ours["case"], repeats)
         if c is not None:
             c["ratio_ours_to_c"] = ours["kernel_s"] / c["kernel_s"]
-            cases.append(c)
+            done(c)
     if not quick:
-        cases += [cold_compile(repeats), warm_cli_run(repeats)]
-    cases.append(squat_batch(20 if quick else 1000, repeats))
+        done(cold_compile(repeats))
+        done(warm_cli_run(repeats))
+    done(squat_batch(20 if quick else 1000, repeats))
     return cases
+
+
+BENCHMARK_HEADER = (
+    f"{'case':<52} {'kernel [s]':>11} {'sim [s]':>8} {'RT factor':>10} {'ns/call':>9}  note"
+)
+
+
+def format_case(c: dict) -> str:
+    """One case as a line of the text table (under ``BENCHMARK_HEADER``)."""
+    note = ""
+    if "ratio_to_ours" in c:
+        note = f"ours is {c['ratio_to_ours']:.0f}x faster"
+    if "ratio_ours_to_c" in c:
+        note = f"ours / C = {c['ratio_ours_to_c']:.2f}"
+
+    def cell(key, fmt):
+        return fmt.format(c[key]) if key in c else ""
+
+    return (
+        f"{c['case']:<52} {cell('kernel_s', '{:.4f}'):>11} {cell('simulated_s', '{:.1f}'):>8} "
+        f"{cell('realtime_factor', '{:.1f}'):>10} {cell('ns_per_call', '{:.0f}'):>9}  {note}"
+    )
 
 
 def format_benchmarks(cases: list[dict]) -> str:
     """The cases as a text table."""
-    lines = [
-        f"{'case':<52} {'kernel [s]':>11} {'sim [s]':>8} {'RT factor':>10} {'ns/call':>9}  note"
-    ]
-    for c in cases:
-        note = ""
-        if "ratio_to_ours" in c:
-            note = f"ours is {c['ratio_to_ours']:.0f}x faster"
-        if "ratio_ours_to_c" in c:
-            note = f"ours / C = {c['ratio_ours_to_c']:.2f}"
-
-        def cell(key, fmt, c=c):
-            return fmt.format(c[key]) if key in c else ""
-
-        lines.append(
-            f"{c['case']:<52} {cell('kernel_s', '{:.4f}'):>11} {cell('simulated_s', '{:.1f}'):>8} "
-            f"{cell('realtime_factor', '{:.1f}'):>10} {cell('ns_per_call', '{:.0f}'):>9}  {note}"
-        )
-    return "\n".join(lines)
+    return "\n".join([BENCHMARK_HEADER, *(format_case(c) for c in cases)])

@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pyarrow as pa
 
-from adaptleg.config import resolve_config
+from adaptleg.config import resolve_config, unknown_key_message
 from adaptleg.errors import ConfigurationError
 from adaptleg.models.payload import KG_PER_LB
 from adaptleg.studies.batch import run_batch
@@ -110,7 +110,7 @@ def draw_variants(
         raise ConfigurationError(f"--samples {samples}: allowed 1 or more")
     for key, distribution in distributions.items():
         if key not in defaults:
-            raise ConfigurationError(f"unknown key {key!r} (valid keys: {', '.join(defaults)})")
+            raise ConfigurationError(unknown_key_message(key, defaults))
         whole = isinstance(defaults[key], int) and not isinstance(defaults[key], bool)
         if whole and distribution.kind in ("uniform", "normal"):
             raise ConfigurationError(

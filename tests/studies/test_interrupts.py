@@ -1,0 +1,86 @@
+"""Ctrl-C in a sweep: every worker stops, one line, exit 130, nothing on disk — at any moment."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+TRIES = 20
+
+
+def _processes_naming(marker: str) -> list[int]:
+    """PIDs whose command line contains ``marker`` (a sweep's workers carry the parent's)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            if marker.encode() in (entry / "cmdline").read_bytes():
+                found.append(int(entry.name))
+        except OSError:
+            continue  # exited meanwhile
+    return found
+
+
+def _sweep(out: Path) -> subprocess.Popen:
+    command = [sys.executable, "-m", "adaptleg", "sweep", "squat", "--samples", "200",
+               "--set", "duration_s=5", "--out", str(out)]  # fmt: skip
+    return subprocess.Popen(command, cwd=out.parent, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+
+
+def _gone(marker: str, within_s: float) -> bool:
+    deadline = time.monotonic() + within_s
+    while _processes_naming(marker):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_ctrl_c_at_random_moments_never_hangs(tmp_path):
+    """SIGINT (once, or twice 0.3 s apart) at a random moment from start-up to mid-sweep."""
+    rng = random.Random(20261215)
+    for attempt in range(TRIES):
+        out = tmp_path / f"sweep-{attempt}"
+        process = _sweep(out)
+        time.sleep(rng.uniform(0.3, 4.0))  # from just after the interpreter's start-up
+        process.send_signal(signal.SIGINT)
+        if attempt % 2:
+            time.sleep(0.3)
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)
+        try:
+            _, err = process.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            pytest.fail(f"attempt {attempt}: still running 60 s after Ctrl-C (a hang)")
+        assert process.returncode == 130, (attempt, err[-500:])
+        last = err.replace("\r", "\n").strip().splitlines()[-1]
+        assert last == "adaptleg: interrupted (nothing written)", (attempt, err[-500:])
+        assert "Traceback" not in err, (attempt, err[-2000:])
+        assert not out.exists(), attempt
+        assert not list(tmp_path.glob(f".{out.name}*")), attempt  # no partial directory
+        assert _gone(str(out), within_s=5.0), f"attempt {attempt}: workers left running"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_workers_of_a_killed_sweep_stop(tmp_path):
+    """When the parent is killed outright (no clean-up possible), its workers stop too."""
+    out = tmp_path / "killed"
+    process = _sweep(out)
+    deadline = time.monotonic() + 60
+    while len(_processes_naming(str(out))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)  # until the workers exist
+    assert len(_processes_naming(str(out))) >= 2
+    os.kill(process.pid, signal.SIGKILL)
+    process.communicate()
+    assert _gone(str(out), within_s=10.0)
