@@ -1,0 +1,112 @@
+/* C unit tests of the firmware steps: properties that fail if a step is wrong. (Their values
+ * against the Python steps: tests/firmware/ of the Python package, on 10,000+ inputs.) */
+#include <stdio.h>
+
+#include "al_aivsde.h"
+#include "al_force_pi.h"
+#include "al_knee_adaptive.h"
+#include "al_low_pass.h"
+#include "al_projection.h"
+
+static int failures = 0;
+
+#define CHECK(condition)                                                      \
+    do {                                                                      \
+        if (!(condition)) {                                                   \
+            fprintf(stderr, "%s:%d: failed: %s\n", __FILE__, __LINE__, #condition); \
+            ++failures;                                                       \
+        }                                                                     \
+    } while (0)
+
+static al_knee_params knee_params(void) {
+    al_knee_params p = {3.0f, 1.0f, 0.5f, 0.01f, {0.9996f, 0.0099f, -0.0891f, 0.9402f, 4.9e-5f, 0.0099f},
+                        974.0f, 57.3f, {71.6f, 1146.0f, 1.72f}, INFINITY, 0.1f,
+                        {0.0f, -0.048f, 0.30f, 0.05f}, 0u, 9.81f};
+    return p;
+}
+
+static void test_knee_fault_holds_everything(void) {
+    const al_knee_params p = knee_params();
+    const float theta0[3] = {-0.77f, -40.35f, 1.69f}, v[2] = {0.0f, 0.0f};
+    al_knee_state s;
+    al_knee_init(&s, -0.05f, theta0, 0.0f);
+    const float good = al_knee_step(&p, &s, 0.0f, -0.05f, 0.0f, 0.1f, v, -0.07f, 0.0f, 0.0f, 0.01f);
+    const al_knee_state before = s;
+    const float bad_inputs[4] = {NAN, INFINITY, -INFINITY, 1e38f};
+    for (int i = 0; i < 4; ++i) {
+        const float out = al_knee_step(&p, &s, 0.0f, bad_inputs[i], bad_inputs[i], 0.1f, v,
+                                       -0.07f, 0.0f, 0.0f, 0.01f);
+        CHECK(out == good);
+        CHECK(s.fault_count == (uint32_t)(i + 1));
+        for (int k = 0; k < 3; ++k) {
+            CHECK(s.theta[k] == before.theta[k]);
+        }
+        CHECK(s.reference_position == before.reference_position);
+    }
+    const float bad_periods[5] = {NAN, 0.0f, -0.01f, 2.0f, 0.001f};
+    for (int i = 0; i < 5; ++i) {
+        CHECK(al_knee_step(&p, &s, 0.0f, -0.05f, 0.0f, 0.1f, v, -0.07f, 0.0f, 0.0f,
+                           bad_periods[i]) == good);
+    }
+    CHECK(s.fault_count == 9u);
+    al_knee_step(&p, &s, 0.0f, -0.05f, 0.0f, 0.1f, v, -0.07f, 0.0f, 0.0f, 0.01f);
+    CHECK(s.fault_count == 0u && s.version == AL_STATE_VERSION);
+}
+
+static void test_projection_keeps_theta_in_the_bound(void) {
+    const float theta[2] = {3.0f, 4.0f}, outward[2] = {300.0f, 400.0f};
+    float out[2];
+    al_projected_euler_step(out, theta, outward, 2, 1.0f, 5.0f, 0.1f);
+    CHECK(out[0] * out[0] + out[1] * out[1] <= 25.0f * 1.1f * (1.0f + 1e-6f));
+    al_projected_euler_step(out, theta, outward, 2, 0.01f, INFINITY, 0.1f);
+    CHECK(out[0] == 3.0f + 0.01f * 300.0f && out[1] == 4.0f + 0.01f * 400.0f);
+}
+
+static void test_pi_saturates_without_winding_up(void) {
+    const al_force_pi_params p = {0.2f, 0.4f, 0.0f, INFINITY, -12.0f, 12.0f};
+    al_force_pi_state s;
+    al_force_pi_init(&s, 0.0f);
+    for (int k = 0; k < 1000; ++k) {
+        CHECK(al_force_pi_step(&p, &s, 2300.0f, 2000.0f, 0.001f) == 12.0f);
+    }
+    CHECK(0.4f * s.integral < 12.0f); /* the integral stopped where the output saturated */
+    CHECK(al_force_pi_step(&p, &s, NAN, 2000.0f, 0.001f) == 12.0f && s.fault_count == 1u);
+}
+
+static void test_low_pass_primes_and_converges(void) {
+    const al_low_pass_params p = {50.0f};
+    al_low_pass_state s;
+    al_low_pass_init(&s);
+    CHECK(al_low_pass_step(&p, &s, 10.0f, 0.001f) == 10.0f);
+    float y = 0.0f;
+    for (int k = 0; k < 2000; ++k) {
+        y = al_low_pass_step(&p, &s, 20.0f, 0.001f);
+    }
+    CHECK(fabsf(y - 20.0f) < 1e-3f);
+    CHECK(al_low_pass_step(&p, &s, INFINITY, 0.001f) == y && s.fault_count == 1u);
+}
+
+static void test_aivsde_estimates_a_ramp_rate(void) {
+    const al_aivsde_params p = {10.0f, 20.0f, 5.0f, 0.1f, 1.0f};
+    al_aivsde_state s;
+    al_aivsde_init(&s, 0.0f, 0.1f);
+    float estimate = 0.0f;
+    for (int k = 1; k <= 5000; ++k) {
+        estimate = al_aivsde_step(&p, &s, 3.0f * 0.001f * (float)k, 0.001f); /* r = 3 t */
+    }
+    CHECK(fabsf(estimate - 3.0f) < 0.05f);
+}
+
+int main(void) {
+    test_knee_fault_holds_everything();
+    test_projection_keeps_theta_in_the_bound();
+    test_pi_saturates_without_winding_up();
+    test_low_pass_primes_and_converges();
+    test_aivsde_estimates_a_ramp_rate();
+    if (failures) {
+        fprintf(stderr, "%d failed\n", failures);
+        return 1;
+    }
+    printf("5 passed, 0 failed\n");
+    return 0;
+}

@@ -1,0 +1,130 @@
+"""ctypes mirrors of the firmware's parameter and state structs, and one step call per law.
+
+Each ``C*`` class has the fields of its C struct in the same order (``firmware/include``); the
+``*_params`` functions convert the Python gains (float64) to them (float32, as the boards hold
+them). ``c_step`` calls a C step on a struct state it updates in place.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from ctypes import POINTER, c_float, c_uint32
+
+from adaptleg.firmware.host_library import host_library
+
+F3 = c_float * 3
+F2 = c_float * 2
+F6 = c_float * 6
+
+
+class CLowPassParams(ctypes.Structure):
+    _fields_ = [("cutoff_hz", c_float)]
+
+
+class CLowPassState(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("value", c_float), ("output", c_float),
+                ("primed", c_uint32), ("fault_count", c_uint32)]  # fmt: skip
+
+
+class CAIVSDEParams(ctypes.Structure):
+    _fields_ = [(name, c_float) for name in ("k1", "k2", "kb", "alpha_r", "mu")]
+
+
+class CAIVSDEState(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("x0", c_float), ("integral", c_float), ("k_r", c_float),
+                ("estimate", c_float), ("fault_count", c_uint32)]  # fmt: skip
+
+
+class CForcePIParams(ctypes.Structure):
+    _fields_ = [
+        (name, c_float) for name in ("kp", "ki", "kp_slope", "kp_max", "output_min", "output_max")
+    ]
+
+
+class CForcePIState(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("integral", c_float), ("output", c_float),
+                ("fault_count", c_uint32)]  # fmt: skip
+
+
+class CActuatorGeometry(ctypes.Structure):
+    _fields_ = [(name, c_float) for name in ("x1", "y1", "x2", "y2")]
+
+
+class CKneeParams(ctypes.Structure):
+    _fields_ = [("omega_n", c_float), ("zeta", c_float), ("lambda_p", c_float),
+                ("period_s", c_float), ("transition", F6), ("stiffness", c_float),
+                ("damping", c_float), ("adaptation_gain", F3), ("theta_max", c_float),
+                ("theta_epsilon", c_float), ("knee_actuator", CActuatorGeometry),
+                ("use_knee_velocity_term", c_uint32), ("gravity_m_per_s2", c_float)]  # fmt: skip
+
+
+class CKneeState(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("reference_position", c_float),
+                ("reference_velocity", c_float), ("theta", F3), ("adaptation_rate", F3),
+                ("error", c_float), ("velocity_error", c_float), ("desired_torque", c_float),
+                ("force", c_float), ("fault_count", c_uint32)]  # fmt: skip
+
+
+def _declare(library: ctypes.CDLL) -> ctypes.CDLL:
+    f = c_float
+    steps = {
+        "al_low_pass_step": [POINTER(CLowPassParams), POINTER(CLowPassState), f, f],
+        "al_aivsde_step": [POINTER(CAIVSDEParams), POINTER(CAIVSDEState), f, f],
+        "al_force_pi_step": [POINTER(CForcePIParams), POINTER(CForcePIState), f, f, f],
+        "al_knee_step": [POINTER(CKneeParams), POINTER(CKneeState), f, f, f, f, POINTER(F2), f,
+                         f, f, f],  # fmt: skip
+        "al_moment_arm": [POINTER(CActuatorGeometry), f],
+    }
+    for name, arguments in steps.items():
+        function = getattr(library, name)
+        function.argtypes = arguments
+        function.restype = c_float
+    return library
+
+
+def library() -> ctypes.CDLL:
+    """The host library with its step functions' signatures declared."""
+    return _declare(host_library())
+
+
+def geometry(actuator) -> CActuatorGeometry:
+    """An ``ActuatorGeometry`` [m] as the boards hold it."""
+    return CActuatorGeometry(actuator.x1_m, actuator.y1_m, actuator.x2_m, actuator.y2_m)
+
+
+def low_pass_params(params) -> CLowPassParams:
+    return CLowPassParams(params.cutoff_hz)
+
+
+def aivsde_params(params) -> CAIVSDEParams:
+    return CAIVSDEParams(params.k1, params.k2, params.kb, params.alpha_r, params.mu)
+
+
+def force_pi_params(params) -> CForcePIParams:
+    return CForcePIParams(params.kp, params.ki, params.kp_slope, params.kp_max,
+                          params.output_min, params.output_max)  # fmt: skip
+
+
+def knee_params(params) -> CKneeParams:
+    """``KneeAdaptiveParams`` prepared for a period (``gains_for_period``) as the knee board's."""
+    ref = params.reference
+    if not ref.period_s > 0:
+        raise ValueError("knee_params: the gains have no period (use gains_for_period first)")
+    return CKneeParams(
+        float(ref.omega_n_rad_per_s[0]), float(ref.zeta[0]), float(ref.lambda_p_per_s[0]),
+        ref.period_s, F6(*ref.transition[0]), params.stiffness, params.damping,
+        F3(*params.adaptation_gain), params.theta_max, params.theta_epsilon,
+        geometry(params.knee_actuator), int(params.use_knee_velocity_term),
+        params.gravity_m_per_s2,
+    )  # fmt: skip
+
+
+def knee_state(state) -> CKneeState:
+    """A ``KneeAdaptiveState`` as the board's struct (version 1)."""
+    return CKneeState(
+        1, state.reference_position, state.reference_velocity, F3(*state.theta),
+        F3(*state.adaptation_rate), state.error, state.velocity_error, state.desired_torque,
+        state.force, state.fault_count,
+    )  # fmt: skip
+
+
