@@ -23,7 +23,7 @@ $(HOST)/test_steps: tests/test_steps.c $(SOURCES) $(HEADERS)
 	mkdir -p $(HOST)
 	$(CC) $(CFLAGS_HOST) -o $@ tests/test_steps.c $(SOURCES) -lm
 
-test: $(HOST)/test_steps
+test: host
 	./$(HOST)/test_steps
 
 clean:

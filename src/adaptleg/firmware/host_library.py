@@ -9,6 +9,7 @@ process. The firmware's sources are part of the repository, not of the installed
 from __future__ import annotations
 
 import ctypes
+import fcntl
 import functools
 import os
 import shutil
@@ -38,8 +39,11 @@ def host_library() -> ctypes.CDLL:
         raise AdaptLegError(
             "building the firmware needs make and a C compiler (Debian: build-essential)"
         )
-    result = subprocess.run(["make", "-s", "-C", str(directory), "host"], capture_output=True,
-                            text=True)  # fmt: skip
+    (directory / "build").mkdir(exist_ok=True)
+    with open(directory / "build" / ".lock", "w") as lock:  # one build at a time (test workers)
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        result = subprocess.run(["make", "-s", "-C", str(directory), "host"],
+                                capture_output=True, text=True)  # fmt: skip
     if result.returncode != 0:
         last = (result.stderr.strip().splitlines() or ["(no output)"])[-1]
         raise AdaptLegError(f"the firmware's host build failed: {last}")
