@@ -2,6 +2,7 @@
 # tests) and, with arm-none-eabi-gcc, the Cortex-M4F objects of the boards.
 #   make host      build/host/libadaptleg_fw.so and build/host/test_steps
 #   make test      run the C unit tests
+#   make target    build/target/vectors.elf (Cortex-M4F, TM4C123 memory map) and its size report
 #   make clean
 
 CC ?= cc
@@ -11,9 +12,30 @@ SOURCES = $(wildcard src/*.c)
 HEADERS = $(wildcard include/*.h)
 HOST = build/host
 
-.PHONY: host test clean
+TARGET_CC = arm-none-eabi-gcc
+TARGET_SIZE = arm-none-eabi-size
+CPU = -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+CFLAGS_TARGET = $(WARNINGS) -O2 $(CPU) -Iinclude -ffp-contract=off -ffunction-sections \
+	-fdata-sections
+LDFLAGS_TARGET = $(CPU) -T target/tm4c123.ld -nostartfiles --specs=rdimon.specs \
+	-Wl,--gc-sections
+TARGET = build/target
 
-host: $(HOST)/libadaptleg_fw.so $(HOST)/test_steps
+.PHONY: host test target clean
+
+host: $(HOST)/libadaptleg_fw.so $(HOST)/test_steps $(HOST)/vectors
+
+$(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
+	mkdir -p $(HOST)
+	$(CC) $(CFLAGS_HOST) -o $@ tests/vectors.c $(SOURCES) -lm
+
+target: $(TARGET)/vectors.elf
+	$(TARGET_SIZE) $(TARGET)/vectors.elf
+
+$(TARGET)/vectors.elf: tests/vectors.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) $(LDFLAGS_TARGET) -o $@ tests/vectors.c \
+		target/startup.c $(SOURCES) -lm
 
 $(HOST)/libadaptleg_fw.so: $(SOURCES) $(HEADERS)
 	mkdir -p $(HOST)

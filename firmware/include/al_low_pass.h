@@ -4,8 +4,12 @@
 
 #include "al_common.h"
 
+/* alpha = 1 - exp(-2 pi f_c T) for the board's period T, computed by the configuration (a
+ * C library's expm1f differs between builds in its last bit); another period is a fault. */
 typedef struct {
     float cutoff_hz;
+    float period_s;
+    float alpha;
 } al_low_pass_params;
 
 typedef struct {

@@ -2,6 +2,7 @@
 #include "al_knee_adaptive.h"
 
 #include "al_projection.h"
+#include "al_trig.h"
 
 void al_knee_init(al_knee_state *state, float q2_0, const float theta0[AL_KNEE_THETA_SIZE],
                   float dq2_0) {
@@ -44,7 +45,8 @@ float al_knee_step(const al_knee_params *p, al_knee_state *state, float q1, floa
     const float next_position = m[0] * position + m[1] * velocity + m[4] * r;
     const float next_velocity = m[2] * position + m[3] * velocity + m[5] * r;
     const float phi = q1 + q2;
-    const float c = cosf(phi), s = sinf(phi);
+    float s, c;
+    al_sincosf(phi, &s, &c);
     const float *theta = state->theta;
     const float tau_d = theta[2] * dqrv - p->stiffness * e - p->damping * ev; /* (5.23) */
     float numerator = tau_d + theta[0] * c + theta[1] * s;

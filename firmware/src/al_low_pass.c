@@ -1,8 +1,6 @@
 /* y += alpha (x - y), alpha = 1 - exp(-2 pi f_c dt): adaptleg.estimation.filters.low_pass_step. */
 #include "al_low_pass.h"
 
-#define AL_TWO_PI 6.28318530717958647692f
-
 void al_low_pass_init(al_low_pass_state *state) {
     state->version = AL_STATE_VERSION;
     state->value = 0.0f;
@@ -13,7 +11,7 @@ void al_low_pass_init(al_low_pass_state *state) {
 
 float al_low_pass_step(const al_low_pass_params *params, al_low_pass_state *state, float x,
                        float dt) {
-    if (!(isfinite(x) && al_valid_period(dt))) {
+    if (!(isfinite(x) && al_valid_period(dt)) || dt != params->period_s) {
         state->fault_count += 1u;
         return state->output;
     }
@@ -24,8 +22,7 @@ float al_low_pass_step(const al_low_pass_params *params, al_low_pass_state *stat
         state->primed = 1u;
         return x;
     }
-    const float alpha = -expm1f(-AL_TWO_PI * params->cutoff_hz * dt);
     state->value = x;
-    state->output += alpha * (x - state->output);
+    state->output += params->alpha * (x - state->output);
     return state->output;
 }

@@ -2,9 +2,11 @@
  * adaptleg.models.actuator_geometry.length_and_moment_arm. */
 #include "al_moment_arm.h"
 
+#include "al_trig.h"
+
 float al_moment_arm(const al_actuator_geometry *g, float q) {
-    const float c = cosf(q);
-    const float s = sinf(q);
+    float s, c;
+    al_sincosf(q, &s, &c);
     const float numerator = (g->x2 * g->y1 - g->x1 * g->y2) * c + (g->x1 * g->x2 + g->y1 * g->y2) * s;
     const float dx = g->x2 - g->x1 * c + g->y1 * s;
     const float dy = g->y1 * c - g->y2 + g->x1 * s;

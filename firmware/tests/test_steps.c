@@ -74,7 +74,7 @@ static void test_pi_saturates_without_winding_up(void) {
 }
 
 static void test_low_pass_primes_and_converges(void) {
-    const al_low_pass_params p = {50.0f};
+    const al_low_pass_params p = {50.0f, 0.001f, 0.2695973f}; /* 1 - exp(-2 pi 50 0.001) */
     al_low_pass_state s;
     al_low_pass_init(&s);
     CHECK(al_low_pass_step(&p, &s, 10.0f, 0.001f) == 10.0f);

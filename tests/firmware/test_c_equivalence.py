@@ -231,7 +231,7 @@ def test_force_pi_holds_on_the_same_faults(lib, squat, value, which):
 
 def test_low_pass_equals_python_on_10000_inputs(lib, squat):
     gains = squat.controllers.force_filter
-    c_gains = fw.low_pass_params(gains)
+    c_gains = fw.low_pass_params(gains, f32(1e-3))
     rng = np.random.default_rng(12)
     for case in range(CASES):
         primed = bool(rng.integers(0, 2))
@@ -273,3 +273,27 @@ def test_aivsde_equals_python_on_10000_inputs(lib, squat):
         _close_step(c_state.integral, new.integral, state.integral, 1e-3 * (abs(r) + abs(x0)),
                     f"case {case} integral")  # fmt: skip
     assert at_switch < CASES // 100  # rare: the comparison covers the law, not its edge
+
+
+def test_the_firmwares_sine_and_cosine_are_within_2_ulp(lib):
+    """al_sincosf (the same bits on every build) against the float64 sine and cosine."""
+    spread = np.random.default_rng(5).uniform(-100, 100, 5_000)
+    xs = np.float32(np.concatenate([np.linspace(-12.0, 12.0, 20_001), spread]))
+    s, c = ctypes.c_float(), ctypes.c_float()
+    worst = 0.0
+    for x in xs:
+        lib.al_sincosf(float(x), ctypes.byref(s), ctypes.byref(c))
+        for got, exact in ((s.value, math.sin(float(x))), (c.value, math.cos(float(x)))):
+            ulp = float(np.spacing(np.float32(max(abs(exact), 2.0**-24))))
+            worst = max(worst, abs(got - exact) / ulp)
+    assert worst <= 2.0, worst
+
+
+def test_moment_arm_equals_python(lib, squat):
+    from adaptleg.models.actuator_geometry import moment_arm_at
+
+    arm = squat.controllers.knee.knee_actuator
+    c_arm = fw.geometry(arm)
+    for q in np.float32(np.linspace(-1.6, 0.6, 2_001)):
+        py = moment_arm_at(float(q), arm)
+        _close(lib.al_moment_arm(ctypes.byref(c_arm), float(q)), py, abs(py), f"f_m({q})")

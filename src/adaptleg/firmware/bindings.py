@@ -8,6 +8,7 @@ them). ``c_step`` calls a C step on a struct state it updates in place.
 from __future__ import annotations
 
 import ctypes
+import math
 from ctypes import POINTER, c_float, c_uint32
 
 from adaptleg.firmware.host_library import host_library
@@ -18,7 +19,7 @@ F6 = c_float * 6
 
 
 class CLowPassParams(ctypes.Structure):
-    _fields_ = [("cutoff_hz", c_float)]
+    _fields_ = [("cutoff_hz", c_float), ("period_s", c_float), ("alpha", c_float)]
 
 
 class CLowPassState(ctypes.Structure):
@@ -79,6 +80,8 @@ def _declare(library: ctypes.CDLL) -> ctypes.CDLL:
         function = getattr(library, name)
         function.argtypes = arguments
         function.restype = c_float
+    library.al_sincosf.argtypes = [f, POINTER(f), POINTER(f)]
+    library.al_sincosf.restype = None
     return library
 
 
@@ -92,8 +95,11 @@ def geometry(actuator) -> CActuatorGeometry:
     return CActuatorGeometry(actuator.x1_m, actuator.y1_m, actuator.x2_m, actuator.y2_m)
 
 
-def low_pass_params(params) -> CLowPassParams:
-    return CLowPassParams(params.cutoff_hz)
+def low_pass_params(params, period_s: float) -> CLowPassParams:
+    """The filter for the board's period: α = 1 − exp(−2π·f_c·T) computed here (float64, then
+    rounded), as the Python step computes it."""
+    alpha = -math.expm1(-2.0 * math.pi * params.cutoff_hz * period_s)
+    return CLowPassParams(params.cutoff_hz, period_s, alpha)
 
 
 def aivsde_params(params) -> CAIVSDEParams:

@@ -1,0 +1,47 @@
+/* Reset for the Cortex-M4F: FPU on before any floating-point instruction, .data copied and .bss
+ * zeroed, semihosting opened (the emulated board's I/O), then main. */
+#include <stdint.h>
+#include <stdlib.h>
+
+extern uint32_t _stack_top, _data_load, _data_start, _data_end, _bss_start, _bss_end;
+extern int main(void);
+extern void initialise_monitor_handles(void);
+
+void al_reset_handler(void);
+void al_fault_handler(void);
+
+/* With -nostartfiles newlib still calls these. */
+void _init(void) {}
+void _fini(void) {}
+
+/* The initial stack pointer, then the 15 exception handlers (reset first). */
+typedef struct {
+    uint32_t *stack_top;
+    void (*handlers[15])(void);
+} al_vector_table;
+
+__attribute__((section(".vectors"), used)) static const al_vector_table vectors = {
+    &_stack_top,
+    {al_reset_handler, al_fault_handler, al_fault_handler, al_fault_handler, al_fault_handler,
+     al_fault_handler, 0, 0, 0, 0, al_fault_handler, al_fault_handler, 0, al_fault_handler,
+     al_fault_handler},
+};
+
+void al_reset_handler(void) {
+    volatile uint32_t *cpacr = (volatile uint32_t *)0xE000ED88u;
+    *cpacr |= 0xFu << 20; /* CP10, CP11: full access to the FPU */
+    __asm volatile("dsb\n\tisb");
+    const uint32_t *from = &_data_load;
+    for (uint32_t *to = &_data_start; to < &_data_end;) {
+        *to++ = *from++;
+    }
+    for (uint32_t *to = &_bss_start; to < &_bss_end;) {
+        *to++ = 0u;
+    }
+    initialise_monitor_handles();
+    exit(main());
+}
+
+void al_fault_handler(void) {
+    exit(99); /* a hard fault ends the emulated run with a code the test sees */
+}
