@@ -2,7 +2,7 @@
 # tests) and, with arm-none-eabi-gcc, the Cortex-M4F objects of the boards.
 #   make host      build/host/libadaptleg_fw.so and build/host/test_steps
 #   make test      run the C unit tests
-#   make target    build/target/vectors.elf (Cortex-M4F, TM4C123 memory map) and its size report
+#   make target    build/target/{vectors,tick_cost}.elf (Cortex-M4F, TM4C123 memory map), sizes
 #   make clean
 
 CC ?= cc
@@ -29,8 +29,13 @@ $(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
 	mkdir -p $(HOST)
 	$(CC) $(CFLAGS_HOST) -o $@ tests/vectors.c $(SOURCES) -lm
 
-target: $(TARGET)/vectors.elf
-	$(TARGET_SIZE) $(TARGET)/vectors.elf
+target: $(TARGET)/vectors.elf $(TARGET)/tick_cost.elf
+	$(TARGET_SIZE) $(TARGET)/vectors.elf $(TARGET)/tick_cost.elf
+
+$(TARGET)/tick_cost.elf: target/tick_cost.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) $(LDFLAGS_TARGET) -o $@ target/tick_cost.c target/startup.c \
+		$(SOURCES) -lm
 
 $(TARGET)/vectors.elf: tests/vectors.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
 	mkdir -p $(TARGET)
