@@ -7,8 +7,9 @@
 
 CC ?= cc
 WARNINGS = -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow -pedantic
-CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -ffp-contract=off
+CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -ffp-contract=off
 SOURCES = $(wildcard src/*.c)
+BOARDS = $(wildcard boards/*.c)
 HEADERS = $(wildcard include/*.h)
 HOST = build/host
 
@@ -42,13 +43,14 @@ $(TARGET)/vectors.elf: tests/vectors.c target/startup.c target/tm4c123.ld $(SOUR
 	$(TARGET_CC) $(CFLAGS_TARGET) $(LDFLAGS_TARGET) -o $@ tests/vectors.c \
 		target/startup.c $(SOURCES) -lm
 
-$(HOST)/libadaptleg_fw.so: $(SOURCES) $(HEADERS)
+$(HOST)/libadaptleg_fw.so: $(SOURCES) $(BOARDS) hal/al_hal_host.c $(HEADERS)
 	mkdir -p $(HOST)
-	$(CC) $(CFLAGS_HOST) -shared -o $@ $(SOURCES) -lm
+	$(CC) $(CFLAGS_HOST) -shared -o $@ $(SOURCES) $(BOARDS) hal/al_hal_host.c -lm
 
-$(HOST)/test_steps: tests/test_steps.c $(SOURCES) $(HEADERS)
+$(HOST)/test_steps: tests/test_steps.c $(SOURCES) $(BOARDS) hal/al_hal_host.c $(HEADERS) \
+		generated/knee_board_config.h
 	mkdir -p $(HOST)
-	$(CC) $(CFLAGS_HOST) -o $@ tests/test_steps.c $(SOURCES) -lm
+	$(CC) $(CFLAGS_HOST) -o $@ tests/test_steps.c $(SOURCES) $(BOARDS) hal/al_hal_host.c -lm
 
 test: host
 	./$(HOST)/test_steps

@@ -7,6 +7,7 @@
 #include "al_knee_adaptive.h"
 #include "al_low_pass.h"
 #include "al_projection.h"
+#include "knee_board_config.h"
 
 static int failures = 0;
 
@@ -97,7 +98,34 @@ static void test_aivsde_estimates_a_ramp_rate(void) {
     CHECK(fabsf(estimate - 3.0f) < 0.05f);
 }
 
+typedef struct {
+    int32_t knee_encoder_counts, relayed_ankle_counts;
+    uint32_t load_cell_adc;
+    float drive_duty;
+    int32_t drive_forward;
+} host_pins;
+extern host_pins al_hal_host;
+
+static void test_generated_knee_board_holds_still_at_its_start(void) {
+    /* The squat's configuration, the leg held at its start: the board's command stays bounded
+     * and its laws fault-free. */
+    al_knee_board board;
+    const al_knee_board_config *c = &al_knee_board_configuration;
+    const float counts = c->q2_0 / c->rad_per_count;
+    al_knee_board_init(&board, c, 0.0f, counts);
+    al_hal_host.knee_encoder_counts = (int32_t)(counts - 0.5f);
+    al_hal_host.relayed_ankle_counts = 0;
+    al_hal_host.load_cell_adc = 2048u;
+    for (int k = 0; k < 100; ++k) {
+        al_knee_board_tick(&board, c);
+    }
+    CHECK(board.ticks == 100u && board.knee.fault_count == 0u && board.force.fault_count == 0u);
+    CHECK(al_hal_host.drive_duty >= 0.0f && al_hal_host.drive_duty <= 1.0f);
+    CHECK(board.version == AL_STATE_VERSION);
+}
+
 int main(void) {
+    test_generated_knee_board_holds_still_at_its_start();
     test_knee_fault_holds_everything();
     test_projection_keeps_theta_in_the_bound();
     test_pi_saturates_without_winding_up();
@@ -107,6 +135,6 @@ int main(void) {
         fprintf(stderr, "%d failed\n", failures);
         return 1;
     }
-    printf("5 passed, 0 failed\n");
+    printf("6 passed, 0 failed\n");
     return 0;
 }

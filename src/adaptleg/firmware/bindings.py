@@ -134,3 +134,41 @@ def knee_state(state) -> CKneeState:
     )  # fmt: skip
 
 
+
+
+class CKneeBoardConfig(ctypes.Structure):
+    _fields_ = [("knee", CKneeParams), ("force", CForcePIParams), ("filter", CLowPassParams),
+                ("estimator", CAIVSDEParams), ("fast_period_s", c_float),
+                ("ticks_per_knee_period", c_uint32), ("rad_per_count", c_float),
+                ("counts_per_newton", c_float), ("zero_force_counts", c_float),
+                ("command_sign", c_float), ("peak_current_a", c_float), ("offset_rad", c_float),
+                ("amplitude_rad", c_float), ("omega_rad_per_s", c_float), ("phase_rad", c_float),
+                ("q2_0", c_float), ("theta0", F3), ("force_integral0", c_float),
+                ("k_r0", c_float)]  # fmt: skip
+
+
+class CKneeBoard(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("knee", CKneeState), ("force", CForcePIState),
+                ("filter", CLowPassState), ("ankle_rate", CAIVSDEState),
+                ("knee_rate", CAIVSDEState), ("q1", c_float), ("q2", c_float), ("dq1", c_float),
+                ("dq2", c_float), ("set_point_n", c_float), ("current_a", c_float),
+                ("limited", c_uint32), ("ticks", c_uint32)]  # fmt: skip
+
+
+class CHostPins(ctypes.Structure):
+    """The host HAL's pins (``firmware/hal/al_hal_host.c``)."""
+
+    _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("relayed_ankle_counts", ctypes.c_int32),
+                ("load_cell_adc", c_uint32), ("drive_duty", c_float),
+                ("drive_forward", ctypes.c_int32)]  # fmt: skip
+
+
+def knee_board(library: ctypes.CDLL):
+    """(init, tick, pins) of the knee board in the host build."""
+    library.al_knee_board_init.argtypes = [POINTER(CKneeBoard), POINTER(CKneeBoardConfig), c_float,
+                                           c_float]  # fmt: skip
+    library.al_knee_board_init.restype = None
+    library.al_knee_board_tick.argtypes = [POINTER(CKneeBoard), POINTER(CKneeBoardConfig)]
+    library.al_knee_board_tick.restype = None
+    pins = CHostPins.in_dll(library, "al_hal_host")
+    return library.al_knee_board_init, library.al_knee_board_tick, pins

@@ -1,0 +1,62 @@
+/* The knee board's tick: the order of adaptleg's composed hybrid loop (sense, knee law when due,
+ * force loop and drive), so the board in a simulated loop reproduces the Python run. */
+#include "al_knee_board.h"
+
+#include "al_hal.h"
+#include "al_trig.h"
+
+void al_knee_board_init(al_knee_board *board, const al_knee_board_config *c,
+                        float ankle_counts, float knee_counts) {
+    board->version = AL_STATE_VERSION;
+    al_knee_init(&board->knee, c->q2_0, c->theta0, 0.0f);
+    al_force_pi_init(&board->force, c->force_integral0);
+    al_low_pass_init(&board->filter);
+    al_aivsde_init(&board->ankle_rate, ankle_counts, c->k_r0);
+    al_aivsde_init(&board->knee_rate, knee_counts, c->k_r0);
+    board->q1 = board->q2 = board->dq1 = board->dq2 = 0.0f;
+    board->set_point_n = 0.0f;
+    board->current_a = 0.0f;
+    board->limited = 0u;
+    board->ticks = 0u;
+}
+
+static void sense(al_knee_board *b, const al_knee_board_config *c) {
+    const float ankle = (float)al_hal_relayed_ankle_counts();
+    const float knee = (float)al_hal_knee_encoder_counts();
+    b->q1 = ankle * c->rad_per_count;
+    b->q2 = knee * c->rad_per_count;
+    b->dq1 = al_aivsde_step(&c->estimator, &b->ankle_rate, ankle, c->fast_period_s) * c->rad_per_count;
+    b->dq2 = al_aivsde_step(&c->estimator, &b->knee_rate, knee, c->fast_period_s) * c->rad_per_count;
+}
+
+static void knee_law(al_knee_board *b, const al_knee_board_config *c, float t) {
+    float s, co;
+    al_sincosf(c->omega_rad_per_s * t + c->phase_rad, &s, &co);
+    const float a = c->amplitude_rad, w = c->omega_rad_per_s;
+    static const float no_velocity[2] = {0.0f, 0.0f};
+    b->set_point_n = al_knee_step(&c->knee, &b->knee, b->q1, b->q2, b->dq1, b->dq2, no_velocity,
+                                  c->offset_rad + a * s, a * w * co, -a * w * w * s,
+                                  c->knee.period_s);
+}
+
+static void act(al_knee_board *b, const al_knee_board_config *c) {
+    const float measured = al_low_pass_step(&c->filter, &b->filter, (float)al_hal_load_cell_adc(),
+                                            c->fast_period_s);
+    const float desired = c->zero_force_counts + c->counts_per_newton * b->set_point_n;
+    const float command = al_force_pi_step(&c->force, &b->force, measured, desired, c->fast_period_s);
+    int side = 0;
+    b->current_a = al_saturate(c->command_sign * command, -c->peak_current_a, c->peak_current_a,
+                               &side);
+    b->limited = side != 0;
+    al_hal_set_drive(fabsf(b->current_a) / c->peak_current_a, b->current_a >= 0.0f);
+}
+
+void al_knee_board_tick(al_knee_board *b, const al_knee_board_config *c) {
+    const float t = (float)b->ticks * c->fast_period_s;
+    sense(b, c);
+    if (b->ticks % c->ticks_per_knee_period == 0u) {
+        knee_law(b, c, t);
+    }
+    act(b, c);
+    b->ticks += 1u;
+}

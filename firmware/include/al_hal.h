@@ -1,0 +1,20 @@
+/* The hardware the board code uses, and nothing else: it never touches a register itself.
+ *
+ * Implementations: hal/host.c (a simulator sets the inputs and reads the outputs between ticks;
+ * the host build called from Python), and, to come, the TM4C123's (SSI encoder, ADC, PWM,
+ * GPIO, UART) -- the pin and peripheral assumptions go with it (firmware/README.md). */
+#ifndef AL_HAL_H
+#define AL_HAL_H
+
+#include <stdint.h>
+
+/* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */
+int32_t al_hal_knee_encoder_counts(void);
+/* The ankle's encoder reading, relayed by the host from the ankle board (sec. 2.2.3). */
+int32_t al_hal_relayed_ankle_counts(void);
+/* The knee load cell through the 12-bit ADC [counts]. */
+uint32_t al_hal_load_cell_adc(void);
+/* The AZBDC12A8's command: PWM duty in [0, 1] (|current| / peak), and the direction pin. */
+void al_hal_set_drive(float duty, int forward);
+
+#endif

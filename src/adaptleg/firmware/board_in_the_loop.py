@@ -1,0 +1,137 @@
+"""The knee board's C code (host build) in the simulated loop of Fig. 5.9.
+
+Every 1 ms the simulation writes what the board's pins would read — the knee encoder's counts,
+the ankle's relayed counts, the load cell's ADC counts (with the scenario's noise) — into the host
+HAL, calls the board's tick, and turns its PWM duty and direction pin back into the drive's
+current. The plant, the ankle (its PID and mixing, in Python until the ankle board exists) and
+the log are those of ``simulation.composed_loops.simulate_hybrid_composed``, so the run is the
+scenario's with the knee's controllers replaced by the firmware's, and every metric and figure of
+a hybrid run applies to it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from adaptleg.control.controllers import AnklePIDController
+from adaptleg.control.reference_model import reference_advance, reference_input
+from adaptleg.firmware import bindings as fw
+from adaptleg.models.sagittal_dynamics import hip_position_entries
+from adaptleg.scenarios.hybrid_setup import HybridSetup, hybrid_setup_from_config
+from adaptleg.simulation.encoder import Encoder
+from adaptleg.simulation.hybrid_loop import COLUMNS as HYBRID_COLUMNS
+from adaptleg.simulation.hybrid_loop import THETA_NAMES
+from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.load_cell import LoadCellADC
+from adaptleg.simulation.plant import Plant
+from adaptleg.simulation.pushes import hip_force_at
+from adaptleg.simulation.run import Run, RunLayout, run_from_log
+from adaptleg.simulation.sensors import counts_per_newton, zero_force_counts
+from adaptleg.simulation.trajectory import desired_at
+
+
+def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
+    """The board's configuration from the scenario's setup: the same numbers the Python
+    controllers run with, as float32."""
+    c = setup.controllers
+    chain = c.load_cell
+    fast = setup.timing.controller_period_s
+    trajectory = setup.trajectory
+    motor = setup.plant.knee_motor
+    return fw.CKneeBoardConfig(
+        fw.knee_params(c.knee), fw.force_pi_params(c.force),
+        fw.low_pass_params(c.force_filter, fast), fw.aivsde_params(c.estimator), fast,
+        setup.knee_steps // setup.timing.controller_steps, 2.0 * math.pi / 2.0**c.encoder_bits,
+        counts_per_newton(chain), zero_force_counts(chain), motor.command_sign,
+        motor.peak_current_a, float(trajectory.offset_rad[0]), float(trajectory.amplitude_rad[0]),
+        float(trajectory.omega_rad_per_s[0]), float(trajectory.phase_rad[0]),
+        float(setup.x0[1]), fw.F3(*setup.theta0), setup.force_state.integral,
+        setup.states[3].k_r,
+    )  # fmt: skip
+
+
+def run_with_c_knee_board(name: str, config: dict[str, Any]) -> Run:
+    """The hybrid scenario ``name`` (resolved ``config``) with the knee board's C code."""
+    setup = hybrid_setup_from_config(config)
+    lib = fw.library()
+    init, tick, pins = fw.knee_board(lib)
+    board_config = knee_board_config(setup)
+    board = fw.CKneeBoard()
+    encoder = Encoder(setup.controllers.encoder_bits)
+    init(ctypes.byref(board), ctypes.byref(board_config),
+         setup.states[3].x0, setup.states[4].x0)  # fmt: skip
+    plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
+    log, layout = _simulate(setup, config, plant, lambda: tick(ctypes.byref(board),
+                            ctypes.byref(board_config)), board, pins, encoder)  # fmt: skip
+    start = time.perf_counter()
+    table = log()
+    return run_from_log(name, config, table, HYBRID_COLUMNS, time.perf_counter() - start, layout)
+
+
+def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encoder):
+    """The loop: per plant step, at 1 kHz the board's tick and the ankle; the log at 1 kHz."""
+    from adaptleg.simulation.logger import Column, Logger
+    from adaptleg.simulation.scheduler import Scheduler, Task
+
+    c = setup.controllers
+    fast = setup.timing.controller_period_s
+    ankle = AnklePIDController(c.ankle, fast, state=setup.ankle_state)
+    load_cell = LoadCellADC(c.load_cell, setup.timing.n_steps // setup.timing.controller_steps + 1,
+                            config["seed"])  # fmt: skip
+    p = setup.plant
+    wn, zeta = c.knee.reference.omega_n_rad_per_s[0], c.knee.reference.zeta[0]
+    every = setup.knee_steps // setup.timing.controller_steps
+    s: dict = {"held": (float(setup.x0[1]), 0.0, 0.0), "held_r": 0.0}
+
+    def board_tick(t: float) -> None:
+        x = plant.state
+        readings = [encoder.read(x[i]) for i in (0, 1, 4)]
+        pins.relayed_ankle_counts = round(encoder.counts(readings[0]))
+        pins.knee_encoder_counts = round(encoder.counts(readings[1]))
+        s["force"] = float(actuator_forces_and_torques(x, p)[0])
+        pins.load_cell_adc = int(load_cell.read(s["force"], t))
+        s["desired"] = desired_at(setup.trajectory, 0, t)
+        if board.ticks % every == 0:  # the knee law runs in this tick: its reference before it
+            s["held"] = (board.knee.reference_position, board.knee.reference_velocity, t)
+            s["held_r"] = reference_input(wn, zeta, *s["desired"])
+        tick()
+        held = s["held"]
+        s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
+        knee_current = pins.drive_duty * p.knee_motor.peak_current_a * (
+            1.0 if pins.drive_forward else -1.0)
+        s["qd_ankle"] = c.squat_slope * readings[1]
+        mixed = ankle.step(np.array([readings[0], readings[2]]), np.array([s["qd_ankle"], 0.0]))
+        ankle_1, hit_1 = drive_current(mixed[1], p.ankle_motor)  # the thesis's actuator 1
+        ankle_2, hit_2 = drive_current(mixed[0], p.ankle_motor)
+        s["currents"] = (knee_current, ankle_1, ankle_2)
+        s["limited"] = 1.0 if (board.limited or hit_1 or hit_2) else 0.0
+        s["faults"] = float(max(board.knee.fault_count, board.force.fault_count,
+                                ankle.fault_count))  # fmt: skip
+        s["hip_x"] = hip_position_entries(x[0], x[1], p.leg)[0]
+        plant.actuation = s["currents"]
+
+    states_logged = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s",
+                     "q_roll_rad")  # fmt: skip
+    read = {
+        **{n: (lambda i=i: plant.state[i]) for i, n in enumerate(states_logged)},
+        "qm_knee_rad": lambda: board.q2, "dq_knee_estimate_rad_per_s": lambda: board.dq2,
+        "qr_knee_rad": lambda: s["reference"][0], "dqr_knee_rad_per_s": lambda: s["reference"][1],
+        "qd_knee_rad": lambda: s["desired"][0], "qd_ankle_rad": lambda: s["qd_ankle"],
+        "force_knee_n": lambda: s["force"], "desired_force_knee_n": lambda: board.set_point_n,
+        "current_knee_a": lambda: s["currents"][0], "current_ankle_1_a": lambda: s["currents"][1],
+        "current_ankle_2_a": lambda: s["currents"][2], "current_limited": lambda: s["limited"],
+        "hip_x_m": lambda: s["hip_x"],
+        "hip_force_x_n": lambda: hip_force_at(p.pushes, plant.time_s)[0],
+        **{f"theta_{i + 1}": (lambda i=i: board.knee.theta[i]) for i in range(3)},
+        "fault_count": lambda: s["faults"],
+    }  # fmt: skip
+    log = Logger([Column(n, u, read[n]) for n, u in HYBRID_COLUMNS], fast)
+    scheduler = Scheduler(plant, [Task(fast, board_tick)], log)
+    layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES, pushes=p.pushes)
+    return (lambda: scheduler.run(setup.timing.n_steps * setup.timing.plant_dt_s)), layout
