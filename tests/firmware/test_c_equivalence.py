@@ -297,3 +297,70 @@ def test_moment_arm_equals_python(lib, squat):
     for q in np.float32(np.linspace(-1.6, 0.6, 2_001)):
         py = moment_arm_at(float(q), arm)
         _close(lib.al_moment_arm(ctypes.byref(c_arm), float(q)), py, abs(py), f"f_m({q})")
+
+
+# --- the ankle PID (5.36) with the mixing (5.37) -------------------------------------------------
+
+
+def _ankle_case(rng):
+    from adaptleg.control.ankle_pid import AnklePIDState
+
+    def pair(low, high):
+        return np.array([f32(v) for v in rng.uniform(low, high, 2)])
+
+    q, qd = pair(-0.05, 0.05), pair(-0.05, 0.05)
+    # The error a millisecond ago: as the ankle moves (up to 0.5 rad/s), not a random jump.
+    previous = np.array([f32(v) for v in (q - qd) - 1e-3 * rng.uniform(-0.5, 0.5, 2)])
+    state = AnklePIDState(pair(-0.01, 0.01), previous, pair(-0.5, 0.5), pair(-12, 12),
+                          bool(rng.integers(0, 2)), 0)  # fmt: skip
+    return state, q, qd
+
+
+@pytest.mark.parametrize("limits", ["drive limits", "unlimited"])
+def test_ankle_pid_equals_python_on_10000_inputs(lib, squat, limits):
+    from adaptleg.control.ankle_pid import ankle_pid_step
+
+    step = fw.declare_ankle_pid(lib)
+    bound = 12.0 if limits == "drive limits" else math.inf
+    gains = squat.controllers.ankle._replace(current_min=-bound, current_max=bound)
+    dt = f32(1e-3)
+    c_gains = fw.ankle_pid_params(gains, dt)
+    rng = np.random.default_rng(14)
+    for case in range(CASES):
+        state, q, qd = _ankle_case(rng)
+        currents, new = ankle_pid_step(gains, state, q, qd, dt, spare_state(state))
+        c_state = fw.ankle_pid_state(state)
+        step(ctypes.byref(c_gains), ctypes.byref(c_state), fw.F2(*q), fw.F2(*qd), dt)
+        assert c_state.fault_count == new.fault_count == 0
+        e = np.abs(q) + np.abs(qd)
+        raw = (e + np.abs(state.previous_error)) / dt if state.primed else 0.0
+        derivative = np.abs(state.derivative) + raw * (1.0 - math.exp(-dt / 0.005))
+        axis = gains.kp * e + gains.ki * (np.abs(state.integral) + e * dt) + gains.kd * derivative
+        scale = float(axis[0] + axis[1])
+        for i in range(2):
+            _close(c_state.currents[i], currents[i], scale, f"case {case} current {i}")
+            _close_step(c_state.integral[i], new.integral[i], state.integral[i], e[i] * dt,
+                        f"case {case} integral {i}")  # fmt: skip
+
+
+@pytest.mark.parametrize("value", EDGE_VALUES)
+@pytest.mark.parametrize("where", ["pitch", "roll", "desired pitch", "dt"])
+def test_ankle_pid_holds_on_the_same_faults(lib, squat, value, where):
+    from adaptleg.control.ankle_pid import ankle_pid_step
+
+    step = fw.declare_ankle_pid(lib)
+    gains = squat.controllers.ankle
+    state, q, qd = _ankle_case(np.random.default_rng(15))
+    dt = 1e-3
+    if where == "dt":
+        dt = value
+    elif where == "desired pitch":
+        qd[0] = value
+    else:
+        q[0 if where == "pitch" else 1] = value
+    currents, new = ankle_pid_step(gains, state, q, qd, dt, spare_state(state))
+    c_state = fw.ankle_pid_state(state)
+    step(ctypes.byref(fw.ankle_pid_params(gains, f32(1e-3))), ctypes.byref(c_state), fw.F2(*q),
+         fw.F2(*qd), dt)  # fmt: skip
+    assert c_state.fault_count == new.fault_count == 1
+    assert list(c_state.currents) == [f32(c) for c in currents] == [f32(c) for c in state.currents]

@@ -172,3 +172,39 @@ def knee_board(library: ctypes.CDLL):
     library.al_knee_board_tick.restype = None
     pins = CHostPins.in_dll(library, "al_hal_host")
     return library.al_knee_board_init, library.al_knee_board_tick, pins
+
+
+class CAnklePIDParams(ctypes.Structure):
+    _fields_ = [("kp", F2), ("ki", F2), ("kd", F2), ("period_s", c_float),
+                ("derivative_alpha", c_float), ("current_min", c_float),
+                ("current_max", c_float)]  # fmt: skip
+
+
+class CAnklePIDState(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("integral", F2), ("previous_error", F2),
+                ("derivative", F2), ("currents", F2), ("primed", c_uint32),
+                ("fault_count", c_uint32)]  # fmt: skip
+
+
+def ankle_pid_params(params, period_s: float) -> CAnklePIDParams:
+    """The PID for the board's period: the derivative filter's α = 1 − exp(−T/τ) computed here
+    (float64, then rounded), as the Python step computes it."""
+    tau = params.derivative_time_constant_s
+    alpha = 1.0 if tau == 0.0 else -math.expm1(-period_s / tau)
+    return CAnklePIDParams(F2(*params.kp), F2(*params.ki), F2(*params.kd), period_s, alpha,
+                           params.current_min, params.current_max)  # fmt: skip
+
+
+def ankle_pid_state(state) -> CAnklePIDState:
+    return CAnklePIDState(1, F2(*state.integral), F2(*state.previous_error),
+                          F2(*state.derivative), F2(*state.currents), int(state.primed),
+                          state.fault_count)  # fmt: skip
+
+
+def declare_ankle_pid(library: ctypes.CDLL):
+    """``al_ankle_pid_step`` with its signature."""
+    step = library.al_ankle_pid_step
+    step.argtypes = [POINTER(CAnklePIDParams), POINTER(CAnklePIDState), POINTER(F2), POINTER(F2),
+                     c_float]  # fmt: skip
+    step.restype = None
+    return step
