@@ -8,6 +8,7 @@
 
 #include <stdint.h>
 
+/* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */
 int32_t al_hal_knee_encoder_counts(void);
 /* The ankle's encoder reading, relayed by the host from the ankle board (sec. 2.2.3). */
@@ -16,5 +17,14 @@ int32_t al_hal_relayed_ankle_counts(void);
 uint32_t al_hal_load_cell_adc(void);
 /* The AZBDC12A8's command: PWM duty in [0, 1] (|current| / peak), and the direction pin. */
 void al_hal_set_drive(float duty, int forward);
+
+/* --- the ankle board --- */
+/* The ankle's pitch and roll encoders [counts]. */
+int32_t al_hal_ankle_encoder_counts(void);
+int32_t al_hal_roll_encoder_counts(void);
+/* The knee's encoder reading, relayed by the host from the knee board (for the squat law). */
+int32_t al_hal_relayed_knee_counts(void);
+/* The two ankle drives' commands: PWM duty and direction of actuators 1 and 2. */
+void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2);
 
 #endif

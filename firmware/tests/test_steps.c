@@ -103,6 +103,9 @@ typedef struct {
     uint32_t load_cell_adc;
     float drive_duty;
     int32_t drive_forward;
+    int32_t ankle_encoder_counts, roll_encoder_counts, relayed_knee_counts;
+    float ankle_duty[2];
+    int32_t ankle_forward[2];
 } host_pins;
 extern host_pins al_hal_host;
 

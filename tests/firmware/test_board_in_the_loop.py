@@ -30,10 +30,10 @@ def test_the_header_changes_with_the_scenario():
 )
 def test_c_knee_board_in_the_loop_tracks_as_the_python_controllers(scenario, overrides):
     """Knee max |q − q_r| with the board's C code within 0.05° of the Python controllers' run."""
-    from adaptleg.firmware.board_in_the_loop import run_with_c_knee_board
+    from adaptleg.firmware.board_in_the_loop import run_with_c_boards
 
     config = get_scenario(scenario).check(overrides)
-    with_c = run_with_c_knee_board(scenario, config)
+    with_c = run_with_c_boards(scenario, config)
     python = adaptleg.run(scenario, overrides)
     c_error = joint_tracking_metrics(with_c, "knee")["knee.max_abs_position_error"].value
     python_error = python.metrics["knee.max_abs_position_error"].value

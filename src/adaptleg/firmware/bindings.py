@@ -160,7 +160,9 @@ class CHostPins(ctypes.Structure):
 
     _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("relayed_ankle_counts", ctypes.c_int32),
                 ("load_cell_adc", c_uint32), ("drive_duty", c_float),
-                ("drive_forward", ctypes.c_int32)]  # fmt: skip
+                ("drive_forward", ctypes.c_int32), ("ankle_encoder_counts", ctypes.c_int32),
+                ("roll_encoder_counts", ctypes.c_int32), ("relayed_knee_counts", ctypes.c_int32),
+                ("ankle_duty", F2), ("ankle_forward", ctypes.c_int32 * 2)]  # fmt: skip
 
 
 def knee_board(library: ctypes.CDLL):
@@ -208,3 +210,24 @@ def declare_ankle_pid(library: ctypes.CDLL):
                      c_float]  # fmt: skip
     step.restype = None
     return step
+
+
+class CAnkleBoardConfig(ctypes.Structure):
+    _fields_ = [("pid", CAnklePIDParams), ("fast_period_s", c_float), ("rad_per_count", c_float),
+                ("squat_slope", c_float), ("command_sign", c_float), ("peak_current_a", c_float),
+                ("pitch_integral0", c_float)]  # fmt: skip
+
+
+class CAnkleBoard(ctypes.Structure):
+    _fields_ = [("version", c_uint32), ("pid", CAnklePIDState), ("pitch", c_float),
+                ("roll", c_float), ("knee", c_float), ("desired_pitch", c_float),
+                ("current_a", F2), ("limited", c_uint32), ("ticks", c_uint32)]  # fmt: skip
+
+
+def ankle_board(library: ctypes.CDLL):
+    """(init, tick) of the ankle board in the host build."""
+    library.al_ankle_board_init.argtypes = [POINTER(CAnkleBoard), POINTER(CAnkleBoardConfig)]
+    library.al_ankle_board_init.restype = None
+    library.al_ankle_board_tick.argtypes = [POINTER(CAnkleBoard), POINTER(CAnkleBoardConfig)]
+    library.al_ankle_board_tick.restype = None
+    return library.al_ankle_board_init, library.al_ankle_board_tick

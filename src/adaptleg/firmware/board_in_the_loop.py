@@ -1,12 +1,12 @@
-"""The knee board's C code (host build) in the simulated loop of Fig. 5.9.
+"""The boards' C code (host build) in the simulated loop of Fig. 5.9.
 
-Every 1 ms the simulation writes what the board's pins would read — the knee encoder's counts,
-the ankle's relayed counts, the load cell's ADC counts (with the scenario's noise) — into the host
-HAL, calls the board's tick, and turns its PWM duty and direction pin back into the drive's
-current. The plant, the ankle (its PID and mixing, in Python until the ankle board exists) and
-the log are those of ``simulation.composed_loops.simulate_hybrid_composed``, so the run is the
-scenario's with the knee's controllers replaced by the firmware's, and every metric and figure of
-a hybrid run applies to it.
+Every 1 ms the simulation writes what the boards' pins would read into the host HAL — the
+encoders' counts (each board's own, and the other joint's as the host relays it, here without
+delay), the knee load cell's ADC counts with the scenario's noise — calls each board's tick, and
+turns their PWM duties and direction pins back into the drives' currents. The plant and the log
+are those of ``simulation.composed_loops.simulate_hybrid_composed``, so the run is the scenario's
+with the Python controllers replaced by the firmware's, and every metric and figure of a hybrid
+run applies to it.
 """
 
 from __future__ import annotations
@@ -56,8 +56,43 @@ def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
     )  # fmt: skip
 
 
-def run_with_c_knee_board(name: str, config: dict[str, Any]) -> Run:
-    """The hybrid scenario ``name`` (resolved ``config``) with the knee board's C code."""
+def ankle_board_config(setup: HybridSetup) -> fw.CAnkleBoardConfig:
+    """The ankle board's configuration from the scenario's setup, as float32."""
+    c = setup.controllers
+    fast = setup.timing.controller_period_s
+    motor = setup.plant.ankle_motor
+    return fw.CAnkleBoardConfig(
+        fw.ankle_pid_params(c.ankle, fast), fast, 2.0 * math.pi / 2.0**c.encoder_bits,
+        c.squat_slope, motor.command_sign, motor.peak_current_a,
+        float(setup.ankle_state.integral[0]),
+    )  # fmt: skip
+
+
+class _CAnkle:
+    """The ankle board's C code behind the interface of the Python ankle PID's use here."""
+
+    def __init__(self, lib, setup: HybridSetup, pins) -> None:
+        init, self._tick = fw.ankle_board(lib)
+        self.config = ankle_board_config(setup)
+        self.board = fw.CAnkleBoard()
+        self.pins = pins
+        init(ctypes.byref(self.board), ctypes.byref(self.config))
+
+    def currents(self, pitch_counts: int, roll_counts: int, knee_counts: int):
+        """(i1, i2, limited) of actuators 1 and 2 [A] after one tick."""
+        self.pins.ankle_encoder_counts = pitch_counts
+        self.pins.roll_encoder_counts = roll_counts
+        self.pins.relayed_knee_counts = knee_counts
+        self._tick(ctypes.byref(self.board), ctypes.byref(self.config))
+        peak = self.config.peak_current_a
+        i = [self.pins.ankle_duty[k] * peak * (1.0 if self.pins.ankle_forward[k] else -1.0)
+             for k in range(2)]  # fmt: skip
+        return i[0], i[1], bool(self.board.limited)
+
+
+def run_with_c_boards(name: str, config: dict[str, Any], ankle_in_c: bool = True) -> Run:
+    """The hybrid scenario ``name`` (resolved ``config``) with the boards' C code: the knee
+    board's, and the ankle board's unless ``ankle_in_c`` is False (then the Python ankle PID)."""
     setup = hybrid_setup_from_config(config)
     lib = fw.library()
     init, tick, pins = fw.knee_board(lib)
@@ -67,14 +102,15 @@ def run_with_c_knee_board(name: str, config: dict[str, Any]) -> Run:
     init(ctypes.byref(board), ctypes.byref(board_config),
          setup.states[3].x0, setup.states[4].x0)  # fmt: skip
     plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
+    c_ankle = _CAnkle(lib, setup, pins) if ankle_in_c else None
     log, layout = _simulate(setup, config, plant, lambda: tick(ctypes.byref(board),
-                            ctypes.byref(board_config)), board, pins, encoder)  # fmt: skip
+                            ctypes.byref(board_config)), board, pins, encoder, c_ankle)  # fmt: skip
     start = time.perf_counter()
     table = log()
     return run_from_log(name, config, table, HYBRID_COLUMNS, time.perf_counter() - start, layout)
 
 
-def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encoder):
+def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encoder, c_ankle):
     """The loop: per plant step, at 1 kHz the board's tick and the ankle; the log at 1 kHz."""
     from adaptleg.simulation.logger import Column, Logger
     from adaptleg.simulation.scheduler import Scheduler, Task
@@ -105,14 +141,21 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
         s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
         knee_current = pins.drive_duty * p.knee_motor.peak_current_a * (
             1.0 if pins.drive_forward else -1.0)
-        s["qd_ankle"] = c.squat_slope * readings[1]
-        mixed = ankle.step(np.array([readings[0], readings[2]]), np.array([s["qd_ankle"], 0.0]))
-        ankle_1, hit_1 = drive_current(mixed[1], p.ankle_motor)  # the thesis's actuator 1
-        ankle_2, hit_2 = drive_current(mixed[0], p.ankle_motor)
+        if c_ankle is None:
+            s["qd_ankle"] = c.squat_slope * readings[1]
+            mixed = ankle.step(np.array([readings[0], readings[2]]),
+                               np.array([s["qd_ankle"], 0.0]))  # fmt: skip
+            ankle_1, hit_1 = drive_current(mixed[1], p.ankle_motor)  # the thesis's actuator 1
+            ankle_2, hit_2 = drive_current(mixed[0], p.ankle_motor)
+        else:
+            counts = [round(encoder.counts(r)) for r in readings]
+            ankle_1, ankle_2, hit_1 = c_ankle.currents(counts[0], counts[2], counts[1])
+            hit_2 = False
+            s["qd_ankle"] = c_ankle.board.desired_pitch
         s["currents"] = (knee_current, ankle_1, ankle_2)
         s["limited"] = 1.0 if (board.limited or hit_1 or hit_2) else 0.0
-        s["faults"] = float(max(board.knee.fault_count, board.force.fault_count,
-                                ankle.fault_count))  # fmt: skip
+        ankle_faults = ankle.fault_count if c_ankle is None else c_ankle.board.pid.fault_count
+        s["faults"] = float(max(board.knee.fault_count, board.force.fault_count, ankle_faults))
         s["hip_x"] = hip_position_entries(x[0], x[1], p.leg)[0]
         plant.actuation = s["currents"]
 
