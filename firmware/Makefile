@@ -9,7 +9,7 @@ CC ?= cc
 WARNINGS = -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow -pedantic
 CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -ffp-contract=off
 SOURCES = $(wildcard src/*.c)
-BOARDS = $(wildcard boards/*.c)
+BOARDS = boards/al_knee_board.c boards/al_ankle_board.c
 HEADERS = $(wildcard include/*.h)
 HOST = build/host
 
@@ -30,8 +30,18 @@ $(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
 	mkdir -p $(HOST)
 	$(CC) $(CFLAGS_HOST) -o $@ tests/vectors.c $(SOURCES) -lm
 
-target: $(TARGET)/vectors.elf $(TARGET)/tick_cost.elf
-	$(TARGET_SIZE) $(TARGET)/vectors.elf $(TARGET)/tick_cost.elf
+IMAGES = $(TARGET)/knee_board.elf $(TARGET)/ankle_board.elf $(TARGET)/vectors.elf \
+	$(TARGET)/tick_cost.elf
+
+target: $(IMAGES)
+	$(TARGET_SIZE) $(IMAGES)
+
+# The boards' programs with the emulated board's HAL (hal/al_hal_qemu.c).
+$(TARGET)/%_board.elf: boards/al_%_board_main.c generated/%_board_config.h hal/al_hal_qemu.c \
+		target/startup.c target/tm4c123.ld $(SOURCES) $(BOARDS) $(HEADERS)
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) -Igenerated $(LDFLAGS_TARGET) -o $@ $< hal/al_hal_qemu.c \
+		target/startup.c $(SOURCES) $(BOARDS) -lm
 
 $(TARGET)/tick_cost.elf: target/tick_cost.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
 	mkdir -p $(TARGET)

@@ -8,6 +8,16 @@
 
 #include <stdint.h>
 
+/* --- both boards --- */
+/* Clocks, pins and peripherals set up; the 1 ms tick started. */
+void al_hal_init(void);
+/* Returns at the next 1 ms tick (the tick source of the boards' loops). */
+void al_hal_wait_for_tick(void);
+/* 0 once the run is to end (a stop from the host; never on a board left running). */
+int al_hal_running(void);
+/* A named figure for the host (telemetry; the emulated board prints it). */
+void al_hal_report(const char *name, float value);
+
 /* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */
 int32_t al_hal_knee_encoder_counts(void);

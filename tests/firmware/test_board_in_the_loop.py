@@ -4,16 +4,18 @@ import pytest
 
 import adaptleg
 from adaptleg.analysis.tracking_metrics import joint_tracking_metrics
-from adaptleg.firmware.config_header import GENERATED, knee_board_header
+from adaptleg.firmware.config_header import GENERATED, board_header, knee_board_header
 from adaptleg.firmware.host_library import firmware_directory
 from adaptleg.scenarios import get_scenario
 
 
-def test_the_checked_in_configuration_header_is_the_generators():
-    """firmware/generated/knee_board_config.h holds the numbers the simulator runs with."""
-    checked_in = (firmware_directory().parent / GENERATED).read_text()
-    assert checked_in == knee_board_header("squat"), (
-        "regenerate: python -m adaptleg.firmware.config_header squat > " + GENERATED
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_the_checked_in_configuration_headers_are_the_generators(board):
+    """firmware/generated/*_board_config.h hold the numbers the simulator runs with."""
+    checked_in = (firmware_directory().parent / GENERATED[board]).read_text()
+    assert checked_in == board_header(board, "squat"), (
+        f"regenerate: python -m adaptleg.firmware.config_header {board} squat > "
+        f"{GENERATED[board]}"
     )
 
 

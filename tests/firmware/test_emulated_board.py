@@ -55,3 +55,32 @@ def test_the_knee_boards_worst_tick_is_within_a_tenth_of_its_period():
     assert abs(figures["calibration, 4000 nops and a call"] - 4004) <= 40
     worst = figures["instructions per 100 Hz tick (with the 1 kHz one)"]
     assert 0 < figures["instructions per 1 kHz tick"] < worst <= 8_000 - 10 * 14
+
+
+def _sizes() -> dict[str, tuple[int, int]]:
+    """(flash, RAM) in bytes of each target image, from ``arm-none-eabi-size``."""
+    directory = firmware_directory()
+    report = subprocess.run(["make", "-s", "-C", str(directory), "target"], capture_output=True,
+                            text=True, check=True).stdout  # fmt: skip
+    sizes = {}
+    for line in report.splitlines()[1:]:
+        text, data, bss, *_, name = line.split()
+        sizes[name.rsplit("/", 1)[-1]] = (int(text) + int(data), int(data) + int(bss))
+    return sizes
+
+
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_each_boards_program_runs_its_ticks_on_the_emulated_core(board):
+    """Start-up, the generated configuration and the 1 ms tick loop, on the Cortex-M4F: 1,000
+    ticks without a fault, and the image fits the TM4C123's 256 KB flash and 32 KB RAM."""
+    _tools_or_skip()
+    flash, ram = _sizes()[f"{board}_board.elf"]
+    assert flash <= 256 * 1024 and ram <= 32 * 1024 - 4096  # room for the stack
+    run = subprocess.run(
+        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-kernel",
+         str(firmware_directory() / f"build/target/{board}_board.elf")],
+        capture_output=True, text=True, timeout=120, check=True,
+    )  # fmt: skip
+    report = dict(line.split(": ") for line in run.stdout.splitlines())
+    assert report["ticks"] == "1000"
+    assert all(value == "0" for key, value in report.items() if "faults" in key)
