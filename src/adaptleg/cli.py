@@ -13,10 +13,13 @@ from pathlib import Path
 
 from adaptleg import __version__, interrupts
 from adaptleg.errors import AdaptLegError
+from adaptleg.exit_codes import (
+    EXIT_DIVERGED,
+    EXIT_INTERRUPTED,
+    EXIT_USER_ERROR,
+    diverged_exit,
+)
 
-EXIT_USER_ERROR = 2
-EXIT_DIVERGED = 3  # the command ran, and a run it made diverged (its results are kept)
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, what a shell reports for Ctrl-C
 FORCE_COMPARISON_DURATION_S = 10.0
 
 
@@ -116,16 +119,6 @@ def _command_run(args: argparse.Namespace) -> int:
               file=sys.stderr)  # fmt: skip
         return EXIT_DIVERGED
     return 0
-
-
-def diverged_exit(diverged: list, what: str, path: Path) -> int:
-    """0, or ``EXIT_DIVERGED`` with one line when any of the runs diverged."""
-    count = sum(bool(d) for d in diverged)
-    if not count:
-        return 0
-    print(f"adaptleg: error: {count} of {len(diverged)} {what} diverged (run.diverged in "
-          f"{path}); the others are complete", file=sys.stderr)  # fmt: skip
-    return EXIT_DIVERGED
 
 
 def _run_batch(args: argparse.Namespace, scenario) -> int:

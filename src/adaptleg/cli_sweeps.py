@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from adaptleg.errors import AdaptLegError
+from adaptleg.exit_codes import diverged_exit
 
 
 def _parse_vary(items: list[str] | None) -> dict:
@@ -68,8 +69,6 @@ def command_sweep(args: argparse.Namespace) -> int:
         print(sweep_report(sweep_summary(sweep)))
         path = write_sweep_directory(sweep, out, plots=not args.no_plots)
     print(f"sweep directory: {path}")
-    from adaptleg.cli import diverged_exit
-
     return diverged_exit([m.get("run.diverged") for m in sweep.metrics], "samples", path)
 
 
