@@ -20,9 +20,16 @@ void al_knee_board_init(al_knee_board *board, const al_knee_board_config *c,
     board->ticks = 0u;
 }
 
+/* A reading as a number, or NaN when no working sensor gives it: the laws' fault path. */
+static float reading(int32_t counts, int32_t low, int32_t high) {
+    return (counts >= low && counts <= high) ? (float)counts : NAN;
+}
+
 static void sense(al_knee_board *b, const al_knee_board_config *c) {
-    const float ankle = (float)al_hal_relayed_ankle_counts();
-    const float knee = (float)al_hal_knee_encoder_counts();
+    const float ankle = reading(al_hal_relayed_ankle_counts(), c->ankle_counts_min,
+                                c->ankle_counts_max);
+    const float knee = reading(al_hal_knee_encoder_counts(), c->knee_counts_min,
+                               c->knee_counts_max);
     b->q1 = ankle * c->rad_per_count;
     b->q2 = knee * c->rad_per_count;
     b->dq1 = al_aivsde_step(&c->estimator, &b->ankle_rate, ankle, c->fast_period_s) * c->rad_per_count;
@@ -40,8 +47,11 @@ static void knee_law(al_knee_board *b, const al_knee_board_config *c, float t) {
 }
 
 static void act(al_knee_board *b, const al_knee_board_config *c) {
-    const float measured = al_low_pass_step(&c->filter, &b->filter, (float)al_hal_load_cell_adc(),
-                                            c->fast_period_s);
+    const uint32_t adc = al_hal_load_cell_adc();
+    const float counts = adc <= c->adc_max_counts ? (float)adc : NAN;
+    /* A bad reading: the filter holds, and so does the force loop (NaN in, a fault counted). */
+    const float filtered = al_low_pass_step(&c->filter, &b->filter, counts, c->fast_period_s);
+    const float measured = isfinite(counts) ? filtered : NAN;
     const float desired = c->zero_force_counts + c->counts_per_newton * b->set_point_n;
     const float command = al_force_pi_step(&c->force, &b->force, measured, desired, c->fast_period_s);
     int side = 0;

@@ -19,6 +19,10 @@ typedef struct {
     float fast_period_s;          /* the tick: 1 ms */
     uint32_t ticks_per_knee_period; /* 10: the knee law at 100 Hz */
     float rad_per_count;          /* 2 pi / 2^bits of the encoders */
+    /* Readings a working sensor can give (the encoders' words, the ADC's range); any other is
+     * a fault: the laws that read it hold. */
+    int32_t knee_counts_min, knee_counts_max, ankle_counts_min, ankle_counts_max;
+    uint32_t adc_max_counts;      /* 4095: the 12-bit ADC's top */
     float counts_per_newton, zero_force_counts; /* the load-cell chain's calibration */
     float command_sign;           /* the drive's sign: current = sign * command */
     float peak_current_a;         /* the drive's limit; the duty is |current| / peak */

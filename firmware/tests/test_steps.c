@@ -125,6 +125,18 @@ static void test_generated_knee_board_holds_still_at_its_start(void) {
     CHECK(board.ticks == 100u && board.knee.fault_count == 0u && board.force.fault_count == 0u);
     CHECK(al_hal_host.drive_duty >= 0.0f && al_hal_host.drive_duty <= 1.0f);
     CHECK(board.version == AL_STATE_VERSION);
+    /* An ADC count no 12-bit converter gives, and a corrupt encoder word: the laws hold. */
+    const float held = board.current_a;
+    al_hal_host.load_cell_adc = 70000u;
+    al_knee_board_tick(&board, c);
+    CHECK(board.force.fault_count == 1u && board.filter.fault_count == 1u);
+    CHECK(board.current_a == held);
+    al_hal_host.load_cell_adc = 2048u;
+    al_hal_host.knee_encoder_counts = 1 << 20;
+    for (int k = 0; k < 10; ++k) {
+        al_knee_board_tick(&board, c);
+    }
+    CHECK(board.knee_rate.fault_count == 10u && board.knee.fault_count == 1u);
 }
 
 int main(void) {

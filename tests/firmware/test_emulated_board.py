@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from adaptleg.firmware.host_library import firmware_directory
+from adaptleg.firmware.host_library import firmware_directory, make
 
 TOOLS = ("arm-none-eabi-gcc", "qemu-system-arm", "make")
 
@@ -22,9 +22,7 @@ def _tools_or_skip():
 def test_cortex_m4_build_computes_the_host_builds_bits():
     _tools_or_skip()
     directory = firmware_directory()
-    build = subprocess.run(["make", "-s", "-C", str(directory), "host", "target"],
-                           capture_output=True, text=True, check=True)  # fmt: skip
-    assert "vectors.elf" in build.stdout  # the size report
+    assert "vectors.elf" in make("host", "target")  # the size report
     emulated = subprocess.run(
         ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting",
          "-kernel", str(directory / "build/target/vectors.elf")],
@@ -43,8 +41,7 @@ def test_the_knee_boards_worst_tick_is_within_a_tenth_of_its_period():
     for the FPU's 14-cycle divisions (fewer than 10 of them per tick)."""
     _tools_or_skip()
     directory = firmware_directory()
-    subprocess.run(["make", "-s", "-C", str(directory), "target"], capture_output=True,
-                   check=True)  # fmt: skip
+    make("target")
     run = subprocess.run(
         ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-icount",
          "shift=0", "-kernel", str(directory / "build/target/tick_cost.elf")],
@@ -59,9 +56,7 @@ def test_the_knee_boards_worst_tick_is_within_a_tenth_of_its_period():
 
 def _sizes() -> dict[str, tuple[int, int]]:
     """(flash, RAM) in bytes of each target image, from ``arm-none-eabi-size``."""
-    directory = firmware_directory()
-    report = subprocess.run(["make", "-s", "-C", str(directory), "target"], capture_output=True,
-                            text=True, check=True).stdout  # fmt: skip
+    report = make("target")
     sizes = {}
     for line in report.splitlines()[1:]:
         text, data, bss, *_, name = line.split()

@@ -44,10 +44,14 @@ def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
     fast = setup.timing.controller_period_s
     trajectory = setup.trajectory
     motor = setup.plant.knee_motor
+    step = 2.0 * math.pi / 2.0**c.encoder_bits
+    half_turn = 2 ** (c.encoder_bits - 1)  # an absolute encoder's word, as a signed count
+
     return fw.CKneeBoardConfig(
         fw.knee_params(c.knee), fw.force_pi_params(c.force),
         fw.low_pass_params(c.force_filter, fast), fw.aivsde_params(c.estimator), fast,
-        setup.knee_steps // setup.timing.controller_steps, 2.0 * math.pi / 2.0**c.encoder_bits,
+        setup.knee_steps // setup.timing.controller_steps, step,
+        -half_turn, half_turn - 1, -half_turn, half_turn - 1, int(chain.adc_levels) - 1,
         counts_per_newton(chain), zero_force_counts(chain), motor.command_sign,
         motor.peak_current_a, float(trajectory.offset_rad[0]), float(trajectory.amplitude_rad[0]),
         float(trajectory.omega_rad_per_s[0]), float(trajectory.phase_rad[0]),

@@ -25,19 +25,22 @@ GENERATED = {"knee": "firmware/generated/knee_board_config.h",
 _BUILDERS = {"knee": knee_board_config, "ankle": ankle_board_config}
 
 
-def c_initializer(value, indent: int = 1) -> str:
-    """A ctypes value as a C initializer: structs and arrays in braces, float32 literals."""
+def c_initializer(value, indent: int = 1, ctype=None) -> str:
+    """A ctypes value as a C initializer: structs and arrays in braces, float32 literals,
+    unsigned integers with their ``u``."""
     pad = "    " * indent
     if isinstance(value, ctypes.Structure):
-        names = [field[0] for field in value._fields_]
-        items = [f"{pad}.{name} = {c_initializer(getattr(value, name), indent + 1)}"
-                 for name in names]  # fmt: skip
+        fields = [(field[0], field[1]) for field in value._fields_]
+        items = [f"{pad}.{name} = {c_initializer(getattr(value, name), indent + 1, kind)}"
+                 for name, kind in fields]  # fmt: skip
         return "{\n" + ",\n".join(items) + "\n" + "    " * (indent - 1) + "}"
     if isinstance(value, ctypes.Array):
-        return "{" + ", ".join(c_initializer(v, indent) for v in value) + "}"
+        item = getattr(type(value), "_type_", None)
+        return "{" + ", ".join(c_initializer(v, indent, item) for v in value) + "}"
     if isinstance(value, float):
         return _float_literal(value)
-    return f"{int(value)}u"
+    unsigned = ctype in (ctypes.c_uint32, ctypes.c_uint16, ctypes.c_uint8)
+    return f"{int(value)}u" if unsigned else str(int(value))
 
 
 def _float_literal(value: float) -> str:

@@ -31,20 +31,27 @@ def firmware_directory() -> Path:
     return directory
 
 
-@functools.cache
-def host_library() -> ctypes.CDLL:
-    """The built and loaded host library (built by ``make host`` when out of date)."""
+def make(*targets: str) -> str:
+    """``make -s TARGETS`` in the firmware directory, one build at a time across processes (test
+    workers); its standard output (the size report of ``target``)."""
     directory = firmware_directory()
     if shutil.which("make") is None or shutil.which(os.environ.get("CC", "cc")) is None:
         raise AdaptLegError(
             "building the firmware needs make and a C compiler (Debian: build-essential)"
         )
     (directory / "build").mkdir(exist_ok=True)
-    with open(directory / "build" / ".lock", "w") as lock:  # one build at a time (test workers)
+    with open(directory / "build" / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        result = subprocess.run(["make", "-s", "-C", str(directory), "host"],
+        result = subprocess.run(["make", "-s", "-C", str(directory), *targets],
                                 capture_output=True, text=True)  # fmt: skip
     if result.returncode != 0:
         last = (result.stderr.strip().splitlines() or ["(no output)"])[-1]
-        raise AdaptLegError(f"the firmware's host build failed: {last}")
-    return ctypes.CDLL(str(directory / "build" / "host" / "libadaptleg_fw.so"))
+        raise AdaptLegError(f"the firmware's build ({' '.join(targets)}) failed: {last}")
+    return result.stdout
+
+
+@functools.cache
+def host_library() -> ctypes.CDLL:
+    """The built and loaded host library (built by ``make host`` when out of date)."""
+    make("host")
+    return ctypes.CDLL(str(firmware_directory() / "build" / "host" / "libadaptleg_fw.so"))
