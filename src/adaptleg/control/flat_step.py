@@ -8,9 +8,9 @@ the output — a fresh array when the step returns one. The caller then swaps ``
 
 Only the three vectors and the measurements are converted at the boundary, so a sagittal step
 costs about what unboxing 8 arrays costs instead of 27, and nothing is boxed on the way back but
-the output. The compiled wrapper is generated code, which numba cannot cache: it is compiled
-when the first object of a law is made in a process (about a second; the step itself comes
-from the cache).
+the output. The compiled wrapper is generated code, written as a module under the cache
+directory and cached by numba like every kernel (``control.generated_code``): the first process
+compiles it (≈ 10 s for the sagittal law, whose step it inlines), later ones load it.
 
 Array inputs are checked: the dtype in Python (numba's entry point would read an int64 array's
 bits as floats), the shape and strides in the compiled wrapper (it raises ``ValueError``). A
@@ -23,10 +23,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numba import njit, typeof
+from numba import typeof
 
 from adaptleg.borrowed_arrays import borrowed
 from adaptleg.control.flat_state import FlatLayout, Leaf
+from adaptleg.control.generated_code import compiled_function
 
 _FLOAT64 = np.dtype(np.float64)
 
@@ -74,8 +75,7 @@ def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, a
     lines.append(f"    output, new = step(gains, state, {', '.join(names)}, period_s{spare})")
     lines += [f"    {line}" for line in _stored(state_layout, "new", "spare", "S2")]
     lines.append("    return output.copy()" if array_output else "    return output")
-    exec("\n".join(lines) + "\n", namespace)  # noqa: S102  (generated from field names only)
-    compiled: Any = njit(namespace["flat"])
+    compiled: Any = compiled_function("\n".join(lines) + "\n", namespace, "flat")
     vector = typeof(np.zeros(1))
     signature = (vector, vector, vector, *input_types, typeof(0.0))
     compiled.compile(signature)
@@ -85,7 +85,10 @@ def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, a
 
 def _rebuilt(layout: FlatLayout, vector: str, namespace: dict) -> str:
     """The expression that builds ``layout``'s NamedTuple as views of ``vector``."""
-    cls_name = f"C{id(layout.cls)}"
+    # A name from the class's module and name: stable across processes (the generated module is
+    # cached by its text), distinct for two classes of one name in two modules.
+    where = f"{layout.cls.__module__}.{layout.cls.__qualname__}"
+    cls_name = "C_" + "".join(ch if ch.isalnum() else "_" for ch in where)
     namespace[cls_name] = layout.cls
     parts = []
     for entry in layout.fields:
