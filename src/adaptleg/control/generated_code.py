@@ -69,8 +69,9 @@ def _import_line(alias: str, value: Any) -> str | None:
 
 def compiled_function(source: str, namespace: dict[str, Any], name: str):
     """The numba-compiled function ``name`` of ``source`` (using ``namespace``'s objects)."""
-    imports = [_import_line(alias, value) for alias, value in namespace.items()]
-    if None not in imports:
+    found = [_import_line(alias, value) for alias, value in namespace.items()]
+    imports = [line for line in found if line is not None]
+    if len(imports) == len(found):
         body = "\n".join(["from numba import njit", *imports, "", "", "@njit(cache=True)", source])
         module = _written_module(body)
         if module is not None:
