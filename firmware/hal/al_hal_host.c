@@ -36,3 +36,52 @@ void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forw
     al_hal_host.ankle_duty[1] = duty_2;
     al_hal_host.ankle_forward[1] = forward_2;
 }
+
+/* The link: two byte rings a simulator fills and drains (al_hal_host_push, al_hal_host_pull). */
+#define AL_HOST_RING 512u
+
+typedef struct {
+    uint8_t bytes[AL_HOST_RING];
+    uint32_t head, tail; /* head: next to write; tail: next to read; empty when equal */
+} al_host_ring;
+
+static al_host_ring to_board, from_board;
+
+static int ring_put(al_host_ring *ring, uint8_t byte) {
+    const uint32_t next = (ring->head + 1u) % AL_HOST_RING;
+    if (next == ring->tail) {
+        return 0; /* full */
+    }
+    ring->bytes[ring->head] = byte;
+    ring->head = next;
+    return 1;
+}
+
+static int ring_get(al_host_ring *ring, uint8_t *byte) {
+    if (ring->tail == ring->head) {
+        return 0;
+    }
+    *byte = ring->bytes[ring->tail];
+    ring->tail = (ring->tail + 1u) % AL_HOST_RING;
+    return 1;
+}
+
+int al_hal_read_byte(uint8_t *byte) { return ring_get(&to_board, byte); }
+int al_hal_write_byte(uint8_t byte) { return ring_put(&from_board, byte); }
+
+/* The simulator's side: bytes to the board (how many it took), bytes from it (how many). */
+uint32_t al_hal_host_push(const uint8_t *bytes, uint32_t count) {
+    uint32_t taken = 0u;
+    while (taken < count && ring_put(&to_board, bytes[taken])) {
+        ++taken;
+    }
+    return taken;
+}
+
+uint32_t al_hal_host_pull(uint8_t *bytes, uint32_t capacity) {
+    uint32_t given = 0u;
+    while (given < capacity && ring_get(&from_board, &bytes[given])) {
+        ++given;
+    }
+    return given;
+}

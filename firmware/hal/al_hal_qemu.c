@@ -50,3 +50,13 @@ void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forw
     (void)duty_2;
     (void)forward_2;
 }
+
+/* No host on the emulated board yet: nothing arrives; what is sent goes to semihosting. */
+int al_hal_read_byte(uint8_t *byte) {
+    (void)byte;
+    return 0;
+}
+
+int al_hal_write_byte(uint8_t byte) {
+    return putchar(byte) != EOF;
+}

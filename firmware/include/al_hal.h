@@ -17,6 +17,11 @@ void al_hal_wait_for_tick(void);
 int al_hal_running(void);
 /* A named figure for the host (telemetry; the emulated board prints it). */
 void al_hal_report(const char *name, float value);
+/* The host link's byte stream (on the LaunchPad: UART0 through its USB bridge; assumed).
+ * Neither blocks: read gives 1 and the byte when one has arrived, 0 otherwise; write gives 1
+ * when the byte was taken, 0 when the transmit buffer is full (the caller tries next tick). */
+int al_hal_read_byte(uint8_t *byte);
+int al_hal_write_byte(uint8_t byte);
 
 /* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */

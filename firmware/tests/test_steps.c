@@ -4,6 +4,7 @@
 
 #include "al_aivsde.h"
 #include "al_force_pi.h"
+#include "al_hal.h"
 #include "al_knee_adaptive.h"
 #include "al_low_pass.h"
 #include "al_projection.h"
@@ -139,7 +140,28 @@ static void test_generated_knee_board_holds_still_at_its_start(void) {
     CHECK(board.knee_rate.fault_count == 10u && board.knee.fault_count == 1u);
 }
 
+uint32_t al_hal_host_push(const uint8_t *bytes, uint32_t count);
+uint32_t al_hal_host_pull(uint8_t *bytes, uint32_t capacity);
+
+static void test_host_link_bytes_pass_in_order_and_never_block(void) {
+    const uint8_t sent[3] = {0x00u, 0x7Eu, 0xFFu};
+    CHECK(al_hal_host_push(sent, 3u) == 3u);
+    uint8_t byte = 0u;
+    for (int i = 0; i < 3; ++i) {
+        CHECK(al_hal_read_byte(&byte) == 1 && byte == sent[i]);
+    }
+    CHECK(al_hal_read_byte(&byte) == 0); /* nothing more: returns at once */
+    int taken = 0;
+    for (int i = 0; i < 600; ++i) {
+        taken += al_hal_write_byte((uint8_t)i);
+    }
+    CHECK(taken == 511); /* the ring holds 511; the rest is refused, not blocked on */
+    uint8_t back[600];
+    CHECK(al_hal_host_pull(back, 600u) == 511u && back[0] == 0u && back[510] == (uint8_t)510);
+}
+
 int main(void) {
+    test_host_link_bytes_pass_in_order_and_never_block();
     test_generated_knee_board_holds_still_at_its_start();
     test_knee_fault_holds_everything();
     test_projection_keeps_theta_in_the_bound();
@@ -150,6 +172,6 @@ int main(void) {
         fprintf(stderr, "%d failed\n", failures);
         return 1;
     }
-    printf("6 passed, 0 failed\n");
+    printf("7 passed, 0 failed\n");
     return 0;
 }
