@@ -20,6 +20,9 @@ CFLAGS_TARGET = $(WARNINGS) -O2 $(CPU) -Iinclude -ffp-contract=off -ffunction-se
 	-fdata-sections
 LDFLAGS_TARGET = $(CPU) -T target/tm4c123.ld -nostartfiles --specs=rdimon.specs \
 	-Wl,--gc-sections
+# The real board's images: no semihosting (no debugger to answer it), newlib-nano.
+LDFLAGS_TM4C = $(CPU) -T target/tm4c123.ld -nostartfiles --specs=nano.specs --specs=nosys.specs \
+	-Wl,--gc-sections
 TARGET = build/target
 
 .PHONY: host test target clean
@@ -31,7 +34,7 @@ $(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
 	$(CC) $(CFLAGS_HOST) -o $@ tests/vectors.c $(SOURCES) -lm
 
 IMAGES = $(TARGET)/knee_board.elf $(TARGET)/ankle_board.elf $(TARGET)/vectors.elf \
-	$(TARGET)/tick_cost.elf
+	$(TARGET)/tick_cost.elf $(TARGET)/knee_board_tm4c123.elf $(TARGET)/ankle_board_tm4c123.elf
 
 target: $(IMAGES)
 	$(TARGET_SIZE) $(IMAGES)
@@ -40,17 +43,25 @@ target: $(IMAGES)
 $(TARGET)/%_board.elf: boards/al_%_board_main.c generated/%_board_config.h hal/al_hal_qemu.c \
 		target/startup.c target/tm4c123.ld $(SOURCES) $(BOARDS) $(HEADERS)
 	mkdir -p $(TARGET)
-	$(TARGET_CC) $(CFLAGS_TARGET) -Igenerated $(LDFLAGS_TARGET) -o $@ $< hal/al_hal_qemu.c \
+	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING -Igenerated $(LDFLAGS_TARGET) -o $@ $< \
+		hal/al_hal_qemu.c target/startup.c $(SOURCES) $(BOARDS) -lm
+
+# The same programs with the TM4C123's HAL, for a real LaunchPad (built, not run here).
+$(TARGET)/%_board_tm4c123.elf: boards/al_%_board_main.c generated/%_board_config.h \
+		hal/al_hal_tm4c123.c target/startup.c target/tm4c123.ld $(SOURCES) $(BOARDS) $(HEADERS)
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) -Igenerated $(LDFLAGS_TM4C) -o $@ $< hal/al_hal_tm4c123.c \
 		target/startup.c $(SOURCES) $(BOARDS) -lm
 
 $(TARGET)/tick_cost.elf: target/tick_cost.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
 	mkdir -p $(TARGET)
-	$(TARGET_CC) $(CFLAGS_TARGET) $(LDFLAGS_TARGET) -o $@ target/tick_cost.c target/startup.c \
+	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING $(LDFLAGS_TARGET) -o $@ target/tick_cost.c \
+		target/startup.c \
 		$(SOURCES) -lm
 
 $(TARGET)/vectors.elf: tests/vectors.c target/startup.c target/tm4c123.ld $(SOURCES) $(HEADERS)
 	mkdir -p $(TARGET)
-	$(TARGET_CC) $(CFLAGS_TARGET) $(LDFLAGS_TARGET) -o $@ tests/vectors.c \
+	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING $(LDFLAGS_TARGET) -o $@ tests/vectors.c \
 		target/startup.c $(SOURCES) -lm
 
 $(HOST)/libadaptleg_fw.so: $(SOURCES) $(BOARDS) hal/al_hal_host.c $(HEADERS)

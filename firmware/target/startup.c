@@ -1,11 +1,13 @@
 /* Reset for the Cortex-M4F: FPU on before any floating-point instruction, .data copied and .bss
- * zeroed, semihosting opened (the emulated board's I/O), then main. */
+ * zeroed, semihosting opened when built for the emulated board (AL_SEMIHOSTING), then main. */
 #include <stdint.h>
 #include <stdlib.h>
 
 extern uint32_t _stack_top, _data_load, _data_start, _data_end, _bss_start, _bss_end;
 extern int main(void);
+#ifdef AL_SEMIHOSTING
 extern void initialise_monitor_handles(void);
+#endif
 
 void al_reset_handler(void);
 void al_fault_handler(void);
@@ -38,10 +40,21 @@ void al_reset_handler(void) {
     for (uint32_t *to = &_bss_start; to < &_bss_end;) {
         *to++ = 0u;
     }
+#ifdef AL_SEMIHOSTING
     initialise_monitor_handles();
     exit(main());
+#else
+    (void)main(); /* a board's main never returns; if it did, wait for a reset */
+    for (;;) {
+    }
+#endif
 }
 
 void al_fault_handler(void) {
+#ifdef AL_SEMIHOSTING
     exit(99); /* a hard fault ends the emulated run with a code the test sees */
+#else
+    for (;;) { /* the drives' enable lines fall with the core: wait for the watchdog or a reset */
+    }
+#endif
 }

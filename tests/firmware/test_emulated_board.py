@@ -79,3 +79,12 @@ def test_each_boards_program_runs_its_ticks_on_the_emulated_core(board):
     report = dict(line.split(": ") for line in run.stdout.splitlines())
     assert report["ticks"] == "1000"
     assert all(value == "0" for key, value in report.items() if "faults" in key)
+
+
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_each_boards_tm4c123_image_builds_and_fits(board):
+    """The real board's image (its register-level HAL; built, not run here) links without
+    semihosting and fits the TM4C123 with room to spare."""
+    _tools_or_skip()
+    flash, ram = _sizes()[f"{board}_board_tm4c123.elf"]
+    assert 0 < flash <= 16 * 1024 and 0 < ram <= 4 * 1024

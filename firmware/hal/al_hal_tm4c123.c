@@ -1,0 +1,250 @@
+/* The HAL of a real TM4C123GH6PM LaunchPad (EK-TM4C123GXL). BUILT, NOT RUN: there is no board
+ * here, so every register write below is from the data sheet and untested on hardware. The pin
+ * and peripheral choices are ASSUMED (the thesis does not give them; firmware/README.md lists
+ * them):
+ *
+ *   clock     80 MHz from the 16 MHz crystal through the PLL (400 MHz / 5)
+ *   tick      SysTick, 1 ms, polled (COUNTFLAG)
+ *   encoders  SSI0 (PA2 clock, PA4 data): the knee's A19 on the knee board, the ankle's pitch on
+ *             the ankle board; SSI1 (PD0 clock, PD2 data): the roll on the ankle board. A 16-bit
+ *             frame at 1 MHz, the 15-bit position in bits 14..0 (assumed word format).
+ *   load cell ADC0, AIN0 (PE3), sample sequencer 3, one conversion per tick
+ *   drives    20 kHz PWM: M0PWM0 (PB6) for the knee's or ankle actuator 1, M0PWM1 (PB7) for
+ *             ankle actuator 2; direction pins PA6 and PA7
+ *   host link UART0 (PA0 RX, PA1 TX) through the LaunchPad's USB bridge, 115200 8N1, FIFOs on
+ */
+#include "al_hal.h"
+
+#define REG(address) (*(volatile uint32_t *)(address))
+
+/* System control */
+#define SYSCTL_RIS REG(0x400FE050u)
+#define SYSCTL_RCC REG(0x400FE060u)
+#define SYSCTL_RCC2 REG(0x400FE070u)
+#define SYSCTL_RCGCGPIO REG(0x400FE608u)
+#define SYSCTL_RCGCUART REG(0x400FE618u)
+#define SYSCTL_RCGCSSI REG(0x400FE61Cu)
+#define SYSCTL_RCGCADC REG(0x400FE638u)
+#define SYSCTL_RCGCPWM REG(0x400FE640u)
+
+/* GPIO ports (APB) and their registers' offsets */
+#define GPIO_A 0x40004000u
+#define GPIO_B 0x40005000u
+#define GPIO_D 0x40007000u
+#define GPIO_E 0x40024000u
+#define GPIO_DATA(port, pins) REG((port) + ((uint32_t)(pins) << 2))
+#define GPIO_DIR(port) REG((port) + 0x400u)
+#define GPIO_AFSEL(port) REG((port) + 0x420u)
+#define GPIO_DEN(port) REG((port) + 0x51Cu)
+#define GPIO_AMSEL(port) REG((port) + 0x528u)
+#define GPIO_PCTL(port) REG((port) + 0x52Cu)
+
+/* SysTick */
+#define SYST_CSR REG(0xE000E010u)
+#define SYST_RVR REG(0xE000E014u)
+#define SYST_CVR REG(0xE000E018u)
+
+/* SSI0 and SSI1 */
+#define SSI0 0x40008000u
+#define SSI1 0x40009000u
+#define SSI_CR0(ssi) REG((ssi) + 0x000u)
+#define SSI_CR1(ssi) REG((ssi) + 0x004u)
+#define SSI_DR(ssi) REG((ssi) + 0x008u)
+#define SSI_SR(ssi) REG((ssi) + 0x00Cu)
+#define SSI_CPSR(ssi) REG((ssi) + 0x010u)
+
+/* ADC0, sample sequencer 3 */
+#define ADC0_ACTSS REG(0x40038000u)
+#define ADC0_RIS REG(0x40038004u)
+#define ADC0_ISC REG(0x4003800Cu)
+#define ADC0_EMUX REG(0x40038014u)
+#define ADC0_PSSI REG(0x40038028u)
+#define ADC0_SSMUX3 REG(0x400380A0u)
+#define ADC0_SSCTL3 REG(0x400380A4u)
+#define ADC0_SSFIFO3 REG(0x400380A8u)
+
+/* PWM0, generator 0 */
+#define PWM0_ENABLE REG(0x40028008u)
+#define PWM0_0_CTL REG(0x40028040u)
+#define PWM0_0_LOAD REG(0x40028050u)
+#define PWM0_0_CMPA REG(0x40028058u)
+#define PWM0_0_CMPB REG(0x4002805Cu)
+#define PWM0_0_GENA REG(0x40028060u)
+#define PWM0_0_GENB REG(0x40028064u)
+
+/* UART0 */
+#define UART0_DR REG(0x4000C000u)
+#define UART0_FR REG(0x4000C018u)
+#define UART0_IBRD REG(0x4000C024u)
+#define UART0_FBRD REG(0x4000C028u)
+#define UART0_LCRH REG(0x4000C02Cu)
+#define UART0_CTL REG(0x4000C030u)
+
+#define AL_CPU_HZ 80000000u
+#define AL_PWM_LOAD 1999u /* 80 MHz / 2 (PWM divider) / 20 kHz - 1 */
+#define AL_ENCODER_MASK 0x7FFFu
+
+/* The relayed positions, set by the host link's handler (issue 16) as messages arrive. */
+volatile int32_t al_tm4c123_relayed_ankle_counts = 0;
+volatile int32_t al_tm4c123_relayed_knee_counts = 0;
+
+static void clock_80_mhz(void) {
+    SYSCTL_RCC2 |= 1u << 31;                                 /* USERCC2 */
+    SYSCTL_RCC2 |= 1u << 11;                                 /* BYPASS2 while the PLL locks */
+    SYSCTL_RCC = (SYSCTL_RCC & ~(0x1Fu << 6)) | (0x15u << 6); /* XTAL: 16 MHz */
+    SYSCTL_RCC2 &= ~(0x7u << 4);                             /* OSCSRC2: main oscillator */
+    SYSCTL_RCC2 &= ~(1u << 13);                              /* PWRDN2: PLL on */
+    SYSCTL_RCC2 |= 1u << 30;                                 /* DIV400 */
+    SYSCTL_RCC2 = (SYSCTL_RCC2 & ~(0x7Fu << 22)) | (4u << 22); /* SYSDIV2 + LSB: 400 / 5 */
+    while (!(SYSCTL_RIS & (1u << 6))) {                      /* PLLLRIS: locked */
+    }
+    SYSCTL_RCC2 &= ~(1u << 11);                              /* BYPASS2 off: run on the PLL */
+}
+
+static void ssi_init(uint32_t ssi) {
+    SSI_CR1(ssi) = 0u;              /* disabled, master */
+    SSI_CPSR(ssi) = 2u;             /* 80 MHz / 2 */
+    SSI_CR0(ssi) = (39u << 8)       /* SCR: 80 / (2 * 40) = 1 MHz */
+                   | (1u << 7)      /* SPH: data on the second edge (SSI encoders) */
+                   | (1u << 6)      /* SPO: clock idles high */
+                   | 0xFu;          /* 16-bit frames, Freescale SPI format */
+    SSI_CR1(ssi) = 1u << 1;         /* SSE: enabled */
+}
+
+static void pins_init(void) {
+    SYSCTL_RCGCGPIO |= (1u << 0) | (1u << 1) | (1u << 3) | (1u << 4); /* A, B, D, E */
+    SYSCTL_RCGCSSI |= (1u << 0) | (1u << 1);
+    SYSCTL_RCGCADC |= 1u << 0;
+    SYSCTL_RCGCPWM |= 1u << 0;
+    SYSCTL_RCGCUART |= 1u << 0;
+    for (volatile int wait = 0; wait < 16; ++wait) { /* the clocks' gates settle */
+    }
+    /* PA0, PA1 UART0; PA2, PA4 SSI0; PA6, PA7 direction outputs */
+    GPIO_AFSEL(GPIO_A) |= 0x17u;
+    GPIO_PCTL(GPIO_A) = (GPIO_PCTL(GPIO_A) & ~0x000F0FFFu) | 0x00020211u;
+    GPIO_DIR(GPIO_A) |= 0xC0u;
+    GPIO_DEN(GPIO_A) |= 0xD7u;
+    /* PB6, PB7: M0PWM0, M0PWM1 */
+    GPIO_AFSEL(GPIO_B) |= 0xC0u;
+    GPIO_PCTL(GPIO_B) = (GPIO_PCTL(GPIO_B) & ~0xFF000000u) | 0x44000000u;
+    GPIO_DEN(GPIO_B) |= 0xC0u;
+    /* PD0, PD2: SSI1 clock and data */
+    GPIO_AFSEL(GPIO_D) |= 0x05u;
+    GPIO_PCTL(GPIO_D) = (GPIO_PCTL(GPIO_D) & ~0x00000F0Fu) | 0x00000202u;
+    GPIO_DEN(GPIO_D) |= 0x05u;
+    /* PE3: AIN0, analog */
+    GPIO_AFSEL(GPIO_E) |= 0x08u;
+    GPIO_DEN(GPIO_E) &= ~0x08u;
+    GPIO_AMSEL(GPIO_E) |= 0x08u;
+}
+
+static void adc_init(void) {
+    ADC0_ACTSS &= ~(1u << 3);                   /* sequencer 3 off while configured */
+    ADC0_EMUX &= ~0xF000u;                      /* started by software */
+    ADC0_SSMUX3 = 0u;                           /* AIN0 */
+    ADC0_SSCTL3 = (1u << 2) | (1u << 1);        /* IE0, END0 */
+    ADC0_ACTSS |= 1u << 3;
+}
+
+static void pwm_init(void) {
+    SYSCTL_RCC |= (1u << 20);                   /* USEPWMDIV, /2 (PWMDIV = 0) */
+    SYSCTL_RCC &= ~(0x7u << 17);
+    PWM0_0_CTL = 0u;                            /* count down */
+    PWM0_0_GENA = 0x8Cu;                        /* high at LOAD, low at CMPA down */
+    PWM0_0_GENB = 0x80Cu;                       /* high at LOAD, low at CMPB down */
+    PWM0_0_LOAD = AL_PWM_LOAD;
+    PWM0_0_CMPA = AL_PWM_LOAD - 1u;             /* a duty of zero */
+    PWM0_0_CMPB = AL_PWM_LOAD - 1u;
+    PWM0_0_CTL = 1u;
+    PWM0_ENABLE |= 0x3u;
+}
+
+static void uart_init(void) {
+    UART0_CTL = 0u;
+    UART0_IBRD = 43u;                           /* 80e6 / (16 * 115200) = 43.40 */
+    UART0_FBRD = 26u;                           /* round(0.40 * 64) */
+    UART0_LCRH = (0x3u << 5) | (1u << 4);       /* 8 bits, FIFOs */
+    UART0_CTL = (1u << 9) | (1u << 8) | 1u;     /* RXE, TXE, UARTEN */
+}
+
+void al_hal_init(void) {
+    clock_80_mhz();
+    pins_init();
+    ssi_init(SSI0);
+    ssi_init(SSI1);
+    adc_init();
+    pwm_init();
+    uart_init();
+    SYST_RVR = AL_CPU_HZ / 1000u - 1u;
+    SYST_CVR = 0u;
+    SYST_CSR = 5u; /* enabled, processor clock, polled */
+}
+
+void al_hal_wait_for_tick(void) {
+    while (!(SYST_CSR & (1u << 16))) {
+    }
+}
+
+int al_hal_running(void) { return 1; }
+
+void al_hal_report(const char *name, float value) {
+    (void)name; /* telemetry goes over the host link (issue 16) */
+    (void)value;
+}
+
+int al_hal_read_byte(uint8_t *byte) {
+    if (UART0_FR & (1u << 4)) { /* RXFE */
+        return 0;
+    }
+    *byte = (uint8_t)(UART0_DR & 0xFFu);
+    return 1;
+}
+
+int al_hal_write_byte(uint8_t byte) {
+    if (UART0_FR & (1u << 5)) { /* TXFF */
+        return 0;
+    }
+    UART0_DR = byte;
+    return 1;
+}
+
+static int32_t encoder_counts(uint32_t ssi) {
+    SSI_DR(ssi) = 0u; /* the clock burst that shifts one word out of the encoder */
+    while (!(SSI_SR(ssi) & (1u << 2))) { /* RNE */
+    }
+    const int32_t word = (int32_t)(SSI_DR(ssi) & AL_ENCODER_MASK);
+    return word >= 0x4000 ? word - 0x8000 : word; /* a signed count about the zero */
+}
+
+static uint32_t duty_compare(float duty) {
+    const float clipped = duty < 0.0f ? 0.0f : (duty > 1.0f ? 1.0f : duty);
+    const uint32_t high = (uint32_t)(clipped * (float)(AL_PWM_LOAD - 1u));
+    return AL_PWM_LOAD - 1u - high;
+}
+
+int32_t al_hal_knee_encoder_counts(void) { return encoder_counts(SSI0); }
+int32_t al_hal_relayed_ankle_counts(void) { return al_tm4c123_relayed_ankle_counts; }
+int32_t al_hal_ankle_encoder_counts(void) { return encoder_counts(SSI0); }
+int32_t al_hal_roll_encoder_counts(void) { return encoder_counts(SSI1); }
+int32_t al_hal_relayed_knee_counts(void) { return al_tm4c123_relayed_knee_counts; }
+
+uint32_t al_hal_load_cell_adc(void) {
+    ADC0_PSSI = 1u << 3;
+    while (!(ADC0_RIS & (1u << 3))) {
+    }
+    const uint32_t counts = ADC0_SSFIFO3 & 0xFFFu;
+    ADC0_ISC = 1u << 3;
+    return counts;
+}
+
+void al_hal_set_drive(float duty, int forward) {
+    PWM0_0_CMPA = duty_compare(duty);
+    GPIO_DATA(GPIO_A, 0x40u) = forward ? 0x40u : 0u;
+}
+
+void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2) {
+    PWM0_0_CMPA = duty_compare(duty_1);
+    PWM0_0_CMPB = duty_compare(duty_2);
+    GPIO_DATA(GPIO_A, 0x40u) = forward_1 ? 0x40u : 0u;
+    GPIO_DATA(GPIO_A, 0x80u) = forward_2 ? 0x80u : 0u;
+}
