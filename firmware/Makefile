@@ -10,13 +10,13 @@ WARNINGS = -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshad
 CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -ffp-contract=off
 SOURCES = $(wildcard src/*.c)
 BOARDS = boards/al_knee_board.c boards/al_ankle_board.c
-HEADERS = $(wildcard include/*.h)
+HEADERS = $(wildcard include/*.h) generated/al_moment_arm_expr.h
 HOST = build/host
 
 TARGET_CC = arm-none-eabi-gcc
 TARGET_SIZE = arm-none-eabi-size
 CPU = -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
-CFLAGS_TARGET = $(WARNINGS) -O2 $(CPU) -Iinclude -ffp-contract=off -ffunction-sections \
+CFLAGS_TARGET = $(WARNINGS) -O2 $(CPU) -Iinclude -Igenerated -ffp-contract=off -ffunction-sections \
 	-fdata-sections
 LDFLAGS_TARGET = $(CPU) -T target/tm4c123.ld -nostartfiles --specs=rdimon.specs \
 	-Wl,--gc-sections
