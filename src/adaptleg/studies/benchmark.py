@@ -309,7 +309,7 @@ def run_benchmarks(
     if not quick:
         done(cold_compile(repeats))
         done(warm_cli_run(repeats))
-    done(squat_batch(20 if quick else 1000, repeats))
+    done(squat_batch(20 if quick else 1000, 1))  # minutes per run: one timed run
     return cases
 
 
