@@ -36,5 +36,5 @@ def test_uncached_and_loaded_kernels_are_not_announced(tmp_path):
     uncached = _fresh_module(tmp_path, "notice_uncached_kernel", cache=False)
     stream = io.StringIO()
     with compile_notice(stream):
-        assert uncached.twice(1.0) == 2.0  # generated per process: not "first run only"
+        assert uncached.twice(1.0) == 2.0  # compiled in every process: not "first run only"
     assert stream.getvalue() == ""

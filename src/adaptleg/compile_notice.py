@@ -1,6 +1,6 @@
 """One line on stderr when numba starts compiling a cached kernel: the first run's long silence
 explained ("compiling kernels, first run only"). Later runs load the kernels from the cache and
-say nothing; the wrappers generated per process (controller objects) are not announced."""
+say nothing; a function numba does not cache (compiled in memory) is not announced."""
 
 from __future__ import annotations
 
