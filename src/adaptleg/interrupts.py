@@ -1,61 +1,78 @@
-"""Ctrl-C for the command line: one clean interrupt, never inside an import.
+"""Ctrl-C for the command line: one clean interrupt, never lost, never inside an import.
 
 A KeyboardInterrupt raised while Python imports a compiled extension (scipy's, numba's) does not
 always arrive as one: it was seen to become ``ImportError: initialization failed``, or to kill
-the process by SIGINT after the command had reported the interrupt. So a Ctrl-C that lands
-inside an import is held, and delivered (by a short SIGALRM timer) as soon as no import is on the
-stack. After the first interrupt SIGINT is ignored, so a second Ctrl-C cannot cut short the
-clean-up the first one started (workers stopped, a claimed directory removed).
+the process by SIGINT after the command had reported the interrupt; raised while numba compiles,
+it left an LLVM object whose finaliser failed at exit. And one raised where an exception is
+swallowed (a finaliser, a bare ``except``) is lost: a sweep then ran to its end and exited 0. So
+a Ctrl-C is a *request* that stays until the command line has handled it: it is raised where no
+import and no compilation is on the stack and no KeyboardInterrupt is already being handled, and
+a short SIGALRM timer raises it again until ``restore`` says it arrived. Later Ctrl-Cs are ignored,
+so the clean-up the first one started (workers stopped, a claimed directory removed) is not cut
+short.
 """
 
 from __future__ import annotations
 
 import signal
+import sys
 from types import FrameType
 
-_RETRY_S = 0.02
-_pending = False
+_RETRY_S = 0.05
+_requested = False
 
 
-def _inside_import(frame: FrameType | None) -> bool:
+# Where an exception would leave a library half done: an import, and numba compiling (an
+# interrupted LLVM pass builder raised from its finaliser at exit).
+_UNSAFE = ("<frozen importlib", "/numba/", "/llvmlite/")
+
+
+def _inside_unsafe(frame: FrameType | None) -> bool:
     while frame is not None:
-        if frame.f_code.co_filename.startswith("<frozen importlib"):
+        name = frame.f_code.co_filename
+        if name.startswith(_UNSAFE[0]) or any(part in name for part in _UNSAFE[1:]):
             return True
         frame = frame.f_back
     return False
 
 
-def _interrupt(frame: FrameType | None) -> None:
-    global _pending
-    if _inside_import(frame):
-        _pending = True
-        signal.setitimer(signal.ITIMER_REAL, _RETRY_S)
-        return
-    _pending = False
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    raise KeyboardInterrupt
+def _being_handled() -> bool:
+    """True inside an ``except`` (or ``with`` exit) handling a KeyboardInterrupt: the request
+    has arrived there, and the clean-up under way must not be interrupted again."""
+    return isinstance(sys.exc_info()[1], KeyboardInterrupt)
+
+
+def _deliver(frame: FrameType | None) -> None:
+    signal.setitimer(signal.ITIMER_REAL, _RETRY_S)  # back again, unless restore() stops it
+    if not (_inside_unsafe(frame) or _being_handled()):
+        raise KeyboardInterrupt
 
 
 def _on_sigint(signum: int, frame: FrameType | None) -> None:
-    _interrupt(frame)
+    global _requested
+    if not _requested:  # a second Ctrl-C adds nothing
+        _requested = True
+        _deliver(frame)
 
 
 def _on_alarm(signum: int, frame: FrameType | None) -> None:
-    if _pending:
-        _interrupt(frame)
+    if _requested:
+        _deliver(frame)
 
 
 def install() -> tuple:
     """Install the handlers; returns the previous ones for ``restore``."""
+    global _requested
+    _requested = False
     return signal.signal(signal.SIGINT, _on_sigint), signal.signal(signal.SIGALRM, _on_alarm)
 
 
 def restore(previous: tuple) -> None:
-    """Put the previous handlers back, unless an interrupt happened (then SIGINT stays ignored
-    until the process exits)."""
-    global _pending
+    """The command is done (and has handled any interrupt): stop the timer and put the previous
+    handlers back — except after an interrupt, when SIGINT stays ignored until the process
+    exits, so a late Ctrl-C cannot cut the exit short."""
+    global _requested
     signal.setitimer(signal.ITIMER_REAL, 0.0)
-    _pending = False
-    if signal.getsignal(signal.SIGINT) is _on_sigint:
-        signal.signal(signal.SIGINT, previous[0])
+    signal.signal(signal.SIGINT, signal.SIG_IGN if _requested else previous[0])
     signal.signal(signal.SIGALRM, previous[1])
+    _requested = False
