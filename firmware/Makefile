@@ -10,7 +10,7 @@ WARNINGS = -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshad
 CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -ffp-contract=off
 SOURCES = $(wildcard src/*.c)
 BOARDS = boards/al_knee_board.c boards/al_ankle_board.c
-HEADERS = $(wildcard include/*.h) generated/al_moment_arm_expr.h
+HEADERS = $(wildcard include/*.h) generated/al_moment_arm_expr.h generated/al_knee_regressor_expr.h
 HOST = build/host
 
 TARGET_CC = arm-none-eabi-gcc

@@ -1,6 +1,7 @@
 /* (5.22)-(5.28): adaptleg.control.knee_adaptive.knee_adaptive_step, in float32. */
 #include "al_knee_adaptive.h"
 
+#include "al_knee_regressor_expr.h" /* Y and v_K x P, generated from the knee model */
 #include "al_projection.h"
 #include "al_trig.h"
 
@@ -48,18 +49,19 @@ float al_knee_step(const al_knee_params *p, al_knee_state *state, float q1, floa
     float s, c;
     al_sincosf(phi, &s, &c);
     const float *theta = state->theta;
+    float y[AL_KNEE_THETA_SIZE];
+    al_knee_regressor_expr(c, s, dqrv, y);                      /* (5.24)-(5.25) */
     const float tau_d = theta[2] * dqrv - p->stiffness * e - p->damping * ev; /* (5.23) */
-    float numerator = tau_d + theta[0] * c + theta[1] * s;
+    float numerator = tau_d + theta[0] * y[0] + theta[1] * y[1];
     if (p->use_knee_velocity_term) {
-        const float mr_x = (c * theta[0] + s * theta[1]) / p->gravity_m_per_s2;
-        const float mr_y = (s * theta[0] - c * theta[1]) / p->gravity_m_per_s2;
-        numerator += (dq1 + dq2) * (knee_velocity[0] * mr_x + knee_velocity[1] * mr_y);
+        numerator += al_knee_coupling_expr(theta, c, s, dq1 + dq2, knee_velocity[0],
+                                           knee_velocity[1], p->gravity_m_per_s2);
     }
     const float force = numerator / al_moment_arm(&p->knee_actuator, q2); /* (5.22) */
     float rate[AL_KNEE_THETA_SIZE], next_theta[AL_KNEE_THETA_SIZE];
-    rate[0] = -p->adaptation_gain[0] * ev * c;    /* (5.26) */
-    rate[1] = -p->adaptation_gain[1] * ev * s;    /* (5.27) */
-    rate[2] = -p->adaptation_gain[2] * ev * dqrv; /* (5.28) */
+    for (int i = 0; i < AL_KNEE_THETA_SIZE; ++i) {
+        rate[i] = -p->adaptation_gain[i] * ev * y[i]; /* (5.26)-(5.28) */
+    }
     al_projected_euler_step(next_theta, theta, rate, AL_KNEE_THETA_SIZE, dt, p->theta_max,
                             p->theta_epsilon);
     if (!isfinite(force + next_theta[0] + next_theta[1] + next_theta[2])) {
