@@ -7,10 +7,11 @@
 
 CC ?= cc
 WARNINGS = -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow -pedantic
-CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -ffp-contract=off
+CFLAGS_HOST = $(WARNINGS) -O2 -fPIC -Iinclude -Igenerated -Ihal -ffp-contract=off
 SOURCES = $(wildcard src/*.c)
-BOARDS = boards/al_knee_board.c boards/al_ankle_board.c
-HEADERS = $(wildcard include/*.h) generated/al_moment_arm_expr.h generated/al_knee_regressor_expr.h
+BOARDS = boards/al_knee_board.c boards/al_ankle_board.c boards/al_knee_program.c boards/al_link.c \
+	boards/al_ankle_program.c boards/al_program.c
+HEADERS = $(wildcard include/*.h) $(wildcard generated/*.h)
 HOST = build/host
 
 TARGET_CC = arm-none-eabi-gcc
@@ -64,9 +65,12 @@ $(TARGET)/vectors.elf: tests/vectors.c target/startup.c target/tm4c123.ld $(SOUR
 	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING $(LDFLAGS_TARGET) -o $@ tests/vectors.c \
 		target/startup.c $(SOURCES) -lm
 
-$(HOST)/libadaptleg_fw.so: $(SOURCES) $(BOARDS) hal/al_hal_host.c $(HEADERS)
+# The host library: the laws, the boards, the host HAL and the message codec's test hooks.
+$(HOST)/libadaptleg_fw.so: $(SOURCES) $(BOARDS) hal/al_hal_host.c generated/al_message_fields.c \
+		$(HEADERS)
 	mkdir -p $(HOST)
-	$(CC) $(CFLAGS_HOST) -shared -o $@ $(SOURCES) $(BOARDS) hal/al_hal_host.c -lm
+	$(CC) $(CFLAGS_HOST) -shared -o $@ $(SOURCES) $(BOARDS) hal/al_hal_host.c \
+		generated/al_message_fields.c -lm
 
 $(HOST)/test_steps: tests/test_steps.c $(SOURCES) $(BOARDS) hal/al_hal_host.c $(HEADERS) \
 		generated/knee_board_config.h

@@ -13,6 +13,9 @@ void al_knee_board_init(al_knee_board *board, const al_knee_board_config *c,
     al_low_pass_init(&board->filter);
     al_aivsde_init(&board->ankle_rate, ankle_counts, c->k_r0);
     al_aivsde_init(&board->knee_rate, knee_counts, c->k_r0);
+    board->knee_counts = board->ankle_counts = 0;
+    board->adc = 0u;
+    board->measured_n = 0.0f;
     board->q1 = board->q2 = board->dq1 = board->dq2 = 0.0f;
     board->set_point_n = 0.0f;
     board->current_a = 0.0f;
@@ -25,11 +28,11 @@ static float reading(int32_t counts, int32_t low, int32_t high) {
     return (counts >= low && counts <= high) ? (float)counts : NAN;
 }
 
-static void sense(al_knee_board *b, const al_knee_board_config *c) {
-    const float ankle = reading(al_hal_relayed_ankle_counts(), c->ankle_counts_min,
-                                c->ankle_counts_max);
-    const float knee = reading(al_hal_knee_encoder_counts(), c->knee_counts_min,
-                               c->knee_counts_max);
+static void sense(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
+    b->ankle_counts = ankle_counts;
+    b->knee_counts = al_hal_knee_encoder_counts();
+    const float ankle = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max);
+    const float knee = reading(b->knee_counts, c->knee_counts_min, c->knee_counts_max);
     b->q1 = ankle * c->rad_per_count;
     b->q2 = knee * c->rad_per_count;
     b->dq1 = al_aivsde_step(&c->estimator, &b->ankle_rate, ankle, c->fast_period_s) * c->rad_per_count;
@@ -48,9 +51,11 @@ static void knee_law(al_knee_board *b, const al_knee_board_config *c, float t) {
 
 static void act(al_knee_board *b, const al_knee_board_config *c) {
     const uint32_t adc = al_hal_load_cell_adc();
+    b->adc = adc;
     const float counts = adc <= c->adc_max_counts ? (float)adc : NAN;
     /* A bad reading: the filter holds, and so does the force loop (NaN in, a fault counted). */
     const float filtered = al_low_pass_step(&c->filter, &b->filter, counts, c->fast_period_s);
+    b->measured_n = (filtered - c->zero_force_counts) / c->counts_per_newton;
     const float measured = isfinite(counts) ? filtered : NAN;
     const float desired = c->zero_force_counts + c->counts_per_newton * b->set_point_n;
     const float command = al_force_pi_step(&c->force, &b->force, measured, desired, c->fast_period_s);
@@ -61,11 +66,23 @@ static void act(al_knee_board *b, const al_knee_board_config *c) {
     al_hal_set_drive(fabsf(b->current_a) / c->peak_current_a, b->current_a >= 0.0f);
 }
 
-void al_knee_board_tick(al_knee_board *b, const al_knee_board_config *c) {
+void al_knee_board_tick(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
     const float t = (float)b->ticks * c->fast_period_s;
-    sense(b, c);
+    sense(b, c, ankle_counts);
     if (b->ticks % c->ticks_per_knee_period == 0u) {
         knee_law(b, c, t);
+    }
+    act(b, c);
+    b->ticks += 1u;
+}
+
+void al_knee_board_damp(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts,
+                        float damping_nm_s_per_rad) {
+    sense(b, c, ankle_counts);
+    /* The force that gives the torque -b dq2 through the moment arm; held where unknown. */
+    const float force = -damping_nm_s_per_rad * b->dq2 / al_moment_arm(&c->knee.knee_actuator, b->q2);
+    if (isfinite(force)) {
+        b->set_point_n = force;
     }
     act(b, c);
     b->ticks += 1u;

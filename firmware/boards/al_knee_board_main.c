@@ -1,24 +1,25 @@
 /* The knee board's program: its configuration (generated from the scenario), then one tick per
- * millisecond until the host stops it. */
+ * millisecond -- the host link, the mode's work, the safety checks, the telemetry. */
 #include "al_hal.h"
-#include "al_knee_board.h"
+#include "al_knee_program.h"
 #include "knee_board_config.h"
 
-static al_knee_board board; /* static: no stack for the states */
+static al_knee_program program; /* static: no stack for the states */
 
 int main(void) {
-    const al_knee_board_config *config = &al_knee_board_configuration;
     al_hal_init();
-    al_knee_board_init(&board, config, (float)al_hal_relayed_ankle_counts(),
-                       (float)al_hal_knee_encoder_counts());
+    al_knee_program_init(&program, &al_knee_board_configuration, &al_knee_safety_configuration);
     while (al_hal_running()) {
         al_hal_wait_for_tick();
-        al_knee_board_tick(&board, config);
+        al_knee_program_tick(&program);
     }
-    al_hal_report("ticks", (float)board.ticks);
-    al_hal_report("knee faults", (float)board.knee.fault_count);
-    al_hal_report("force-loop faults", (float)board.force.fault_count);
-    al_hal_report("set point [N]", board.set_point_n);
-    al_hal_report("current [A]", board.current_a);
+    al_hal_report("program ticks", (float)program.program.ticks);
+    al_hal_report("run ticks", (float)program.board.ticks);
+    al_hal_report("mode", (float)program.program.mode);
+    al_hal_report("fault", (float)program.program.fault);
+    al_hal_report("knee faults", (float)program.board.knee.fault_count);
+    al_hal_report("force-loop faults", (float)program.board.force.fault_count);
+    al_hal_report("set point [N]", program.board.set_point_n);
+    al_hal_report("current [A]", program.board.current_a);
     return 0;
 }

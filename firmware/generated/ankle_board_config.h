@@ -4,6 +4,7 @@
 #define AL_ANKLE_BOARD_CONFIG_H
 
 #include "al_ankle_board.h"
+#include "al_safety.h"
 
 static const al_ankle_board_config al_ankle_board_configuration = {
     .pid = {
@@ -21,6 +22,16 @@ static const al_ankle_board_config al_ankle_board_configuration = {
     .command_sign = 1.0f,
     .peak_current_a = 12.0f,
     .pitch_integral0 = 0.000171245309f
+};
+
+static const al_safety_config al_ankle_safety_configuration = {
+    .heartbeat_timeout_ticks = 100u,
+    .relay_timeout_ticks = 100u,
+    .fault_ticks = 20u,
+    .joint_min_rad = -0.785398185f,
+    .joint_max_rad = 0.785398185f,
+    .stuck_motion_rad = 0.00872664619f,
+    .damping_gain = 20.0f
 };
 
 #endif

@@ -4,6 +4,7 @@
 #define AL_KNEE_BOARD_CONFIG_H
 
 #include "al_knee_board.h"
+#include "al_safety.h"
 
 static const al_knee_board_config al_knee_board_configuration = {
     .knee = {
@@ -66,6 +67,16 @@ static const al_knee_board_config al_knee_board_configuration = {
     .theta0 = {-0.769999981f, -40.3499985f, 1.69000006f},
     .force_integral0 = 1.88674092f,
     .k_r0 = 0.100000001f
+};
+
+static const al_safety_config al_knee_safety_configuration = {
+    .heartbeat_timeout_ticks = 100u,
+    .relay_timeout_ticks = 100u,
+    .fault_ticks = 20u,
+    .joint_min_rad = -1.57079637f,
+    .joint_max_rad = 0.52359879f,
+    .stuck_motion_rad = 0.00872664619f,
+    .damping_gain = 57.2957802f
 };
 
 #endif

@@ -1,24 +1,12 @@
 /* The HAL of the host build: a simulator writes the inputs before a tick and reads the
  * outputs after it (adaptleg.firmware, through ctypes). */
 #include "al_hal.h"
+#include "al_hal_host.h"
 
-typedef struct {
-    int32_t knee_encoder_counts;
-    int32_t relayed_ankle_counts;
-    uint32_t load_cell_adc;
-    float drive_duty;
-    int32_t drive_forward;
-    int32_t ankle_encoder_counts;
-    int32_t roll_encoder_counts;
-    int32_t relayed_knee_counts;
-    float ankle_duty[2];
-    int32_t ankle_forward[2];
-} al_hal_host_pins;
 
-al_hal_host_pins al_hal_host = {0, 0, 0u, 0.0f, 1, 0, 0, 0, {0.0f, 0.0f}, {1, 1}};
+al_hal_host_pins al_hal_host = {0, 0u, 0.0f, 1, 0, 0, {0.0f, 0.0f}, {1, 1}};
 
 int32_t al_hal_knee_encoder_counts(void) { return al_hal_host.knee_encoder_counts; }
-int32_t al_hal_relayed_ankle_counts(void) { return al_hal_host.relayed_ankle_counts; }
 uint32_t al_hal_load_cell_adc(void) { return al_hal_host.load_cell_adc; }
 
 void al_hal_set_drive(float duty, int forward) {
@@ -28,7 +16,6 @@ void al_hal_set_drive(float duty, int forward) {
 
 int32_t al_hal_ankle_encoder_counts(void) { return al_hal_host.ankle_encoder_counts; }
 int32_t al_hal_roll_encoder_counts(void) { return al_hal_host.roll_encoder_counts; }
-int32_t al_hal_relayed_knee_counts(void) { return al_hal_host.relayed_knee_counts; }
 
 void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2) {
     al_hal_host.ankle_duty[0] = duty_1;
@@ -37,15 +24,19 @@ void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forw
     al_hal_host.ankle_forward[1] = forward_2;
 }
 
-/* The link: two byte rings a simulator fills and drains (al_hal_host_push, al_hal_host_pull). */
+/* The links: per board a pair of byte rings a simulator fills and drains (al_hal_host_push,
+ * al_hal_host_pull); al_hal_host_select says whose a program's reads and writes are, so two
+ * boards' programs run in one process, each on its own link. */
 #define AL_HOST_RING 512u
+#define AL_HOST_LINKS 2u
 
 typedef struct {
     uint8_t bytes[AL_HOST_RING];
     uint32_t head, tail; /* head: next to write; tail: next to read; empty when equal */
 } al_host_ring;
 
-static al_host_ring to_board, from_board;
+static al_host_ring to_board[AL_HOST_LINKS], from_board[AL_HOST_LINKS];
+static uint32_t selected = 0u;
 
 static int ring_put(al_host_ring *ring, uint8_t byte) {
     const uint32_t next = (ring->head + 1u) % AL_HOST_RING;
@@ -66,21 +57,22 @@ static int ring_get(al_host_ring *ring, uint8_t *byte) {
     return 1;
 }
 
-int al_hal_read_byte(uint8_t *byte) { return ring_get(&to_board, byte); }
-int al_hal_write_byte(uint8_t byte) { return ring_put(&from_board, byte); }
+int al_hal_read_byte(uint8_t *byte) { return ring_get(&to_board[selected], byte); }
+int al_hal_write_byte(uint8_t byte) { return ring_put(&from_board[selected], byte); }
 
-/* The simulator's side: bytes to the board (how many it took), bytes from it (how many). */
-uint32_t al_hal_host_push(const uint8_t *bytes, uint32_t count) {
+void al_hal_host_select(uint32_t link) { selected = link % AL_HOST_LINKS; }
+
+uint32_t al_hal_host_push(uint32_t link, const uint8_t *bytes, uint32_t count) {
     uint32_t taken = 0u;
-    while (taken < count && ring_put(&to_board, bytes[taken])) {
+    while (taken < count && ring_put(&to_board[link % AL_HOST_LINKS], bytes[taken])) {
         ++taken;
     }
     return taken;
 }
 
-uint32_t al_hal_host_pull(uint8_t *bytes, uint32_t capacity) {
+uint32_t al_hal_host_pull(uint32_t link, uint8_t *bytes, uint32_t capacity) {
     uint32_t given = 0u;
-    while (given < capacity && ring_get(&from_board, &bytes[given])) {
+    while (given < capacity && ring_get(&from_board[link % AL_HOST_LINKS], &bytes[given])) {
         ++given;
     }
     return given;

@@ -1,10 +1,13 @@
 /* The HAL of the emulated board (QEMU mps2-an386): SysTick polled for the 1 ms tick (the core's
  * 25 MHz clock), constant sensor readings at the squat's start, a run of AL_QEMU_TICKS ticks,
- * reports printed by semihosting. It exercises the boards' programs -- start-up, configuration,
- * the tick loop -- on the Cortex-M4F; the physics run is the host build's (adaptleg.firmware). */
+ * reports printed by semihosting. A scripted host on the link says hello, relays both joints'
+ * angles every tick, and starts the run at tick 2; the board's frames go to semihosting's
+ * output. It exercises the boards' programs -- start-up, configuration, the link, the modes, the
+ * tick loop -- on the Cortex-M4F; the physics run is the host build's (adaptleg.firmware). */
 #include <stdio.h>
 
 #include "al_hal.h"
+#include "al_messages.h"
 
 #define AL_QEMU_CPU_HZ 25000000u
 #define AL_QEMU_TICKS 1000u
@@ -29,13 +32,18 @@ void al_hal_wait_for_tick(void) {
 
 int al_hal_running(void) { return ticks < AL_QEMU_TICKS; }
 
+static int reported = 0;
+
 void al_hal_report(const char *name, float value) {
+    if (!reported) {
+        reported = 1;
+        printf("\n--- report ---\n");
+    }
     printf("%s: %.6g\n", name, (double)value);
 }
 
 /* The squat's start: the knee at -1.8 deg... the encoders' counts of a leg held still. */
 int32_t al_hal_knee_encoder_counts(void) { return -164; }
-int32_t al_hal_relayed_ankle_counts(void) { return 0; }
 uint32_t al_hal_load_cell_adc(void) { return 2070u; }
 void al_hal_set_drive(float duty, int forward) {
     (void)duty;
@@ -43,7 +51,6 @@ void al_hal_set_drive(float duty, int forward) {
 }
 int32_t al_hal_ankle_encoder_counts(void) { return 0; }
 int32_t al_hal_roll_encoder_counts(void) { return 0; }
-int32_t al_hal_relayed_knee_counts(void) { return -164; }
 void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2) {
     (void)duty_1;
     (void)forward_1;
@@ -51,10 +58,41 @@ void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forw
     (void)forward_2;
 }
 
-/* No host on the emulated board yet: nothing arrives; what is sent goes to semihosting. */
+/* The scripted host: this tick's frames (hello at tick 1, start at tick 2, relays always). */
+static uint8_t inbox[4u * AL_MAX_WIRE_BYTES];
+static uint32_t inbox_used = 0u, inbox_read = 0u, inbox_tick = 0xFFFFFFFFu;
+static uint16_t host_sequence = 0u;
+
+static void host_says(uint8_t type, const uint8_t *payload, uint32_t length) {
+    inbox_used += al_frame_encode(type, host_sequence++, payload, length, inbox + inbox_used);
+}
+
+static void script(void) {
+    inbox_used = inbox_read = 0u;
+    inbox_tick = ticks;
+    uint8_t payload[AL_MAX_PAYLOAD_BYTES] = {0};
+    if (ticks == 1u) {
+        host_says((uint8_t)AL_MSG_HELLO, payload, 0u);
+    }
+    const al_msg_relay knee = {(uint8_t)AL_JOINT_KNEE, -164, ticks};
+    host_says((uint8_t)AL_MSG_RELAY, payload, al_msg_relay_pack(&knee, payload));
+    const al_msg_relay ankle = {(uint8_t)AL_JOINT_ANKLE_PITCH, 0, ticks};
+    host_says((uint8_t)AL_MSG_RELAY, payload, al_msg_relay_pack(&ankle, payload));
+    if (ticks == 2u) {
+        const al_msg_start start = {0u};
+        host_says((uint8_t)AL_MSG_START, payload, al_msg_start_pack(&start, payload));
+    }
+}
+
 int al_hal_read_byte(uint8_t *byte) {
-    (void)byte;
-    return 0;
+    if (inbox_tick != ticks) {
+        script();
+    }
+    if (inbox_read == inbox_used) {
+        return 0;
+    }
+    *byte = inbox[inbox_read++];
+    return 1;
 }
 
 int al_hal_write_byte(uint8_t byte) {

@@ -84,10 +84,6 @@
 #define AL_PWM_LOAD 1999u /* 80 MHz / 2 (PWM divider) / 20 kHz - 1 */
 #define AL_ENCODER_MASK 0x7FFFu
 
-/* The relayed positions, set by the host link's handler (issue 16) as messages arrive. */
-volatile int32_t al_tm4c123_relayed_ankle_counts = 0;
-volatile int32_t al_tm4c123_relayed_knee_counts = 0;
-
 static void clock_80_mhz(void) {
     SYSCTL_RCC2 |= 1u << 31;                                 /* USERCC2 */
     SYSCTL_RCC2 |= 1u << 11;                                 /* BYPASS2 while the PLL locks */
@@ -223,10 +219,8 @@ static uint32_t duty_compare(float duty) {
 }
 
 int32_t al_hal_knee_encoder_counts(void) { return encoder_counts(SSI0); }
-int32_t al_hal_relayed_ankle_counts(void) { return al_tm4c123_relayed_ankle_counts; }
 int32_t al_hal_ankle_encoder_counts(void) { return encoder_counts(SSI0); }
 int32_t al_hal_roll_encoder_counts(void) { return encoder_counts(SSI1); }
-int32_t al_hal_relayed_knee_counts(void) { return al_tm4c123_relayed_knee_counts; }
 
 uint32_t al_hal_load_cell_adc(void) {
     ADC0_PSSI = 1u << 3;

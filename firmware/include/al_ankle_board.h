@@ -20,7 +20,10 @@ typedef struct {
 typedef struct {
     uint32_t version;
     al_ankle_pid_state pid;
+    int32_t pitch_counts, roll_counts, knee_counts; /* the last words (the knee's relayed) */
     float pitch, roll, knee; /* the last readings [rad] */
+    float held[2];           /* damping mode: the angles at its start [rad] */
+    uint32_t damping;        /* 1 once damping mode has started */
     float desired_pitch;     /* q_1,d [rad] */
     float current_a[2];      /* actuators 1 and 2, after the limit [A] */
     uint32_t limited;        /* 1 when the limit cut either */
@@ -28,6 +31,11 @@ typedef struct {
 } al_ankle_board;
 
 void al_ankle_board_init(al_ankle_board *board, const al_ankle_board_config *config);
-void al_ankle_board_tick(al_ankle_board *board, const al_ankle_board_config *config);
+/* One 1 ms tick; knee_counts: the knee's encoder word as last relayed (sec. 2.2.3). */
+void al_ankle_board_tick(al_ankle_board *board, const al_ankle_board_config *config,
+                         int32_t knee_counts);
+/* One tick of damping mode: both actuators damp the ankle's motion, i = -damping dq. */
+void al_ankle_board_damp(al_ankle_board *board, const al_ankle_board_config *config,
+                         int32_t knee_counts, float damping_a_s_per_rad);
 
 #endif

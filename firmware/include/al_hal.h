@@ -1,8 +1,9 @@
 /* The hardware the board code uses, and nothing else: it never touches a register itself.
  *
- * Implementations: hal/host.c (a simulator sets the inputs and reads the outputs between ticks;
- * the host build called from Python), and, to come, the TM4C123's (SSI encoder, ADC, PWM,
- * GPIO, UART) -- the pin and peripheral assumptions go with it (firmware/README.md). */
+ * Implementations: hal/al_hal_host.c (a simulator sets the inputs and reads the outputs between
+ * ticks; the host build called from Python), hal/al_hal_qemu.c (the emulated Cortex-M4) and
+ * hal/al_hal_tm4c123.c (SSI encoder, ADC, PWM, GPIO, UART; its pin and peripheral assumptions
+ * in firmware/README.md). The other joint's angle is not here: it arrives over the link. */
 #ifndef AL_HAL_H
 #define AL_HAL_H
 
@@ -26,8 +27,6 @@ int al_hal_write_byte(uint8_t byte);
 /* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */
 int32_t al_hal_knee_encoder_counts(void);
-/* The ankle's encoder reading, relayed by the host from the ankle board (sec. 2.2.3). */
-int32_t al_hal_relayed_ankle_counts(void);
 /* The knee load cell through the 12-bit ADC [counts]. */
 uint32_t al_hal_load_cell_adc(void);
 /* The AZBDC12A8's command: PWM duty in [0, 1] (|current| / peak), and the direction pin. */
@@ -37,8 +36,6 @@ void al_hal_set_drive(float duty, int forward);
 /* The ankle's pitch and roll encoders [counts]. */
 int32_t al_hal_ankle_encoder_counts(void);
 int32_t al_hal_roll_encoder_counts(void);
-/* The knee's encoder reading, relayed by the host from the knee board (for the squat law). */
-int32_t al_hal_relayed_knee_counts(void);
 /* The two ankle drives' commands: PWM duty and direction of actuators 1 and 2. */
 void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2);
 

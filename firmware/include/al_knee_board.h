@@ -39,6 +39,9 @@ typedef struct {
     al_force_pi_state force;
     al_low_pass_state filter;
     al_aivsde_state ankle_rate, knee_rate;
+    int32_t knee_counts, ankle_counts; /* the last encoder words (the ankle's relayed) */
+    uint32_t adc;           /* the last load-cell reading [counts] */
+    float measured_n;       /* the filtered load cell, calibrated [N] */
     float q1, q2, dq1, dq2; /* the last measurements [rad, rad/s] */
     float set_point_n;      /* the knee law's force, held between its samples */
     float current_a;        /* the drive's last current command, after the limit */
@@ -49,7 +52,12 @@ typedef struct {
 /* The start of a run: the joints' angles in counts give the estimators their x0. */
 void al_knee_board_init(al_knee_board *board, const al_knee_board_config *config,
                         float ankle_counts, float knee_counts);
-/* One 1 ms tick, through the HAL. */
-void al_knee_board_tick(al_knee_board *board, const al_knee_board_config *config);
+/* One 1 ms tick, through the HAL; ankle_counts: the ankle's encoder word as the host (or the
+ * ankle board) last relayed it (sec. 2.2.3). */
+void al_knee_board_tick(al_knee_board *board, const al_knee_board_config *config,
+                        int32_t ankle_counts);
+/* One tick of damping mode: the force loop holds the torque -damping dq2 (no knee law). */
+void al_knee_board_damp(al_knee_board *board, const al_knee_board_config *config,
+                        int32_t ankle_counts, float damping_nm_s_per_rad);
 
 #endif

@@ -8,6 +8,7 @@
 #include "al_knee_adaptive.h"
 #include "al_low_pass.h"
 #include "al_projection.h"
+#include "al_hal_host.h"
 #include "knee_board_config.h"
 
 static int failures = 0;
@@ -99,16 +100,6 @@ static void test_aivsde_estimates_a_ramp_rate(void) {
     CHECK(fabsf(estimate - 3.0f) < 0.05f);
 }
 
-typedef struct {
-    int32_t knee_encoder_counts, relayed_ankle_counts;
-    uint32_t load_cell_adc;
-    float drive_duty;
-    int32_t drive_forward;
-    int32_t ankle_encoder_counts, roll_encoder_counts, relayed_knee_counts;
-    float ankle_duty[2];
-    int32_t ankle_forward[2];
-} host_pins;
-extern host_pins al_hal_host;
 
 static void test_generated_knee_board_holds_still_at_its_start(void) {
     /* The squat's configuration, the leg held at its start: the board's command stays bounded
@@ -118,10 +109,9 @@ static void test_generated_knee_board_holds_still_at_its_start(void) {
     const float counts = c->q2_0 / c->rad_per_count;
     al_knee_board_init(&board, c, 0.0f, counts);
     al_hal_host.knee_encoder_counts = (int32_t)(counts - 0.5f);
-    al_hal_host.relayed_ankle_counts = 0;
-    al_hal_host.load_cell_adc = 2048u;
+        al_hal_host.load_cell_adc = 2048u;
     for (int k = 0; k < 100; ++k) {
-        al_knee_board_tick(&board, c);
+        al_knee_board_tick(&board, c, 0);
     }
     CHECK(board.ticks == 100u && board.knee.fault_count == 0u && board.force.fault_count == 0u);
     CHECK(al_hal_host.drive_duty >= 0.0f && al_hal_host.drive_duty <= 1.0f);
@@ -129,23 +119,21 @@ static void test_generated_knee_board_holds_still_at_its_start(void) {
     /* An ADC count no 12-bit converter gives, and a corrupt encoder word: the laws hold. */
     const float held = board.current_a;
     al_hal_host.load_cell_adc = 70000u;
-    al_knee_board_tick(&board, c);
+    al_knee_board_tick(&board, c, 0);
     CHECK(board.force.fault_count == 1u && board.filter.fault_count == 1u);
     CHECK(board.current_a == held);
     al_hal_host.load_cell_adc = 2048u;
     al_hal_host.knee_encoder_counts = 1 << 20;
     for (int k = 0; k < 10; ++k) {
-        al_knee_board_tick(&board, c);
+        al_knee_board_tick(&board, c, 0);
     }
     CHECK(board.knee_rate.fault_count == 10u && board.knee.fault_count == 1u);
 }
 
-uint32_t al_hal_host_push(const uint8_t *bytes, uint32_t count);
-uint32_t al_hal_host_pull(uint8_t *bytes, uint32_t capacity);
 
 static void test_host_link_bytes_pass_in_order_and_never_block(void) {
     const uint8_t sent[3] = {0x00u, 0x7Eu, 0xFFu};
-    CHECK(al_hal_host_push(sent, 3u) == 3u);
+    CHECK(al_hal_host_push(0u, sent, 3u) == 3u);
     uint8_t byte = 0u;
     for (int i = 0; i < 3; ++i) {
         CHECK(al_hal_read_byte(&byte) == 1 && byte == sent[i]);
@@ -157,7 +145,7 @@ static void test_host_link_bytes_pass_in_order_and_never_block(void) {
     }
     CHECK(taken == 511); /* the ring holds 511; the rest is refused, not blocked on */
     uint8_t back[600];
-    CHECK(al_hal_host_pull(back, 600u) == 511u && back[0] == 0u && back[510] == (uint8_t)510);
+    CHECK(al_hal_host_pull(0u, back, 600u) == 511u && back[0] == 0u && back[510] == (uint8_t)510);
 }
 
 int main(void) {

@@ -8,6 +8,8 @@ import subprocess
 import pytest
 
 from adaptleg.firmware.host_library import firmware_directory, make
+from adaptleg.link.messages import BOARDS, FAULTS, MODES
+from adaptleg.link.stream import FrameReader
 
 TOOLS = ("arm-none-eabi-gcc", "qemu-system-arm", "make")
 
@@ -64,21 +66,47 @@ def _sizes() -> dict[str, tuple[int, int]]:
     return sizes
 
 
-@pytest.mark.parametrize("board", ["knee", "ankle"])
-def test_each_boards_program_runs_its_ticks_on_the_emulated_core(board):
-    """Start-up, the generated configuration and the 1 ms tick loop, on the Cortex-M4F: 1,000
-    ticks without a fault, and the image fits the TM4C123's 256 KB flash and 32 KB RAM."""
-    _tools_or_skip()
-    flash, ram = _sizes()[f"{board}_board.elf"]
-    assert flash <= 256 * 1024 and ram <= 32 * 1024 - 4096  # room for the stack
+def _run_program(board: str) -> tuple[dict[str, str], list]:
+    """The board's program on the emulated core with the QEMU HAL's scripted host: its report,
+    and the frames it sent, decoded by the Python codec."""
     run = subprocess.run(
         ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-kernel",
          str(firmware_directory() / f"build/target/{board}_board.elf")],
-        capture_output=True, text=True, timeout=120, check=True,
+        capture_output=True, timeout=120, check=True,
     )  # fmt: skip
-    report = dict(line.split(": ") for line in run.stdout.splitlines())
-    assert report["ticks"] == "1000"
+    frames, _, report = run.stdout.partition(b"\n--- report ---\n")
+    lines = dict(line.split(": ") for line in report.decode().splitlines())
+    return lines, FrameReader().feed(frames)
+
+
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_each_boards_program_runs_its_ticks_on_the_emulated_core(board):
+    """Start-up, the generated configuration, the link (the QEMU HAL's scripted host says hello,
+    relays both joints every tick and starts the run at tick 2) and the 1 ms tick loop, on the
+    Cortex-M4F; the frames it sends decode in Python; the image fits 256 KB flash / 32 KB RAM.
+
+    The scripted world is constant: the ankle's PID holds its currents and runs 999 ticks; the
+    knee's load cell does not follow its drive, so its force loop winds the current to the limit
+    and the safety layer stops the run after 20 ticks there (current_limit, fault mode)."""
+    _tools_or_skip()
+    flash, ram = _sizes()[f"{board}_board.elf"]
+    assert flash <= 256 * 1024 and ram <= 32 * 1024 - 4096  # room for the stack
+    report, frames = _run_program(board)
+    names = [f.name for f in frames]
+    assert names[0] == "boot" and frames[0].values["board"] == BOARDS[board]
+    assert names.count("hello_reply") == 1 and "ack" in names
+    assert report["program ticks"] == "1000"
     assert all(value == "0" for key, value in report.items() if "faults" in key)
+    slow = [f.values for f in frames if f.name.endswith("_slow")]
+    if board == "ankle":
+        assert report["run ticks"] == "999" and report["mode"] == str(MODES["running"])
+        assert names.count("position") == 1000 and slow[-1]["mode"] == MODES["running"]
+    else:
+        assert report["run ticks"] == "20" and report["mode"] == str(MODES["fault"])
+        fault = next(f.values for f in frames if f.name == "fault")
+        # started in the program's tick 1: its 20th tick at the limit is tick 20
+        assert fault["fault"] == FAULTS["current_limit"] and fault["tick"] == 20
+        assert slow[-1]["fault"] == FAULTS["current_limit"]
 
 
 @pytest.mark.parametrize("board", ["knee", "ankle"])

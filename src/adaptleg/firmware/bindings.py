@@ -153,18 +153,19 @@ class CKneeBoardConfig(ctypes.Structure):
 class CKneeBoard(ctypes.Structure):
     _fields_ = [("version", c_uint32), ("knee", CKneeState), ("force", CForcePIState),
                 ("filter", CLowPassState), ("ankle_rate", CAIVSDEState),
-                ("knee_rate", CAIVSDEState), ("q1", c_float), ("q2", c_float), ("dq1", c_float),
+                ("knee_rate", CAIVSDEState), ("knee_counts", ctypes.c_int32),
+                ("ankle_counts", ctypes.c_int32), ("adc", c_uint32), ("measured_n", c_float),
+                ("q1", c_float), ("q2", c_float), ("dq1", c_float),
                 ("dq2", c_float), ("set_point_n", c_float), ("current_a", c_float),
                 ("limited", c_uint32), ("ticks", c_uint32)]  # fmt: skip
 
 
 class CHostPins(ctypes.Structure):
-    """The host HAL's pins (``firmware/hal/al_hal_host.c``)."""
+    """The host HAL's pins (``firmware/hal/al_hal_host.h``)."""
 
-    _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("relayed_ankle_counts", ctypes.c_int32),
-                ("load_cell_adc", c_uint32), ("drive_duty", c_float),
-                ("drive_forward", ctypes.c_int32), ("ankle_encoder_counts", ctypes.c_int32),
-                ("roll_encoder_counts", ctypes.c_int32), ("relayed_knee_counts", ctypes.c_int32),
+    _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("load_cell_adc", c_uint32),
+                ("drive_duty", c_float), ("drive_forward", ctypes.c_int32),
+                ("ankle_encoder_counts", ctypes.c_int32), ("roll_encoder_counts", ctypes.c_int32),
                 ("ankle_duty", F2), ("ankle_forward", ctypes.c_int32 * 2)]  # fmt: skip
 
 
@@ -173,7 +174,8 @@ def knee_board(library: ctypes.CDLL):
     library.al_knee_board_init.argtypes = [POINTER(CKneeBoard), POINTER(CKneeBoardConfig), c_float,
                                            c_float]  # fmt: skip
     library.al_knee_board_init.restype = None
-    library.al_knee_board_tick.argtypes = [POINTER(CKneeBoard), POINTER(CKneeBoardConfig)]
+    library.al_knee_board_tick.argtypes = [POINTER(CKneeBoard), POINTER(CKneeBoardConfig),
+                                           ctypes.c_int32]  # fmt: skip
     library.al_knee_board_tick.restype = None
     pins = CHostPins.in_dll(library, "al_hal_host")
     return library.al_knee_board_init, library.al_knee_board_tick, pins
@@ -222,8 +224,11 @@ class CAnkleBoardConfig(ctypes.Structure):
 
 
 class CAnkleBoard(ctypes.Structure):
-    _fields_ = [("version", c_uint32), ("pid", CAnklePIDState), ("pitch", c_float),
-                ("roll", c_float), ("knee", c_float), ("desired_pitch", c_float),
+    _fields_ = [("version", c_uint32), ("pid", CAnklePIDState),
+                ("pitch_counts", ctypes.c_int32), ("roll_counts", ctypes.c_int32),
+                ("knee_counts", ctypes.c_int32), ("pitch", c_float),
+                ("roll", c_float), ("knee", c_float), ("held", F2), ("damping", c_uint32),
+                ("desired_pitch", c_float),
                 ("current_a", F2), ("limited", c_uint32), ("ticks", c_uint32)]  # fmt: skip
 
 
@@ -231,6 +236,7 @@ def ankle_board(library: ctypes.CDLL):
     """(init, tick) of the ankle board in the host build."""
     library.al_ankle_board_init.argtypes = [POINTER(CAnkleBoard), POINTER(CAnkleBoardConfig)]
     library.al_ankle_board_init.restype = None
-    library.al_ankle_board_tick.argtypes = [POINTER(CAnkleBoard), POINTER(CAnkleBoardConfig)]
+    library.al_ankle_board_tick.argtypes = [POINTER(CAnkleBoard), POINTER(CAnkleBoardConfig),
+                                            ctypes.c_int32]  # fmt: skip
     library.al_ankle_board_tick.restype = None
     return library.al_ankle_board_init, library.al_ankle_board_tick

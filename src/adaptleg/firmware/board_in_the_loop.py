@@ -86,8 +86,7 @@ class _CAnkle:
         """(i1, i2, limited) of actuators 1 and 2 [A] after one tick."""
         self.pins.ankle_encoder_counts = pitch_counts
         self.pins.roll_encoder_counts = roll_counts
-        self.pins.relayed_knee_counts = knee_counts
-        self._tick(ctypes.byref(self.board), ctypes.byref(self.config))
+        self._tick(ctypes.byref(self.board), ctypes.byref(self.config), knee_counts)
         peak = self.config.peak_current_a
         i = [self.pins.ankle_duty[k] * peak * (1.0 if self.pins.ankle_forward[k] else -1.0)
              for k in range(2)]  # fmt: skip
@@ -107,8 +106,9 @@ def run_with_c_boards(name: str, config: dict[str, Any], ankle_in_c: bool = True
          setup.states[3].x0, setup.states[4].x0)  # fmt: skip
     plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
     c_ankle = _CAnkle(lib, setup, pins) if ankle_in_c else None
-    log, layout = _simulate(setup, config, plant, lambda: tick(ctypes.byref(board),
-                            ctypes.byref(board_config)), board, pins, encoder, c_ankle)  # fmt: skip
+    log, layout = _simulate(setup, config, plant, lambda ankle_counts: tick(
+        ctypes.byref(board), ctypes.byref(board_config), ankle_counts), board, pins, encoder,
+        c_ankle)  # fmt: skip
     start = time.perf_counter()
     table = log()
     return run_from_log(name, config, table, HYBRID_COLUMNS, time.perf_counter() - start, layout)
@@ -132,7 +132,6 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
     def board_tick(t: float) -> None:
         x = plant.state
         readings = [encoder.read(x[i]) for i in (0, 1, 4)]
-        pins.relayed_ankle_counts = round(encoder.counts(readings[0]))
         pins.knee_encoder_counts = round(encoder.counts(readings[1]))
         s["force"] = float(actuator_forces_and_torques(x, p)[0])
         pins.load_cell_adc = int(load_cell.read(s["force"], t))
@@ -140,7 +139,7 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
         if board.ticks % every == 0:  # the knee law runs in this tick: its reference before it
             s["held"] = (board.knee.reference_position, board.knee.reference_velocity, t)
             s["held_r"] = reference_input(wn, zeta, *s["desired"])
-        tick()
+        tick(round(encoder.counts(readings[0])))  # the ankle's angle, relayed without delay
         held = s["held"]
         s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
         knee_current = pins.drive_duty * p.knee_motor.peak_current_a * (

@@ -3,7 +3,8 @@
 ``python -m adaptleg.firmware.config_header knee|ankle squat [KEY=VALUE ...]`` prints the C
 initializer of that board's configuration for the scenario: the gains, the reference model's
 transition for the board's period, the filters' α, the load cell's and the encoders'
-calibrations, the drives' limit and sign, the trajectory or the squat law's slope, and the start —
+calibrations, the drives' limit and sign, the trajectory or the squat law's slope, the start and
+the safety layer's limits (``safety_config``) —
 computed by the same Python code the simulations run (``board_in_the_loop.*_board_config``), so
 the firmware and the simulator cannot disagree. ``firmware/generated/*_board_config.h`` are the
 squat's, checked in (a board is built without Python); a test regenerates them and fails when
@@ -19,10 +20,12 @@ import sys
 import numpy as np
 
 from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 
 GENERATED = {"knee": "firmware/generated/knee_board_config.h",
              "ankle": "firmware/generated/ankle_board_config.h"}  # fmt: skip
 _BUILDERS = {"knee": knee_board_config, "ankle": ankle_board_config}
+_SAFETY = {"knee": knee_safety_config, "ankle": ankle_safety_config}
 
 
 def c_initializer(value, indent: int = 1, ctype=None) -> str:
@@ -66,9 +69,11 @@ def board_header(board: str, scenario: str, overrides: list[str] | None = None) 
         f"{scenario}{' ' + ' '.join(overrides) if overrides else ''}`: do not edit.\n"
         f" * The {board} board's configuration for the scenario {scenario} {shown}. */\n"
         f"#ifndef {guard}\n#define {guard}\n\n"
-        f'#include "al_{board}_board.h"\n\n'
+        f'#include "al_{board}_board.h"\n#include "al_safety.h"\n\n'
         f"static const al_{board}_board_config al_{board}_board_configuration = "
-        f"{c_initializer(_BUILDERS[board](setup))};\n\n#endif\n"
+        f"{c_initializer(_BUILDERS[board](setup))};\n\n"
+        f"static const al_safety_config al_{board}_safety_configuration = "
+        f"{c_initializer(_SAFETY[board](setup))};\n\n#endif\n"
     )
 
 

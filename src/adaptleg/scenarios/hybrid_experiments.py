@@ -117,6 +117,12 @@ def _run_hybrid(name: str, config: dict) -> Run:
     simulate = engine_from_config(config, simulate_hybrid, simulate_hybrid_composed)
     run = simulate(name, config, setup.plant, setup.controllers, setup.states, setup.x0,
                    setup.trajectory, setup.timing, setup.knee_steps, config["seed"])  # fmt: skip
+    add_hybrid_metrics(run, setup, name)
+    return run
+
+
+def add_hybrid_metrics(run: Run, setup, name: str) -> None:
+    """The metrics of a hybrid run — simulated, with the boards' C code, or a hardware log."""
     run.metrics.update(hybrid_metrics(
         run, setup.plant.pushes, setup.actuator.motor.continuous_current_a,
         setup.leg.joint_range, name,
@@ -124,7 +130,6 @@ def _run_hybrid(name: str, config: dict) -> Run:
     arms = setup.leg.parameters
     run.metrics.update(divergence_metrics(run, {
         "q_ankle_rad": arms.ankle_actuator, "q_knee_rad": arms.knee_actuator}))  # fmt: skip
-    return run
 
 
 # The scenarios of Fig. 5.9's leg, whose start ``hybrid_setup_from_config`` builds.

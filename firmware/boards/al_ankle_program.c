@@ -1,0 +1,142 @@
+/* The ankle board's program (al_ankle_program.h). */
+#include "al_ankle_program.h"
+
+#include "al_hal.h"
+
+uint32_t al_ankle_program_bytes(void) { return (uint32_t)sizeof(al_ankle_program); }
+
+uint16_t al_ankle_program_config_crc(const al_ankle_program *a) {
+    uint8_t bytes[sizeof a->config + sizeof a->safety];
+    memcpy(bytes, &a->config, sizeof a->config);
+    memcpy(bytes + sizeof a->config, &a->safety, sizeof a->safety);
+    return al_crc16(bytes, (uint32_t)sizeof bytes);
+}
+
+static void drives_off(void) { al_hal_set_ankle_drives(0.0f, 1, 0.0f, 1); }
+
+void al_ankle_program_init(al_ankle_program *a, const al_ankle_board_config *config,
+                           const al_safety_config *safety) {
+    memset(a, 0, sizeof *a);
+    a->version = AL_STATE_VERSION;
+    a->config = *config;
+    a->safety = *safety;
+    al_program_init(&a->program, (uint8_t)AL_BOARD_ANKLE, al_ankle_program_config_crc(a));
+    drives_off();
+}
+
+static float *gain(al_ankle_program *a, uint16_t id) {
+    al_ankle_board_config *c = &a->config;
+    switch (id) {
+    case AL_GAIN_ANKLE_KP_PITCH: return &c->pid.kp[0];
+    case AL_GAIN_ANKLE_KI_PITCH: return &c->pid.ki[0];
+    case AL_GAIN_ANKLE_KD_PITCH: return &c->pid.kd[0];
+    case AL_GAIN_ANKLE_SQUAT_SLOPE: return &c->squat_slope;
+    case AL_GAIN_ANKLE_SAFETY_DAMPING_A_S_PER_RAD: return &a->safety.damping_gain;
+    case AL_GAIN_ANKLE_SAFETY_JOINT_MIN_RAD: return &a->safety.joint_min_rad;
+    case AL_GAIN_ANKLE_SAFETY_JOINT_MAX_RAD: return &a->safety.joint_max_rad;
+    default: return 0;
+    }
+}
+
+static uint8_t set_gain(al_ankle_program *a, const al_frame *frame) {
+    al_msg_set_gain m;
+    if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    float *field = gain(a, m.gain);
+    if (field == 0 || !isfinite(m.value)) {
+        return AL_STATUS_BAD_VALUE;
+    }
+    *field = m.value;
+    return AL_STATUS_OK;
+}
+
+static uint8_t start(al_ankle_program *a, const al_frame *frame) {
+    al_msg_start m;
+    if (!al_msg_start_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    al_program *p = &a->program;
+    if (p->mode != AL_MODE_IDLE || !p->relayed) {
+        return AL_STATUS_NOT_NOW; /* a run starts from idle, with the knee's angle known */
+    }
+    p->fast_telemetry = m.fast_telemetry != 0u;
+    al_ankle_board_init(&a->board, &a->config);
+    al_safety_init(&p->safe, al_hal_ankle_encoder_counts(),
+                   a->config.squat_slope * (float)p->relayed_counts * a->config.rad_per_count);
+    p->mode = AL_MODE_RUNNING;
+    return AL_STATUS_OK;
+}
+
+static void handle(al_ankle_program *a) {
+    al_program *p = &a->program;
+    al_frame frame;
+    while (al_program_next(p, &frame, (uint8_t)AL_JOINT_KNEE)) {
+        uint8_t status = AL_STATUS_NOT_NOW;
+        if (frame.type == AL_MSG_START) {
+            status = start(a, &frame);
+        } else if (frame.type == AL_MSG_SET_GAIN && p->mode == AL_MODE_IDLE) {
+            status = set_gain(a, &frame);
+        } else if (frame.type == AL_MSG_SET_TRAJECTORY) {
+            status = AL_STATUS_UNKNOWN_TYPE; /* the ankle follows the knee (5.47) */
+        }
+        p->config_crc = al_ankle_program_config_crc(a);
+        al_program_ack(p, &frame, status);
+    }
+}
+
+static void check(al_ankle_program *a) {
+    al_program *p = &a->program;
+    const al_ankle_board *b = &a->board;
+    const al_safety_config *s = &a->safety;
+    if (al_safety_count(&p->safe.at_limit, b->limited != 0u, s)) {
+        al_program_trip(p, AL_FAULT_CURRENT_LIMIT, b->current_a[0], AL_MODE_FAULT);
+    } else if (al_safety_outside(s, b->pitch)) {
+        al_program_trip(p, AL_FAULT_JOINT_LIMIT, b->pitch, AL_MODE_FAULT);
+    } else if (al_safety_encoder_stuck(&p->safe, s, b->pitch_counts, b->desired_pitch)) {
+        al_program_trip(p, AL_FAULT_ENCODER_STUCK, b->pitch, AL_MODE_FAULT);
+    }
+}
+
+static void telemetry(al_ankle_program *a) {
+    al_program *p = &a->program;
+    const al_ankle_board *b = &a->board;
+    uint8_t payload[AL_MAX_PAYLOAD_BYTES];
+    const int moving = p->mode == AL_MODE_RUNNING || p->mode == AL_MODE_DAMPING;
+    const uint32_t sample = b->ticks > 0u ? b->ticks - 1u : 0u;
+    const int tenth = (moving ? sample : p->ticks) % 10u == 0u;
+    al_program_send_position(p, (uint8_t)AL_JOINT_ANKLE_PITCH,
+                             moving ? b->pitch_counts : al_hal_ankle_encoder_counts(), sample);
+    if (moving && (p->fast_telemetry || tenth)) {
+        const al_msg_ankle_fast m = {sample, b->pitch_counts, b->roll_counts, b->knee_counts,
+                                     b->desired_pitch, b->current_a[0], b->current_a[1],
+                                     (uint8_t)b->limited};
+        al_link_send(&p->link, AL_MSG_ANKLE_FAST, payload, al_msg_ankle_fast_pack(&m, payload));
+    }
+    if (tenth) {
+        const al_msg_ankle_slow m = {sample, b->pid.integral[0], b->pid.integral[1],
+                                     (uint16_t)b->pid.fault_count,
+                                     (uint16_t)p->link.reader.crc_errors,
+                                     (uint16_t)p->link.lost_frames, p->mode, p->fault};
+        al_link_send(&p->link, AL_MSG_ANKLE_SLOW, payload, al_msg_ankle_slow_pack(&m, payload));
+    }
+}
+
+void al_ankle_program_tick(al_ankle_program *a) {
+    al_program *p = &a->program;
+    handle(a);
+    if (p->mode == AL_MODE_RUNNING) {
+        if (!al_program_watch(p, &a->safety)) {
+            al_ankle_board_tick(&a->board, &a->config, p->relayed_counts);
+            check(a);
+        }
+    } else if (p->mode == AL_MODE_DAMPING) {
+        al_ankle_board_damp(&a->board, &a->config, p->relayed_counts, a->safety.damping_gain);
+    }
+    if (p->mode == AL_MODE_IDLE || p->mode == AL_MODE_FAULT) {
+        drives_off();
+    }
+    telemetry(a);
+    al_link_flush(&p->link);
+    p->ticks += 1u;
+}

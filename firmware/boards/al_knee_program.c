@@ -1,0 +1,175 @@
+/* The knee board's program (al_knee_program.h). */
+#include "al_knee_program.h"
+
+#include "al_hal.h"
+
+uint32_t al_knee_program_bytes(void) { return (uint32_t)sizeof(al_knee_program); }
+
+uint16_t al_knee_program_config_crc(const al_knee_program *k) {
+    uint8_t bytes[sizeof k->config + sizeof k->safety];
+    memcpy(bytes, &k->config, sizeof k->config);
+    memcpy(bytes + sizeof k->config, &k->safety, sizeof k->safety);
+    return al_crc16(bytes, (uint32_t)sizeof bytes);
+}
+
+void al_knee_program_init(al_knee_program *k, const al_knee_board_config *config,
+                          const al_safety_config *safety) {
+    memset(k, 0, sizeof *k);
+    k->version = AL_STATE_VERSION;
+    k->config = *config;
+    k->safety = *safety;
+    al_program_init(&k->program, (uint8_t)AL_BOARD_KNEE, al_knee_program_config_crc(k));
+    al_hal_set_drive(0.0f, 1);
+}
+
+static float *gain(al_knee_program *k, uint16_t id) {
+    al_knee_board_config *c = &k->config;
+    switch (id) {
+    case AL_GAIN_KNEE_STIFFNESS: return &c->knee.stiffness;
+    case AL_GAIN_KNEE_DAMPING: return &c->knee.damping;
+    case AL_GAIN_KNEE_LAMBDA_P: return &c->knee.lambda_p;
+    case AL_GAIN_KNEE_ADAPTATION_GAIN_1: return &c->knee.adaptation_gain[0];
+    case AL_GAIN_KNEE_ADAPTATION_GAIN_2: return &c->knee.adaptation_gain[1];
+    case AL_GAIN_KNEE_ADAPTATION_GAIN_3: return &c->knee.adaptation_gain[2];
+    case AL_GAIN_FORCE_KP: return &c->force.kp;
+    case AL_GAIN_FORCE_KI: return &c->force.ki;
+    case AL_GAIN_KNEE_SAFETY_DAMPING_NM_S_PER_RAD: return &k->safety.damping_gain;
+    case AL_GAIN_KNEE_SAFETY_JOINT_MIN_RAD: return &k->safety.joint_min_rad;
+    case AL_GAIN_KNEE_SAFETY_JOINT_MAX_RAD: return &k->safety.joint_max_rad;
+    default: return 0;
+    }
+}
+
+static uint8_t set_gain(al_knee_program *k, const al_frame *frame) {
+    al_msg_set_gain m;
+    if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    float *field = gain(k, m.gain);
+    if (field == 0 || !isfinite(m.value)) {
+        return AL_STATUS_BAD_VALUE;
+    }
+    *field = m.value;
+    return AL_STATUS_OK;
+}
+
+static uint8_t set_trajectory(al_knee_program *k, const al_frame *frame) {
+    al_msg_set_trajectory m;
+    if (!al_msg_set_trajectory_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    if (!isfinite(m.offset_rad + m.amplitude_rad + m.omega_rad_per_s + m.phase_rad)) {
+        return AL_STATUS_BAD_VALUE;
+    }
+    k->config.offset_rad = m.offset_rad;
+    k->config.amplitude_rad = m.amplitude_rad;
+    k->config.omega_rad_per_s = m.omega_rad_per_s;
+    k->config.phase_rad = m.phase_rad;
+    return AL_STATUS_OK;
+}
+
+static uint8_t start(al_knee_program *k, const al_frame *frame) {
+    al_msg_start m;
+    if (!al_msg_start_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    al_program *p = &k->program;
+    if (p->mode != AL_MODE_IDLE || !p->relayed) {
+        return AL_STATUS_NOT_NOW; /* a run starts from idle, with the ankle's angle known */
+    }
+    p->fast_telemetry = m.fast_telemetry != 0u;
+    al_knee_board_init(&k->board, &k->config, (float)p->relayed_counts,
+                       (float)al_hal_knee_encoder_counts());
+    al_safety_init(&p->safe, al_hal_knee_encoder_counts(), k->config.q2_0);
+    p->mode = AL_MODE_RUNNING;
+    return AL_STATUS_OK;
+}
+
+static void handle(al_knee_program *k) {
+    al_program *p = &k->program;
+    al_frame frame;
+    while (al_program_next(p, &frame, (uint8_t)AL_JOINT_ANKLE_PITCH)) {
+        const int idle = p->mode == AL_MODE_IDLE;
+        uint8_t status = AL_STATUS_NOT_NOW;
+        if (frame.type == AL_MSG_START) {
+            status = start(k, &frame);
+        } else if (idle && frame.type == AL_MSG_SET_GAIN) {
+            status = set_gain(k, &frame);
+        } else if (idle && frame.type == AL_MSG_SET_TRAJECTORY) {
+            status = set_trajectory(k, &frame);
+        }
+        p->config_crc = al_knee_program_config_crc(k);
+        al_program_ack(p, &frame, status);
+    }
+}
+
+/* After a running tick: the checks that stop a run (al_safety.h). */
+static void check(al_knee_program *k) {
+    al_program *p = &k->program;
+    const al_knee_board *b = &k->board;
+    const al_knee_board_config *c = &k->config;
+    const al_safety_config *s = &k->safety;
+    const int encoder_bad = !isfinite(b->q2) || !isfinite(b->q1);
+    const int adc_bad = b->adc == 0u || b->adc >= c->adc_max_counts; /* a rail or beyond */
+    if (al_safety_count(&p->safe.bad_encoder, encoder_bad, s)) {
+        al_program_trip(p, AL_FAULT_ENCODER, (float)b->knee_counts, AL_MODE_FAULT);
+    } else if (al_safety_count(&p->safe.bad_sensor, adc_bad, s)) {
+        al_program_trip(p, AL_FAULT_LOAD_CELL, (float)b->adc, AL_MODE_FAULT);
+    } else if (al_safety_count(&p->safe.at_limit, b->limited != 0u, s)) {
+        al_program_trip(p, AL_FAULT_CURRENT_LIMIT, b->current_a, AL_MODE_FAULT);
+    } else if (!encoder_bad && al_safety_outside(s, b->q2)) {
+        al_program_trip(p, AL_FAULT_JOINT_LIMIT, b->q2, AL_MODE_FAULT);
+    } else if (al_safety_encoder_stuck(&p->safe, s, b->knee_counts,
+                                       b->knee.reference_position)) {
+        al_program_trip(p, AL_FAULT_ENCODER_STUCK, b->q2, AL_MODE_FAULT);
+    }
+}
+
+static void telemetry(al_knee_program *k) {
+    al_program *p = &k->program;
+    const al_knee_board *b = &k->board;
+    uint8_t payload[AL_MAX_PAYLOAD_BYTES];
+    const int moving = p->mode == AL_MODE_RUNNING || p->mode == AL_MODE_DAMPING;
+    const uint32_t sample = b->ticks > 0u ? b->ticks - 1u : 0u; /* the tick just run */
+    const int tenth = (moving ? sample : p->ticks) % 10u == 0u; /* after the knee law's tick */
+    /* The joint's angle every tick, in every mode: the host relays it (a run starts only
+     * once each board knows the other's angle). */
+    al_program_send_position(p, (uint8_t)AL_JOINT_KNEE,
+                             moving ? b->knee_counts : al_hal_knee_encoder_counts(), sample);
+    if (moving && (p->fast_telemetry || tenth)) {
+        const al_msg_knee_fast m = {sample, b->knee_counts, b->ankle_counts, b->dq1,
+                                    b->dq2, (uint16_t)(b->adc > 0xFFFFu ? 0xFFFFu : b->adc),
+                                    b->measured_n, b->set_point_n, b->current_a,
+                                    (uint8_t)b->limited};
+        al_link_send(&p->link, AL_MSG_KNEE_FAST, payload, al_msg_knee_fast_pack(&m, payload));
+    }
+    if (tenth) {
+        const al_knee_state *s = &b->knee;
+        const al_msg_knee_slow m = {sample, s->reference_position, s->reference_velocity,
+                                    s->theta[0], s->theta[1], s->theta[2], s->error,
+                                    s->desired_torque, (uint16_t)s->fault_count,
+                                    (uint16_t)b->force.fault_count,
+                                    (uint16_t)p->link.reader.crc_errors,
+                                    (uint16_t)p->link.lost_frames, p->mode, p->fault};
+        al_link_send(&p->link, AL_MSG_KNEE_SLOW, payload, al_msg_knee_slow_pack(&m, payload));
+    }
+}
+
+void al_knee_program_tick(al_knee_program *k) {
+    al_program *p = &k->program;
+    handle(k);
+    if (p->mode == AL_MODE_RUNNING) {
+        if (!al_program_watch(p, &k->safety)) {
+            al_knee_board_tick(&k->board, &k->config, p->relayed_counts);
+            check(k);
+        }
+    } else if (p->mode == AL_MODE_DAMPING) {
+        al_knee_board_damp(&k->board, &k->config, p->relayed_counts, k->safety.damping_gain);
+    }
+    if (p->mode == AL_MODE_IDLE || p->mode == AL_MODE_FAULT) {
+        al_hal_set_drive(0.0f, 1); /* the safe state: zero current */
+    }
+    telemetry(k);
+    al_link_flush(&p->link);
+    p->ticks += 1u;
+}

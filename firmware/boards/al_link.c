@@ -1,0 +1,49 @@
+/* The board's end of the host link; static memory only, never blocks. */
+#include "al_link.h"
+
+#include "al_hal.h"
+
+void al_link_init(al_link *link) {
+    memset(link, 0, sizeof *link);
+    al_frame_reader_init(&link->reader);
+}
+
+int al_link_receive(al_link *link, al_frame *frame) {
+    uint8_t byte;
+    while (al_hal_read_byte(&byte)) {
+        if (al_frame_reader_feed(&link->reader, byte, frame)) {
+            if (link->host_frames > 0u && frame->sequence != link->expected_host_sequence) {
+                link->lost_frames += (uint16_t)(frame->sequence - link->expected_host_sequence);
+            }
+            link->expected_host_sequence = (uint16_t)(frame->sequence + 1u);
+            link->host_frames += 1u;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static uint32_t queued(const al_link *link) {
+    return (link->tx_head + AL_LINK_TX_BYTES - link->tx_tail) % AL_LINK_TX_BYTES;
+}
+
+int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t length) {
+    uint8_t wire[AL_MAX_WIRE_BYTES];
+    const uint32_t n = al_frame_encode(type, link->next_sequence, payload, length, wire);
+    if (n == 0u || queued(link) + n >= AL_LINK_TX_BYTES) {
+        link->tx_dropped += 1u;
+        return 0;
+    }
+    for (uint32_t i = 0u; i < n; ++i) {
+        link->tx[link->tx_head] = wire[i];
+        link->tx_head = (link->tx_head + 1u) % AL_LINK_TX_BYTES;
+    }
+    link->next_sequence = (uint16_t)(link->next_sequence + 1u);
+    return 1;
+}
+
+void al_link_flush(al_link *link) {
+    while (link->tx_tail != link->tx_head && al_hal_write_byte(link->tx[link->tx_tail])) {
+        link->tx_tail = (link->tx_tail + 1u) % AL_LINK_TX_BYTES;
+    }
+}

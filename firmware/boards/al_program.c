@@ -1,0 +1,128 @@
+/* The boards' common program: modes, watchdog, the common messages (al_program.h). */
+#include "al_program.h"
+
+void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
+    memset(p, 0, sizeof *p);
+    p->board = board;
+    p->mode = AL_MODE_IDLE;
+    p->config_crc = config_crc;
+    al_link_init(&p->link);
+    const al_msg_boot boot = {board, AL_FIRMWARE_VERSION};
+    uint8_t payload[AL_MSG_BOOT_BYTES];
+    al_link_send(&p->link, AL_MSG_BOOT, payload, al_msg_boot_pack(&boot, payload));
+}
+
+void al_program_ack(al_program *p, const al_frame *frame, uint8_t status) {
+    const al_msg_ack ack = {frame->type, frame->sequence, status};
+    uint8_t payload[AL_MSG_ACK_BYTES];
+    al_link_send(&p->link, AL_MSG_ACK, payload, al_msg_ack_pack(&ack, payload));
+}
+
+void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode) {
+    p->mode = mode;
+    p->fault = fault;
+    const al_msg_fault message = {fault, p->ticks, value, mode};
+    uint8_t payload[AL_MSG_FAULT_BYTES];
+    al_link_send(&p->link, AL_MSG_FAULT, payload, al_msg_fault_pack(&message, payload));
+}
+
+static void hello(al_program *p) {
+    const al_msg_hello_reply reply = {p->board, (uint8_t)AL_PROTOCOL_VERSION,
+                                      (uint16_t)AL_FIRMWARE_VERSION, p->config_crc, p->mode,
+                                      p->fault};
+    uint8_t payload[AL_MSG_HELLO_REPLY_BYTES];
+    al_link_send(&p->link, AL_MSG_HELLO_REPLY, payload, al_msg_hello_reply_pack(&reply, payload));
+}
+
+static uint8_t set_mode(al_program *p, const al_frame *frame) {
+    al_msg_set_mode m;
+    if (!al_msg_set_mode_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    if (m.mode != AL_MODE_IDLE && m.mode != AL_MODE_DAMPING) {
+        return AL_STATUS_BAD_VALUE;
+    }
+    if (p->fault != AL_FAULT_NONE) {
+        return AL_STATUS_NOT_NOW; /* latched: clear_fault first */
+    }
+    p->mode = m.mode;
+    return AL_STATUS_OK;
+}
+
+static void relay(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
+    al_msg_relay m;
+    if (al_msg_relay_unpack(frame->payload, frame->length, &m) && m.joint == relayed_joint) {
+        p->relayed_counts = m.counts;
+        p->relayed = 1u;
+        p->safe.ticks_since_relay = 0u;
+    }
+}
+
+/* 1 when the frame is the board program's to handle. */
+static int common(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
+    const int empty = frame->length == 0u;
+    switch (frame->type) {
+    case AL_MSG_HELLO:
+        hello(p);
+        return 0;
+    case AL_MSG_HEARTBEAT:
+        return 0;
+    case AL_MSG_RELAY:
+        relay(p, frame, relayed_joint);
+        return 0;
+    case AL_MSG_SET_MODE:
+        al_program_ack(p, frame, set_mode(p, frame));
+        return 0;
+    case AL_MSG_STOP:
+        if (empty && p->mode == AL_MODE_RUNNING) {
+            p->mode = AL_MODE_IDLE;
+        }
+        al_program_ack(p, frame, empty ? AL_STATUS_OK : AL_STATUS_BAD_LENGTH);
+        return 0;
+    case AL_MSG_CLEAR_FAULT:
+        if (empty && (p->mode == AL_MODE_FAULT || p->mode == AL_MODE_DAMPING)) {
+            p->mode = AL_MODE_IDLE;
+            p->fault = AL_FAULT_NONE;
+        }
+        al_program_ack(p, frame, empty ? AL_STATUS_OK : AL_STATUS_BAD_LENGTH);
+        return 0;
+    case AL_MSG_START:
+    case AL_MSG_SET_GAIN:
+    case AL_MSG_SET_TRAJECTORY:
+        return 1;
+    default:
+        al_program_ack(p, frame, AL_STATUS_UNKNOWN_TYPE);
+        return 0;
+    }
+}
+
+int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint) {
+    while (al_link_receive(&p->link, frame)) {
+        p->safe.ticks_since_host = 0u;
+        if (common(p, frame, relayed_joint)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int al_program_watch(al_program *p, const al_safety_config *c) {
+    p->safe.ticks_since_host += 1u;
+    p->safe.ticks_since_relay += 1u;
+    if (p->safe.ticks_since_host >= c->heartbeat_timeout_ticks) {
+        al_program_trip(p, AL_FAULT_HEARTBEAT_LOST, (float)p->safe.ticks_since_host,
+                        AL_MODE_DAMPING);
+        return 1;
+    }
+    if (p->safe.ticks_since_relay >= c->relay_timeout_ticks) {
+        al_program_trip(p, AL_FAULT_RELAY_LOST, (float)p->safe.ticks_since_relay, AL_MODE_FAULT);
+        return 1;
+    }
+    return 0;
+}
+
+void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick) {
+    const al_msg_position m = {joint, counts, tick};
+    uint8_t payload[AL_MSG_POSITION_BYTES];
+    al_link_send(&p->link, AL_MSG_POSITION, payload, al_msg_position_pack(&m, payload));
+}

@@ -1,0 +1,37 @@
+/* What both boards' programs share: the mode, the latched fault, the host link and its
+ * watchdog, the relayed position, and the handling of the messages every board answers
+ * (docs/protocol.md). The board's own messages (start, set_gain, set_trajectory) go to its
+ * program through al_program_handle's result. */
+#ifndef AL_PROGRAM_H
+#define AL_PROGRAM_H
+
+#include "al_link.h"
+#include "al_messages.h"
+#include "al_safety.h"
+
+typedef struct {
+    uint8_t board;     /* AL_BOARD_* */
+    uint8_t mode;      /* AL_MODE_* */
+    uint8_t fault;     /* AL_FAULT_*: the last; latched while mode is fault or damping after it */
+    uint8_t fast_telemetry;
+    uint16_t config_crc;
+    al_link link;
+    al_safety_state safe;
+    int32_t relayed_counts; /* the other board's joint, as last relayed */
+    uint32_t relayed;       /* 1 once a relay has arrived this run */
+    uint32_t ticks;         /* since power-up */
+} al_program;
+
+/* Power-up: idle, drives off; the boot message queued. */
+void al_program_init(al_program *p, uint8_t board, uint16_t config_crc);
+/* The next host frame the program must act on itself (start, set_gain, set_trajectory): 1 and
+ * the frame, after the common ones were answered; 0 when there is none. Feeds the watchdog. */
+int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint);
+void al_program_ack(al_program *p, const al_frame *frame, uint8_t status);
+/* Enter a safe mode with a fault: reported once, latched. */
+void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);
+/* The watchdogs of a running board: 1 when one tripped (the program is then in its safe mode). */
+int al_program_watch(al_program *p, const al_safety_config *c);
+void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick);
+
+#endif

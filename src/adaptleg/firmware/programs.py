@@ -1,0 +1,81 @@
+"""The boards' whole programs (``al_*_program``: link, modes, safety, telemetry) in the host build.
+
+A program is allocated here with the size the library reports (its struct is not mirrored: a
+host sees it only through its link, as it would a real board). Both boards' programs run in one
+process on the host HAL's two links (``al_hal_host_select``): link 0 the knee board's, 1 the
+ankle board's.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from ctypes import POINTER, c_uint8, c_uint32
+
+from adaptleg.firmware import bindings as fw
+from adaptleg.firmware.safety_config import CSafetyConfig
+
+LINKS = {"knee": 0, "ankle": 1}
+_CONFIGS = {"knee": fw.CKneeBoardConfig, "ankle": fw.CAnkleBoardConfig}
+
+
+def _declare(library: ctypes.CDLL) -> ctypes.CDLL:
+    for board, config in _CONFIGS.items():
+        init = getattr(library, f"al_{board}_program_init")
+        init.argtypes = [ctypes.c_void_p, POINTER(config), POINTER(CSafetyConfig)]
+        init.restype = None
+        tick = getattr(library, f"al_{board}_program_tick")
+        tick.argtypes = [ctypes.c_void_p]
+        tick.restype = None
+        getattr(library, f"al_{board}_program_bytes").restype = c_uint32
+    library.al_hal_host_push.argtypes = [c_uint32, POINTER(c_uint8), c_uint32]
+    library.al_hal_host_push.restype = c_uint32
+    library.al_hal_host_pull.argtypes = [c_uint32, POINTER(c_uint8), c_uint32]
+    library.al_hal_host_pull.restype = c_uint32
+    library.al_hal_host_select.argtypes = [c_uint32]
+    library.al_hal_host_select.restype = None
+    return library
+
+
+class BoardProgram:
+    """One board's program on its link of the host HAL: ``boot`` (power-up or reset), ``tick``,
+    bytes in (``receive``) and out (``sent``)."""
+
+    def __init__(self, library: ctypes.CDLL, board: str, config, safety: CSafetyConfig) -> None:
+        self._lib = _declare(library)
+        self.board = board
+        self.link = LINKS[board]
+        self._config, self._safety = config, safety
+        size = getattr(self._lib, f"al_{board}_program_bytes")()
+        self._memory = ctypes.create_string_buffer(size)
+        self._init = getattr(self._lib, f"al_{board}_program_init")
+        self._tick = getattr(self._lib, f"al_{board}_program_tick")
+        self._out = (c_uint8 * 4096)()
+        self.boot()
+
+    def boot(self) -> None:
+        """Power-up (or a reset): the program starts afresh, idle, and says boot."""
+        self._drain_link()
+        ctypes.memset(self._memory, 0, len(self._memory))
+        self._lib.al_hal_host_select(self.link)
+        self._init(self._memory, ctypes.byref(self._config), ctypes.byref(self._safety))
+
+    def _drain_link(self) -> None:
+        while self._lib.al_hal_host_pull(self.link, self._out, len(self._out)):
+            pass
+
+    def receive(self, data: bytes) -> int:
+        """Bytes from the host into the board's receive ring: how many it took."""
+        if not data:
+            return 0
+        buffer = (c_uint8 * len(data)).from_buffer_copy(data)
+        return self._lib.al_hal_host_push(self.link, buffer, len(data))
+
+    def tick(self) -> None:
+        """One 1 ms tick of the program (the pins set before, read after)."""
+        self._lib.al_hal_host_select(self.link)
+        self._tick(self._memory)
+
+    def sent(self) -> bytes:
+        """The bytes the board has sent since the last call."""
+        n = self._lib.al_hal_host_pull(self.link, self._out, len(self._out))
+        return bytes(self._out[:n])

@@ -1,0 +1,41 @@
+"""One board as the host sees it: a byte stream (a pyserial port, a socket, a CAN bus adapter),
+frames out with the host's sequence numbers, messages in."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+from adaptleg.link import codec
+from adaptleg.link.codec import Decoded
+from adaptleg.link.stream import FrameReader
+
+
+class ByteStream(Protocol):
+    """What a transport gives: ``write`` all of the bytes, ``read`` what has arrived (never
+    waits long: pyserial's ports opened with a short timeout)."""
+
+    def write(self, data: bytes) -> int | None: ...
+    def read(self, size: int = 1) -> bytes: ...
+
+
+class BoardLink:
+    """Messages to and from one board over ``stream``."""
+
+    def __init__(self, name: str, stream) -> None:
+        self.name = name
+        self.stream = stream
+        self.reader = FrameReader()
+        self._sequence = 0
+
+    def send(self, message: str, /, **fields: float | int) -> int:
+        """Send a message; its sequence number."""
+        sequence = self._sequence
+        self._sequence = (self._sequence + 1) & 0xFFFF
+        self.stream.write(codec.encode(message, sequence, **fields))
+        return sequence
+
+    def poll(self) -> list[Decoded]:
+        """The messages that have arrived."""
+        waiting = getattr(self.stream, "in_waiting", 0)
+        data = self.stream.read(max(waiting, 1))
+        return self.reader.feed(data) if data else []

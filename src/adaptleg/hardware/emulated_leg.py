@@ -1,0 +1,119 @@
+"""The leg the boards drive, simulated: the hybrid plant of Fig. 5.9, its encoders and load cell
+on the boards' pins, and both boards' firmware programs (host build) on their links.
+
+Each 1 ms ``tick``: the sensors' readings onto the pins, one tick of each board's program (which
+reads its link, runs its mode and sends its telemetry), the drives' duties and directions back
+into currents, and the plant advanced by 1 ms. Until the run starts the leg rests on its stand
+at the scenario's start (``held``; a leg with its drives off would fall): ``release`` lets it go,
+and the leg's time, the pushes' and the injected faults' clock start then. Faults a lab meets
+can be injected: a stuck encoder, a saturated load cell, a board reset.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+from adaptleg.firmware import bindings as fw
+from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.programs import BoardProgram
+from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
+from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+from adaptleg.simulation.encoder import Encoder
+from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.load_cell import LoadCellADC
+from adaptleg.simulation.plant import Plant
+
+
+class InjectedFaults(NamedTuple):
+    """When the emulated hardware fails [s of the leg's time]; None: never."""
+
+    stuck_knee_encoder_at_s: float | None = None  # its word frozen from then on
+    saturated_load_cell_at_s: float | None = None  # the ADC at its top from then on
+    knee_board_reset_at_s: float | None = None  # the knee board restarts (power glitch)
+
+
+NO_FAULTS = InjectedFaults()
+
+
+class EmulatedLeg:
+    """The simulated leg with its two boards' programs; ``tick`` advances 1 ms."""
+
+    def __init__(self, config: dict[str, Any], faults: InjectedFaults = NO_FAULTS) -> None:
+        self.setup = setup = hybrid_setup_from_config(config)
+        library = fw.library()
+        _, _, self.pins = fw.knee_board(library)
+        self.boards = {
+            "knee": BoardProgram(library, "knee", knee_board_config(setup),
+                                 knee_safety_config(setup)),
+            "ankle": BoardProgram(library, "ankle", ankle_board_config(setup),
+                                  ankle_safety_config(setup)),
+        }  # fmt: skip
+        self.faults = faults
+        self.period_s = setup.timing.controller_period_s
+        self.plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
+        self._steps = setup.timing.controller_steps
+        self._encoder = Encoder(setup.controllers.encoder_bits)
+        samples = setup.timing.n_steps // self._steps + 1
+        self._load_cell = LoadCellADC(setup.controllers.load_cell, samples, config["seed"])
+        self._adc_top = int(setup.controllers.load_cell.adc_levels) - 1
+        self._stuck_counts: int | None = None
+        self._was_reset = False
+        self.held = True
+        self.ticks = 0  # since the release
+
+    @property
+    def time_s(self) -> float:
+        """The leg's time since its release [s]."""
+        return self.ticks * self.period_s
+
+    def release(self) -> None:
+        """The run has started: the stand lets the leg go."""
+        self.held = False
+
+    def _counts(self, q_rad: float) -> int:
+        return round(self._encoder.counts(self._encoder.read(q_rad)))
+
+    def _sense(self) -> None:
+        x, t, f = self.plant.state, self.time_s, self.faults
+        knee = self._counts(x[1])
+        if f.stuck_knee_encoder_at_s is not None and t >= f.stuck_knee_encoder_at_s:
+            self._stuck_counts = knee if self._stuck_counts is None else self._stuck_counts
+            knee = self._stuck_counts
+        self.pins.knee_encoder_counts = knee
+        self.pins.ankle_encoder_counts = self._counts(x[0])
+        self.pins.roll_encoder_counts = self._counts(x[4])
+        force = float(actuator_forces_and_torques(x, self.setup.plant)[0])
+        self._load_cell.readings %= len(self._load_cell.noise_v)  # a run longer: noise again
+        adc = int(self._load_cell.read(force, t))
+        if f.saturated_load_cell_at_s is not None and t >= f.saturated_load_cell_at_s:
+            adc = self._adc_top
+        self.pins.load_cell_adc = adc
+
+    def _currents(self) -> tuple[float, float, float]:
+        p, pins = self.setup.plant, self.pins
+        knee = pins.drive_duty * p.knee_motor.peak_current_a * (1.0 if pins.drive_forward else -1.0)
+        ankle = [pins.ankle_duty[k] * p.ankle_motor.peak_current_a
+                 * (1.0 if pins.ankle_forward[k] else -1.0) for k in range(2)]  # fmt: skip
+        return knee, ankle[0], ankle[1]
+
+    def tick(self) -> None:
+        """One millisecond of the leg and its boards."""
+        reset_at = self.faults.knee_board_reset_at_s
+        if reset_at is not None and not self._was_reset and self.time_s >= reset_at:
+            self._was_reset = True
+            self.boards["knee"].boot()
+        if self.held:
+            self._load_cell.readings = 0
+        self._sense()
+        for board in self.boards.values():
+            board.tick()
+        if self.held:
+            return
+        self.plant.actuation = self._currents()
+        self.plant.advance(self._steps)
+        self.ticks += 1
+
+    @property
+    def drives_safe(self) -> bool:
+        """Every drive at zero current (what idle and fault leave)."""
+        return all(abs(i) == 0.0 for i in self._currents())

@@ -1,0 +1,95 @@
+"""The boards' telemetry as the rows of a hybrid run: the run directory of a hardware run is the
+one a simulated run writes (the columns of ``simulation.hybrid_loop.COLUMNS``, with their units),
+so every metric, figure and comparison applies to it.
+
+What a leg cannot measure is taken from what its boards measured: the joint angles are the
+encoders', the rates the AIVSDE's, the knee force the filtered load cell's; the reference q_r
+between the knee law's samples is advanced from the sample the board reported, as the simulation
+logs it; the hip's position follows from the measured angles; the pushes are the scenario's plan.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from adaptleg.control.reference_model import reference_advance, reference_input
+from adaptleg.models.sagittal_dynamics import hip_position_entries
+from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES
+from adaptleg.simulation.pushes import hip_force_at
+from adaptleg.simulation.run import Run, RunLayout, run_from_log
+from adaptleg.simulation.trajectory import desired_at
+
+
+class HardwareLog:
+    """Rows of ``COLUMNS`` from the knee and ankle boards' telemetry, by the knee board's tick."""
+
+    def __init__(self, setup) -> None:
+        self.setup = setup
+        c = setup.controllers
+        self._rad_per_count = 2.0 * math.pi / 2.0**c.encoder_bits
+        self._wn = c.knee.reference.omega_n_rad_per_s[0]
+        self._zeta = c.knee.reference.zeta[0]
+        self._slow: dict | None = None
+        self._ankle: dict[int, dict] = {}
+        self.rows: list[list[float]] = []
+        self.faults: list[dict] = []
+
+    def add(self, board: str, name: str, values: dict) -> None:
+        """Take one telemetry message."""
+        if name == "knee_slow":
+            self._slow = values
+        elif name == "ankle_fast":
+            self._ankle[values["tick"]] = values
+            if len(self._ankle) > 64:  # older ones have been used or will not be
+                del self._ankle[min(self._ankle)]
+        elif name == "knee_fast" and self._slow is not None:
+            self.rows.append(self._row(values))
+        elif name == "fault":
+            self.faults.append({"board": board, **values})
+
+    def _row(self, fast: dict) -> list[float]:
+        s, slow, rpc = self.setup, self._slow, self._rad_per_count
+        assert slow is not None
+        t = fast["tick"] * s.timing.controller_period_s
+        ankle = self._ankle.get(fast["tick"]) or (self._ankle[max(self._ankle)] if self._ankle
+                                                   else None)  # fmt: skip
+        q1 = (ankle["pitch_counts"] if ankle else fast["ankle_counts"]) * rpc
+        q2 = fast["knee_counts"] * rpc
+        held_t = slow["tick"] * s.timing.controller_period_s
+        r = reference_input(self._wn, self._zeta, *desired_at(s.trajectory, 0, held_t))
+        qr, dqr = reference_advance(self._wn, self._zeta, slow["reference_rad"],
+                                    slow["reference_rad_per_s"], r, t - held_t)  # fmt: skip
+        currents = (fast["current_a"], ankle["current_1_a"] if ankle else 0.0,
+                    ankle["current_2_a"] if ankle else 0.0)  # fmt: skip
+        limited = fast["limited"] or (ankle["limited"] if ankle else 0)
+        values = {
+            "q_ankle_rad": q1, "q_knee_rad": q2, "dq_ankle_rad_per_s": fast["dq_ankle"],
+            "dq_knee_rad_per_s": fast["dq_knee"],
+            "q_roll_rad": (ankle["roll_counts"] * rpc) if ankle else 0.0,
+            "qm_knee_rad": q2, "dq_knee_estimate_rad_per_s": fast["dq_knee"],
+            "qr_knee_rad": qr, "dqr_knee_rad_per_s": dqr,
+            "qd_knee_rad": desired_at(s.trajectory, 0, t)[0],
+            "qd_ankle_rad": ankle["desired_pitch_rad"] if ankle else 0.0,
+            "force_knee_n": fast["force_n"], "desired_force_knee_n": fast["set_point_n"],
+            "current_knee_a": currents[0], "current_ankle_1_a": currents[1],
+            "current_ankle_2_a": currents[2], "current_limited": float(limited),
+            "hip_x_m": hip_position_entries(q1, q2, s.plant.leg)[0],
+            "hip_force_x_n": hip_force_at(s.plant.pushes, t)[0],
+            "theta_1": slow["theta_1"], "theta_2": slow["theta_2"], "theta_3": slow["theta_3"],
+            "fault_count": float(max(slow["knee_faults"], slow["force_faults"])),
+        }  # fmt: skip
+        return [t, *(float(values[n]) for n, _ in COLUMNS)]
+
+    def run(self, name: str, config: dict) -> Run:
+        """The log as a hybrid ``Run`` (its metrics those of a simulated one)."""
+        from adaptleg.scenarios.hybrid_experiments import add_hybrid_metrics
+
+        table = np.array(self.rows, dtype=float).reshape(-1, 1 + len(COLUMNS))
+        layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
+                           pushes=self.setup.plant.pushes)  # fmt: skip
+        run = run_from_log(name, config, table, COLUMNS, 0.0, layout)
+        if len(self.rows) > 1:
+            add_hybrid_metrics(run, self.setup, name)
+        return run

@@ -1,0 +1,197 @@
+"""The host of the thesis's MATLAB (sec. 2.2.3), in Python: it checks both boards, configures
+them from a scenario, starts them, relays each board's joint angle to the other, logs their
+telemetry, and stops them at the end, on a fault, on a lost link or on Ctrl-C — the log up to
+that moment kept as a run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+from collections.abc import Callable
+from typing import Any, NamedTuple
+
+from adaptleg.errors import AdaptLegError
+from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
+from adaptleg.hardware.board_link import BoardLink
+from adaptleg.hardware.hardware_log import HardwareLog
+from adaptleg.link.frame import PROTOCOL_VERSION, crc16
+from adaptleg.link.messages import BOARDS, FAULTS, FIRMWARE_VERSION, STATUS
+from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+from adaptleg.simulation.run import Run
+
+FAULT_NAMES = {code: name for name, code in FAULTS.items()}
+STATUS_NAMES = {code: name for name, code in STATUS.items()}
+HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
+REPLY_TIMEOUT_S = 2.0
+
+
+class HostError(AdaptLegError):
+    """A board that does not answer, answers wrongly, or reports a fault."""
+
+
+class HardwareRun(NamedTuple):
+    run: Run
+    ended: str  # "completed", "fault", "interrupted", "link lost"
+    faults: list[dict]
+
+
+def _config_crc(config, safety) -> int:
+    return crc16(bytes(config) + bytes(safety))
+
+
+class Host:
+    """Both boards over their byte streams, for the scenario ``config``."""
+
+    def __init__(self, knee_stream, ankle_stream, name: str, config: dict[str, Any]) -> None:
+        self.name = name
+        self.config = config
+        self.setup = hybrid_setup_from_config(config)
+        self.links = {"knee": BoardLink("knee", knee_stream),
+                      "ankle": BoardLink("ankle", ankle_stream)}  # fmt: skip
+        self.log = HardwareLog(self.setup)
+        self._pending: dict[tuple[str, int], dict | None] = {}
+        self._last_tick = {"knee": -1, "ankle": -1}
+        self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
+        self.samples = 0
+
+    # --- messages in ---
+    def _pump(self) -> None:
+        """Read both links: relay positions, log telemetry, keep acks and replies."""
+        for name, link in self.links.items():
+            for message in link.poll():
+                self._last_heard[name] = time.monotonic()
+                self._take(name, message.name, message.values, message.sequence)
+
+    def _take(self, board: str, name: str, values: dict, sequence: int) -> None:
+        if name == "position":
+            other = "ankle" if board == "knee" else "knee"
+            self.links[other].send("relay", **values)
+        elif name in ("ack", "hello_reply", "boot"):
+            key = (board, values["sequence"]) if name == "ack" else (board, -BOARDS[board])
+            if name == "boot" and self._last_tick[board] >= 0:
+                self.log.faults.append({"board": board, "fault": -1, "tick": 0, "value": 0.0,
+                                        "mode": 0})  # fmt: skip
+            self._pending[key] = values
+        else:
+            if name.endswith("_fast"):
+                self._last_tick[board] = values["tick"]
+            self.log.add(board, name, values)
+
+    def _request(self, board: str, message: str, **fields) -> dict:
+        """Send a command and wait for its ack (or hello's reply); an error when refused."""
+        sequence = self.links[board].send(message, **fields)
+        key = (board, -BOARDS[board]) if message == "hello" else (board, sequence)
+        self._pending.pop(key, None)
+        deadline = time.monotonic() + REPLY_TIMEOUT_S
+        while time.monotonic() < deadline:
+            self._pump()
+            if key in self._pending:
+                reply = self._pending.pop(key)
+                assert reply is not None
+                status = reply.get("status", 0)
+                if status != STATUS["ok"]:
+                    raise HostError(f"the {board} board refused {message}: "
+                                    f"{STATUS_NAMES.get(status, status)}")  # fmt: skip
+                return reply
+            time.sleep(0.0002)
+        raise HostError(f"the {board} board did not answer {message} within {REPLY_TIMEOUT_S} s")
+
+    # --- the run ---
+    def connect(self) -> None:
+        """Hello to both: the right boards, protocol and firmware, and the scenario's
+        configuration (the CRC of what the board holds against the host's)."""
+        s = self.setup
+        expected = {
+            "knee": _config_crc(knee_board_config(s), knee_safety_config(s)),
+            "ankle": _config_crc(ankle_board_config(s), ankle_safety_config(s)),
+        }
+        for board in self.links:
+            reply = self._request(board, "hello")
+            if reply["board"] != BOARDS[board]:
+                raise HostError(f"the {board} link has another board (id {reply['board']})")
+            if reply["protocol"] != PROTOCOL_VERSION or reply["firmware"] != FIRMWARE_VERSION:
+                raise HostError(
+                    f"the {board} board speaks protocol {reply['protocol']}, firmware "
+                    f"{reply['firmware']}; this host: {PROTOCOL_VERSION}, {FIRMWARE_VERSION}")
+            if reply["fault"] != FAULTS["none"]:
+                self._request(board, "clear_fault")
+            if reply["config_crc"] != expected[board]:
+                raise HostError(
+                    f"the {board} board's configuration is not the scenario's (CRC "
+                    f"{reply['config_crc']:#06x}, expected {expected[board]:#06x}): build its "
+                    "firmware with this scenario's header (python -m "
+                    "adaptleg.firmware.config_header)")  # fmt: skip
+
+    def start(self) -> None:
+        """Start both boards with 1 kHz telemetry, once each knows the other's angle (the
+        boards send theirs every tick; the host relays them)."""
+        deadline = time.monotonic() + 0.05
+        while time.monotonic() < deadline:
+            self._pump()
+            time.sleep(0.0005)
+        for board in ("ankle", "knee"):
+            self._request(board, "start", fast_telemetry=1)
+
+    def stop(self) -> None:
+        """Stop both boards: drives to zero current. Best effort: a dead link is no error."""
+        for link in self.links.values():
+            with contextlib.suppress(OSError):
+                link.send("stop")
+
+    def run(self, duration_s: float, progress: Callable[[float], None] | None = None,
+            link_timeout_s: float = 0.5) -> HardwareRun:
+        """Run for ``duration_s`` of the boards' time; the log as a run, however it ended."""
+        samples = math.floor(duration_s / self.setup.timing.controller_period_s + 1e-9) + 1
+        ended = "completed"
+        last_beat = 0.0
+        try:
+            self.connect()
+            self.start()
+            while len(self.log.rows) < samples:
+                self._pump()
+                now = time.monotonic()
+                if now - last_beat >= HEARTBEAT_PERIOD_S:
+                    last_beat = now
+                    for link in self.links.values():
+                        link.send("heartbeat")
+                    if progress:
+                        progress(len(self.log.rows) / samples)
+                if self.log.faults:
+                    ended = "fault"
+                    break
+                if max(now - t for t in self._last_heard.values()) > link_timeout_s:
+                    ended = "link lost"
+                    break
+                time.sleep(0.0001)
+        except KeyboardInterrupt:
+            ended = "interrupted"
+        except OSError:
+            ended = "link lost"
+        finally:
+            self.stop()
+        self._drain(0.05 if ended != "link lost" else 0.0)
+        return HardwareRun(self.log.run(self.name, self.config), ended, self.log.faults)
+
+    def _drain(self, seconds: float) -> None:
+        """Read what is still arriving (the stop's acks, a last fault) for ``seconds``."""
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            try:
+                self._pump()
+            except OSError:
+                return
+            time.sleep(0.001)
+
+
+def fault_line(fault: dict) -> str:
+    """One line for a board's fault."""
+    if fault["fault"] == -1:
+        return f"adaptleg: the {fault['board']} board restarted during the run"
+    name = FAULT_NAMES.get(fault["fault"], str(fault["fault"]))
+    mode = {0: "idle", 1: "running", 2: "damping", 3: "zero current"}.get(fault["mode"], "?")
+    return (f"adaptleg: the {fault['board']} board stopped at tick {fault['tick']}: "
+            f"{name.replace('_', ' ')} (value {fault['value']:.4g}); drives: {mode}")
+

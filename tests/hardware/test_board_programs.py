@@ -1,0 +1,156 @@
+"""The boards' programs (firmware host build) on the emulated leg, driven over their links by a
+host written here, in-process and tick by tick: the protocol's answers and the safety layer."""
+
+import pytest
+
+from adaptleg.firmware.board_in_the_loop import knee_board_config
+from adaptleg.firmware.safety_config import knee_safety_config
+from adaptleg.hardware.emulated_leg import EmulatedLeg, InjectedFaults
+from adaptleg.hardware.host import _config_crc
+from adaptleg.link import codec, frame
+from adaptleg.link.messages import BY_NAME, FAULTS, MODES, STATUS
+from adaptleg.link.stream import FrameReader
+from adaptleg.scenarios import get_scenario
+
+
+class TickHost:
+    """A host that relays positions each tick and keeps what the boards said."""
+
+    def __init__(self, leg: EmulatedLeg) -> None:
+        self.leg = leg
+        self.readers = {b: FrameReader() for b in leg.boards}
+        self.sequence = {b: 0 for b in leg.boards}
+        self.said: dict[str, list] = {b: [] for b in leg.boards}
+        self.relaying = True
+        self.damage_next = False
+
+    def send(self, board: str, name: str, **fields) -> int:
+        sequence = self.sequence[board]
+        self.sequence[board] += 1
+        wire = codec.encode(name, sequence, **fields)
+        if self.damage_next:  # a bit flipped on the wire, inside a well-framed frame
+            body = bytearray(frame.frame_body(BY_NAME[name].code, sequence,
+                                              codec.payload(name, **fields)))  # fmt: skip
+            body[1] ^= 0x10
+            wire = frame.cobs_encode(bytes(body)) + b"\x00"
+            self.damage_next = False
+        self.leg.boards[board].receive(wire)
+        return sequence
+
+    def tick(self, n: int = 1) -> None:
+        for _ in range(n):
+            self.leg.tick()
+            for board, program in self.leg.boards.items():
+                for m in self.readers[board].feed(program.sent()):
+                    self.said[board].append(m)
+                    if m.name == "position" and self.relaying:
+                        other = "ankle" if board == "knee" else "knee"
+                        self.send(other, "relay", **m.values)
+
+    def last(self, board: str, name: str):
+        return next(m.values for m in reversed(self.said[board]) if m.name == name)
+
+    def acks(self, board: str, sequence: int):
+        return [m.values for m in self.said[board] if m.name == "ack"
+                and m.values["sequence"] == sequence]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def config():
+    return get_scenario("squat").check([])
+
+
+def started(config, faults=None) -> TickHost:
+    host = TickHost(EmulatedLeg(config, faults or InjectedFaults()))
+    host.tick(3)
+    for board in ("ankle", "knee"):
+        host.send(board, "start", fast_telemetry=1)
+    host.tick(1)
+    host.leg.release()
+    return host
+
+
+def test_hello_names_the_board_and_its_configurations_crc(config):
+    host = TickHost(EmulatedLeg(config))
+    host.tick(1)
+    assert host.said["knee"][0].name == "boot"
+    host.send("knee", "hello")
+    host.tick(1)
+    reply = host.last("knee", "hello_reply")
+    setup = host.leg.setup
+    assert reply["board"] == 1 and reply["mode"] == MODES["idle"]
+    assert reply["config_crc"] == _config_crc(knee_board_config(setup), knee_safety_config(setup))
+
+
+def test_a_gain_changes_the_crc_as_the_host_computes_it_and_only_while_idle(config):
+    host = TickHost(EmulatedLeg(config))
+    host.tick(2)
+    sequence = host.send("knee", "set_gain", gain=1, value=500.0)
+    host.send("knee", "hello")
+    host.tick(1)
+    assert host.acks("knee", sequence)[0]["status"] == STATUS["ok"]
+    expected = knee_board_config(host.leg.setup)
+    expected.knee.stiffness = 500.0
+    assert host.last("knee", "hello_reply")["config_crc"] == _config_crc(
+        expected, knee_safety_config(host.leg.setup))
+    bad = host.send("knee", "set_gain", gain=999, value=1.0)
+    host.send("knee", "start", fast_telemetry=0)
+    host.tick(2)
+    refused = host.send("knee", "set_gain", gain=1, value=1.0)
+    host.tick(1)
+    assert host.acks("knee", bad)[0]["status"] == STATUS["bad_value"]
+    assert host.acks("knee", refused)[0]["status"] == STATUS["not_now"]
+
+
+def test_a_frame_whose_crc_fails_is_never_executed(config):
+    host = started(config)
+    host.tick(50)
+    host.damage_next = True
+    host.send("knee", "stop")
+    host.tick(15)  # the slow telemetry comes every 10 ticks
+    assert host.last("knee", "knee_slow")["mode"] == MODES["running"]
+    assert host.last("knee", "knee_slow")["crc_errors"] == 1
+
+
+def test_a_lost_heartbeat_puts_the_boards_in_latched_damping(config):
+    host = started(config)
+    host.tick(200)
+    host.relaying = False  # the host stalls: nothing reaches the boards
+    host.tick(99)
+    assert host.last("knee", "knee_slow")["mode"] == MODES["running"]
+    host.tick(2)
+    fault = host.last("knee", "fault")
+    assert fault["fault"] == FAULTS["heartbeat_lost"] and fault["mode"] == MODES["damping"]
+    host.relaying = True
+    host.tick(20)  # the host is back: damping stays, latched
+    assert host.last("knee", "knee_slow")["mode"] == MODES["damping"]
+    sequence = host.send("knee", "set_mode", mode=MODES["idle"])
+    host.tick(1)
+    assert host.acks("knee", sequence)[0]["status"] == STATUS["not_now"]
+    host.send("knee", "clear_fault")
+    host.tick(11)
+    assert host.last("knee", "knee_slow")["mode"] == MODES["idle"]
+    assert host.leg.pins.drive_duty == 0.0
+
+
+@pytest.mark.parametrize(("faults", "expected"), [
+    (InjectedFaults(saturated_load_cell_at_s=0.3), "load_cell"),
+    (InjectedFaults(stuck_knee_encoder_at_s=0.3), "encoder_stuck"),
+])  # fmt: skip
+def test_a_sensor_fault_stops_the_run_at_zero_current(config, faults, expected):
+    host = started(config, faults)
+    host.tick(2500)
+    fault = host.last("knee", "fault")
+    assert fault["fault"] == FAULTS[expected] and fault["mode"] == MODES["fault"]
+    assert host.last("knee", "knee_slow")["mode"] == MODES["fault"]
+    assert host.leg.pins.drive_duty == 0.0
+
+
+def test_stop_leaves_the_drives_at_zero_current(config):
+    host = started(config)
+    host.tick(300)
+    assert host.leg.pins.drive_duty > 0.0
+    for board in ("knee", "ankle"):
+        host.send(board, "stop")
+    host.tick(1)
+    assert host.leg.drives_safe
