@@ -6,10 +6,7 @@
 uint32_t al_ankle_program_bytes(void) { return (uint32_t)sizeof(al_ankle_program); }
 
 uint16_t al_ankle_program_config_crc(const al_ankle_program *a) {
-    uint8_t bytes[sizeof a->config + sizeof a->safety];
-    memcpy(bytes, &a->config, sizeof a->config);
-    memcpy(bytes + sizeof a->config, &a->safety, sizeof a->safety);
-    return al_crc16(bytes, (uint32_t)sizeof bytes);
+    return al_program_config_crc(&a->config, (uint32_t)sizeof a->config, &a->safety);
 }
 
 static void drives_off(void) { al_hal_set_ankle_drives(0.0f, 1, 0.0f, 1); }
@@ -24,7 +21,8 @@ void al_ankle_program_init(al_ankle_program *a, const al_ankle_board_config *con
     drives_off();
 }
 
-static float *gain(al_ankle_program *a, uint16_t id) {
+static float *gain(void *board, uint16_t id) {
+    al_ankle_program *a = board;
     al_ankle_board_config *c = &a->config;
     switch (id) {
     case AL_GAIN_ANKLE_KP_PITCH: return &c->pid.kp[0];
@@ -36,19 +34,6 @@ static float *gain(al_ankle_program *a, uint16_t id) {
     case AL_GAIN_ANKLE_SAFETY_JOINT_MAX_RAD: return &a->safety.joint_max_rad;
     default: return 0;
     }
-}
-
-static uint8_t set_gain(al_ankle_program *a, const al_frame *frame) {
-    al_msg_set_gain m;
-    if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
-        return AL_STATUS_BAD_LENGTH;
-    }
-    float *field = gain(a, m.gain);
-    if (field == 0 || !isfinite(m.value)) {
-        return AL_STATUS_BAD_VALUE;
-    }
-    *field = m.value;
-    return AL_STATUS_OK;
 }
 
 static uint8_t start(al_ankle_program *a, const al_frame *frame) {
@@ -76,7 +61,7 @@ static void handle(al_ankle_program *a) {
         if (frame.type == AL_MSG_START) {
             status = start(a, &frame);
         } else if (frame.type == AL_MSG_SET_GAIN && p->mode == AL_MODE_IDLE) {
-            status = set_gain(a, &frame);
+            status = al_program_set_gain(&frame, gain, a);
         } else if (frame.type == AL_MSG_SET_TRAJECTORY) {
             status = AL_STATUS_UNKNOWN_TYPE; /* the ankle follows the knee (5.47) */
         }

@@ -6,10 +6,7 @@
 uint32_t al_knee_program_bytes(void) { return (uint32_t)sizeof(al_knee_program); }
 
 uint16_t al_knee_program_config_crc(const al_knee_program *k) {
-    uint8_t bytes[sizeof k->config + sizeof k->safety];
-    memcpy(bytes, &k->config, sizeof k->config);
-    memcpy(bytes + sizeof k->config, &k->safety, sizeof k->safety);
-    return al_crc16(bytes, (uint32_t)sizeof bytes);
+    return al_program_config_crc(&k->config, (uint32_t)sizeof k->config, &k->safety);
 }
 
 void al_knee_program_init(al_knee_program *k, const al_knee_board_config *config,
@@ -22,7 +19,8 @@ void al_knee_program_init(al_knee_program *k, const al_knee_board_config *config
     al_hal_set_drive(0.0f, 1);
 }
 
-static float *gain(al_knee_program *k, uint16_t id) {
+static float *gain(void *board, uint16_t id) {
+    al_knee_program *k = board;
     al_knee_board_config *c = &k->config;
     switch (id) {
     case AL_GAIN_KNEE_STIFFNESS: return &c->knee.stiffness;
@@ -38,19 +36,6 @@ static float *gain(al_knee_program *k, uint16_t id) {
     case AL_GAIN_KNEE_SAFETY_JOINT_MAX_RAD: return &k->safety.joint_max_rad;
     default: return 0;
     }
-}
-
-static uint8_t set_gain(al_knee_program *k, const al_frame *frame) {
-    al_msg_set_gain m;
-    if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
-        return AL_STATUS_BAD_LENGTH;
-    }
-    float *field = gain(k, m.gain);
-    if (field == 0 || !isfinite(m.value)) {
-        return AL_STATUS_BAD_VALUE;
-    }
-    *field = m.value;
-    return AL_STATUS_OK;
 }
 
 static uint8_t set_trajectory(al_knee_program *k, const al_frame *frame) {
@@ -94,7 +79,7 @@ static void handle(al_knee_program *k) {
         if (frame.type == AL_MSG_START) {
             status = start(k, &frame);
         } else if (idle && frame.type == AL_MSG_SET_GAIN) {
-            status = set_gain(k, &frame);
+            status = al_program_set_gain(&frame, gain, k);
         } else if (idle && frame.type == AL_MSG_SET_TRAJECTORY) {
             status = set_trajectory(k, &frame);
         }

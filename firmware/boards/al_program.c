@@ -1,6 +1,8 @@
 /* The boards' common program: modes, watchdog, the common messages (al_program.h). */
 #include "al_program.h"
 
+#include <math.h>
+
 void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
     memset(p, 0, sizeof *p);
     p->board = board;
@@ -119,6 +121,27 @@ int al_program_watch(al_program *p, const al_safety_config *c) {
         return 1;
     }
     return 0;
+}
+
+uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
+                               const al_safety_config *safety) {
+    uint16_t crc = 0xFFFFu;
+    crc = al_crc16_update(crc, (const uint8_t *)config, config_bytes);
+    return al_crc16_update(crc, (const uint8_t *)safety, (uint32_t)sizeof *safety);
+}
+
+uint8_t al_program_set_gain(const al_frame *frame, float *(*gain)(void *board, uint16_t id),
+                            void *board) {
+    al_msg_set_gain m;
+    if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
+        return AL_STATUS_BAD_LENGTH;
+    }
+    float *field = gain(board, m.gain);
+    if (field == 0 || !isfinite(m.value)) {
+        return AL_STATUS_BAD_VALUE;
+    }
+    *field = m.value;
+    return AL_STATUS_OK;
 }
 
 void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick) {

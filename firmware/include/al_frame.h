@@ -33,6 +33,8 @@ typedef struct {
 
 /* CRC-16/CCITT-FALSE (0x1021, initial 0xFFFF); of "123456789": 0x29B1. */
 uint16_t al_crc16(const uint8_t *data, uint32_t length);
+/* The CRC continued over more bytes: al_crc16(ab) = al_crc16_update(al_crc16(a), b). */
+uint16_t al_crc16_update(uint16_t crc, const uint8_t *data, uint32_t length);
 /* COBS: out gets length + length / 254 + 1 bytes at most, none of them zero; returns the count. */
 uint32_t al_cobs_encode(const uint8_t *data, uint32_t length, uint8_t *out);
 /* The bytes al_cobs_encode was given (at most capacity), or -1 when data is not a COBS

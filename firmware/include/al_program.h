@@ -33,5 +33,11 @@ void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);
 /* The watchdogs of a running board: 1 when one tripped (the program is then in its safe mode). */
 int al_program_watch(al_program *p, const al_safety_config *c);
 void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick);
+/* CRC-16 of a board's configuration and safety structs, as one byte string (hello_reply). */
+uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
+                               const al_safety_config *safety);
+/* set_gain: write the finite value into the field gain(board, id) names (0: no such gain). */
+uint8_t al_program_set_gain(const al_frame *frame, float *(*gain)(void *board, uint16_t id),
+                            void *board);
 
 #endif

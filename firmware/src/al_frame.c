@@ -2,7 +2,10 @@
 #include "al_frame.h"
 
 uint16_t al_crc16(const uint8_t *data, uint32_t length) {
-    uint16_t crc = 0xFFFFu;
+    return al_crc16_update(0xFFFFu, data, length);
+}
+
+uint16_t al_crc16_update(uint16_t crc, const uint8_t *data, uint32_t length) {
     for (uint32_t i = 0u; i < length; ++i) {
         crc = (uint16_t)(crc ^ (uint16_t)(data[i] << 8));
         for (int bit = 0; bit < 8; ++bit) {

@@ -21,7 +21,7 @@ class ByteStream(Protocol):
 class BoardLink:
     """Messages to and from one board over ``stream``."""
 
-    def __init__(self, name: str, stream) -> None:
+    def __init__(self, name: str, stream: ByteStream) -> None:
         self.name = name
         self.stream = stream
         self.reader = FrameReader()

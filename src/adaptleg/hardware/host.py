@@ -63,9 +63,9 @@ class Host:
         for name, link in self.links.items():
             for message in link.poll():
                 self._last_heard[name] = time.monotonic()
-                self._take(name, message.name, message.values, message.sequence)
+                self._take(name, message.name, message.values)
 
-    def _take(self, board: str, name: str, values: dict, sequence: int) -> None:
+    def _take(self, board: str, name: str, values: dict) -> None:
         if name == "position":
             other = "ankle" if board == "knee" else "knee"
             self.links[other].send("relay", **values)
