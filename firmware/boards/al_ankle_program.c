@@ -3,6 +3,10 @@
 
 #include "al_hal.h"
 
+uint8_t al_ankle_program_mode(const al_ankle_program *a) {
+    return a->program.mode;
+}
+
 uint32_t al_ankle_program_bytes(void) { return (uint32_t)sizeof(al_ankle_program); }
 
 uint16_t al_ankle_program_config_crc(const al_ankle_program *a) {

@@ -3,6 +3,10 @@
 
 #include "al_hal.h"
 
+uint8_t al_knee_program_mode(const al_knee_program *k) {
+    return k->program.mode;
+}
+
 uint32_t al_knee_program_bytes(void) { return (uint32_t)sizeof(al_knee_program); }
 
 uint16_t al_knee_program_config_crc(const al_knee_program *k) {
@@ -121,13 +125,8 @@ static void telemetry(al_knee_program *k) {
      * once each board knows the other's angle). */
     al_program_send_position(p, (uint8_t)AL_JOINT_KNEE,
                              moving ? b->knee_counts : al_hal_knee_encoder_counts(), sample);
-    if (moving && (p->fast_telemetry || tenth)) {
-        const al_msg_knee_fast m = {sample, b->knee_counts, b->ankle_counts, b->dq1,
-                                    b->dq2, (uint16_t)(b->adc > 0xFFFFu ? 0xFFFFu : b->adc),
-                                    b->measured_n, b->set_point_n, b->current_a,
-                                    (uint8_t)b->limited};
-        al_link_send(&p->link, AL_MSG_KNEE_FAST, payload, al_msg_knee_fast_pack(&m, payload));
-    }
+    /* The knee law's sample before the tick's fast record, so that a host has that tick's θ
+     * when it makes the tick's row. */
     if (tenth) {
         const al_knee_state *s = &b->knee;
         const al_msg_knee_slow m = {sample, s->reference_position, s->reference_velocity,
@@ -137,6 +136,13 @@ static void telemetry(al_knee_program *k) {
                                     (uint16_t)p->link.reader.crc_errors,
                                     (uint16_t)p->link.lost_frames, p->mode, p->fault};
         al_link_send(&p->link, AL_MSG_KNEE_SLOW, payload, al_msg_knee_slow_pack(&m, payload));
+    }
+    if (moving && (p->fast_telemetry || tenth)) {
+        const al_msg_knee_fast m = {sample, b->knee_counts, b->ankle_counts, b->dq1,
+                                    b->dq2, (uint16_t)(b->adc > 0xFFFFu ? 0xFFFFu : b->adc),
+                                    b->measured_n, b->set_point_n, b->current_a,
+                                    (uint8_t)b->limited};
+        al_link_send(&p->link, AL_MSG_KNEE_FAST, payload, al_msg_knee_fast_pack(&m, payload));
     }
 }
 

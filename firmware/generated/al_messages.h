@@ -269,7 +269,7 @@ static inline int al_msg_boot_unpack(const uint8_t *in, uint32_t length, al_msg_
     return 1;
 }
 
-/* position (board -> host): the board's joint angle, every tick while running (the host relays it) */
+/* position (board -> host): the board's joint angle, every tick in every mode (the host relays it) */
 #define AL_MSG_POSITION 0x89u
 #define AL_MSG_POSITION_BYTES 9u
 typedef struct {
@@ -371,12 +371,12 @@ static inline int al_msg_knee_fast_unpack(const uint8_t *in, uint32_t length, al
     return 1;
 }
 
-/* knee_slow (board -> host): the knee law's 100 Hz signals */
+/* knee_slow (board -> host): the knee law's 100 Hz signals, before that tick's knee_fast */
 #define AL_MSG_KNEE_SLOW 0x92u
 #define AL_MSG_KNEE_SLOW_BYTES 42u
 typedef struct {
     uint32_t tick; /* [ticks] */
-    float reference_rad; /* [rad] q_r at the knee law */
+    float reference_rad; /* [rad] q_r of the next sample (the law advanced it) */
     float reference_rad_per_s; /* [rad/s] */
     float theta_1; /* [N·m] */
     float theta_2; /* [N·m] */

@@ -19,6 +19,10 @@ void al_ankle_program_init(al_ankle_program *a, const al_ankle_board_config *con
 void al_ankle_program_tick(al_ankle_program *a);
 uint16_t al_ankle_program_config_crc(const al_ankle_program *a);
 
+/* The program's mode (AL_MODE_*), as its telemetry reports it: for an emulator's stand,
+ * which lets the leg go in the tick the knee's run starts. */
+uint8_t al_ankle_program_mode(const al_ankle_program *a);
+
 /* sizeof(al_ankle_program), for a host that allocates one (the emulator). */
 uint32_t al_ankle_program_bytes(void);
 

@@ -21,6 +21,10 @@ void al_knee_program_tick(al_knee_program *k);
 /* CRC-16 of the configuration and safety structs (hello_reply's config_crc). */
 uint16_t al_knee_program_config_crc(const al_knee_program *k);
 
+/* The program's mode (AL_MODE_*), as its telemetry reports it: for an emulator's stand,
+ * which lets the leg go in the tick the knee's run starts. */
+uint8_t al_knee_program_mode(const al_knee_program *k);
+
 /* sizeof(al_knee_program), for a host that allocates one (the emulator). */
 uint32_t al_knee_program_bytes(void);
 

@@ -66,7 +66,7 @@ def started(config, faults=None) -> TickHost:
     for board in ("ankle", "knee"):
         host.send(board, "start", fast_telemetry=1)
     host.tick(1)
-    host.leg.release()
+    assert not host.leg.held  # the stand let go in the knee's first running tick
     return host
 
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from adaptleg.firmware.host_library import firmware_directory, host_library
-from adaptleg.link import codec, frame
+from adaptleg.link import codec, frame, protocol_tables
 from adaptleg.link.c_codec import GENERATED_FILES
 from adaptleg.link.messages import BY_CODE, MESSAGES
 from adaptleg.link.stream import FrameReader
@@ -150,3 +150,10 @@ def test_fuzz_no_stream_crashes_a_reader_or_passes_a_bad_crc(lib, noise, seed):
     unharmed = {(BY_CODE[0x04].code, s, codec.payload("set_gain", gain=1, value=float(s)))
                 for s in range(5)}  # fmt: skip
     assert set(got) <= unharmed
+
+
+def test_the_protocol_documents_tables_are_the_message_tables():
+    """docs/protocol.md's Messages and Gains sections are those the message table writes."""
+    document = protocol_tables.DOCUMENT.read_text()
+    assert protocol_tables.rewritten(document) == document, (
+        "docs/protocol.md is stale: python -m adaptleg.link.protocol_tables")

@@ -27,6 +27,9 @@ def _declare(library: ctypes.CDLL) -> ctypes.CDLL:
         tick.argtypes = [ctypes.c_void_p]
         tick.restype = None
         getattr(library, f"al_{board}_program_bytes").restype = c_uint32
+        mode = getattr(library, f"al_{board}_program_mode")
+        mode.argtypes = [ctypes.c_void_p]
+        mode.restype = c_uint8
     library.al_hal_host_push.argtypes = [c_uint32, POINTER(c_uint8), c_uint32]
     library.al_hal_host_push.restype = c_uint32
     library.al_hal_host_pull.argtypes = [c_uint32, POINTER(c_uint8), c_uint32]
@@ -49,6 +52,7 @@ class BoardProgram:
         self._memory = ctypes.create_string_buffer(size)
         self._init = getattr(self._lib, f"al_{board}_program_init")
         self._tick = getattr(self._lib, f"al_{board}_program_tick")
+        self._mode = getattr(self._lib, f"al_{board}_program_mode")
         self._out = (c_uint8 * 4096)()
         self.boot()
 
@@ -74,6 +78,11 @@ class BoardProgram:
         """One 1 ms tick of the program (the pins set before, read after)."""
         self._lib.al_hal_host_select(self.link)
         self._tick(self._memory)
+
+    @property
+    def mode(self) -> int:
+        """The program's mode (``link.messages.MODES``), as its telemetry reports it."""
+        return int(self._mode(self._memory))
 
     def sent(self) -> bytes:
         """The bytes the board has sent since the last call."""

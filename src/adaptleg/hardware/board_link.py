@@ -10,9 +10,12 @@ from adaptleg.link.codec import Decoded
 from adaptleg.link.stream import FrameReader
 
 
+READ_CHUNK_BYTES = 4096  # more than a tick of both boards' telemetry
+
+
 class ByteStream(Protocol):
     """What a transport gives: ``write`` all of the bytes, ``read`` what has arrived (never
-    waits long: pyserial's ports opened with a short timeout)."""
+    waits: pyserial's ports opened with ``timeout=0``)."""
 
     def write(self, data: bytes) -> int | None: ...
     def read(self, size: int = 1) -> bytes: ...
@@ -36,6 +39,7 @@ class BoardLink:
 
     def poll(self) -> list[Decoded]:
         """The messages that have arrived."""
-        waiting = getattr(self.stream, "in_waiting", 0)
-        data = self.stream.read(max(waiting, 1))
+        # Not ``in_waiting``: pyserial's socket:// answers it with 0 or 1 (readable or not), and
+        # a byte per poll made a 1 kHz stream 13x slower than the boards.
+        data = self.stream.read(READ_CHUNK_BYTES)
         return self.reader.feed(data) if data else []

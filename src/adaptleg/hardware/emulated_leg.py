@@ -4,8 +4,9 @@ on the boards' pins, and both boards' firmware programs (host build) on their li
 Each 1 ms ``tick``: the sensors' readings onto the pins, one tick of each board's program (which
 reads its link, runs its mode and sends its telemetry), the drives' duties and directions back
 into currents, and the plant advanced by 1 ms. Until the run starts the leg rests on its stand
-at the scenario's start (``held``; a leg with its drives off would fall): ``release`` lets it go,
-and the leg's time, the pushes' and the injected faults' clock start then. Faults a lab meets
+at the scenario's start (``held``; a leg with its drives off would fall); the stand lets it go
+in the tick the knee board's run starts, so that the board's tick k sees the leg at k ms, and the
+leg's time, the pushes' and the injected faults' clock start then. Faults a lab meets
 can be injected: a stuck encoder, a saturated load cell, a board reset.
 """
 
@@ -16,6 +17,7 @@ from typing import Any, NamedTuple
 from adaptleg.firmware import bindings as fw
 from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
 from adaptleg.firmware.programs import BoardProgram
+from adaptleg.link.messages import MODES
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
 from adaptleg.simulation.encoder import Encoder
@@ -107,6 +109,8 @@ class EmulatedLeg:
         self._sense()
         for board in self.boards.values():
             board.tick()
+        if self.held and self.boards["knee"].mode == MODES["running"]:
+            self.release()  # in the tick the knee's run starts: its first currents act
         if self.held:
             return
         self.plant.actuation = self._currents()

@@ -34,7 +34,6 @@ class _Port:
         self.positions_out = FrameReader()
         self.relays = 0
         self.positions = 0
-        self.running = False  # the board has sent a run's telemetry
         self.was_connected = False
 
     def accept(self) -> None:
@@ -68,7 +67,6 @@ class _Port:
             return  # no host: nothing is sent, nothing is waited for
         for message in self.positions_out.feed(data):
             self.positions += message.name == "position"
-            self.running = self.running or message.name.endswith("_fast")
         if self.connection is not None:
             try:
                 self.connection.sendall(data)
@@ -121,8 +119,6 @@ class Emulator:
             self.leg.tick()
             for board, port in self.ports.items():
                 port.send(self.leg.boards[board].sent())
-            if self.leg.held and self.ports["knee"].running:
-                self.leg.release()
             if all(p.was_connected and p.connection is None for p in self.ports.values()):
                 return
 

@@ -5,7 +5,8 @@ so every metric, figure and comparison applies to it.
 What a leg cannot measure is taken from what its boards measured: the joint angles are the
 encoders', the rates the AIVSDE's, the knee force the filtered load cell's; the reference q_r
 between the knee law's samples is advanced from the sample the board reported, as the simulation
-logs it; the hip's position follows from the measured angles; the pushes are the scenario's plan.
+logs it (a knee_slow of tick k carries q_r of tick k + the law's period, as the law advanced it,
+and comes before tick k's knee_fast); the hip's position follows from the measured angles; the pushes are the scenario's plan.
 """
 
 from __future__ import annotations
@@ -31,7 +32,10 @@ class HardwareLog:
         self._rad_per_count = 2.0 * math.pi / 2.0**c.encoder_bits
         self._wn = c.knee.reference.omega_n_rad_per_s[0]
         self._zeta = c.knee.reference.zeta[0]
+        self._every = setup.knee_steps // setup.timing.controller_steps  # ticks per law sample
         self._slow: dict | None = None
+        # (tick, q_r, dq_r) of the law's samples, oldest first: the one a row's q_r grows from
+        self._held: list[tuple[int, float, float]] = []
         self._ankle: dict[int, dict] = {}
         self.rows: list[list[float]] = []
         self.faults: list[dict] = []
@@ -40,6 +44,9 @@ class HardwareLog:
         """Take one telemetry message."""
         if name == "knee_slow":
             self._slow = values
+            self._held.append((values["tick"] + self._every, values["reference_rad"],
+                               values["reference_rad_per_s"]))  # fmt: skip
+            del self._held[:-3]
         elif name == "ankle_fast":
             self._ankle[values["tick"]] = values
             if len(self._ankle) > 64:  # older ones have been used or will not be
@@ -57,10 +64,7 @@ class HardwareLog:
                                                    else None)  # fmt: skip
         q1 = (ankle["pitch_counts"] if ankle else fast["ankle_counts"]) * rpc
         q2 = fast["knee_counts"] * rpc
-        held_t = slow["tick"] * s.timing.controller_period_s
-        r = reference_input(self._wn, self._zeta, *desired_at(s.trajectory, 0, held_t))
-        qr, dqr = reference_advance(self._wn, self._zeta, slow["reference_rad"],
-                                    slow["reference_rad_per_s"], r, t - held_t)  # fmt: skip
+        qr, dqr = self._reference(fast["tick"], q2)
         currents = (fast["current_a"], ankle["current_1_a"] if ankle else 0.0,
                     ankle["current_2_a"] if ankle else 0.0)  # fmt: skip
         limited = fast["limited"] or (ankle["limited"] if ankle else 0)
@@ -81,6 +85,17 @@ class HardwareLog:
             "fault_count": float(max(slow["knee_faults"], slow["force_faults"])),
         }  # fmt: skip
         return [t, *(float(values[n]) for n, _ in COLUMNS)]
+
+    def _reference(self, tick: int, q2_rad: float) -> tuple[float, float]:
+        """q_r, dq_r at ``tick``: advanced from the law's last sample at or before it."""
+        if not self.rows:  # the run's first tick: the law starts q_r at the measured angle
+            self._held.insert(0, (tick, q2_rad, 0.0))
+        earlier = [h for h in self._held if h[0] <= tick] or self._held[:1]  # a lost sample
+        start, qr, dqr = earlier[-1]
+        period = self.setup.timing.controller_period_s
+        r = reference_input(self._wn, self._zeta, *desired_at(self.setup.trajectory, 0,
+                                                               start * period))  # fmt: skip
+        return reference_advance(self._wn, self._zeta, qr, dqr, r, (tick - start) * period)
 
     def run(self, name: str, config: dict) -> Run:
         """The log as a hybrid ``Run`` (its metrics those of a simulated one)."""

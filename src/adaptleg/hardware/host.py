@@ -173,6 +173,7 @@ class Host:
         finally:
             self.stop()
         self._drain(0.05 if ended != "link lost" else 0.0)
+        del self.log.rows[samples:]  # a last read may bring a tick more than asked for
         return HardwareRun(self.log.run(self.name, self.config), ended, self.log.faults)
 
     def _drain(self, seconds: float) -> None:

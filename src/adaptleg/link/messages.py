@@ -113,7 +113,7 @@ MESSAGES: tuple[Message, ...] = (
     Message("position", 0x89, "board",
             (_f("joint", "B", "-", "JOINTS"), _f("counts", "i", "counts"),
              _f("tick", "I", "ticks")),
-            "the board's joint angle, every tick while running (the host relays it)"),  # fmt: skip
+            "the board's joint angle, every tick in every mode (the host relays it)"),  # fmt: skip
     Message("fault", 0x90, "board",
             (_f("fault", "B", "-", "FAULTS"), _f("tick", "I", "ticks"),
              _f("value", "f", "-", "the reading or figure that tripped it"),
@@ -130,13 +130,14 @@ MESSAGES: tuple[Message, ...] = (
              _f("limited", "B", "-", "1: the limit cut it")),
             "the knee board's 1 kHz signals (every tick, or every 10th)"),  # fmt: skip
     Message("knee_slow", 0x92, "board",
-            (_f("tick", "I", "ticks"), _f("reference_rad", "f", "rad", "q_r at the knee law"),
+            (_f("tick", "I", "ticks"), _f("reference_rad", "f", "rad",
+                                                 "q_r of the next sample (the law advanced it)"),
              _f("reference_rad_per_s", "f", "rad/s"), _f("theta_1", "f", "N·m"),
              _f("theta_2", "f", "N·m"), _f("theta_3", "f", "kg·m²"),
              _f("error_rad", "f", "rad", "e (5.13)"), _f("torque_nm", "f", "N·m", "tau_d (5.23)"),
              _f("knee_faults", "H", "-", "the knee law's consecutive faults"),
              _f("force_faults", "H", "-", "the force loop's"), *_LINK, *_STATE),
-            "the knee law's 100 Hz signals"),  # fmt: skip
+            "the knee law's 100 Hz signals, before that tick's knee_fast"),  # fmt: skip
     Message("ankle_fast", 0x93, "board",
             (_f("tick", "I", "ticks"), _f("pitch_counts", "i", "counts"),
              _f("roll_counts", "i", "counts"), _f("knee_counts", "i", "counts", "relayed"),
