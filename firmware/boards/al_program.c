@@ -15,6 +15,9 @@ void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
 }
 
 void al_program_ack(al_program *p, const al_frame *frame, uint8_t status) {
+    p->acked_type = frame->type;
+    p->acked_sequence = frame->sequence;
+    p->acked_status = status;
     const al_msg_ack ack = {frame->type, frame->sequence, status};
     uint8_t payload[AL_MSG_ACK_BYTES];
     al_link_send(&p->link, AL_MSG_ACK, payload, al_msg_ack_pack(&ack, payload));
@@ -98,10 +101,18 @@ static int common(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
     }
 }
 
+/* The host sent the last acked command again (it did not hear the ack). */
+static int repeated(const al_program *p, const al_frame *frame) {
+    return p->acked_type != 0u && frame->type == p->acked_type &&
+           frame->sequence == p->acked_sequence;
+}
+
 int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint) {
     while (al_link_receive(&p->link, frame)) {
         p->safe.ticks_since_host = 0u;
-        if (common(p, frame, relayed_joint)) {
+        if (repeated(p, frame)) {
+            al_program_ack(p, frame, p->acked_status);
+        } else if (common(p, frame, relayed_joint)) {
             return 1;
         }
     }
@@ -116,7 +127,10 @@ int al_program_watch(al_program *p, const al_safety_config *c) {
                         AL_MODE_DAMPING);
         return 1;
     }
-    if (p->safe.ticks_since_relay >= c->relay_timeout_ticks) {
+    /* Relays missing while the host is silent too: the host is gone, not the other board, and
+     * the heartbeat watchdog (damping) is the one to act, within the next half timeout. */
+    const int host_alive = p->safe.ticks_since_host < c->relay_timeout_ticks / 2u;
+    if (p->safe.ticks_since_relay >= c->relay_timeout_ticks && host_alive) {
         al_program_trip(p, AL_FAULT_RELAY_LOST, (float)p->safe.ticks_since_relay, AL_MODE_FAULT);
         return 1;
     }

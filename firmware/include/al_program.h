@@ -20,6 +20,11 @@ typedef struct {
     int32_t relayed_counts; /* the other board's joint, as last relayed */
     uint32_t relayed;       /* 1 once a relay has arrived this run */
     uint32_t ticks;         /* since power-up */
+    /* The last acked command: a host that missed its ack sends the same frame again, and gets
+     * the same ack without the command running twice (at most once, however often sent). */
+    uint16_t acked_sequence;
+    uint8_t acked_type; /* 0: none since power-up */
+    uint8_t acked_status;
 } al_program;
 
 /* Power-up: idle, drives off; the boot message queued. */
@@ -27,6 +32,7 @@ void al_program_init(al_program *p, uint8_t board, uint16_t config_crc);
 /* The next host frame the program must act on itself (start, set_gain, set_trajectory): 1 and
  * the frame, after the common ones were answered; 0 when there is none. Feeds the watchdog. */
 int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint);
+/* Answer a command (and remember the answer, for a repeat of the same frame). */
 void al_program_ack(al_program *p, const al_frame *frame, uint8_t status);
 /* Enter a safe mode with a fault: reported once, latched. */
 void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);

@@ -1,4 +1,4 @@
-"""Command line: adaptleg model | list | show | run | compare | sweep | bench | warmup.
+"""adaptleg's commands: model, list, show, run, compare, sweep, bench, emulate, hardware, warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.
@@ -301,6 +301,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("--quick", action="store_true", help="short runs (a smoke test)")
     bench.set_defaults(handler=_command_bench)
+
+    from adaptleg.cli_hardware import add_commands
+
+    add_commands(commands)
 
     warmup = commands.add_parser("warmup", help="compile every kernel ahead (once per install)")
     warmup.set_defaults(handler=_command_warmup)

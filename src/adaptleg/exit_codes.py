@@ -1,7 +1,8 @@
 """The command line's exit codes, and the one line a command ends with when a run diverged.
 
 0 success; 2 an input refused before anything ran; 3 a run that diverged (its results are kept,
-docs/design.md D11); 130 interrupted (128 + SIGINT, what a shell reports for Ctrl-C).
+docs/design.md D11); 4 a hardware run ended by a board's fault or a lost link (its log is kept);
+130 interrupted (128 + SIGINT, what a shell reports for Ctrl-C).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from pathlib import Path
 
 EXIT_USER_ERROR = 2
 EXIT_DIVERGED = 3
+EXIT_HARDWARE = 4
 EXIT_INTERRUPTED = 130
 
 

@@ -20,6 +20,7 @@ from types import FrameType
 
 _RETRY_S = 0.05
 _requested = False
+_handled = False  # the request has arrived where it is handled for good (``handled``)
 
 
 # Where an exception would leave a library half done: an import, and numba compiling (an
@@ -56,23 +57,31 @@ def _on_sigint(signum: int, frame: FrameType | None) -> None:
 
 
 def _on_alarm(signum: int, frame: FrameType | None) -> None:
-    if _requested:
+    if _requested and not _handled:
         _deliver(frame)
 
 
 def install() -> tuple:
     """Install the handlers; returns the previous ones for ``restore``."""
-    global _requested
-    _requested = False
+    global _requested, _handled
+    _requested = _handled = False
     return signal.signal(signal.SIGINT, _on_sigint), signal.signal(signal.SIGALRM, _on_alarm)
+
+
+def handled() -> None:
+    """The interrupt has arrived where it is handled for good (a host stopping its boards and
+    keeping its log outside the ``except``): no more retries; later Ctrl-Cs stay ignored."""
+    global _handled
+    _handled = _requested
+
 
 
 def restore(previous: tuple) -> None:
     """The command is done (and has handled any interrupt): stop the timer and put the previous
     handlers back — except after an interrupt, when SIGINT stays ignored until the process
     exits, so a late Ctrl-C cannot cut the exit short."""
-    global _requested
+    global _requested, _handled
     signal.setitimer(signal.ITIMER_REAL, 0.0)
     signal.signal(signal.SIGINT, signal.SIG_IGN if _requested else previous[0])
     signal.signal(signal.SIGALRM, previous[1])
-    _requested = False
+    _requested = _handled = False

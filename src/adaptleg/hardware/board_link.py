@@ -9,7 +9,6 @@ from adaptleg.link import codec
 from adaptleg.link.codec import Decoded
 from adaptleg.link.stream import FrameReader
 
-
 READ_CHUNK_BYTES = 4096  # more than a tick of both boards' telemetry
 
 
@@ -34,8 +33,13 @@ class BoardLink:
         """Send a message; its sequence number."""
         sequence = self._sequence
         self._sequence = (self._sequence + 1) & 0xFFFF
-        self.stream.write(codec.encode(message, sequence, **fields))
+        self.repeat(message, sequence, **fields)
         return sequence
+
+    def repeat(self, message: str, sequence: int, /, **fields: float | int) -> None:
+        """Send a message again with its first sequence number: a board that executed it
+        answers with the same ack and does not execute it twice (docs/protocol.md)."""
+        self.stream.write(codec.encode(message, sequence, **fields))
 
     def poll(self) -> list[Decoded]:
         """The messages that have arrived."""

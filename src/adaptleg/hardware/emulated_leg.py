@@ -17,8 +17,8 @@ from typing import Any, NamedTuple
 from adaptleg.firmware import bindings as fw
 from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
 from adaptleg.firmware.programs import BoardProgram
-from adaptleg.link.messages import MODES
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
+from adaptleg.link.messages import MODES
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
 from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
@@ -62,6 +62,7 @@ class EmulatedLeg:
         self._was_reset = False
         self.held = True
         self.ticks = 0  # since the release
+        self.ticks_total = 0  # since power-up
 
     @property
     def time_s(self) -> float:
@@ -104,6 +105,7 @@ class EmulatedLeg:
         if reset_at is not None and not self._was_reset and self.time_s >= reset_at:
             self._was_reset = True
             self.boards["knee"].boot()
+        self.ticks_total += 1
         if self.held:
             self._load_cell.readings = 0
         self._sense()
@@ -119,5 +121,13 @@ class EmulatedLeg:
 
     @property
     def drives_safe(self) -> bool:
-        """Every drive at zero current (what idle and fault leave)."""
-        return all(abs(i) == 0.0 for i in self._currents())
+        """No board running, and every drive of a board idle or stopped by a fault at zero
+        current (a damping board's drives damp the joint: safe too)."""
+        knee, *ankle = self._currents()
+        currents = {"knee": [knee], "ankle": ankle}
+        for board, program in self.boards.items():
+            if program.mode == MODES["running"]:
+                return False
+            if program.mode != MODES["damping"] and any(i != 0.0 for i in currents[board]):
+                return False
+        return True

@@ -6,7 +6,8 @@ What a leg cannot measure is taken from what its boards measured: the joint angl
 encoders', the rates the AIVSDE's, the knee force the filtered load cell's; the reference q_r
 between the knee law's samples is advanced from the sample the board reported, as the simulation
 logs it (a knee_slow of tick k carries q_r of tick k + the law's period, as the law advanced it,
-and comes before tick k's knee_fast); the hip's position follows from the measured angles; the pushes are the scenario's plan.
+and comes before tick k's knee_fast); the hip's position follows from the measured angles; the
+pushes are the scenario's plan.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES
 from adaptleg.simulation.pushes import hip_force_at
-from adaptleg.simulation.run import Run, RunLayout, run_from_log
+from adaptleg.simulation.run import Metric, Run, RunLayout, run_from_log
 from adaptleg.simulation.trajectory import desired_at
 
 
@@ -34,6 +35,8 @@ class HardwareLog:
         self._zeta = c.knee.reference.zeta[0]
         self._every = setup.knee_steps // setup.timing.controller_steps  # ticks per law sample
         self._slow: dict | None = None
+        self._ankle_slow: dict | None = None
+        self._tick = -1  # the last row's
         # (tick, q_r, dq_r) of the law's samples, oldest first: the one a row's q_r grows from
         self._held: list[tuple[int, float, float]] = []
         self._ankle: dict[int, dict] = {}
@@ -47,11 +50,14 @@ class HardwareLog:
             self._held.append((values["tick"] + self._every, values["reference_rad"],
                                values["reference_rad_per_s"]))  # fmt: skip
             del self._held[:-3]
+        elif name == "ankle_slow":
+            self._ankle_slow = values
         elif name == "ankle_fast":
             self._ankle[values["tick"]] = values
             if len(self._ankle) > 64:  # older ones have been used or will not be
                 del self._ankle[min(self._ankle)]
-        elif name == "knee_fast" and self._slow is not None:
+        elif name == "knee_fast" and self._slow is not None and values["tick"] > self._tick:
+            self._tick = values["tick"]  # (a tick that ran no law, a fault's, repeats the last)
             self.rows.append(self._row(values))
         elif name == "fault":
             self.faults.append({"board": board, **values})
@@ -97,6 +103,11 @@ class HardwareLog:
                                                                start * period))  # fmt: skip
         return reference_advance(self._wn, self._zeta, qr, dqr, r, (tick - start) * period)
 
+    def keep_ticks(self, ticks: int) -> None:
+        """Keep the rows of the run's first ``ticks`` ticks."""
+        period = self.setup.timing.controller_period_s
+        self.rows = [r for r in self.rows if round(r[0] / period) < ticks]
+
     def run(self, name: str, config: dict) -> Run:
         """The log as a hybrid ``Run`` (its metrics those of a simulated one)."""
         from adaptleg.scenarios.hybrid_experiments import add_hybrid_metrics
@@ -107,4 +118,16 @@ class HardwareLog:
         run = run_from_log(name, config, table, COLUMNS, 0.0, layout)
         if len(self.rows) > 1:
             add_hybrid_metrics(run, self.setup, name)
+        run.metrics.update(self._link_metrics())
         return run
+
+    def _link_metrics(self) -> dict[str, Metric]:
+        """What the link lost: the knee ticks without a row, and each board's count of the
+        host's frames that failed their CRC or never came (its last slow telemetry)."""
+        period = self.setup.timing.controller_period_s
+        ticks = round(self.rows[-1][0] / period) + 1 if self.rows else 0
+        metrics = {"link.missing_samples": Metric(ticks - len(self.rows), "samples")}
+        for board, slow in (("knee", self._slow), ("ankle", self._ankle_slow)):
+            for key in ("crc_errors", "lost_frames"):
+                metrics[f"link.{board}_{key}"] = Metric(int(slow[key]) if slow else 0, "frames")
+        return metrics

@@ -12,6 +12,7 @@ import time
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
+from adaptleg import interrupts
 from adaptleg.errors import AdaptLegError
 from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
@@ -20,12 +21,15 @@ from adaptleg.hardware.hardware_log import HardwareLog
 from adaptleg.link.frame import PROTOCOL_VERSION, crc16
 from adaptleg.link.messages import BOARDS, FAULTS, FIRMWARE_VERSION, STATUS
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
-from adaptleg.simulation.run import Run
+from adaptleg.simulation.run import Metric, Run
 
 FAULT_NAMES = {code: name for name, code in FAULTS.items()}
 STATUS_NAMES = {code: name for name, code in STATUS.items()}
 HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
 REPLY_TIMEOUT_S = 2.0
+RESEND_AFTER_S = 0.05  # a command whose ack has not come is sent again (a lossy link)
+STOP_WITHIN_S = 0.3
+HELLO = "hello"  # the key of hello's reply (which, unlike an ack, carries no sequence number)
 
 
 class HostError(AdaptLegError):
@@ -52,7 +56,7 @@ class Host:
         self.links = {"knee": BoardLink("knee", knee_stream),
                       "ankle": BoardLink("ankle", ankle_stream)}  # fmt: skip
         self.log = HardwareLog(self.setup)
-        self._pending: dict[tuple[str, int], dict | None] = {}
+        self._pending: dict[tuple[str, int | str], dict | None] = {}  # replies by request
         self._last_tick = {"knee": -1, "ankle": -1}
         self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
         self.samples = 0
@@ -69,24 +73,31 @@ class Host:
         if name == "position":
             other = "ankle" if board == "knee" else "knee"
             self.links[other].send("relay", **values)
-        elif name in ("ack", "hello_reply", "boot"):
-            key = (board, values["sequence"]) if name == "ack" else (board, -BOARDS[board])
-            if name == "boot" and self._last_tick[board] >= 0:
+        elif name == "ack":
+            self._pending[(board, values["sequence"])] = values
+        elif name == "hello_reply":
+            self._pending[(board, HELLO)] = values
+        elif name == "boot":  # a board that restarts mid-run has lost its run
+            if self._last_tick[board] >= 0:
                 self.log.faults.append({"board": board, "fault": -1, "tick": 0, "value": 0.0,
                                         "mode": 0})  # fmt: skip
-            self._pending[key] = values
         else:
             if name.endswith("_fast"):
                 self._last_tick[board] = values["tick"]
             self.log.add(board, name, values)
 
     def _request(self, board: str, message: str, **fields) -> dict:
-        """Send a command and wait for its ack (or hello's reply); an error when refused."""
-        sequence = self.links[board].send(message, **fields)
-        key = (board, -BOARDS[board]) if message == "hello" else (board, sequence)
+        """Send a command until its ack (or hello's reply) comes; an error when refused."""
+        link = self.links[board]
+        sequence = link.send(message, **fields)
+        key = (board, HELLO if message == "hello" else sequence)
         self._pending.pop(key, None)
-        deadline = time.monotonic() + REPLY_TIMEOUT_S
-        while time.monotonic() < deadline:
+        start = time.monotonic()
+        resent = start
+        while time.monotonic() < start + REPLY_TIMEOUT_S:
+            if time.monotonic() - resent > RESEND_AFTER_S:
+                resent = time.monotonic()
+                link.repeat(message, sequence, **fields)
             self._pump()
             if key in self._pending:
                 reply = self._pending.pop(key)
@@ -135,11 +146,26 @@ class Host:
         for board in ("ankle", "knee"):
             self._request(board, "start", fast_telemetry=1)
 
-    def stop(self) -> None:
-        """Stop both boards: drives to zero current. Best effort: a dead link is no error."""
-        for link in self.links.values():
+    def stop(self, within_s: float = STOP_WITHIN_S) -> None:
+        """Stop both boards (drives to zero current), sent again until acked or ``within_s``.
+        Best effort: a dead link is no error (its board's watchdog then damps the joint)."""
+        sent = {}
+        for board, link in self.links.items():
             with contextlib.suppress(OSError):
-                link.send("stop")
+                sent[board] = link.send("stop")
+        deadline = time.monotonic() + within_s
+        resent = time.monotonic()
+        while sent and time.monotonic() < deadline:
+            time.sleep(RESEND_AFTER_S / 10)
+            with contextlib.suppress(OSError):
+                self._pump()
+            for board in [b for b in sent if self._pending.pop((b, sent[b]), None) is not None]:
+                del sent[board]
+            if time.monotonic() - resent > RESEND_AFTER_S:
+                resent = time.monotonic()
+                for board, sequence in sent.items():
+                    with contextlib.suppress(OSError):
+                        self.links[board].repeat("stop", sequence)
 
     def run(self, duration_s: float, progress: Callable[[float], None] | None = None,
             link_timeout_s: float = 0.5) -> HardwareRun:
@@ -150,7 +176,7 @@ class Host:
         try:
             self.connect()
             self.start()
-            while len(self.log.rows) < samples:
+            while self._last_tick["knee"] < samples - 1:
                 self._pump()
                 now = time.monotonic()
                 if now - last_beat >= HEARTBEAT_PERIOD_S:
@@ -158,7 +184,7 @@ class Host:
                     for link in self.links.values():
                         link.send("heartbeat")
                     if progress:
-                        progress(len(self.log.rows) / samples)
+                        progress((self._last_tick["knee"] + 1) / samples)
                 if self.log.faults:
                     ended = "fault"
                     break
@@ -167,14 +193,18 @@ class Host:
                     break
                 time.sleep(0.0001)
         except KeyboardInterrupt:
+            interrupts.handled()  # the boards' stop and the log's save must not be cut short
             ended = "interrupted"
         except OSError:
             ended = "link lost"
         finally:
             self.stop()
         self._drain(0.05 if ended != "link lost" else 0.0)
-        del self.log.rows[samples:]  # a last read may bring a tick more than asked for
-        return HardwareRun(self.log.run(self.name, self.config), ended, self.log.faults)
+        self.log.keep_ticks(samples)  # a last read may bring a tick more than asked for
+        run = self.log.run(self.name, self.config)
+        run.metrics["hardware.ended"] = Metric(ended, "")
+        run.metrics["hardware.faults"] = Metric(len(self.log.faults), "faults")
+        return HardwareRun(run, ended, self.log.faults)
 
     def _drain(self, seconds: float) -> None:
         """Read what is still arriving (the stop's acks, a last fault) for ``seconds``."""

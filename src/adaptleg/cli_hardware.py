@@ -1,0 +1,148 @@
+"""The ``adaptleg emulate`` and ``adaptleg hardware run`` commands: the firmware emulator on two
+ports, and the host that runs a scenario on two boards (real or emulated) and keeps its log."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from adaptleg.errors import AdaptLegError
+from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
+
+DEFAULT_BAUD = 921_600  # docs/protocol.md: 1 kHz telemetry needs about 65 kB/s per board
+
+
+def _hybrid_config(name: str, overrides: list[str] | None) -> dict:
+    """The checked configuration of a scenario the boards run (the Fig. 5.9 leg's)."""
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.hybrid_experiments import HYBRID_SCENARIOS
+
+    scenario = get_scenario(name)
+    if name not in HYBRID_SCENARIOS:
+        raise AdaptLegError(f"scenario {name!r} does not run on the boards: allowed "
+                            f"{', '.join(HYBRID_SCENARIOS)}")  # fmt: skip
+    return scenario.check(overrides or [])
+
+
+def _parse_injections(items: list[str] | None):
+    """``--inject KEY=VALUE`` into the leg's and the links' faults."""
+    from adaptleg.hardware.emulated_leg import InjectedFaults
+    from adaptleg.hardware.lossy_link import LinkFaults
+
+    allowed = (*InjectedFaults._fields, *LinkFaults._fields)
+    leg: dict[str, float] = {}
+    link: dict[str, float | int] = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or key not in allowed:
+            raise AdaptLegError(f"--inject {item!r}: expected KEY=VALUE, KEY one of "
+                                f"{', '.join(allowed)}")  # fmt: skip
+        try:
+            value = int(text) if key == "seed" else float(text)
+        except ValueError:
+            raise AdaptLegError(f"--inject {item!r}: {text!r} is not a number") from None
+        (leg if key in InjectedFaults._fields else link)[key] = value
+    return InjectedFaults(**leg), LinkFaults(**link).check()  # type: ignore[arg-type]
+
+
+def command_emulate(args: argparse.Namespace) -> int:
+    from adaptleg.hardware.emulator import Emulator
+
+    config = _hybrid_config(args.name, args.set)
+    leg_faults, link_faults = _parse_injections(args.inject)
+    try:
+        emulator = Emulator(config, {"knee": args.knee_port, "ankle": args.ankle_port},
+                            args.pace, leg_faults, link_faults, args.bind)  # fmt: skip
+    except OSError as exc:
+        raise AdaptLegError(f"cannot listen on {args.bind} ({exc.strerror})") from None
+    for board, (host, port) in emulator.addresses().items():
+        print(f"{board} board: socket://{host}:{port}", flush=True)
+    interrupted = False
+    try:
+        emulator.serve()
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        emulator.close()
+    print(json.dumps(emulator.report()), flush=True)
+    return EXIT_INTERRUPTED if interrupted else 0
+
+
+def _open(board: str, url: str, baud: int):
+    try:
+        import serial
+    except ImportError:
+        raise AdaptLegError("the host needs pyserial: pip install 'adaptleg[hardware]'") from None
+    try:
+        return serial.serial_for_url(url, baudrate=baud, timeout=0)
+    except (serial.SerialException, ValueError, OSError) as exc:
+        raise AdaptLegError(f"cannot open the {board} link {url!r}: {exc}") from None
+
+
+def command_hardware_run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from adaptleg.cli import metrics_table
+    from adaptleg.hardware.host import Host, fault_line
+    from adaptleg.simulation.run_directory import claimed_directory
+
+    config = _hybrid_config(args.name, args.set)
+    duration_s = float(config["duration_s"])
+    with claimed_directory(args.out, f"{args.name}-hardware") as out:
+        knee = _open("knee", args.knee, args.baud)
+        ankle = _open("ankle", args.ankle, args.baud)
+        try:
+            host = Host(knee, ankle, args.name, config)
+            with tqdm(total=100, unit="%", desc=args.name, file=sys.stderr, leave=False,
+                      disable=None) as bar:  # fmt: skip
+
+                def progress(done: float) -> None:
+                    bar.update(100 * done - bar.n)
+
+                result = host.run(duration_s, progress)
+        finally:
+            knee.close()
+            ankle.close()
+        for fault in result.faults:
+            print(fault_line(fault), file=sys.stderr)
+        print(metrics_table(result.run))
+        path = result.run.save(out, plots=not args.no_plots)
+    print(f"run directory: {path}")
+    if result.ended == "completed":
+        return 0
+    print(f"adaptleg: error: the run ended early ({result.ended}) at "
+          f"t = {result.run.time_s[-1] if len(result.run.time_s) else 0.0:.3f} s; its log is "
+          f"kept in {path}", file=sys.stderr)  # fmt: skip
+    return EXIT_INTERRUPTED if result.ended == "interrupted" else EXIT_HARDWARE
+
+
+def add_commands(commands) -> None:
+    """The two commands' parsers."""
+    emulate = commands.add_parser(
+        "emulate", help="serve the firmware emulator (both boards on the simulated leg)")
+    emulate.add_argument("name", metavar="NAME", help="the scenario the boards are built for")
+    emulate.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")
+    emulate.add_argument("--knee-port", type=int, default=0, metavar="N", help="TCP port (free)")
+    emulate.add_argument("--ankle-port", type=int, default=0, metavar="N", help="TCP port (free)")
+    emulate.add_argument("--bind", default="127.0.0.1", metavar="HOST", help="address to serve")
+    emulate.add_argument("--pace", choices=("lockstep", "realtime"), default="lockstep",
+                         help="tick when the host has relayed (default) or every 1 ms")
+    emulate.add_argument("--inject", action="append", metavar="KEY=VALUE",
+                         help="a fault: stuck_knee_encoder_at_s, saturated_load_cell_at_s, "
+                              "knee_board_reset_at_s, drop_fraction, corrupt_fraction, "
+                              "cut_at_s, seed")  # fmt: skip
+    emulate.set_defaults(handler=command_emulate)
+
+    hardware = commands.add_parser("hardware", help="run a scenario on the boards (the host)")
+    actions = hardware.add_subparsers(dest="action", required=True, metavar="ACTION")
+    run = actions.add_parser("run", help="run a scenario on both boards and keep its log")
+    run.add_argument("name", metavar="NAME")
+    run.add_argument("--knee", required=True, metavar="URL", help="the knee board's serial URL")
+    run.add_argument("--ankle", required=True, metavar="URL", help="the ankle board's")
+    run.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="B", help="UART baud")
+    run.add_argument("--out", metavar="DIR", help="run directory (default: runs/NAME-hardware-…)")
+    run.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")
+    run.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    run.set_defaults(handler=command_hardware_run)
