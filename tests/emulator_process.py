@@ -28,10 +28,18 @@ class EmulatorProcess:
                 raise RuntimeError(f"the emulator did not start: {self.process.stderr.read()}")
             board, _, url = line.strip().partition(" board: ")
             self.urls[board] = url
-        self.streams = {b: serial.serial_for_url(u, timeout=0) for b, u in self.urls.items()}
+        self._streams: dict = {}
+
+    @property
+    def streams(self) -> dict:
+        """The host's ends of both links, opened on first use (the emulator serves until the
+        hosts that connected have gone)."""
+        if not self._streams:
+            self._streams = {b: serial.serial_for_url(u, timeout=0) for b, u in self.urls.items()}
+        return self._streams
 
     def close_links(self) -> None:
-        for stream in self.streams.values():
+        for stream in self._streams.values():
             with contextlib.suppress(OSError):
                 stream.close()
 

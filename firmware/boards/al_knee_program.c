@@ -138,8 +138,9 @@ static void telemetry(al_knee_program *k) {
         al_link_send(&p->link, AL_MSG_KNEE_SLOW, payload, al_msg_knee_slow_pack(&m, payload));
     }
     if (moving && (p->fast_telemetry || tenth)) {
-        const al_msg_knee_fast m = {sample, b->knee_counts, b->ankle_counts, b->dq1,
-                                    b->dq2, (uint16_t)(b->adc > 0xFFFFu ? 0xFFFFu : b->adc),
+        const al_msg_knee_fast m = {sample, b->knee_counts, b->ankle_counts, p->relayed_tick,
+                                    b->dq1, b->dq2,
+                                    (uint16_t)(b->adc > 0xFFFFu ? 0xFFFFu : b->adc),
                                     b->measured_n, b->set_point_n, b->current_a,
                                     (uint8_t)b->limited};
         al_link_send(&p->link, AL_MSG_KNEE_FAST, payload, al_msg_knee_fast_pack(&m, payload));

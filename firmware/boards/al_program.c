@@ -58,6 +58,7 @@ static void relay(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
     al_msg_relay m;
     if (al_msg_relay_unpack(frame->payload, frame->length, &m) && m.joint == relayed_joint) {
         p->relayed_counts = m.counts;
+        p->relayed_tick = m.tick;
         p->relayed = 1u;
         p->safe.ticks_since_relay = 0u;
     }

@@ -111,14 +111,15 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         values[0] = (double)m.tick;
         values[1] = (double)m.knee_counts;
         values[2] = (double)m.ankle_counts;
-        values[3] = (double)m.dq_ankle;
-        values[4] = (double)m.dq_knee;
-        values[5] = (double)m.adc;
-        values[6] = (double)m.force_n;
-        values[7] = (double)m.set_point_n;
-        values[8] = (double)m.current_a;
-        values[9] = (double)m.limited;
-        return 10;
+        values[3] = (double)m.ankle_tick;
+        values[4] = (double)m.dq_ankle;
+        values[5] = (double)m.dq_knee;
+        values[6] = (double)m.adc;
+        values[7] = (double)m.force_n;
+        values[8] = (double)m.set_point_n;
+        values[9] = (double)m.current_a;
+        values[10] = (double)m.limited;
+        return 11;
     }
     case AL_MSG_KNEE_SLOW: {
         al_msg_knee_slow m;
@@ -252,13 +253,14 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         m.tick = (uint32_t)values[0];
         m.knee_counts = (int32_t)values[1];
         m.ankle_counts = (int32_t)values[2];
-        m.dq_ankle = (float)values[3];
-        m.dq_knee = (float)values[4];
-        m.adc = (uint16_t)values[5];
-        m.force_n = (float)values[6];
-        m.set_point_n = (float)values[7];
-        m.current_a = (float)values[8];
-        m.limited = (uint8_t)values[9];
+        m.ankle_tick = (uint32_t)values[3];
+        m.dq_ankle = (float)values[4];
+        m.dq_knee = (float)values[5];
+        m.adc = (uint16_t)values[6];
+        m.force_n = (float)values[7];
+        m.set_point_n = (float)values[8];
+        m.current_a = (float)values[9];
+        m.limited = (uint8_t)values[10];
         return al_msg_knee_fast_pack(&m, out);
     }
     case AL_MSG_KNEE_SLOW: {

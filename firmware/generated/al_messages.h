@@ -326,11 +326,12 @@ static inline int al_msg_fault_unpack(const uint8_t *in, uint32_t length, al_msg
 
 /* knee_fast (board -> host): the knee board's 1 kHz signals (every tick, or every 10th) */
 #define AL_MSG_KNEE_FAST 0x91u
-#define AL_MSG_KNEE_FAST_BYTES 35u
+#define AL_MSG_KNEE_FAST_BYTES 39u
 typedef struct {
     uint32_t tick; /* [ticks] */
     int32_t knee_counts; /* [counts] */
     int32_t ankle_counts; /* [counts] relayed, as used */
+    uint32_t ankle_tick; /* [ticks] the ankle board's tick of that angle */
     float dq_ankle; /* [rad/s] AIVSDE */
     float dq_knee; /* [rad/s] AIVSDE */
     uint16_t adc; /* [counts] the load cell's ADC */
@@ -344,6 +345,7 @@ static inline uint32_t al_msg_knee_fast_pack(const al_msg_knee_fast *m, uint8_t 
     al_put_u32(&p, m->tick);
     al_put_i32(&p, m->knee_counts);
     al_put_i32(&p, m->ankle_counts);
+    al_put_u32(&p, m->ankle_tick);
     al_put_f32(&p, m->dq_ankle);
     al_put_f32(&p, m->dq_knee);
     al_put_u16(&p, m->adc);
@@ -361,6 +363,7 @@ static inline int al_msg_knee_fast_unpack(const uint8_t *in, uint32_t length, al
     m->tick = al_get_u32(&p);
     m->knee_counts = al_get_i32(&p);
     m->ankle_counts = al_get_i32(&p);
+    m->ankle_tick = al_get_u32(&p);
     m->dq_ankle = al_get_f32(&p);
     m->dq_knee = al_get_f32(&p);
     m->adc = al_get_u16(&p);

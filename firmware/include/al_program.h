@@ -18,6 +18,7 @@ typedef struct {
     al_link link;
     al_safety_state safe;
     int32_t relayed_counts; /* the other board's joint, as last relayed */
+    uint32_t relayed_tick;  /* the other board's tick of that reading */
     uint32_t relayed;       /* 1 once a relay has arrived this run */
     uint32_t ticks;         /* since power-up */
     /* The last acked command: a host that missed its ack sends the same frame again, and gets

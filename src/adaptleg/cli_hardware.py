@@ -9,8 +9,7 @@ import sys
 
 from adaptleg.errors import AdaptLegError
 from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
-
-DEFAULT_BAUD = 921_600  # docs/protocol.md: 1 kHz telemetry needs about 65 kB/s per board
+from adaptleg.hardware.transports import DEFAULT_BAUD
 
 
 def _hybrid_config(name: str, overrides: list[str] | None) -> dict:
@@ -70,29 +69,19 @@ def command_emulate(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if interrupted else 0
 
 
-def _open(board: str, url: str, baud: int):
-    try:
-        import serial
-    except ImportError:
-        raise AdaptLegError("the host needs pyserial: pip install 'adaptleg[hardware]'") from None
-    try:
-        return serial.serial_for_url(url, baudrate=baud, timeout=0)
-    except (serial.SerialException, ValueError, OSError) as exc:
-        raise AdaptLegError(f"cannot open the {board} link {url!r}: {exc}") from None
-
-
 def command_hardware_run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from adaptleg.cli import metrics_table
     from adaptleg.hardware.host import Host, fault_line
+    from adaptleg.hardware.transports import open_link
     from adaptleg.simulation.run_directory import claimed_directory
 
     config = _hybrid_config(args.name, args.set)
     duration_s = float(config["duration_s"])
     with claimed_directory(args.out, f"{args.name}-hardware") as out:
-        knee = _open("knee", args.knee, args.baud)
-        ankle = _open("ankle", args.ankle, args.baud)
+        knee = open_link(args.knee, "knee", args.baud)
+        ankle = open_link(args.ankle, "ankle", args.baud)
         try:
             host = Host(knee, ankle, args.name, config)
             with tqdm(total=100, unit="%", desc=args.name, file=sys.stderr, leave=False,
@@ -139,7 +128,8 @@ def add_commands(commands) -> None:
     actions = hardware.add_subparsers(dest="action", required=True, metavar="ACTION")
     run = actions.add_parser("run", help="run a scenario on both boards and keep its log")
     run.add_argument("name", metavar="NAME")
-    run.add_argument("--knee", required=True, metavar="URL", help="the knee board's serial URL")
+    run.add_argument("--knee", required=True, metavar="URL",
+                     help="the knee board's link: a serial URL or can://INTERFACE/CHANNEL")
     run.add_argument("--ankle", required=True, metavar="URL", help="the ankle board's")
     run.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="B", help="UART baud")
     run.add_argument("--out", metavar="DIR", help="run directory (default: runs/NAME-hardware-…)")

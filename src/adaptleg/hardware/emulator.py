@@ -17,8 +17,11 @@ import socket
 import time
 from typing import Any
 
+import numpy as np
+
 from adaptleg.hardware.emulated_leg import NO_FAULTS, EmulatedLeg, InjectedFaults
 from adaptleg.hardware.lossy_link import NO_LINK_FAULTS, LinkFaults, LossyFrames
+from adaptleg.link.can_stream import CanByteStream
 from adaptleg.link.messages import MODES
 from adaptleg.link.stream import FrameReader
 
@@ -27,15 +30,102 @@ AFTER_HOSTS_S = 0.3
 MODE_NAMES = {code: name for name, code in MODES.items()}
 
 
-class _Port:
-    """One board's TCP port: a listening socket, at most one host connection, a lossy link."""
+class _TcpEndpoint:
+    """A board's TCP port: a listening socket, at most one host connection at a time."""
 
-    def __init__(self, board: str, host: str, port: int, faults: LinkFaults, stream: int) -> None:
-        self.board = board
+    def __init__(self, host: str, port: int) -> None:
         self.listener = socket.create_server((host, port))
         self.listener.setblocking(False)
         self.address = self.listener.getsockname()
         self.connection: socket.socket | None = None
+
+    @property
+    def connected(self) -> bool:
+        return self.connection is not None
+
+    def accept(self) -> bool:
+        """True when a host has just connected."""
+        if self.connection is not None:
+            return False
+        try:
+            self.connection, _ = self.listener.accept()
+        except BlockingIOError:
+            return False
+        self.connection.setblocking(False)
+        self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        return True
+
+    def receive(self) -> bytes | None:
+        """What the host sent (b"": nothing yet); None when it closed the link."""
+        if self.connection is None:
+            return b""
+        try:
+            data = self.connection.recv(65536)
+        except BlockingIOError:
+            return b""
+        except OSError:
+            return None
+        return data or None
+
+    def send(self, data: bytes) -> bool:
+        if self.connection is None:
+            return False
+        try:
+            self.connection.sendall(data)
+        except OSError:
+            return False
+        return True
+
+    def disconnect(self) -> None:
+        if self.connection is not None:
+            self.connection.close()
+            self.connection = None
+
+    def close(self) -> None:
+        self.disconnect()
+        self.listener.close()
+
+
+class _CanEndpoint:
+    """A board's ids on a CAN bus (``link.can_stream``): a host is there once it has sent."""
+
+    def __init__(self, bus_settings: dict[str, Any], board: str) -> None:
+        import can
+
+        # A bus of its own: a python-can bus has one set of filters and one receive queue.
+        self.stream = CanByteStream.board_end(can.Bus(**bus_settings), board)
+        self.connected = False
+        self._heard = False
+
+    def accept(self) -> bool:
+        return False
+
+    def receive(self) -> bytes | None:
+        data = self.stream.read()
+        if data and not self._heard:
+            self._heard = self.connected = True
+        return data if self.connected else b""
+
+    def send(self, data: bytes) -> bool:
+        if self.connected:
+            self.stream.write(data)
+        return self.connected
+
+    def disconnect(self) -> None:
+        self.connected = False
+
+    def close(self) -> None:
+        self.disconnect()
+        self.stream.close()
+
+
+class _Port:
+    """One board's link to the host (a TCP or CAN endpoint) with the injected losses, and the
+    counts lock-step pacing needs."""
+
+    def __init__(self, board: str, endpoint, faults: LinkFaults, stream: int) -> None:
+        self.board = board
+        self.endpoint = endpoint
         self.pending = b""  # from the host, not yet taken by the board's ring
         self.to_board = LossyFrames(faults, 2 * stream)
         self.to_host = LossyFrames(faults, 2 * stream + 1)
@@ -46,69 +136,65 @@ class _Port:
         self.was_connected = False
         self.cut = False
 
+    @property
+    def connected(self) -> bool:
+        return self.endpoint.connected
+
     def accept(self) -> None:
-        if self.connection is None and not self.cut:
-            try:
-                self.connection, _ = self.listener.accept()
-            except BlockingIOError:
-                return
-            self.connection.setblocking(False)
-            self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        if not self.cut and self.endpoint.accept():
             self.was_connected = True
 
     def receive(self) -> None:
-        if self.connection is None:
+        data = self.endpoint.receive()
+        if data is None:  # the host closed the link
+            self.endpoint.disconnect()
             return
-        try:
-            data = self.connection.recv(65536)
-        except BlockingIOError:
+        if not data:
             return
-        except OSError:
-            data = b""
-        if not data:  # the host closed the link
-            self.close_connection()
-            return
+        self.was_connected = True
         self.relays += sum(m.name == "relay" for m in self.relays_in.feed(data))
         self.pending += self.to_board.pass_through(data)
 
     def send(self, data: bytes) -> None:
-        if not data or self.connection is None:
+        if not data or not self.connected:
             return  # no host: nothing is sent, nothing is waited for
         data = self.to_host.pass_through(data)
         for message in self.positions_out.feed(data):  # those the host will read
             self.positions += message.name == "position"
-        try:
-            self.connection.sendall(data)
-        except OSError:
-            self.close_connection()
-
-    def close_connection(self) -> None:
-        if self.connection is not None:
-            self.connection.close()
-            self.connection = None
+        if not self.endpoint.send(data):
+            self.endpoint.disconnect()
 
     def cut_link(self) -> None:
         """The cable pulled: the connection closed, and no other accepted."""
         self.cut = True
-        self.close_connection()
+        self.endpoint.disconnect()
 
 
 class Emulator:
-    """The leg and its two boards, served on ``ports`` {"knee": N, "ankle": N} (0: any free)."""
+    """The leg and its two boards, served on TCP ``ports`` {"knee": N, "ankle": N} (0: any
+    free) at ``host``, or on a python-can bus (``can_bus``: ``can.Bus``'s arguments, e.g.
+    {"interface": "virtual", "channel": "leg"}; each board at its ids)."""
 
-    def __init__(self, config: dict[str, Any], ports: dict[str, int], pace: str = "lockstep",
-                 faults: InjectedFaults = NO_FAULTS, link_faults: LinkFaults = NO_LINK_FAULTS,
-                 host: str = "127.0.0.1") -> None:  # fmt: skip
+    def __init__(self, config: dict[str, Any], ports: dict[str, int] | None = None,
+                 pace: str = "lockstep", faults: InjectedFaults = NO_FAULTS,
+                 link_faults: LinkFaults = NO_LINK_FAULTS, host: str = "127.0.0.1",
+                 can_bus: dict[str, Any] | None = None) -> None:  # fmt: skip
         if pace not in ("lockstep", "realtime"):
             raise ValueError(f"pace {pace!r}: lockstep or realtime")
         self.leg = EmulatedLeg(config, faults)
         self.pace = pace
         self.link_faults = link_faults.check()
-        self.ports = {board: _Port(board, host, port, link_faults, i)
-                      for i, (board, port) in enumerate(ports.items())}  # fmt: skip
+        ports = ports if ports is not None else {"knee": 0, "ankle": 0}
+        self.ports = {}
+        for i, board in enumerate(("knee", "ankle")):
+            endpoint = (_CanEndpoint(can_bus, board) if can_bus is not None
+                        else _TcpEndpoint(host, ports[board]))  # fmt: skip
+            self.ports[board] = _Port(board, endpoint, link_faults, i)
+        self.relay_waits_s: list[float] = []  # lock-step: a tick's positions out → relays in
 
     def addresses(self) -> dict[str, tuple[str, int]]:
-        return {board: p.address for board, p in self.ports.items()}
+        """Each board's TCP address (host, port)."""
+        return {board: p.endpoint.address for board, p in self.ports.items()}
 
     def _io(self) -> None:
         for port in self.ports.values():
@@ -121,25 +207,23 @@ class Emulator:
     def _relayed(self) -> bool:
         """Every position sent has been relayed (or no host is there to relay it)."""
         knee, ankle = self.ports["knee"], self.ports["ankle"]
-        if knee.connection is None or ankle.connection is None:
+        if not (knee.connected and ankle.connected):
             return True
         return knee.relays >= ankle.positions and ankle.relays >= knee.positions
 
     def _hosts_gone(self) -> bool:
-        return all(p.was_connected and p.connection is None for p in self.ports.values())
+        return all(p.was_connected and not p.connected for p in self.ports.values())
 
     def serve(self, until=lambda emulator: False) -> None:
         """Tick until ``until(self)``, or ``AFTER_HOSTS_S`` after both hosts have gone."""
         next_tick = time.monotonic()
         gone_at: int | None = None
+        self._sent_at = time.perf_counter()
         after_ticks = round(AFTER_HOSTS_S / self.leg.period_s)
         while not until(self):
             self._io()
             if self.pace == "lockstep":
-                deadline = time.monotonic() + LOCKSTEP_WAIT_S
-                while not self._relayed() and time.monotonic() < deadline:
-                    time.sleep(0.00005)
-                    self._io()
+                self._wait_for_relays()
             else:
                 next_tick += self.leg.period_s
                 delay = next_tick - time.monotonic()
@@ -148,6 +232,7 @@ class Emulator:
             self.leg.tick()
             for board, port in self.ports.items():
                 port.send(self.leg.boards[board].sent())
+            self._sent_at = time.perf_counter()
             cut = self.link_faults.cut_at_s
             if cut is not None and not self.leg.held and self.leg.time_s >= cut:
                 for port in self.ports.values():
@@ -156,6 +241,18 @@ class Emulator:
                 gone_at = self.leg.ticks_total
             if gone_at is not None and self.leg.ticks_total - gone_at >= after_ticks:
                 return
+
+    def _wait_for_relays(self) -> None:
+        """Until the host has relayed every position sent (the round trip, kept), or at most
+        ``LOCKSTEP_WAIT_S``."""
+        if self._relayed():
+            return
+        deadline = time.monotonic() + LOCKSTEP_WAIT_S
+        while not self._relayed() and time.monotonic() < deadline:
+            time.sleep(0.00002)
+            self._io()
+        if self._relayed() and self.leg.boards["knee"].mode == MODES["running"]:
+            self.relay_waits_s.append(time.perf_counter() - self._sent_at)  # a run's ticks
 
     def report(self) -> dict[str, Any]:
         """How the boards ended: each one's mode, whether the drives are safe, what the links
@@ -168,9 +265,17 @@ class Emulator:
                                   for p in self.ports.values()),
             "frames_corrupted": sum(p.to_board.corrupted + p.to_host.corrupted
                                     for p in self.ports.values()),
+            "relay_round_trip_us": _percentiles(self.relay_waits_s),
         }  # fmt: skip
 
     def close(self) -> None:
         for port in self.ports.values():
-            port.close_connection()
-            port.listener.close()
+            port.endpoint.close()
+
+
+def _percentiles(seconds: list[float]) -> dict[str, float]:
+    """p50 and p99 [µs] of the round trips, and how many (empty: none measured)."""
+    if not seconds:
+        return {}
+    p50, p99 = np.percentile(np.asarray(seconds) * 1e6, [50.0, 99.0])
+    return {"p50": float(p50), "p99": float(p99), "count": float(len(seconds))}

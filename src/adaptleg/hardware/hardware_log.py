@@ -18,10 +18,13 @@ import numpy as np
 
 from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.models.sagittal_dynamics import hip_position_entries
+from adaptleg.scenarios.registry import draw_figures
 from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Metric, Run, RunLayout, run_from_log
 from adaptleg.simulation.trajectory import desired_at
+
+KEPT = 64  # ticks of records kept for rows still to be made
 
 
 class HardwareLog:
@@ -40,6 +43,10 @@ class HardwareLog:
         # (tick, q_r, dq_r) of the law's samples, oldest first: the one a row's q_r grows from
         self._held: list[tuple[int, float, float]] = []
         self._ankle: dict[int, dict] = {}
+        self._newest_ankle = -1
+        # knee_fast records (with the knee_slow before them) whose ankle record may still come:
+        # the two boards' links are read one after the other, in any order
+        self._waiting: list[tuple[dict, dict]] = []
         self.rows: list[list[float]] = []
         self.faults: list[dict] = []
 
@@ -49,25 +56,40 @@ class HardwareLog:
             self._slow = values
             self._held.append((values["tick"] + self._every, values["reference_rad"],
                                values["reference_rad_per_s"]))  # fmt: skip
-            del self._held[:-3]
+            del self._held[:-KEPT]
         elif name == "ankle_slow":
             self._ankle_slow = values
         elif name == "ankle_fast":
             self._ankle[values["tick"]] = values
-            if len(self._ankle) > 64:  # older ones have been used or will not be
+            self._newest_ankle = max(self._newest_ankle, values["tick"])
+            if len(self._ankle) > KEPT:  # older ones have been used or will not be
                 del self._ankle[min(self._ankle)]
+            self._make_rows()
         elif name == "knee_fast" and self._slow is not None and values["tick"] > self._tick:
             self._tick = values["tick"]  # (a tick that ran no law, a fault's, repeats the last)
-            self.rows.append(self._row(values))
+            self._waiting.append((values, self._slow))
+            self._make_rows()
         elif name == "fault":
             self.faults.append({"board": board, **values})
 
-    def _row(self, fast: dict) -> list[float]:
-        s, slow, rpc = self.setup, self._slow, self._rad_per_count
-        assert slow is not None
+    def _make_rows(self, flush: bool = False) -> None:
+        """The rows of the waiting knee records whose ankle record has come, or will not (a
+        later one has, or the ankle has gone quiet for ``KEPT`` ticks, or ``flush``)."""
+        while self._waiting:
+            fast, slow = self._waiting[0]
+            wanted = fast["ankle_tick"] + 1
+            if not (flush or wanted in self._ankle or self._newest_ankle > wanted
+                    or len(self._waiting) > KEPT):  # fmt: skip
+                return
+            self._waiting.pop(0)
+            self.rows.append(self._row(fast, slow))
+
+    def _row(self, fast: dict, slow: dict) -> list[float]:
+        s, rpc = self.setup, self._rad_per_count
         t = fast["tick"] * s.timing.controller_period_s
-        ankle = self._ankle.get(fast["tick"]) or (self._ankle[max(self._ankle)] if self._ankle
-                                                   else None)  # fmt: skip
+        # The ankle's record of the same tick of the leg: the one after the relayed angle the
+        # knee used (the host's relay is a tick late); lost, the knee's relayed angle.
+        ankle = self._ankle.get(fast["ankle_tick"] + 1)
         q1 = (ankle["pitch_counts"] if ankle else fast["ankle_counts"]) * rpc
         q2 = fast["knee_counts"] * rpc
         qr, dqr = self._reference(fast["tick"], q2)
@@ -104,7 +126,8 @@ class HardwareLog:
         return reference_advance(self._wn, self._zeta, qr, dqr, r, (tick - start) * period)
 
     def keep_ticks(self, ticks: int) -> None:
-        """Keep the rows of the run's first ``ticks`` ticks."""
+        """The rows of every record received; then keep those of the first ``ticks`` ticks."""
+        self._make_rows(flush=True)
         period = self.setup.timing.controller_period_s
         self.rows = [r for r in self.rows if round(r[0] / period) < ticks]
 
@@ -112,6 +135,7 @@ class HardwareLog:
         """The log as a hybrid ``Run`` (its metrics those of a simulated one)."""
         from adaptleg.scenarios.hybrid_experiments import add_hybrid_metrics
 
+        self._make_rows(flush=True)
         table = np.array(self.rows, dtype=float).reshape(-1, 1 + len(COLUMNS))
         layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
                            pushes=self.setup.plant.pushes)  # fmt: skip
@@ -119,6 +143,7 @@ class HardwareLog:
         if len(self.rows) > 1:
             add_hybrid_metrics(run, self.setup, name)
         run.metrics.update(self._link_metrics())
+        run.draw_figures = draw_figures  # the scenario's figures, as for a simulated run
         return run
 
     def _link_metrics(self) -> dict[str, Metric]:

@@ -168,7 +168,7 @@ class Host:
                         self.links[board].repeat("stop", sequence)
 
     def run(self, duration_s: float, progress: Callable[[float], None] | None = None,
-            link_timeout_s: float = 0.5) -> HardwareRun:
+            link_timeout_s: float = 2.0) -> HardwareRun:
         """Run for ``duration_s`` of the boards' time; the log as a run, however it ended."""
         samples = math.floor(duration_s / self.setup.timing.controller_period_s + 1e-9) + 1
         ended = "completed"

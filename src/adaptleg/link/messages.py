@@ -122,6 +122,7 @@ MESSAGES: tuple[Message, ...] = (
     Message("knee_fast", 0x91, "board",
             (_f("tick", "I", "ticks"), _f("knee_counts", "i", "counts"),
              _f("ankle_counts", "i", "counts", "relayed, as used"),
+             _f("ankle_tick", "I", "ticks", "the ankle board's tick of that angle"),
              _f("dq_ankle", "f", "rad/s", "AIVSDE"), _f("dq_knee", "f", "rad/s", "AIVSDE"),
              _f("adc", "H", "counts", "the load cell's ADC"),
              _f("force_n", "f", "N", "filtered, calibrated"),

@@ -310,7 +310,20 @@ def run_benchmarks(
         done(cold_compile(repeats))
         done(warm_cli_run(repeats))
     done(squat_batch(20 if quick else 1000, 1))  # minutes per run: one timed run
+    done(*link_round_trips(1.0 if quick else 5.0))
     return cases
+
+
+def link_round_trips(duration_s: float) -> list[dict]:
+    """The host ↔ emulator round trip over a socket and over the python-can virtual bus."""
+    from adaptleg.hardware.round_trip import can_round_trip, socket_round_trip
+
+    return [
+        {"case": "link round trip: socket:// to an emulator process", **socket_round_trip(
+            duration_s)},
+        {"case": "link round trip: CAN virtual bus to an emulator thread", **can_round_trip(
+            duration_s)},
+    ]  # fmt: skip
 
 
 BENCHMARK_HEADER = (
@@ -325,6 +338,8 @@ def format_case(c: dict) -> str:
         note = f"ours is {c['ratio_to_ours']:.0f}x faster"
     if "ratio_ours_to_c" in c:
         note = f"ours / C = {c['ratio_ours_to_c']:.2f}"
+    if "p99" in c:
+        note = f"p50 {c['p50']:.0f} µs, p99 {c['p99']:.0f} µs over {c['count']:.0f} ticks"
 
     def cell(key, fmt):
         return fmt.format(c[key]) if key in c else ""

@@ -1,0 +1,89 @@
+"""The link over CAN (python-can's virtual bus): the byte stream in frames of each board's ids,
+and a run over it that is the run over a socket, signal for signal (lock-step is
+deterministic whatever the transport)."""
+
+from __future__ import annotations
+
+import threading
+
+import can
+import numpy as np
+import pytest
+
+from adaptleg.hardware.emulator import Emulator
+from adaptleg.hardware.host import Host
+from adaptleg.hardware.transports import open_link
+from adaptleg.link import codec
+from adaptleg.link.can_stream import CanByteStream, arbitration_ids
+from adaptleg.link.stream import FrameReader
+from adaptleg.scenarios import get_scenario
+from adaptleg.simulation.hybrid_loop import COLUMNS
+from emulator_process import EmulatorProcess
+
+
+@pytest.mark.parametrize("fd", [True, False])
+def test_bytes_cross_the_bus_in_order_in_frames_of_the_boards_ids(fd):
+    channel = f"test-bytes-{fd}"
+    host_bus = can.Bus(interface="virtual", channel=channel)
+    board_bus = can.Bus(interface="virtual", channel=channel)
+    other_bus = can.Bus(interface="virtual", channel=channel)
+    try:
+        host = CanByteStream.host_end(host_bus, "knee", fd)
+        board = CanByteStream.board_end(board_bus, "knee", fd)
+        other = CanByteStream.board_end(other_bus, "ankle", fd)  # the other board's ids
+        frames = [codec.encode("set_trajectory", n, offset_rad=0.1 * n, amplitude_rad=0.2,
+                               omega_rad_per_s=3.0, phase_rad=0.0) for n in range(50)]  # fmt: skip
+        for wire in frames:
+            host.write(wire)
+        received = board.read(1 << 20)
+        assert received == b"".join(frames)
+        assert [m.sequence for m in FrameReader().feed(received)] == list(range(50))
+        assert other.read() == b""
+        board.write(b"reply")
+        assert host.read() == b"reply" and board.read() == b""  # not its own frames
+    finally:
+        for bus in (host_bus, board_bus, other_bus):
+            bus.shutdown()
+
+
+def test_the_ids_of_each_board_and_direction_differ():
+    ids = [i for board in ("knee", "ankle") for i in arbitration_ids(board)]
+    assert len(set(ids)) == 4 and all(i <= 0x7FF for i in ids)
+
+
+def test_a_run_over_can_is_the_run_over_a_socket():
+    overrides = ["duration_s=1"]
+    config = get_scenario("squat").check(overrides)
+    bus = {"interface": "virtual", "channel": "test-run"}
+    emulator = Emulator(config, can_bus=bus)
+    done = threading.Event()
+    thread = threading.Thread(target=emulator.serve, args=(lambda _: done.is_set(),))
+    thread.start()
+    links = {b: open_link("can://virtual/test-run", b) for b in ("knee", "ankle")}
+    try:
+        over_can = Host(links["knee"], links["ankle"], "squat", config).run(1.0)
+    finally:
+        for link in links.values():
+            link.close()
+        done.set()
+        thread.join()
+        emulator.close()
+    process = EmulatorProcess(overrides)
+    try:
+        over_socket = Host(process.streams["knee"], process.streams["ankle"], "squat",
+                           config).run(1.0)  # fmt: skip
+    finally:
+        process.kill()
+    assert over_can.ended == over_socket.ended == "completed"
+    assert len(over_can.run.time_s) == 1001
+    for name, _ in COLUMNS:
+        np.testing.assert_array_equal(over_can.run.signal(name), over_socket.run.signal(name),
+                                      err_msg=name)  # fmt: skip
+    assert emulator.report()["drives_safe"]
+
+
+def test_a_can_url_without_a_channel_is_refused_in_one_line():
+    from adaptleg.errors import AdaptLegError
+
+    with pytest.raises(AdaptLegError, match="expected can://INTERFACE/CHANNEL"):
+        open_link("can://virtual", "knee")

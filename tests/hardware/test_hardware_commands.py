@@ -1,0 +1,99 @@
+"""``adaptleg hardware run`` and ``adaptleg emulate`` as a user runs them: the run directory of a
+hardware run, exit codes, one-line errors with nothing written, and Ctrl-C stopping the boards
+with the log kept."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pandas as pd
+import pytest
+
+from adaptleg.cli import main
+from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED, EXIT_USER_ERROR
+from emulator_process import EmulatorProcess
+
+
+def hardware_run(emulator: EmulatorProcess, out, *extra: str) -> subprocess.Popen:
+    command = [sys.executable, "-m", "adaptleg", "hardware", "run", "squat", "--knee",
+               emulator.urls["knee"], "--ankle", emulator.urls["ankle"], "--out", str(out),
+               *extra]  # fmt: skip
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.slow
+def test_a_hardware_run_writes_the_run_directory_of_a_simulated_run(tmp_path):
+    emulator = EmulatorProcess(("duration_s=1.5",))
+    try:
+        process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=1.5")
+        out, err = process.communicate(timeout=300)
+        report = emulator.report()
+    finally:
+        emulator.kill()
+    assert process.returncode == 0, err
+    written = {p.name for p in (tmp_path / "run").iterdir()}
+    assert {"metrics.json", "signals.parquet", "config.toml"} <= written
+    assert any(name.endswith(".png") for name in written)  # the scenario's figures
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())["metrics"]
+    assert metrics["hardware.ended"]["value"] == "completed"
+    assert metrics["knee.max_abs_position_error"]["value"] < 0.2
+    signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
+    assert len(signals) == 1501 and "q_knee_rad" in signals
+    assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
+
+
+def test_a_fault_ends_the_command_with_exit_4_one_line_and_the_log(tmp_path):
+    emulator = EmulatorProcess(("duration_s=2",), ("saturated_load_cell_at_s=0.5",))
+    try:
+        process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=2", "--no-plots")
+        _, err = process.communicate(timeout=300)
+        report = emulator.report()
+    finally:
+        emulator.kill()
+    assert process.returncode == EXIT_HARDWARE, err
+    lines = err.strip().splitlines()
+    assert any("knee board stopped at tick" in line and "load cell" in line for line in lines)
+    assert "ended early (fault)" in lines[-1]
+    signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
+    assert 0.5 <= signals["time_s"].iloc[-1] < 1.0
+    assert report["drives_safe"]
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path):
+    emulator = EmulatorProcess(("duration_s=60",), pace="realtime")
+    try:
+        process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=60",
+                               "--no-plots")  # fmt: skip
+        time.sleep(8.0)  # imports, hello, start, then a few seconds of the run
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=120)
+        report = emulator.report()
+    finally:
+        emulator.kill()
+    assert process.returncode == EXIT_INTERRUPTED, err
+    assert "ended early (interrupted)" in err
+    signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
+    assert len(signals) > 500  # the log up to the Ctrl-C
+    assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
+
+
+@pytest.mark.parametrize(("argv", "says"), [
+    (["hardware", "run", "knee-sim", "--knee", "loop://", "--ankle", "loop://"],
+     "does not run on the boards"),
+    (["hardware", "run", "squat", "--knee", "nosuch://x", "--ankle", "loop://"],
+     "cannot open the knee link"),
+    (["emulate", "squat", "--inject", "wobble=1"], "KEY one of stuck_knee_encoder_at_s"),
+    (["emulate", "squat", "--inject", "drop_fraction=2"], "drop_fraction = 2.0: allowed 0 to 1"),
+])  # fmt: skip
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, argv, says):
+    out = tmp_path / "run"
+    extra = ["--out", str(out)] if argv[0] == "hardware" else []
+    assert main([*argv, *extra]) == EXIT_USER_ERROR
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0]
+    assert not out.exists()
