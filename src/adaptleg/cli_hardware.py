@@ -107,6 +107,22 @@ def command_hardware_run(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if result.ended == "interrupted" else EXIT_HARDWARE
 
 
+def command_hardware_replay(args: argparse.Namespace) -> int:
+    from adaptleg.hardware.replay import replay, replay_summary
+    from adaptleg.simulation.run_directory import claimed_directory
+
+    with claimed_directory(args.out, "replay") as out:
+        run = replay(args.directory, args.set)
+        differences = replay_summary(run, args.directory)
+        path = run.save(out, plots=False)
+    width = max(len(name) for name in differences)
+    print(f"{'signal':<{width}} | max |replayed - recorded|")
+    for name, value in differences.items():
+        print(f"{name:<{width}} | {value:.4g} {run.units[name]}")
+    print(f"replay directory: {path}")
+    return 0
+
+
 def add_commands(commands) -> None:
     """The two commands' parsers."""
     emulate = commands.add_parser(
@@ -136,3 +152,10 @@ def add_commands(commands) -> None:
     run.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")
     run.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
     run.set_defaults(handler=command_hardware_run)
+    again = actions.add_parser(
+        "replay", help="replay a hardware log through the knee board's estimators and laws")
+    again.add_argument("directory", metavar="RUN_DIR", help="a hardware run's directory")
+    again.add_argument("--set", action="append", metavar="KEY=VALUE",
+                       help="other gains or settings to replay with")  # fmt: skip
+    again.add_argument("--out", metavar="DIR", help="replay directory (default: runs/replay-…)")
+    again.set_defaults(handler=command_hardware_replay)

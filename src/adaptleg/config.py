@@ -138,6 +138,18 @@ def nest(flat: dict[str, Any]) -> dict[str, Any]:
     return nested
 
 
+def flatten(nested: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"a": {"b": 1}}`` → ``{"a.b": 1}``: the inverse of ``nest`` (a saved config.toml read
+    back)."""
+    flat: dict[str, Any] = {}
+    for key, value in nested.items():
+        if isinstance(value, dict):
+            flat.update(flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
 def config_toml(flat: dict[str, Any]) -> str:
     """The configuration as TOML text (what ``adaptleg show`` prints and runs save)."""
     return tomli_w.dumps(nest(flat))

@@ -1,6 +1,8 @@
 """The boards' telemetry as the rows of a hybrid run: the run directory of a hardware run is the
 one a simulated run writes (the columns of ``simulation.hybrid_loop.COLUMNS``, with their units),
-so every metric, figure and comparison applies to it.
+so every metric, figure and comparison applies to it; and the knee board's raw inputs besides
+(``RAW_COLUMNS``: its encoder word, the relayed ankle word, the load cell's ADC counts), so that
+a log can be replayed through the board's estimators and controllers (``replay``).
 
 What a leg cannot measure is taken from what its boards measured: the joint angles are the
 encoders', the rates the AIVSDE's, the knee force the filtered load cell's; the reference q_r
@@ -17,6 +19,7 @@ import math
 import numpy as np
 
 from adaptleg.control.reference_model import reference_advance, reference_input
+from adaptleg.firmware.board_in_the_loop import knee_board_config
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.scenarios.registry import draw_figures
 from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES
@@ -25,6 +28,9 @@ from adaptleg.simulation.run import Metric, Run, RunLayout, run_from_log
 from adaptleg.simulation.trajectory import desired_at
 
 KEPT = 64  # ticks of records kept for rows still to be made
+RAW_COLUMNS = (("knee_encoder_counts", "counts"), ("ankle_relayed_counts", "counts"),
+               ("load_cell_adc_counts", "counts"))  # fmt: skip
+HARDWARE_COLUMNS = (*COLUMNS, *RAW_COLUMNS)
 
 
 class HardwareLog:
@@ -36,6 +42,7 @@ class HardwareLog:
         self._rad_per_count = 2.0 * math.pi / 2.0**c.encoder_bits
         self._wn = c.knee.reference.omega_n_rad_per_s[0]
         self._zeta = c.knee.reference.zeta[0]
+        self._q2_start = float(knee_board_config(setup).q2_0)  # float32, as the board has it
         self._every = setup.knee_steps // setup.timing.controller_steps  # ticks per law sample
         self._slow: dict | None = None
         self._ankle_slow: dict | None = None
@@ -92,7 +99,7 @@ class HardwareLog:
         ankle = self._ankle.get(fast["ankle_tick"] + 1)
         q1 = (ankle["pitch_counts"] if ankle else fast["ankle_counts"]) * rpc
         q2 = fast["knee_counts"] * rpc
-        qr, dqr = self._reference(fast["tick"], q2)
+        qr, dqr = self._reference(fast["tick"])
         currents = (fast["current_a"], ankle["current_1_a"] if ankle else 0.0,
                     ankle["current_2_a"] if ankle else 0.0)  # fmt: skip
         limited = fast["limited"] or (ankle["limited"] if ankle else 0)
@@ -112,12 +119,15 @@ class HardwareLog:
             "theta_1": slow["theta_1"], "theta_2": slow["theta_2"], "theta_3": slow["theta_3"],
             "fault_count": float(max(slow["knee_faults"], slow["force_faults"])),
         }  # fmt: skip
-        return [t, *(float(values[n]) for n, _ in COLUMNS)]
+        values["knee_encoder_counts"] = fast["knee_counts"]
+        values["ankle_relayed_counts"] = fast["ankle_counts"]
+        values["load_cell_adc_counts"] = fast["adc"]
+        return [t, *(float(values[n]) for n, _ in HARDWARE_COLUMNS)]
 
-    def _reference(self, tick: int, q2_rad: float) -> tuple[float, float]:
+    def _reference(self, tick: int) -> tuple[float, float]:
         """q_r, dq_r at ``tick``: advanced from the law's last sample at or before it."""
-        if not self.rows:  # the run's first tick: the law starts q_r at the measured angle
-            self._held.insert(0, (tick, q2_rad, 0.0))
+        if not self.rows:  # the run's first tick: the law starts q_r at its configured start
+            self._held.insert(0, (tick, self._q2_start, 0.0))
         earlier = [h for h in self._held if h[0] <= tick] or self._held[:1]  # a lost sample
         start, qr, dqr = earlier[-1]
         period = self.setup.timing.controller_period_s
@@ -136,10 +146,10 @@ class HardwareLog:
         from adaptleg.scenarios.hybrid_experiments import add_hybrid_metrics
 
         self._make_rows(flush=True)
-        table = np.array(self.rows, dtype=float).reshape(-1, 1 + len(COLUMNS))
+        table = np.array(self.rows, dtype=float).reshape(-1, 1 + len(HARDWARE_COLUMNS))
         layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
                            pushes=self.setup.plant.pushes)  # fmt: skip
-        run = run_from_log(name, config, table, COLUMNS, 0.0, layout)
+        run = run_from_log(name, config, table, HARDWARE_COLUMNS, 0.0, layout)
         if len(self.rows) > 1:
             add_hybrid_metrics(run, self.setup, name)
         run.metrics.update(self._link_metrics())
