@@ -12,10 +12,12 @@ import serial
 
 
 class EmulatorProcess:
-    """``adaptleg emulate squat`` with the given overrides and injected faults."""
+    """``adaptleg emulate squat`` with the given overrides and injected faults, on TCP ports
+    or pseudo-terminals (``link="pty"``)."""
 
-    def __init__(self, overrides=(), inject=(), pace: str = "lockstep") -> None:
-        command = [sys.executable, "-m", "adaptleg", "emulate", "squat", "--pace", pace]
+    def __init__(self, overrides=(), inject=(), pace: str = "lockstep", link: str = "tcp") -> None:
+        command = [sys.executable, "-m", "adaptleg", "emulate", "squat", "--pace", pace,
+                   "--link", link]  # fmt: skip
         command += [a for o in overrides for a in ("--set", o)]
         command += [a for i in inject for a in ("--inject", i)]
         self.process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,

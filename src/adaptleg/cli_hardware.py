@@ -53,11 +53,12 @@ def command_emulate(args: argparse.Namespace) -> int:
     leg_faults, link_faults = _parse_injections(args.inject)
     try:
         emulator = Emulator(config, {"knee": args.knee_port, "ankle": args.ankle_port},
-                            args.pace, leg_faults, link_faults, args.bind)  # fmt: skip
+                            args.pace, leg_faults, link_faults, args.bind,
+                            pty=args.link == "pty")  # fmt: skip
     except OSError as exc:
-        raise AdaptLegError(f"cannot listen on {args.bind} ({exc.strerror})") from None
-    for board, (host, port) in emulator.addresses().items():
-        print(f"{board} board: socket://{host}:{port}", flush=True)
+        raise AdaptLegError(f"cannot serve the boards' links ({exc.strerror})") from None
+    for board, url in emulator.urls().items():
+        print(f"{board} board: {url}", flush=True)
     interrupted = False
     try:
         emulator.serve()
@@ -129,6 +130,8 @@ def add_commands(commands) -> None:
         "emulate", help="serve the firmware emulator (both boards on the simulated leg)")
     emulate.add_argument("name", metavar="NAME", help="the scenario the boards are built for")
     emulate.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")
+    emulate.add_argument("--link", choices=("tcp", "pty"), default="tcp",
+                         help="TCP ports (socket://) or pseudo-terminals (/dev/pts/N)")
     emulate.add_argument("--knee-port", type=int, default=0, metavar="N", help="TCP port (free)")
     emulate.add_argument("--ankle-port", type=int, default=0, metavar="N", help="TCP port (free)")
     emulate.add_argument("--bind", default="127.0.0.1", metavar="HOST", help="address to serve")

@@ -13,8 +13,10 @@ board does not stop when its host does: its watchdog acts), then ``report`` says
 
 from __future__ import annotations
 
+import os
 import socket
 import time
+import tty
 from typing import Any
 
 import numpy as np
@@ -86,6 +88,58 @@ class _TcpEndpoint:
         self.listener.close()
 
 
+class _PtyEndpoint:
+    """A board's serial port as a pseudo-terminal: the host opens ``path`` (``/dev/pts/N``)
+    as it opens a board's ``/dev/ttyACM0``, through the kernel's tty layer, in raw mode. A host
+    is there while the terminal's other end is open (reading this end fails with EIO without)."""
+
+    def __init__(self) -> None:
+        self.master, slave = os.openpty()
+        self.path = os.ttyname(slave)
+        tty.setraw(slave)  # no echo, no line editing, no CR/LF translation: bytes as they are
+        os.close(slave)
+        os.set_blocking(self.master, False)
+        self.connected = False
+
+    @property
+    def address(self) -> str:
+        return self.path
+
+    def accept(self) -> bool:
+        return False
+
+    def receive(self) -> bytes | None:
+        try:
+            data = os.read(self.master, 65536)
+        except BlockingIOError:
+            self.connected = True  # the other end is open, with nothing to say yet
+            return b""
+        except OSError:  # EIO: no one has the other end open (yet, or any more)
+            was = self.connected
+            self.connected = False
+            return None if was else b""
+        self.connected = True
+        return data
+
+    def send(self, data: bytes) -> bool:
+        try:
+            view = memoryview(data)
+            while view:
+                written = os.write(self.master, view)
+                view = view[written:]
+        except BlockingIOError:
+            return True  # the host reads too slowly: the rest is lost, as on a UART
+        except OSError:
+            return False
+        return True
+
+    def disconnect(self) -> None:
+        self.connected = False
+
+    def close(self) -> None:
+        os.close(self.master)
+
+
 class _CanEndpoint:
     """A board's ids on a CAN bus (``link.can_stream``): a host is there once it has sent."""
 
@@ -94,6 +148,8 @@ class _CanEndpoint:
 
         # A bus of its own: a python-can bus has one set of filters and one receive queue.
         self.stream = CanByteStream.board_end(can.Bus(**bus_settings), board)
+        self.address = "can://{}/{}".format(bus_settings.get("interface"),
+                                            bus_settings.get("channel"))
         self.connected = False
         self._heard = False
 
@@ -172,13 +228,13 @@ class _Port:
 
 class Emulator:
     """The leg and its two boards, served on TCP ``ports`` {"knee": N, "ankle": N} (0: any
-    free) at ``host``, or on a python-can bus (``can_bus``: ``can.Bus``'s arguments, e.g.
+    free) at ``host``, on two pseudo-terminals (``pty``), or on a python-can bus (``can_bus``: ``can.Bus``'s arguments, e.g.
     {"interface": "virtual", "channel": "leg"}; each board at its ids)."""
 
     def __init__(self, config: dict[str, Any], ports: dict[str, int] | None = None,
                  pace: str = "lockstep", faults: InjectedFaults = NO_FAULTS,
                  link_faults: LinkFaults = NO_LINK_FAULTS, host: str = "127.0.0.1",
-                 can_bus: dict[str, Any] | None = None) -> None:  # fmt: skip
+                 can_bus: dict[str, Any] | None = None, pty: bool = False) -> None:  # fmt: skip
         if pace not in ("lockstep", "realtime"):
             raise ValueError(f"pace {pace!r}: lockstep or realtime")
         self.leg = EmulatedLeg(config, faults)
@@ -187,14 +243,24 @@ class Emulator:
         ports = ports if ports is not None else {"knee": 0, "ankle": 0}
         self.ports = {}
         for i, board in enumerate(("knee", "ankle")):
-            endpoint = (_CanEndpoint(can_bus, board) if can_bus is not None
-                        else _TcpEndpoint(host, ports[board]))  # fmt: skip
+            endpoint: _TcpEndpoint | _PtyEndpoint | _CanEndpoint
+            if can_bus is not None:
+                endpoint = _CanEndpoint(can_bus, board)
+            elif pty:
+                endpoint = _PtyEndpoint()
+            else:
+                endpoint = _TcpEndpoint(host, ports[board])
             self.ports[board] = _Port(board, endpoint, link_faults, i)
         self.relay_waits_s: list[float] = []  # lock-step: a tick's positions out → relays in
 
-    def addresses(self) -> dict[str, tuple[str, int]]:
-        """Each board's TCP address (host, port)."""
-        return {board: p.endpoint.address for board, p in self.ports.items()}
+    def urls(self) -> dict[str, str]:
+        """Where a host finds each board: ``socket://HOST:PORT`` or a terminal's path."""
+        urls = {}
+        for board, port in self.ports.items():
+            address = port.endpoint.address
+            urls[board] = address if isinstance(address, str) else "socket://{}:{}".format(
+                *address[:2])
+        return urls
 
     def _io(self) -> None:
         for port in self.ports.values():

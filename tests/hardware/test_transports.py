@@ -1,5 +1,6 @@
-"""The link over CAN (python-can's virtual bus): the byte stream in frames of each board's ids,
-and a run over it that is the run over a socket, signal for signal (lock-step is
+"""The link's transports: CAN (python-can's virtual bus: the byte stream in frames of each
+board's ids) and a pseudo-terminal (a real tty, opened by pyserial as a board's /dev/ttyACM0
+is), each carrying a run that is the run over a socket, signal for signal (lock-step is
 deterministic whatever the transport)."""
 
 from __future__ import annotations
@@ -51,6 +52,24 @@ def test_the_ids_of_each_board_and_direction_differ():
     assert len(set(ids)) == 4 and all(i <= 0x7FF for i in ids)
 
 
+def run_over_socket(overrides) -> object:
+    config = get_scenario("squat").check(overrides)
+    process = EmulatorProcess(overrides)
+    try:
+        return Host(process.streams["knee"], process.streams["ankle"], "squat",
+                    config).run(float(config["duration_s"]))  # fmt: skip
+    finally:
+        process.kill()
+
+
+def assert_same_run(run, reference) -> None:
+    assert run.ended == reference.ended == "completed"
+    assert len(run.run.time_s) == len(reference.run.time_s) > 1
+    for name, _ in COLUMNS:
+        np.testing.assert_array_equal(run.run.signal(name), reference.run.signal(name),
+                                      err_msg=name)  # fmt: skip
+
+
 def test_a_run_over_can_is_the_run_over_a_socket():
     overrides = ["duration_s=1"]
     config = get_scenario("squat").check(overrides)
@@ -68,18 +87,25 @@ def test_a_run_over_can_is_the_run_over_a_socket():
         done.set()
         thread.join()
         emulator.close()
-    process = EmulatorProcess(overrides)
+    assert_same_run(over_can, run_over_socket(overrides))
+    assert emulator.report()["drives_safe"]
+
+
+def test_a_run_over_a_pseudo_terminal_is_the_run_over_a_socket():
+    overrides = ["duration_s=1"]
+    config = get_scenario("squat").check(overrides)
+    process = EmulatorProcess(overrides, link="pty")
     try:
-        over_socket = Host(process.streams["knee"], process.streams["ankle"], "squat",
-                           config).run(1.0)  # fmt: skip
+        assert all(url.startswith("/dev/") for url in process.urls.values())
+        links = {b: open_link(url, b) for b, url in process.urls.items()}
+        over_tty = Host(links["knee"], links["ankle"], "squat", config).run(1.0)
+        for link in links.values():
+            link.close()
+        report = process.report()
     finally:
         process.kill()
-    assert over_can.ended == over_socket.ended == "completed"
-    assert len(over_can.run.time_s) == 1001
-    for name, _ in COLUMNS:
-        np.testing.assert_array_equal(over_can.run.signal(name), over_socket.run.signal(name),
-                                      err_msg=name)  # fmt: skip
-    assert emulator.report()["drives_safe"]
+    assert_same_run(over_tty, run_over_socket(overrides))
+    assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
 
 
 def test_a_can_url_without_a_channel_is_refused_in_one_line():
