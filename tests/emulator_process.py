@@ -15,9 +15,10 @@ class EmulatorProcess:
     """``adaptleg emulate squat`` with the given overrides and injected faults, on TCP ports
     or pseudo-terminals (``link="pty"``)."""
 
-    def __init__(self, overrides=(), inject=(), pace: str = "lockstep", link: str = "tcp") -> None:
+    def __init__(self, overrides=(), inject=(), pace: str = "lockstep", link: str = "tcp",
+                 relay: str = "host") -> None:
         command = [sys.executable, "-m", "adaptleg", "emulate", "squat", "--pace", pace,
-                   "--link", link]  # fmt: skip
+                   "--link", link, "--relay", relay]  # fmt: skip
         command += [a for o in overrides for a in ("--set", o)]
         command += [a for i in inject for a in ("--inject", i)]
         self.process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,

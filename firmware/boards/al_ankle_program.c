@@ -126,6 +126,6 @@ void al_ankle_program_tick(al_ankle_program *a) {
         drives_off();
     }
     telemetry(a);
-    al_link_flush(&p->link);
+    al_program_flush(p);
     p->ticks += 1u;
 }

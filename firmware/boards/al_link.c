@@ -3,14 +3,23 @@
 
 #include "al_hal.h"
 
-void al_link_init(al_link *link) {
+void al_link_init(al_link *link, uint32_t channel) {
     memset(link, 0, sizeof *link);
+    link->channel = channel;
     al_frame_reader_init(&link->reader);
+}
+
+static int read_byte(const al_link *link, uint8_t *byte) {
+    return link->channel == AL_LINK_PEER ? al_hal_peer_read_byte(byte) : al_hal_read_byte(byte);
+}
+
+static int write_byte(const al_link *link, uint8_t byte) {
+    return link->channel == AL_LINK_PEER ? al_hal_peer_write_byte(byte) : al_hal_write_byte(byte);
 }
 
 int al_link_receive(al_link *link, al_frame *frame) {
     uint8_t byte;
-    while (al_hal_read_byte(&byte)) {
+    while (read_byte(link, &byte)) {
         if (al_frame_reader_feed(&link->reader, byte, frame)) {
             if (link->host_frames > 0u && frame->sequence != link->expected_host_sequence) {
                 link->lost_frames += (uint16_t)(frame->sequence - link->expected_host_sequence);
@@ -43,7 +52,7 @@ int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t l
 }
 
 void al_link_flush(al_link *link) {
-    while (link->tx_tail != link->tx_head && al_hal_write_byte(link->tx[link->tx_tail])) {
+    while (link->tx_tail != link->tx_head && write_byte(link, link->tx[link->tx_tail])) {
         link->tx_tail = (link->tx_tail + 1u) % AL_LINK_TX_BYTES;
     }
 }

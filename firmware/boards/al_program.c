@@ -8,7 +8,8 @@ void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
     p->board = board;
     p->mode = AL_MODE_IDLE;
     p->config_crc = config_crc;
-    al_link_init(&p->link);
+    al_link_init(&p->link, AL_LINK_HOST);
+    al_link_init(&p->peer, AL_LINK_PEER);
     const al_msg_boot boot = {board, AL_FIRMWARE_VERSION};
     uint8_t payload[AL_MSG_BOOT_BYTES];
     al_link_send(&p->link, AL_MSG_BOOT, payload, al_msg_boot_pack(&boot, payload));
@@ -54,13 +55,29 @@ static uint8_t set_mode(al_program *p, const al_frame *frame) {
     return AL_STATUS_OK;
 }
 
-static void relay(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
-    al_msg_relay m;
-    if (al_msg_relay_unpack(frame->payload, frame->length, &m) && m.joint == relayed_joint) {
-        p->relayed_counts = m.counts;
-        p->relayed_tick = m.tick;
+/* The other board's joint angle, relayed by the host or sent by that board itself. */
+static void take_relayed(al_program *p, uint8_t joint, int32_t counts, uint32_t tick,
+                         uint8_t relayed_joint) {
+    if (joint == relayed_joint) {
+        p->relayed_counts = counts;
+        p->relayed_tick = tick;
         p->relayed = 1u;
         p->safe.ticks_since_relay = 0u;
+    }
+}
+
+static void relay(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
+    al_msg_relay m;
+    if (al_msg_relay_unpack(frame->payload, frame->length, &m)) {
+        take_relayed(p, m.joint, m.counts, m.tick, relayed_joint);
+    }
+}
+
+static void peer_position(al_program *p, const al_frame *frame, uint8_t relayed_joint) {
+    al_msg_position m;
+    if (frame->type == AL_MSG_POSITION &&
+        al_msg_position_unpack(frame->payload, frame->length, &m)) {
+        take_relayed(p, m.joint, m.counts, m.tick, relayed_joint);
     }
 }
 
@@ -109,6 +126,9 @@ static int repeated(const al_program *p, const al_frame *frame) {
 }
 
 int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint) {
+    while (al_link_receive(&p->peer, frame)) { /* the other board says only where it is */
+        peer_position(p, frame, relayed_joint);
+    }
     while (al_link_receive(&p->link, frame)) {
         p->safe.ticks_since_host = 0u;
         if (repeated(p, frame)) {
@@ -162,5 +182,12 @@ uint8_t al_program_set_gain(const al_frame *frame, float *(*gain)(void *board, u
 void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick) {
     const al_msg_position m = {joint, counts, tick};
     uint8_t payload[AL_MSG_POSITION_BYTES];
-    al_link_send(&p->link, AL_MSG_POSITION, payload, al_msg_position_pack(&m, payload));
+    const uint32_t n = al_msg_position_pack(&m, payload);
+    al_link_send(&p->link, AL_MSG_POSITION, payload, n);
+    al_link_send(&p->peer, AL_MSG_POSITION, payload, n);
+}
+
+void al_program_flush(al_program *p) {
+    al_link_flush(&p->link);
+    al_link_flush(&p->peer);
 }

@@ -26,9 +26,11 @@ void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forw
 
 /* The links: per board a pair of byte rings a simulator fills and drains (al_hal_host_push,
  * al_hal_host_pull); al_hal_host_select says whose a program's reads and writes are, so two
- * boards' programs run in one process, each on its own link. */
+ * boards' programs run in one process, each on its own link. Links 0 and 1 are the boards'
+ * host links, 2 and 3 their ends of the wire between them (AL_HOST_PEER_LINK + board). */
 #define AL_HOST_RING 512u
-#define AL_HOST_LINKS 2u
+#define AL_HOST_LINKS 4u
+#define AL_HOST_PEER_LINK 2u
 
 typedef struct {
     uint8_t bytes[AL_HOST_RING];
@@ -60,7 +62,14 @@ static int ring_get(al_host_ring *ring, uint8_t *byte) {
 int al_hal_read_byte(uint8_t *byte) { return ring_get(&to_board[selected], byte); }
 int al_hal_write_byte(uint8_t byte) { return ring_put(&from_board[selected], byte); }
 
-void al_hal_host_select(uint32_t link) { selected = link % AL_HOST_LINKS; }
+int al_hal_peer_read_byte(uint8_t *byte) {
+    return ring_get(&to_board[AL_HOST_PEER_LINK + selected], byte);
+}
+int al_hal_peer_write_byte(uint8_t byte) {
+    return ring_put(&from_board[AL_HOST_PEER_LINK + selected], byte);
+}
+
+void al_hal_host_select(uint32_t link) { selected = link % AL_HOST_PEER_LINK; }
 
 uint32_t al_hal_host_push(uint32_t link, const uint8_t *bytes, uint32_t count) {
     uint32_t taken = 0u;

@@ -98,3 +98,15 @@ int al_hal_read_byte(uint8_t *byte) {
 int al_hal_write_byte(uint8_t byte) {
     return putchar(byte) != EOF;
 }
+
+/* One board alone on the emulated machine: no wire to another, so nothing arrives and what is
+ * sent is taken (and goes nowhere), as on an unconnected UART. */
+int al_hal_peer_read_byte(uint8_t *byte) {
+    (void)byte;
+    return 0;
+}
+
+int al_hal_peer_write_byte(uint8_t byte) {
+    (void)byte;
+    return 1;
+}

@@ -11,7 +11,10 @@
  *   load cell ADC0, AIN0 (PE3), sample sequencer 3, one conversion per tick
  *   drives    20 kHz PWM: M0PWM0 (PB6) for the knee's or ankle actuator 1, M0PWM1 (PB7) for
  *             ankle actuator 2; direction pins PA6 and PA7
- *   host link UART0 (PA0 RX, PA1 TX) through the LaunchPad's USB bridge, 115200 8N1, FIFOs on
+ *   host link UART0 (PA0 RX, PA1 TX) through the LaunchPad's USB bridge, 921600 8N1, FIFOs on
+ *             (1 kHz telemetry needs about 65 kB/s: docs/protocol.md)
+ *   peer link UART1 (PB0 RX, PB1 TX) crossed to the other board's, 921600 8N1: the position
+ *             relay board to board
  */
 #include "al_hal.h"
 
@@ -72,13 +75,15 @@
 #define PWM0_0_GENA REG(0x40028060u)
 #define PWM0_0_GENB REG(0x40028064u)
 
-/* UART0 */
-#define UART0_DR REG(0x4000C000u)
-#define UART0_FR REG(0x4000C018u)
-#define UART0_IBRD REG(0x4000C024u)
-#define UART0_FBRD REG(0x4000C028u)
-#define UART0_LCRH REG(0x4000C02Cu)
-#define UART0_CTL REG(0x4000C030u)
+/* UART0 (host) and UART1 (peer) */
+#define UART0 0x4000C000u
+#define UART1 0x4000D000u
+#define UART_DR(uart) REG((uart) + 0x000u)
+#define UART_FR(uart) REG((uart) + 0x018u)
+#define UART_IBRD(uart) REG((uart) + 0x024u)
+#define UART_FBRD(uart) REG((uart) + 0x028u)
+#define UART_LCRH(uart) REG((uart) + 0x02Cu)
+#define UART_CTL(uart) REG((uart) + 0x030u)
 
 #define AL_CPU_HZ 80000000u
 #define AL_PWM_LOAD 1999u /* 80 MHz / 2 (PWM divider) / 20 kHz - 1 */
@@ -112,7 +117,7 @@ static void pins_init(void) {
     SYSCTL_RCGCSSI |= (1u << 0) | (1u << 1);
     SYSCTL_RCGCADC |= 1u << 0;
     SYSCTL_RCGCPWM |= 1u << 0;
-    SYSCTL_RCGCUART |= 1u << 0;
+    SYSCTL_RCGCUART |= (1u << 0) | (1u << 1);
     for (volatile int wait = 0; wait < 16; ++wait) { /* the clocks' gates settle */
     }
     /* PA0, PA1 UART0; PA2, PA4 SSI0; PA6, PA7 direction outputs */
@@ -120,10 +125,10 @@ static void pins_init(void) {
     GPIO_PCTL(GPIO_A) = (GPIO_PCTL(GPIO_A) & ~0x000F0FFFu) | 0x00020211u;
     GPIO_DIR(GPIO_A) |= 0xC0u;
     GPIO_DEN(GPIO_A) |= 0xD7u;
-    /* PB6, PB7: M0PWM0, M0PWM1 */
-    GPIO_AFSEL(GPIO_B) |= 0xC0u;
-    GPIO_PCTL(GPIO_B) = (GPIO_PCTL(GPIO_B) & ~0xFF000000u) | 0x44000000u;
-    GPIO_DEN(GPIO_B) |= 0xC0u;
+    /* PB0, PB1: UART1; PB6, PB7: M0PWM0, M0PWM1 */
+    GPIO_AFSEL(GPIO_B) |= 0xC3u;
+    GPIO_PCTL(GPIO_B) = (GPIO_PCTL(GPIO_B) & ~0xFF0000FFu) | 0x44000011u;
+    GPIO_DEN(GPIO_B) |= 0xC3u;
     /* PD0, PD2: SSI1 clock and data */
     GPIO_AFSEL(GPIO_D) |= 0x05u;
     GPIO_PCTL(GPIO_D) = (GPIO_PCTL(GPIO_D) & ~0x00000F0Fu) | 0x00000202u;
@@ -155,12 +160,28 @@ static void pwm_init(void) {
     PWM0_ENABLE |= 0x3u;
 }
 
-static void uart_init(void) {
-    UART0_CTL = 0u;
-    UART0_IBRD = 43u;                           /* 80e6 / (16 * 115200) = 43.40 */
-    UART0_FBRD = 26u;                           /* round(0.40 * 64) */
-    UART0_LCRH = (0x3u << 5) | (1u << 4);       /* 8 bits, FIFOs */
-    UART0_CTL = (1u << 9) | (1u << 8) | 1u;     /* RXE, TXE, UARTEN */
+static void uart_init(uint32_t uart) {
+    UART_CTL(uart) = 0u;
+    UART_IBRD(uart) = 5u;                       /* 80e6 / (16 * 921600) = 5.425 */
+    UART_FBRD(uart) = 27u;                      /* round(0.425 * 64): 0.03 % fast */
+    UART_LCRH(uart) = (0x3u << 5) | (1u << 4);  /* 8 bits, FIFOs */
+    UART_CTL(uart) = (1u << 9) | (1u << 8) | 1u; /* RXE, TXE, UARTEN */
+}
+
+static int uart_read(uint32_t uart, uint8_t *byte) {
+    if (UART_FR(uart) & (1u << 4)) { /* RXFE */
+        return 0;
+    }
+    *byte = (uint8_t)(UART_DR(uart) & 0xFFu);
+    return 1;
+}
+
+static int uart_write(uint32_t uart, uint8_t byte) {
+    if (UART_FR(uart) & (1u << 5)) { /* TXFF */
+        return 0;
+    }
+    UART_DR(uart) = byte;
+    return 1;
 }
 
 void al_hal_init(void) {
@@ -170,7 +191,8 @@ void al_hal_init(void) {
     ssi_init(SSI1);
     adc_init();
     pwm_init();
-    uart_init();
+    uart_init(UART0);
+    uart_init(UART1);
     SYST_RVR = AL_CPU_HZ / 1000u - 1u;
     SYST_CVR = 0u;
     SYST_CSR = 5u; /* enabled, processor clock, polled */
@@ -188,21 +210,10 @@ void al_hal_report(const char *name, float value) {
     (void)value;
 }
 
-int al_hal_read_byte(uint8_t *byte) {
-    if (UART0_FR & (1u << 4)) { /* RXFE */
-        return 0;
-    }
-    *byte = (uint8_t)(UART0_DR & 0xFFu);
-    return 1;
-}
-
-int al_hal_write_byte(uint8_t byte) {
-    if (UART0_FR & (1u << 5)) { /* TXFF */
-        return 0;
-    }
-    UART0_DR = byte;
-    return 1;
-}
+int al_hal_read_byte(uint8_t *byte) { return uart_read(UART0, byte); }
+int al_hal_write_byte(uint8_t byte) { return uart_write(UART0, byte); }
+int al_hal_peer_read_byte(uint8_t *byte) { return uart_read(UART1, byte); }
+int al_hal_peer_write_byte(uint8_t byte) { return uart_write(UART1, byte); }
 
 static int32_t encoder_counts(uint32_t ssi) {
     SSI_DR(ssi) = 0u; /* the clock burst that shifts one word out of the encoder */

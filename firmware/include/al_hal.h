@@ -23,6 +23,10 @@ void al_hal_report(const char *name, float value);
  * when the byte was taken, 0 when the transmit buffer is full (the caller tries next tick). */
 int al_hal_read_byte(uint8_t *byte);
 int al_hal_write_byte(uint8_t byte);
+/* The wire between the two boards (on the LaunchPads: UART1, PB0 RX and PB1 TX, crossed;
+ * assumed), for the position relay board to board; the same contract as the host link's. */
+int al_hal_peer_read_byte(uint8_t *byte);
+int al_hal_peer_write_byte(uint8_t byte);
 
 /* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */

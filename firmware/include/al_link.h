@@ -8,7 +8,12 @@
 
 #define AL_LINK_TX_BYTES 1024u
 
+/* Which of the HAL's byte streams a link reads and writes. */
+#define AL_LINK_HOST 0u
+#define AL_LINK_PEER 1u
+
 typedef struct {
+    uint32_t channel;            /* AL_LINK_HOST or AL_LINK_PEER */
     al_frame_reader reader;
     uint8_t tx[AL_LINK_TX_BYTES];
     uint32_t tx_head, tx_tail;   /* a ring: empty when equal */
@@ -19,7 +24,7 @@ typedef struct {
     uint32_t tx_dropped;         /* frames that did not fit the queue */
 } al_link;
 
-void al_link_init(al_link *link);
+void al_link_init(al_link *link, uint32_t channel);
 /* The next frame from the host whose CRC passed, from the bytes the HAL has (1), or 0. */
 int al_link_receive(al_link *link, al_frame *frame);
 /* Queue a frame of the board's; 0 when the queue has no room for all of it (dropped, counted). */

@@ -16,6 +16,7 @@ typedef struct {
     uint8_t fast_telemetry;
     uint16_t config_crc;
     al_link link;
+    al_link peer;           /* the other board, for the position relay board to board */
     al_safety_state safe;
     int32_t relayed_counts; /* the other board's joint, as last relayed */
     uint32_t relayed_tick;  /* the other board's tick of that reading */
@@ -39,7 +40,10 @@ void al_program_ack(al_program *p, const al_frame *frame, uint8_t status);
 void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);
 /* The watchdogs of a running board: 1 when one tripped (the program is then in its safe mode). */
 int al_program_watch(al_program *p, const al_safety_config *c);
+/* The board's joint angle to the host and to the other board. */
 void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick);
+/* Hand both links' queued bytes to the HAL (the end of a tick). */
+void al_program_flush(al_program *p);
 /* CRC-16 of a board's configuration and safety structs, as one byte string (hello_reply). */
 uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
                                const al_safety_config *safety);

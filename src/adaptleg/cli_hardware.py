@@ -54,7 +54,7 @@ def command_emulate(args: argparse.Namespace) -> int:
     try:
         emulator = Emulator(config, {"knee": args.knee_port, "ankle": args.ankle_port},
                             args.pace, leg_faults, link_faults, args.bind,
-                            pty=args.link == "pty")  # fmt: skip
+                            pty=args.link == "pty", relay=args.relay)  # fmt: skip
     except OSError as exc:
         raise AdaptLegError(f"cannot serve the boards' links ({exc.strerror})") from None
     for board, url in emulator.urls().items():
@@ -84,7 +84,7 @@ def command_hardware_run(args: argparse.Namespace) -> int:
         knee = open_link(args.knee, "knee", args.baud)
         ankle = open_link(args.ankle, "ankle", args.baud)
         try:
-            host = Host(knee, ankle, args.name, config)
+            host = Host(knee, ankle, args.name, config, relay=args.relay == "host")
             with tqdm(total=100, unit="%", desc=args.name, file=sys.stderr, leave=False,
                       disable=None) as bar:  # fmt: skip
 
@@ -132,6 +132,9 @@ def add_commands(commands) -> None:
     emulate.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")
     emulate.add_argument("--link", choices=("tcp", "pty"), default="tcp",
                          help="TCP ports (socket://) or pseudo-terminals (/dev/pts/N)")
+    emulate.add_argument("--relay", choices=("host", "boards"), default="host",
+                         help="the host relays each board's angle (the thesis's way), or a wire "
+                              "between the boards carries it")  # fmt: skip
     emulate.add_argument("--knee-port", type=int, default=0, metavar="N", help="TCP port (free)")
     emulate.add_argument("--ankle-port", type=int, default=0, metavar="N", help="TCP port (free)")
     emulate.add_argument("--bind", default="127.0.0.1", metavar="HOST", help="address to serve")
@@ -150,6 +153,8 @@ def add_commands(commands) -> None:
     run.add_argument("--knee", required=True, metavar="URL",
                      help="the knee board's link: a serial URL or can://INTERFACE/CHANNEL")
     run.add_argument("--ankle", required=True, metavar="URL", help="the ankle board's")
+    run.add_argument("--relay", choices=("host", "boards"), default="host",
+                     help="relay the boards' angles, or leave it to their wire")
     run.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="B", help="UART baud")
     run.add_argument("--out", metavar="DIR", help="run directory (default: runs/NAME-hardware-…)")
     run.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key")

@@ -52,12 +52,13 @@ def test_the_ids_of_each_board_and_direction_differ():
     assert len(set(ids)) == 4 and all(i <= 0x7FF for i in ids)
 
 
-def run_over_socket(overrides) -> object:
+def run_over_socket(overrides, relay: str = "host"):
     config = get_scenario("squat").check(overrides)
-    process = EmulatorProcess(overrides)
+    process = EmulatorProcess(overrides, relay=relay)
     try:
-        return Host(process.streams["knee"], process.streams["ankle"], "squat",
-                    config).run(float(config["duration_s"]))  # fmt: skip
+        result = Host(process.streams["knee"], process.streams["ankle"], "squat", config,
+                      relay=relay == "host").run(float(config["duration_s"]))  # fmt: skip
+        return result, process.report()
     finally:
         process.kill()
 
@@ -87,7 +88,7 @@ def test_a_run_over_can_is_the_run_over_a_socket():
         done.set()
         thread.join()
         emulator.close()
-    assert_same_run(over_can, run_over_socket(overrides))
+    assert_same_run(over_can, run_over_socket(overrides)[0])
     assert emulator.report()["drives_safe"]
 
 
@@ -104,8 +105,17 @@ def test_a_run_over_a_pseudo_terminal_is_the_run_over_a_socket():
         report = process.report()
     finally:
         process.kill()
-    assert_same_run(over_tty, run_over_socket(overrides))
+    assert_same_run(over_tty, run_over_socket(overrides)[0])
     assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
+
+
+def test_the_boards_relaying_to_each_other_over_their_wire_is_the_host_relaying():
+    """Board to board (each program's peer link, wired by the emulator) the other joint's angle
+    arrives a tick late, as through the host: the same run, with the host relaying nothing."""
+    wired, report = run_over_socket(["duration_s=1"], relay="boards")
+    assert_same_run(wired, run_over_socket(["duration_s=1"])[0])
+    assert report["relay_round_trip_us"] == {}  # lock-step waited for no host relay
+    assert report["modes"] == {"knee": "idle", "ankle": "idle"}
 
 
 def test_a_can_url_without_a_channel_is_refused_in_one_line():

@@ -15,6 +15,7 @@ from adaptleg.firmware import bindings as fw
 from adaptleg.firmware.safety_config import CSafetyConfig
 
 LINKS = {"knee": 0, "ankle": 1}
+PEER_LINK = 2  # the host HAL's links 2 and 3: each board's end of the wire between them
 _CONFIGS = {"knee": fw.CKneeBoardConfig, "ankle": fw.CAnkleBoardConfig}
 
 
@@ -64,8 +65,9 @@ class BoardProgram:
         self._init(self._memory, ctypes.byref(self._config), ctypes.byref(self._safety))
 
     def _drain_link(self) -> None:
-        while self._lib.al_hal_host_pull(self.link, self._out, len(self._out)):
-            pass
+        for link in (self.link, PEER_LINK + self.link):
+            while self._lib.al_hal_host_pull(link, self._out, len(self._out)):
+                pass
 
     def receive(self, data: bytes) -> int:
         """Bytes from the host into the board's receive ring: how many it took."""
@@ -85,6 +87,20 @@ class BoardProgram:
         return int(self._mode(self._memory))
 
     def sent(self) -> bytes:
-        """The bytes the board has sent since the last call."""
-        n = self._lib.al_hal_host_pull(self.link, self._out, len(self._out))
+        """The bytes the board has sent to the host since the last call."""
+        return self._pull(self.link)
+
+    def peer_sent(self) -> bytes:
+        """The bytes the board has sent on the wire to the other board since the last call."""
+        return self._pull(PEER_LINK + self.link)
+
+    def peer_receive(self, data: bytes) -> int:
+        """Bytes from the other board's wire into this board's: how many it took."""
+        if not data:
+            return 0
+        buffer = (c_uint8 * len(data)).from_buffer_copy(data)
+        return self._lib.al_hal_host_push(PEER_LINK + self.link, buffer, len(data))
+
+    def _pull(self, link: int) -> bytes:
+        n = self._lib.al_hal_host_pull(link, self._out, len(self._out))
         return bytes(self._out[:n])

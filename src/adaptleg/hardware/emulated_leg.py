@@ -40,7 +40,8 @@ NO_FAULTS = InjectedFaults()
 class EmulatedLeg:
     """The simulated leg with its two boards' programs; ``tick`` advances 1 ms."""
 
-    def __init__(self, config: dict[str, Any], faults: InjectedFaults = NO_FAULTS) -> None:
+    def __init__(self, config: dict[str, Any], faults: InjectedFaults = NO_FAULTS,
+                 wired: bool = False) -> None:
         self.setup = setup = hybrid_setup_from_config(config)
         library = fw.library()
         _, _, self.pins = fw.knee_board(library)
@@ -51,6 +52,7 @@ class EmulatedLeg:
                                   ankle_safety_config(setup)),
         }  # fmt: skip
         self.faults = faults
+        self.wired = wired  # a wire between the boards carries each one's angle to the other
         self.period_s = setup.timing.controller_period_s
         self.plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
         self._steps = setup.timing.controller_steps
@@ -111,6 +113,7 @@ class EmulatedLeg:
         self._sense()
         for board in self.boards.values():
             board.tick()
+        self._wire()
         if self.held and self.boards["knee"].mode == MODES["running"]:
             self.release()  # in the tick the knee's run starts: its first currents act
         if self.held:
@@ -118,6 +121,15 @@ class EmulatedLeg:
         self.plant.actuation = self._currents()
         self.plant.advance(self._steps)
         self.ticks += 1
+
+    def _wire(self) -> None:
+        """The wire between the boards: each one's bytes to the other (crossed), in time for
+        the next tick; unwired, they go nowhere."""
+        knee, ankle = self.boards["knee"], self.boards["ankle"]
+        to_ankle, to_knee = knee.peer_sent(), ankle.peer_sent()
+        if self.wired:
+            ankle.peer_receive(to_ankle)
+            knee.peer_receive(to_knee)
 
     @property
     def drives_safe(self) -> bool:

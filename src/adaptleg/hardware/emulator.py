@@ -6,9 +6,12 @@ physics couples them, as the real leg does.
 Pacing: ``realtime`` ticks every millisecond of the wall clock, as the boards do; ``lockstep``
 waits, before each tick, until the host has relayed every position the boards have sent (at most
 ``LOCKSTEP_WAIT_S``, then it ticks anyway, as a board's clock would), so a slow host does not
-see its relays arrive late. Run it in its own process: in a thread of the host's, the GIL
-delays the host's reads. When the hosts have gone the boards run on for ``AFTER_HOSTS_S`` (a
-board does not stop when its host does: its watchdog acts), then ``report`` says how they ended.
+see its relays arrive late; when the boards relay to each other (``relay="boards"``, their peer
+links wired), it waits instead for the host's heartbeat of every 10th knee position, so the
+boards' watchdog, counting their ticks, sees a host that keeps up. Run it in its own process:
+in a thread of the host's, the GIL delays the host's reads. When the hosts have gone the boards
+run on for ``AFTER_HOSTS_S`` (a board does not stop when its host does: its watchdog acts), then
+``report`` says how they ended.
 """
 
 from __future__ import annotations
@@ -27,6 +30,8 @@ from adaptleg.link.can_stream import CanByteStream
 from adaptleg.link.messages import MODES
 from adaptleg.link.stream import FrameReader
 
+RELAYS = ("host", "boards")  # who relays each board's angle to the other
+HEARTBEAT_EVERY_POSITIONS = 10  # = host.HEARTBEAT_EVERY_POSITIONS
 LOCKSTEP_WAIT_S = 1.0  # a host that stopped relaying: the boards tick on (their watchdogs act)
 AFTER_HOSTS_S = 0.3
 MODE_NAMES = {code: name for name, code in MODES.items()}
@@ -188,6 +193,7 @@ class _Port:
         self.relays_in = FrameReader()
         self.positions_out = FrameReader()
         self.relays = 0  # sent by the host (lost ones too: lockstep waits for none of them)
+        self.heartbeats = 0
         self.positions = 0
         self.was_connected = False
         self.cut = False
@@ -208,7 +214,9 @@ class _Port:
         if not data:
             return
         self.was_connected = True
-        self.relays += sum(m.name == "relay" for m in self.relays_in.feed(data))
+        for message in self.relays_in.feed(data):
+            self.relays += message.name == "relay"
+            self.heartbeats += message.name == "heartbeat"
         self.pending += self.to_board.pass_through(data)
 
     def send(self, data: bytes) -> None:
@@ -228,16 +236,22 @@ class _Port:
 
 class Emulator:
     """The leg and its two boards, served on TCP ``ports`` {"knee": N, "ankle": N} (0: any
-    free) at ``host``, on two pseudo-terminals (``pty``), or on a python-can bus (``can_bus``: ``can.Bus``'s arguments, e.g.
-    {"interface": "virtual", "channel": "leg"}; each board at its ids)."""
+    free) at ``host``, on two pseudo-terminals (``pty``), or on a python-can bus (``can_bus``:
+    ``can.Bus``'s arguments, e.g. {"interface": "virtual", "channel": "leg"}; each board at
+    its ids). ``relay``: "host" relays each board's angle to the other, or "boards" wires them
+    to each other (their peer links)."""
 
     def __init__(self, config: dict[str, Any], ports: dict[str, int] | None = None,
                  pace: str = "lockstep", faults: InjectedFaults = NO_FAULTS,
                  link_faults: LinkFaults = NO_LINK_FAULTS, host: str = "127.0.0.1",
-                 can_bus: dict[str, Any] | None = None, pty: bool = False) -> None:  # fmt: skip
+                 can_bus: dict[str, Any] | None = None, pty: bool = False,
+                 relay: str = "host") -> None:  # fmt: skip
         if pace not in ("lockstep", "realtime"):
             raise ValueError(f"pace {pace!r}: lockstep or realtime")
-        self.leg = EmulatedLeg(config, faults)
+        if relay not in RELAYS:
+            raise ValueError(f"relay {relay!r}: one of {', '.join(RELAYS)}")
+        self.relay = relay
+        self.leg = EmulatedLeg(config, faults, wired=relay == "boards")
         self.pace = pace
         self.link_faults = link_faults.check()
         ports = ports if ports is not None else {"knee": 0, "ankle": 0}
@@ -271,10 +285,14 @@ class Emulator:
                 port.pending = port.pending[taken:]
 
     def _relayed(self) -> bool:
-        """Every position sent has been relayed (or no host is there to relay it)."""
+        """Every position sent has been relayed (or no host is there to relay it, or the boards
+        relay to each other)."""
         knee, ankle = self.ports["knee"], self.ports["ankle"]
         if not (knee.connected and ankle.connected):
             return True
+        if self.relay == "boards":  # the host's heartbeat for every 10th knee position
+            behind = knee.positions // HEARTBEAT_EVERY_POSITIONS - 1
+            return knee.heartbeats >= behind and ankle.heartbeats >= behind
         return knee.relays >= ankle.positions and ankle.relays >= knee.positions
 
     def _hosts_gone(self) -> bool:

@@ -26,6 +26,9 @@ from adaptleg.simulation.run import Metric, Run
 FAULT_NAMES = {code: name for name, code in FAULTS.items()}
 STATUS_NAMES = {code: name for name, code in STATUS.items()}
 HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
+# Without relays a host also beats every 10 of the knee's positions (ticks): an emulator in
+# lock-step, faster than the wall clock, paces on them (the relays pace it otherwise).
+HEARTBEAT_EVERY_POSITIONS = 10
 REPLY_TIMEOUT_S = 2.0
 RESEND_AFTER_S = 0.05  # a command whose ack has not come is sent again (a lossy link)
 STOP_WITHIN_S = 0.3
@@ -49,8 +52,10 @@ def _config_crc(config, safety) -> int:
 class Host:
     """Both boards over their byte streams, for the scenario ``config``."""
 
-    def __init__(self, knee_stream, ankle_stream, name: str, config: dict[str, Any]) -> None:
+    def __init__(self, knee_stream, ankle_stream, name: str, config: dict[str, Any],
+                 relay: bool = True) -> None:
         self.name = name
+        self.relay = relay  # False: the boards relay their angles to each other (a wire)
         self.config = config
         self.setup = hybrid_setup_from_config(config)
         self.links = {"knee": BoardLink("knee", knee_stream),
@@ -59,7 +64,7 @@ class Host:
         self._pending: dict[tuple[str, int | str], dict | None] = {}  # replies by request
         self._last_tick = {"knee": -1, "ankle": -1}
         self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
-        self.samples = 0
+        self._knee_positions = 0
 
     # --- messages in ---
     def _pump(self) -> None:
@@ -71,8 +76,14 @@ class Host:
 
     def _take(self, board: str, name: str, values: dict) -> None:
         if name == "position":
-            other = "ankle" if board == "knee" else "knee"
-            self.links[other].send("relay", **values)
+            if self.relay:
+                other = "ankle" if board == "knee" else "knee"
+                self.links[other].send("relay", **values)
+            elif board == "knee":  # the boards relay: a heartbeat by the boards' clock too
+                self._knee_positions += 1
+                if self._knee_positions % HEARTBEAT_EVERY_POSITIONS == 0:
+                    for link in self.links.values():
+                        link.send("heartbeat")
         elif name == "ack":
             self._pending[(board, values["sequence"])] = values
         elif name == "hello_reply":
