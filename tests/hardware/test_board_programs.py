@@ -3,14 +3,21 @@ host written here, in-process and tick by tick: the protocol's answers and the s
 
 import pytest
 
-from adaptleg.firmware.board_in_the_loop import knee_board_config
-from adaptleg.firmware.safety_config import knee_safety_config
+from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
+from adaptleg.hardware.board_settings import (
+    GAIN_FIELDS,
+    board_settings,
+    gain_value,
+    set_gain_value,
+)
 from adaptleg.hardware.emulated_leg import EmulatedLeg, InjectedFaults
 from adaptleg.hardware.host import _config_crc
 from adaptleg.link import codec, frame
-from adaptleg.link.messages import BY_NAME, FAULTS, MODES, STATUS
+from adaptleg.link.messages import BY_NAME, FAULTS, GAINS, MODES, STATUS
 from adaptleg.link.stream import FrameReader
 from adaptleg.scenarios import get_scenario
+from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
 
 
 class TickHost:
@@ -100,6 +107,43 @@ def test_a_gain_changes_the_crc_as_the_host_computes_it_and_only_while_idle(conf
     host.tick(1)
     assert host.acks("knee", bad)[0]["status"] == STATUS["bad_value"]
     assert host.acks("knee", refused)[0]["status"] == STATUS["not_now"]
+
+
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_every_gain_sets_the_field_the_host_believes_it_sets(config, board):
+    """The firmware's gain() and the host's GAIN_FIELDS name the same fields: each gain set to
+    a value of its own, the board's configuration CRC is the host's after the same writes."""
+    host = TickHost(EmulatedLeg(config))
+    host.tick(2)
+    setup = host.leg.setup
+    structs = {"knee": (knee_board_config(setup), knee_safety_config(setup)),
+               "ankle": (ankle_board_config(setup), ankle_safety_config(setup))}[board]
+    gains = [g for g in GAINS if g.board == board]
+    assert {g.name for g in gains} <= set(GAIN_FIELDS)
+    for k, gain in enumerate(gains):
+        value = 0.125 * (k + 3)
+        sequence = host.send(board, "set_gain", gain=gain.gain_id, value=value)
+        set_gain_value(*structs, gain.name, value)
+        assert gain_value(*structs, gain.name) == value
+        host.send(board, "hello")
+        host.tick(1)
+        assert host.acks(board, sequence)[0]["status"] == STATUS["ok"]
+        assert host.last(board, "hello_reply")["config_crc"] == _config_crc(*structs), gain.name
+
+
+def test_the_settings_the_host_sends_bring_a_board_to_the_scenario(config):
+    """A board built for one scenario, and the host's settings of another that differs in
+    gains and trajectory: after them, the board's CRC is the other scenario's."""
+    other = get_scenario("squat").check(["knee.stiffness_n_m_per_deg=30", "force.kp=0.04"])
+    other_setup = hybrid_setup_from_config(other)
+    target = (knee_board_config(other_setup), knee_safety_config(other_setup))
+    host = TickHost(EmulatedLeg(config))
+    host.tick(2)
+    for message, fields in board_settings("knee", *target):
+        host.send("knee", message, **fields)
+    host.send("knee", "hello")
+    host.tick(1)
+    assert host.last("knee", "hello_reply")["config_crc"] == _config_crc(*target)
 
 
 def test_a_frame_whose_crc_fails_is_never_executed(config):

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from adaptleg.hardware.host import Host, fault_line
+from adaptleg.hardware.host import Host, HostError, fault_line
 from adaptleg.link.messages import FAULTS
 from adaptleg.scenarios import get_scenario
 from emulator_process import EmulatorProcess
@@ -121,3 +121,32 @@ def test_a_knee_board_reset_mid_run_is_reported_and_stops_the_other_board():
     assert "restarted" in fault_line(result.faults[0])
     assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
     assert_log_complete_up_to(result, 0.95)
+
+
+def test_the_host_sets_other_gains_on_the_boards_and_runs_them():
+    """Boards built for the squat, a host asked for other gains: it sends them (set_gain), and
+    the run is the one of boards built with those gains."""
+    tuned = ("duration_s=1", "knee.stiffness_n_m_per_deg=25",
+             "ankle.kp=[180.0, 150.0]")
+    config = get_scenario("squat").check(list(tuned))
+    emulator = EmulatorProcess(("duration_s=1",))
+    try:
+        set_by_host = Host(emulator.streams["knee"], emulator.streams["ankle"], "squat",
+                           config).run(1.0)  # fmt: skip
+    finally:
+        emulator.kill()
+    built_with, _ = run_host(overrides=tuned)
+    assert set_by_host.ended == built_with.ended == "completed"
+    for name in ("q_knee_rad", "desired_force_knee_n", "current_ankle_1_a", "theta_2"):
+        assert (set_by_host.run.signal(name) == built_with.run.signal(name)).all(), name
+
+
+def test_a_board_built_for_another_start_is_refused_in_one_line():
+    config = get_scenario("squat").check(["duration_s=1", "initial.q2_deg=-5"])
+    emulator = EmulatorProcess(("duration_s=1",))
+    try:
+        with pytest.raises(HostError, match="beyond what the host can set") as refused:
+            Host(emulator.streams["knee"], emulator.streams["ankle"], "squat", config).connect()
+    finally:
+        emulator.kill()
+    assert "\n" not in str(refused.value)

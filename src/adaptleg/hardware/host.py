@@ -17,6 +17,7 @@ from adaptleg.errors import AdaptLegError
 from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.hardware.board_link import BoardLink
+from adaptleg.hardware.board_settings import board_settings
 from adaptleg.hardware.hardware_log import HardwareLog
 from adaptleg.link.frame import PROTOCOL_VERSION, crc16
 from adaptleg.link.messages import BOARDS, FAULTS, FIRMWARE_VERSION, STATUS
@@ -124,12 +125,12 @@ class Host:
     # --- the run ---
     def connect(self) -> None:
         """Hello to both: the right boards, protocol and firmware, and the scenario's
-        configuration (the CRC of what the board holds against the host's)."""
+        configuration (the CRC of what the board holds against the host's); a board whose
+        configuration differs is sent the scenario's gains and trajectory, then checked again."""
         s = self.setup
-        expected = {
-            "knee": _config_crc(knee_board_config(s), knee_safety_config(s)),
-            "ankle": _config_crc(ankle_board_config(s), ankle_safety_config(s)),
-        }
+        structs = {"knee": (knee_board_config(s), knee_safety_config(s)),
+                   "ankle": (ankle_board_config(s), ankle_safety_config(s))}  # fmt: skip
+        expected = {board: _config_crc(*pair) for board, pair in structs.items()}
         for board in self.links:
             reply = self._request(board, "hello")
             if reply["board"] != BOARDS[board]:
@@ -141,11 +142,19 @@ class Host:
             if reply["fault"] != FAULTS["none"]:
                 self._request(board, "clear_fault")
             if reply["config_crc"] != expected[board]:
-                raise HostError(
-                    f"the {board} board's configuration is not the scenario's (CRC "
-                    f"{reply['config_crc']:#06x}, expected {expected[board]:#06x}): build its "
-                    "firmware with this scenario's header (python -m "
-                    "adaptleg.firmware.config_header)")  # fmt: skip
+                self._configure(board, structs[board])
+                crc = self._request(board, "hello")["config_crc"]
+                if crc != expected[board]:
+                    raise HostError(
+                        f"the {board} board's configuration is not the scenario's beyond what "
+                        f"the host can set (CRC {crc:#06x} after its gains and trajectory, "
+                        f"expected {expected[board]:#06x}): build its firmware with this "
+                        "scenario's header (python -m adaptleg.firmware.config_header)")
+
+    def _configure(self, board: str, structs: tuple) -> None:
+        """Send the scenario's gains and trajectory (``board_settings``) to an idle board."""
+        for message, fields in board_settings(board, *structs):
+            self._request(board, message, **fields)
 
     def start(self) -> None:
         """Start both boards with 1 kHz telemetry, once each knows the other's angle (the
