@@ -7,11 +7,11 @@ print one line on stderr and exit with code 2, having written nothing.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
 from adaptleg import __version__, interrupts
+from adaptleg.analysis.metrics_table import metrics_table
 from adaptleg.errors import AdaptLegError
 from adaptleg.exit_codes import (
     EXIT_DIVERGED,
@@ -72,25 +72,6 @@ def _command_show(args: argparse.Namespace) -> int:
     scenario = get_scenario(args.name)
     print(config_toml(scenario.check(args.set or [])), end="")  # checked as `run` checks it
     return 0
-
-
-def _format_value(value) -> str:
-    if isinstance(value, float):
-        return "inf" if math.isinf(value) else f"{value:.4g}"
-    if isinstance(value, list):
-        return "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
-    return str(value)
-
-
-def metrics_table(run) -> str:
-    """The run's metrics as a text table: metric | value | unit | thesis."""
-    rows = [("metric", "value", "unit", "thesis")]
-    rows += [(k, _format_value(m.value), m.unit, m.thesis or "") for k, m in run.metrics.items()]
-    widths = [max(len(r[i]) for r in rows) for i in range(3)]
-    return "\n".join(
-        f"{r[0]:<{widths[0]}} | {r[1]:>{widths[1]}} | {r[2]:<{widths[2]}} | {r[3]}".rstrip()
-        for r in rows
-    )
 
 
 def _command_run(args: argparse.Namespace) -> int:

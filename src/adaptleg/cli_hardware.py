@@ -73,7 +73,7 @@ def command_emulate(args: argparse.Namespace) -> int:
 def command_hardware_run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from adaptleg.cli import metrics_table
+    from adaptleg.analysis.metrics_table import metrics_table
     from adaptleg.hardware.host import Host, fault_line
     from adaptleg.hardware.transports import open_link
     from adaptleg.simulation.run_directory import claimed_directory

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from adaptleg.firmware.host_library import firmware_directory, host_library
+from adaptleg.firmware.message_codec import GENERATED_FILES
 from adaptleg.link import codec, frame, protocol_tables
-from adaptleg.link.c_codec import GENERATED_FILES
 from adaptleg.link.messages import BY_CODE, MESSAGES
 from adaptleg.link.stream import FrameReader
 
@@ -51,7 +51,7 @@ def c_frames(lib, data: bytes):
 def test_the_checked_in_c_codec_is_the_generators():
     for path, text in GENERATED_FILES.items():
         checked_in = (firmware_directory().parent / path).read_text()
-        assert checked_in == text(), f"{path}: regenerate: python -m adaptleg.link.c_codec"
+        assert checked_in == text(), f"{path}: python -m adaptleg.firmware.message_codec"
 
 
 def test_crc_check_value_and_cobs_round_trip(lib):

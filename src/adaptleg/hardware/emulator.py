@@ -335,7 +335,8 @@ class Emulator:
         while not self._relayed() and time.monotonic() < deadline:
             time.sleep(0.00002)
             self._io()
-        if self._relayed() and self.leg.boards["knee"].mode == MODES["running"]:
+        running = self.leg.boards["knee"].mode == MODES["running"]
+        if self._relayed() and running and self.relay == "host":
             self.relay_waits_s.append(time.perf_counter() - self._sent_at)  # a run's ticks
 
     def report(self) -> dict[str, Any]:

@@ -1,8 +1,8 @@
 """Every message of the link: its type code, who sends it, its fields (docs/protocol.md).
 
 This table is the one source of the layouts: the Python codec (``codec``) packs with it, and the
-firmware's C codec (``firmware/generated/al_messages.h``) is generated from it
-(``python -m adaptleg.link.c_codec``); a test packs in one and unpacks in the other. Fields are
+firmware's C codec (``firmware/generated/al_messages.h``) is generated from it (``python -m
+adaptleg.firmware.message_codec``); a test packs in one and unpacks in the other. Fields are
 little-endian, without padding, in the order listed.
 """
 
