@@ -7,6 +7,7 @@ import argparse
 import json
 import sys
 
+from adaptleg import interrupts
 from adaptleg.errors import AdaptLegError
 from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
 from adaptleg.hardware.transports import DEFAULT_BAUD
@@ -63,6 +64,7 @@ def command_emulate(args: argparse.Namespace) -> int:
     try:
         emulator.serve()
     except KeyboardInterrupt:
+        interrupts.handled()  # the report below must not be cut short
         interrupted = True
     finally:
         emulator.close()

@@ -97,3 +97,16 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and says in err[0]
     assert not out.exists()
+
+
+def test_ctrl_c_ends_the_emulator_with_its_report():
+    emulator = EmulatorProcess(("duration_s=1",))
+    try:
+        time.sleep(1.0)  # serving, no host yet
+        emulator.process.send_signal(signal.SIGINT)
+        out, err = emulator.process.communicate(timeout=60)
+    finally:
+        emulator.kill()
+    assert emulator.process.returncode == EXIT_INTERRUPTED, err
+    report = json.loads(out.strip().splitlines()[-1])
+    assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
