@@ -10,17 +10,22 @@ from adaptleg.studies.benchmark import format_benchmarks, run_benchmarks
 
 @pytest.mark.slow
 def test_quick_bench_cases_and_keys():
-    """Kernel cases carry kernel_s, simulated_s, realtime_factor; step cases ns_per_call."""
+    """Kernel cases carry kernel_s, simulated_s, realtime_factor; step cases ns_per_call; the
+    link's round trips p50 and p99 over a run's ticks."""
     cases = run_benchmarks(repeats=1, quick=True)
     names = [c["case"] for c in cases]
     assert names[:3] == ["knee-sim", "sagittal-tracking", "squat"]
     for case in cases:
+        if case["case"].startswith("link round trip"):
+            assert 0 < case["p50_us"] <= case["p99_us"] and case["round_trips"] > 900
+            continue
         assert "kernel_s" in case or "ns_per_call" in case
         if "simulated_s" in case:
             assert case["realtime_factor"] == case["simulated_s"] / case["kernel_s"]
     assert any("naive" in n for n in names)
     assert any("direct_step" in n for n in names) and any("batch" in n for n in names)
     assert "knee-sim" in format_benchmarks(cases)
+    assert sum(n.startswith("link round trip") for n in names) == 2
 
 
 def test_bench_json_from_the_cli(capsys, monkeypatch):

@@ -318,11 +318,14 @@ def link_round_trips(duration_s: float) -> list[dict]:
     """The host ↔ emulator round trip over a socket and over the python-can virtual bus."""
     from adaptleg.hardware.round_trip import can_round_trip, socket_round_trip
 
+    def case(name: str, measured: dict[str, float]) -> dict:
+        return {"case": name, "p50_us": measured["p50"], "p99_us": measured["p99"],
+                "round_trips": int(measured["count"])}  # fmt: skip
+
     return [
-        {"case": "link round trip: socket:// to an emulator process", **socket_round_trip(
-            duration_s)},
-        {"case": "link round trip: CAN virtual bus to an emulator thread", **can_round_trip(
-            duration_s)},
+        case("link round trip: socket:// to an emulator process", socket_round_trip(duration_s)),
+        case("link round trip: CAN virtual bus to an emulator thread",
+             can_round_trip(duration_s)),
     ]  # fmt: skip
 
 
@@ -338,8 +341,8 @@ def format_case(c: dict) -> str:
         note = f"ours is {c['ratio_to_ours']:.0f}x faster"
     if "ratio_ours_to_c" in c:
         note = f"ours / C = {c['ratio_ours_to_c']:.2f}"
-    if "p99" in c:
-        note = f"p50 {c['p50']:.0f} µs, p99 {c['p99']:.0f} µs over {c['count']:.0f} ticks"
+    if "p99_us" in c:
+        note = f"p50 {c['p50_us']:.0f} µs, p99 {c['p99_us']:.0f} µs ({c['round_trips']} ticks)"
 
     def cell(key, fmt):
         return fmt.format(c[key]) if key in c else ""
