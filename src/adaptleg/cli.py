@@ -47,10 +47,27 @@ def _command_model(args: argparse.Namespace) -> int:
     from adaptleg.analysis.model_report import format_model_report, summarize_model
     from adaptleg.models.sagittal_leg import SagittalLeg
 
+    if args.urdf is not None:
+        return _model_from_urdf(args)
+    if args.actuators is not None or args.joints is not None:
+        raise AdaptLegError("--actuators and --joints go with --urdf FILE")
+
     leg = SagittalLeg.thor() if args.leg is None else SagittalLeg.from_file(args.leg)
     if args.payload_kg:
         leg = leg.with_payload(args.payload_kg)
     print(format_model_report(summarize_model(leg)))
+    return 0
+
+
+def _model_from_urdf(args: argparse.Namespace) -> int:
+    from adaptleg.analysis.urdf_report import urdf_report
+    from adaptleg.models.strut_actuators import StrutKinematics, load_struts
+    from adaptleg.models.urdf_leg import UrdfLeg
+
+    joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
+    leg = UrdfLeg.from_urdf(args.urdf, joints)
+    struts = StrutKinematics(leg, load_struts(args.actuators)) if args.actuators else None
+    print(urdf_report(leg, struts))
     return 0
 
 
@@ -216,6 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
     model.add_argument(
         "--payload-kg", type=float, default=0.0, metavar="KG", help="payload at the hip [kg]"
     )
+    model.add_argument("--urdf", metavar="FILE", help="a leg from a URDF (needs adaptleg[urdf])")
+    model.add_argument("--actuators", metavar="FILE", help="its ball-screw struts (TOML)")
+    model.add_argument("--joints", metavar="A,B", help="the URDF's joints to keep (others locked)")
     model.set_defaults(handler=_command_model)
 
     listing = commands.add_parser("list", help="list the scenarios and their thesis figures")

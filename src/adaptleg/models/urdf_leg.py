@@ -1,0 +1,121 @@
+"""Any leg from a URDF, through Pinocchio (PyPI ``pin``; the ``urdf`` extra): its joints, links
+and inertias, its dynamics M(q), C(q, q̇), g(q), and Pinocchio's joint-torque regressor.
+
+Only the joints named (or every actuated joint) stay free: the others are locked at zero, so a
+humanoid's URDF gives one leg fixed at its pelvis. Pinocchio's model, not ours, is the reference
+the generic regressor is tested against.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from adaptleg.errors import AdaptLegError
+
+PARAMETERS_PER_BODY = 10  # m, m·c (3), the inertia about the joint frame's origin (6)
+BODY_PARAMETER_NAMES = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
+
+
+def pinocchio():
+    """The ``pinocchio`` module, or a one-line error naming the install that provides it."""
+    try:
+        import pinocchio as pin  # pyright: ignore[reportMissingImports]
+    except ImportError:
+        raise AdaptLegError(
+            "legs from a URDF need Pinocchio: pip install 'adaptleg[urdf]'") from None
+    return pin
+
+
+class UrdfLeg:
+    """A leg of ``n`` joints (Pinocchio's fixed-base model of the URDF, the other joints locked)."""
+
+    def __init__(self, model, name: str, source: Path | None = None) -> None:
+        pin = pinocchio()
+        self.pin = pin
+        self.model = model
+        self.data = model.createData()
+        self.name = name
+        self.source = source
+        if model.nq != model.nv:
+            raise AdaptLegError(f"{name}: joints with nq != nv (a free flyer or a continuous "
+                                "joint) are not supported: lock or fix them")  # fmt: skip
+        self.n = model.nv
+        self.joint_names = tuple(model.names[1:])
+        self.body_count = model.njoints - 1
+
+    @classmethod
+    def from_urdf(cls, path: str | Path, joints: list[str] | None = None,
+                  name: str | None = None) -> UrdfLeg:
+        """The URDF at ``path`` with only ``joints`` free (default: all its movable joints);
+        ``name`` defaults to the file's stem."""
+        pin = pinocchio()
+        path = Path(path)
+        if not path.is_file():  # (the URDF parser would print its own lines first)
+            raise AdaptLegError(f"{path}: no such URDF file")
+        try:
+            full = pin.buildModelFromUrdf(str(path))
+        except (OSError, ValueError, RuntimeError) as exc:
+            raise AdaptLegError(f"{path}: cannot read the URDF ({exc})") from None
+        if joints is not None:
+            unknown = [j for j in joints if not full.existJointName(j)]
+            if unknown:
+                raise AdaptLegError(f"{path}: no joint {', '.join(map(repr, unknown))} (joints: "
+                                    f"{', '.join(full.names[1:])})")  # fmt: skip
+            locked = [full.getJointId(j) for j in full.names[1:] if j not in joints]
+            full = pin.buildReducedModel(full, locked, pin.neutral(full))
+        return cls(full, name or path.stem, path)
+
+    # --- dynamics, from Pinocchio ---
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) [kg·m², kg·m, kg] (symmetric; rotor armature included)."""
+        upper = self.pin.crba(self.model, self.data, q)
+        return np.triu(upper) + np.triu(upper, 1).T
+
+    def coriolis_matrix(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """C(q, q̇) of the Christoffel symbols (Ṁ − 2C skew-symmetric)."""
+        return self.pin.computeCoriolisMatrix(self.model, self.data, q, dq).copy()
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """g(q) [N·m or N]."""
+        return self.pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    def torque_regressor(self, q, dq, ddq) -> np.ndarray:
+        """Pinocchio's R(q, q̇, q̈): R·π = M q̈ + C q̇ + g without armature; n × 10·bodies."""
+        return self.pin.computeJointTorqueRegressor(self.model, self.data, q, dq, ddq).copy()
+
+    def inertial_parameters(self) -> np.ndarray:
+        """π: per body (joint order) [m, m·c, I about the joint frame's origin] (10 each)."""
+        return np.concatenate([self.model.inertias[j].toDynamicParameters()
+                               for j in range(1, self.model.njoints)])  # fmt: skip
+
+    def parameter_names(self) -> list[str]:
+        return [f"{joint}.{p}" for joint in self.joint_names for p in BODY_PARAMETER_NAMES]
+
+    @property
+    def armature(self) -> np.ndarray:
+        """The rotor inertia reflected to each joint [kg·m²] (URDF: none; a sidecar may set it)."""
+        return np.asarray(self.model.armature).copy()
+
+    def random_state(self, rng: np.random.Generator) -> np.ndarray:
+        """A q within the joints' limits (finite ones; ±π otherwise)."""
+        low = np.where(np.isfinite(self.model.lowerPositionLimit),
+                       self.model.lowerPositionLimit, -np.pi)  # fmt: skip
+        high = np.where(np.isfinite(self.model.upperPositionLimit),
+                        self.model.upperPositionLimit, np.pi)  # fmt: skip
+        return rng.uniform(low, high)
+
+
+def example_robot_data_urdf(relative: str) -> Path:
+    """A URDF of the ``example-robot-data`` package (its robots directory), loaded by path, not
+    copied here: e.g. ``talos_data/robots/talos_reduced.urdf``."""
+    import sysconfig
+
+    roots = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    for root in roots:
+        path = Path(root) / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / relative
+        if path.exists():
+            return path
+    raise AdaptLegError(f"example-robot-data's {relative} not found: pip install "
+                        "'adaptleg[urdf]' (it ships example-robot-data)")  # fmt: skip
