@@ -46,6 +46,7 @@ def test_a_hardware_run_writes_the_run_directory_of_a_simulated_run(tmp_path):
     assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
 
 
+@pytest.mark.slow
 def test_a_fault_ends_the_command_with_exit_4_one_line_and_the_log(tmp_path):
     emulator = EmulatorProcess(("duration_s=2",), ("saturated_load_cell_at_s=0.5",))
     try:
@@ -99,6 +100,7 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_ctrl_c_ends_the_emulator_with_its_report():
     emulator = EmulatorProcess(("duration_s=1",))
     try:

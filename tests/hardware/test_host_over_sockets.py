@@ -91,6 +91,7 @@ def test_a_host_stall_of_half_a_second_damps_both_joints():
     assert_log_complete_up_to(result, 1.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("inject", "board", "fault"), [
     ("stuck_knee_encoder_at_s=1.0", "knee", "encoder_stuck"),
     ("saturated_load_cell_at_s=1.0", "knee", "load_cell"),
@@ -105,6 +106,7 @@ def test_a_failed_sensor_stops_the_run_with_its_fault(inject, board, fault):
     assert_log_complete_up_to(result, 1.0)
 
 
+@pytest.mark.slow
 def test_a_link_cut_mid_run_ends_the_run_and_the_watchdogs_damp_the_joints():
     result, report = run_host(inject=("cut_at_s=1.0",))
     assert result.ended == "link lost"
@@ -123,6 +125,7 @@ def test_a_knee_board_reset_mid_run_is_reported_and_stops_the_other_board():
     assert_log_complete_up_to(result, 0.95)
 
 
+@pytest.mark.slow
 def test_the_host_sets_other_gains_on_the_boards_and_runs_them():
     """Boards built for the squat, a host asked for other gains: it sends them (set_gain), and
     the run is the one of boards built with those gains."""
@@ -141,6 +144,7 @@ def test_the_host_sets_other_gains_on_the_boards_and_runs_them():
         assert (set_by_host.run.signal(name) == built_with.run.signal(name)).all(), name
 
 
+@pytest.mark.slow
 def test_a_board_built_for_another_start_is_refused_in_one_line():
     config = get_scenario("squat").check(["duration_s=1", "initial.q2_deg=-5"])
     emulator = EmulatorProcess(("duration_s=1",))

@@ -16,6 +16,8 @@ from adaptleg.hardware.replay import REPLAYED, read_hardware_log, replay
 from adaptleg.scenarios import get_scenario
 from emulator_process import EmulatorProcess
 
+pytestmark = pytest.mark.slow  # an emulator process and a host run for the recorded log
+
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):

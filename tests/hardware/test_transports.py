@@ -71,6 +71,7 @@ def assert_same_run(run, reference) -> None:
                                       err_msg=name)  # fmt: skip
 
 
+@pytest.mark.slow
 def test_a_run_over_can_is_the_run_over_a_socket():
     overrides = ["duration_s=1"]
     config = get_scenario("squat").check(overrides)
@@ -92,6 +93,7 @@ def test_a_run_over_can_is_the_run_over_a_socket():
     assert emulator.report()["drives_safe"]
 
 
+@pytest.mark.slow
 def test_a_run_over_a_pseudo_terminal_is_the_run_over_a_socket():
     overrides = ["duration_s=1"]
     config = get_scenario("squat").check(overrides)
@@ -109,6 +111,7 @@ def test_a_run_over_a_pseudo_terminal_is_the_run_over_a_socket():
     assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
 
 
+@pytest.mark.slow
 def test_the_boards_relaying_to_each_other_over_their_wire_is_the_host_relaying():
     """Board to board (each program's peer link, wired by the emulator) the other joint's angle
     arrives a tick late, as through the host: the same run, with the host relaying nothing."""
