@@ -111,12 +111,13 @@ def command_hardware_run(args: argparse.Namespace) -> int:
 
 
 def command_hardware_replay(args: argparse.Namespace) -> int:
-    from adaptleg.hardware.replay import replay, replay_summary
+    from adaptleg.hardware.replay import read_hardware_log, replay_log, replay_summary
     from adaptleg.simulation.run_directory import claimed_directory
 
     with claimed_directory(args.out, "replay") as out:
-        run = replay(args.directory, args.set)
-        differences = replay_summary(run, args.directory)
+        log = read_hardware_log(args.directory)  # read once: replayed, then compared
+        run = replay_log(*log, args.set)
+        differences = replay_summary(run, log[2])
         path = run.save(out, plots=False)
     width = max(len(name) for name in differences)
     print(f"{'signal':<{width}} | max |replayed - recorded|")

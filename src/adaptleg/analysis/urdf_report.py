@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import textwrap
 
 import numpy as np
 
@@ -38,5 +39,7 @@ def urdf_report(leg, struts=None) -> str:
 
     base = base_parameters(stacked_regressor(draw, BASE_SAMPLES))
     lines.append(f"  base parameters: {base.count} of {10 * leg.body_count} (pivoted QR of the "
-                 f"regressor on {BASE_SAMPLES} random states)")  # fmt: skip
+                 f"regressor on {BASE_SAMPLES} random states), led by:")  # fmt: skip
+    lines += textwrap.wrap(", ".join(base.names(leg.parameter_names())), 96,
+                           initial_indent="    ", subsequent_indent="    ")  # fmt: skip
     return "\n".join(lines)

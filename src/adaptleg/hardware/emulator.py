@@ -27,14 +27,13 @@ import numpy as np
 from adaptleg.hardware.emulated_leg import NO_FAULTS, EmulatedLeg, InjectedFaults
 from adaptleg.hardware.lossy_link import NO_LINK_FAULTS, LinkFaults, LossyFrames
 from adaptleg.link.can_stream import CanByteStream
-from adaptleg.link.messages import MODES
+from adaptleg.link.messages import MODE_NAMES, MODES
 from adaptleg.link.stream import FrameReader
 
 RELAYS = ("host", "boards")  # who relays each board's angle to the other
 HEARTBEAT_EVERY_POSITIONS = 10  # = host.HEARTBEAT_EVERY_POSITIONS
 LOCKSTEP_WAIT_S = 1.0  # a host that stopped relaying: the boards tick on (their watchdogs act)
 AFTER_HOSTS_S = 0.3
-MODE_NAMES = {code: name for name, code in MODES.items()}
 
 
 class _TcpEndpoint:

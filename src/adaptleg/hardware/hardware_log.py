@@ -47,8 +47,9 @@ class HardwareLog:
         self._slow: dict | None = None
         self._ankle_slow: dict | None = None
         self._tick = -1  # the last row's
-        # (tick, q_r, dq_r) of the law's samples, oldest first: the one a row's q_r grows from
-        self._held: list[tuple[int, float, float]] = []
+        # (tick, q_r, dq_r, r) of the law's samples, oldest first: the one a row's q_r grows
+        # from, with the reference model's input r of that tick (5.8), computed once per sample
+        self._held: list[tuple[int, float, float, float]] = []
         self._ankle: dict[int, dict] = {}
         self._newest_ankle = -1
         # knee_fast records (with the knee_slow before them) whose ankle record may still come:
@@ -61,8 +62,8 @@ class HardwareLog:
         """Take one telemetry message."""
         if name == "knee_slow":
             self._slow = values
-            self._held.append((values["tick"] + self._every, values["reference_rad"],
-                               values["reference_rad_per_s"]))  # fmt: skip
+            self._held.append(self._sample(values["tick"] + self._every, values["reference_rad"],
+                                           values["reference_rad_per_s"]))  # fmt: skip
             del self._held[:-KEPT]
         elif name == "ankle_slow":
             self._ankle_slow = values
@@ -124,15 +125,20 @@ class HardwareLog:
         values["load_cell_adc_counts"] = fast["adc"]
         return [t, *(float(values[n]) for n, _ in HARDWARE_COLUMNS)]
 
+    def _sample(self, tick: int, qr: float, dqr: float) -> tuple[int, float, float, float]:
+        """A law sample of ``tick``, with its reference input r."""
+        t = tick * self.setup.timing.controller_period_s
+        return tick, qr, dqr, reference_input(self._wn, self._zeta,
+                                              *desired_at(self.setup.trajectory, 0, t))
+
     def _reference(self, tick: int) -> tuple[float, float]:
         """q_r, dq_r at ``tick``: advanced from the law's last sample at or before it."""
         if not self.rows:  # the run's first tick: the law starts q_r at its configured start
-            self._held.insert(0, (tick, self._q2_start, 0.0))
-        earlier = [h for h in self._held if h[0] <= tick] or self._held[:1]  # a lost sample
-        start, qr, dqr = earlier[-1]
+            self._held.insert(0, self._sample(tick, self._q2_start, 0.0))
+        # the latest sample at or before the tick (the oldest kept, when that one was lost)
+        start, qr, dqr, r = next((h for h in reversed(self._held) if h[0] <= tick),
+                                 self._held[0])  # fmt: skip
         period = self.setup.timing.controller_period_s
-        r = reference_input(self._wn, self._zeta, *desired_at(self.setup.trajectory, 0,
-                                                               start * period))  # fmt: skip
         return reference_advance(self._wn, self._zeta, qr, dqr, r, (tick - start) * period)
 
     def keep_ticks(self, ticks: int) -> None:

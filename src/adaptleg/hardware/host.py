@@ -20,12 +20,18 @@ from adaptleg.hardware.board_link import BoardLink
 from adaptleg.hardware.board_settings import board_settings
 from adaptleg.hardware.hardware_log import HardwareLog
 from adaptleg.link.frame import PROTOCOL_VERSION, crc16
-from adaptleg.link.messages import BOARDS, FAULTS, FIRMWARE_VERSION, STATUS
+from adaptleg.link.messages import (
+    BOARDS,
+    FAULT_NAMES,
+    FAULTS,
+    FIRMWARE_VERSION,
+    MODE_NAMES,
+    STATUS,
+    STATUS_NAMES,
+)
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
 from adaptleg.simulation.run import Metric, Run
 
-FAULT_NAMES = {code: name for name, code in FAULTS.items()}
-STATUS_NAMES = {code: name for name, code in STATUS.items()}
 HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
 # Without relays a host also beats every 10 of the knee's positions (ticks): an emulator in
 # lock-step, faster than the wall clock, paces on them (the relays pace it otherwise).
@@ -62,7 +68,7 @@ class Host:
         self.links = {"knee": BoardLink("knee", knee_stream),
                       "ankle": BoardLink("ankle", ankle_stream)}  # fmt: skip
         self.log = HardwareLog(self.setup)
-        self._pending: dict[tuple[str, int | str], dict | None] = {}  # replies by request
+        self._pending: dict[tuple[str, int | str], dict] = {}  # replies by request
         self._last_tick = {"knee": -1, "ankle": -1}
         self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
         self._knee_positions = 0
@@ -113,7 +119,6 @@ class Host:
             self._pump()
             if key in self._pending:
                 reply = self._pending.pop(key)
-                assert reply is not None
                 status = reply.get("status", 0)
                 if status != STATUS["ok"]:
                     raise HostError(f"the {board} board refused {message}: "
@@ -242,7 +247,8 @@ def fault_line(fault: dict) -> str:
     if fault["fault"] == -1:
         return f"adaptleg: the {fault['board']} board restarted during the run"
     name = FAULT_NAMES.get(fault["fault"], str(fault["fault"]))
-    mode = {0: "idle", 1: "running", 2: "damping", 3: "zero current"}.get(fault["mode"], "?")
+    mode = MODE_NAMES.get(fault["mode"], "?")
+    mode = "zero current" if mode == "fault" else mode  # what the drives do
     return (f"adaptleg: the {fault['board']} board stopped at tick {fault['tick']}: "
             f"{name.replace('_', ' ')} (value {fault['value']:.4g}); drives: {mode}")
 

@@ -61,7 +61,13 @@ def read_hardware_log(directory: str | Path) -> tuple[str, dict, dict[str, np.nd
 def replay(directory: str | Path, overrides: list[str] | dict | None = None) -> Run:
     """The run at ``directory`` replayed through a fresh knee board configured by the run's
     configuration with ``overrides``; the signals the board computes, and its inputs."""
-    scenario, recorded, signals = read_hardware_log(directory)
+    return replay_log(*read_hardware_log(directory), overrides)
+
+
+def replay_log(scenario: str, recorded: dict, signals: dict[str, np.ndarray],
+               overrides: list[str] | dict | None = None) -> Run:
+    """``replay`` of a log already read (``read_hardware_log``'s scenario, configuration and
+    signals)."""
     config = resolve_config(get_scenario(scenario).check(recorded), overrides or [])
     setup = hybrid_setup_from_config(config)
     library = fw.library()
@@ -84,9 +90,8 @@ def replay(directory: str | Path, overrides: list[str] | dict | None = None) -> 
                units=units, config=config, kernel_s=0.0, layout=RunLayout("replay"))  # fmt: skip
 
 
-def replay_summary(run: Run, recorded_directory: str | Path) -> dict[str, float]:
-    """Max |replayed − recorded| of each replayed signal the log also has."""
-    _, _, recorded = read_hardware_log(recorded_directory)
+def replay_summary(run: Run, recorded: dict[str, np.ndarray]) -> dict[str, float]:
+    """Max |replayed − recorded| of each replayed signal the log (its signals) also has."""
     return {name: float(np.max(np.abs(run.signal(name) - recorded[name])))
             for name in run.signals if name in recorded and name not in dict(RAW_COLUMNS)}
 

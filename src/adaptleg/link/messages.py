@@ -152,6 +152,10 @@ MESSAGES: tuple[Message, ...] = (
 )
 
 BY_NAME = {m.name: m for m in MESSAGES}
+# code → name, for reports
+MODE_NAMES = {code: name for name, code in MODES.items()}
+FAULT_NAMES = {code: name for name, code in FAULTS.items()}
+STATUS_NAMES = {code: name for name, code in STATUS.items()}
 BY_CODE = {m.code: m for m in MESSAGES}
 
 

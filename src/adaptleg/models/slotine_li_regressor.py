@@ -19,8 +19,6 @@ from __future__ import annotations
 
 import numpy as np
 
-EXTRA_COLUMNS_PER_JOINT = ("armature", "viscous", "coulomb")
-
 
 def slotine_li_regressor(leg, q, dq, dqr, ddqr) -> np.ndarray:
     """Y(q, q̇, q̇_r, q̈_r), shape (n, 10·bodies), for the leg's inertial parameters π."""
@@ -44,7 +42,3 @@ def extended_regressor(leg, q, dq, dqr, ddqr) -> np.ndarray:
     """[Y | rotor inertia, viscous, Coulomb per joint], shape (n, 10·bodies + 3n)."""
     return np.hstack([slotine_li_regressor(leg, q, dq, dqr, ddqr), extra_columns(dq, ddqr)])
 
-
-def extended_parameter_names(leg) -> list[str]:
-    return [*leg.parameter_names(),
-            *(f"{j}.{c}" for j in leg.joint_names for c in EXTRA_COLUMNS_PER_JOINT)]

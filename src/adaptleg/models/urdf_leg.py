@@ -31,13 +31,12 @@ def pinocchio():
 class UrdfLeg:
     """A leg of ``n`` joints (Pinocchio's fixed-base model of the URDF, the other joints locked)."""
 
-    def __init__(self, model, name: str, source: Path | None = None) -> None:
+    def __init__(self, model, name: str) -> None:
         pin = pinocchio()
         self.pin = pin
         self.model = model
         self.data = model.createData()
         self.name = name
-        self.source = source
         if model.nq != model.nv:
             raise AdaptLegError(f"{name}: joints with nq != nv (a free flyer or a continuous "
                                 "joint) are not supported: lock or fix them")  # fmt: skip
@@ -65,7 +64,7 @@ class UrdfLeg:
                                     f"{', '.join(full.names[1:])})")  # fmt: skip
             locked = [full.getJointId(j) for j in full.names[1:] if j not in joints]
             full = pin.buildReducedModel(full, locked, pin.neutral(full))
-        return cls(full, name or path.stem, path)
+        return cls(full, name or path.stem)
 
     # --- dynamics, from Pinocchio ---
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
@@ -91,12 +90,8 @@ class UrdfLeg:
                                for j in range(1, self.model.njoints)])  # fmt: skip
 
     def parameter_names(self) -> list[str]:
+        """``joint.parameter`` of each entry of π (the body a joint moves)."""
         return [f"{joint}.{p}" for joint in self.joint_names for p in BODY_PARAMETER_NAMES]
-
-    @property
-    def armature(self) -> np.ndarray:
-        """The rotor inertia reflected to each joint [kg·m²] (URDF: none; a sidecar may set it)."""
-        return np.asarray(self.model.armature).copy()
 
     def random_state(self, rng: np.random.Generator) -> np.ndarray:
         """A q within the joints' limits (finite ones; ±π otherwise)."""
