@@ -9,7 +9,7 @@ a Ctrl-C is a *request* that stays until the command line has handled it: it is 
 import and no compilation is on the stack and no KeyboardInterrupt is already being handled, and
 a short SIGALRM timer raises it again until ``restore`` says it arrived. Later Ctrl-Cs are ignored,
 so the clean-up the first one started (workers stopped, a claimed directory removed) is not cut
-short.
+short. One raised where Python can only print it (a finaliser) is not printed: it comes again.
 """
 
 from __future__ import annotations
@@ -61,10 +61,24 @@ def _on_alarm(signum: int, frame: FrameType | None) -> None:
         _deliver(frame)
 
 
+def _unraisable(info) -> None:
+    """An interrupt raised where Python can only print it (a finaliser, a weakref callback:
+    seen in logging's lock release at garbage collection) was swallowed: the timer delivers
+    it again, so it is no error to print."""
+    if _requested and isinstance(info.exc_value, KeyboardInterrupt):
+        return
+    _previous_unraisable(info)
+
+
+_previous_unraisable = sys.unraisablehook
+
+
 def install() -> tuple:
     """Install the handlers; returns the previous ones for ``restore``."""
-    global _requested, _handled
+    global _requested, _handled, _previous_unraisable
     _requested = _handled = False
+    _previous_unraisable = sys.unraisablehook
+    sys.unraisablehook = _unraisable
     return signal.signal(signal.SIGINT, _on_sigint), signal.signal(signal.SIGALRM, _on_alarm)
 
 
@@ -75,7 +89,6 @@ def handled() -> None:
     _handled = _requested
 
 
-
 def restore(previous: tuple) -> None:
     """The command is done (and has handled any interrupt): stop the timer and put the previous
     handlers back — except after an interrupt, when SIGINT stays ignored until the process
@@ -84,4 +97,5 @@ def restore(previous: tuple) -> None:
     signal.setitimer(signal.ITIMER_REAL, 0.0)
     signal.signal(signal.SIGINT, signal.SIG_IGN if _requested else previous[0])
     signal.signal(signal.SIGALRM, previous[1])
+    sys.unraisablehook = _previous_unraisable
     _requested = _handled = False

@@ -84,3 +84,29 @@ def test_workers_of_a_killed_sweep_stop(tmp_path):
     os.kill(process.pid, signal.SIGKILL)
     process.communicate()
     assert _gone(str(out), within_s=10.0)
+
+
+def test_an_interrupt_swallowed_by_a_finaliser_is_not_printed_but_other_errors_are(monkeypatch):
+    """After a Ctrl-C request, a KeyboardInterrupt Python could only print (raised in a
+    finaliser) stays quiet — the timer delivers it again; any other such error is printed."""
+    from adaptleg import interrupts
+
+    printed = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda info: printed.append(info.exc_value))
+
+    class Finalised:
+        def __init__(self, error):
+            self.error = error
+
+        def __del__(self):
+            raise self.error
+
+    previous = interrupts.install()
+    try:
+        interrupts._requested = True  # as after a SIGINT, without sending one
+        Finalised(KeyboardInterrupt())
+        Finalised(ValueError("a real error"))
+    finally:
+        interrupts._requested = False
+        interrupts.restore(previous)
+    assert [type(e) for e in printed] == [ValueError]
