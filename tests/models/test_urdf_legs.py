@@ -45,7 +45,7 @@ def talos_left_leg() -> UrdfLeg:
 
 LEG_MAKERS = {"thor_sagittal": thor_sagittal, "thor_6dof": thor_6dof, "talos_left_leg":
               talos_left_leg}  # fmt: skip
-BASE_COUNTS = {"thor_sagittal": 6, "thor_6dof": 36, "talos_left_leg": 36}
+BASE_COUNTS = {"thor_sagittal": 6, "thor_6dof": 38, "talos_left_leg": 36}
 
 
 def random_states(leg: UrdfLeg, count: int, seed: int):
@@ -100,7 +100,7 @@ def test_rotor_inertia_and_friction_columns_add_what_the_model_adds(leg):
         pi = np.concatenate([leg.inertial_parameters(), extra])
         for q, dq, dqr, ddqr in random_states(leg, 10, seed=5):
             expected = (leg.mass_matrix(q) @ ddqr + leg.coriolis_matrix(q, dq) @ dqr
-                        + leg.gravity(q) + viscous * dq + coulomb * np.sign(dq))  # fmt: skip
+                        + leg.gravity(q) + viscous * dqr + coulomb * np.sign(dqr))  # fmt: skip
             got = extended_regressor(leg, q, dq, dqr, ddqr) @ pi
             assert np.allclose(got, expected, rtol=0, atol=1e-10)
     finally:
@@ -147,9 +147,9 @@ def test_the_6_joint_legs_struts_moment_arms_are_the_derivatives_of_their_length
             numeric[:, j] = (struts.lengths_and_moment_arms(q + step)[0]
                              - struts.lengths_and_moment_arms(q - step)[0]) / (2 * h)  # fmt: skip
         assert np.allclose(arms, numeric, atol=1e-8)
-        ankle = arms[1:, 4:]  # ankle_1 and ankle_2 on ankle pitch and roll
+        ankle = arms[1:, :2]  # ankle_1 and ankle_2 on ankle roll and pitch
         assert abs(np.linalg.det(ankle)) > 1e-4
-        assert np.allclose(arms[0, [0, 1, 2, 4, 5]], 0.0, atol=1e-12)  # the knee strut's
+        assert np.allclose(arms[0, [0, 1, 3, 4, 5]], 0.0, atol=1e-12)  # the knee strut's
 
 
 def test_a_bad_actuator_file_is_refused_in_one_line(tmp_path):
@@ -178,7 +178,7 @@ def test_adaptleg_model_urdf_prints_joints_struts_and_base_parameters(capsys):
     urdf, struts = str(LEGS / "thor_6dof.urdf"), str(LEGS / "thor_6dof_actuators.toml")
     assert main(["model", "--urdf", urdf, "--actuators", struts]) == 0
     out = capsys.readouterr().out
-    assert "thor_6dof: 6 joints" in out and "base parameters: 36 of 60" in out
+    assert "thor_6dof: 6 joints" in out and "base parameters: 38 of 60" in out
     assert "strut ankle_2" in out and "on ankle_pitch, ankle_roll" in out
     assert main(["model", "--urdf", urdf, "--joints", "hip_pitch,knee_pitch"]) == 0
     assert "2 joints" in capsys.readouterr().out

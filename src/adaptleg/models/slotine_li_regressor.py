@@ -10,9 +10,12 @@ form of the Christoffel symbols, R(q, q̇ + q̇_r, 0) − R(q, q̇ − q̇_r, 0)
     Y = R(q, 0, q̈_r) + [R(q, q̇ + q̇_r, 0) − R(q, q̇ − q̇_r, 0)] / 4.
 
 Pinocchio's regressor has no rotor inertia and no friction: ``extended_regressor`` appends per
-joint a reflected rotor inertia column (q̈_r,i), a viscous column (q̇_i) and a Coulomb column
-(sign q̇_i) — friction acts on the joint's own velocity, the part of the model the adaptive law
-cannot shape through q̇_r.
+joint a reflected rotor inertia column (q̈_r,i), a viscous column (q̇_r,i) and a Coulomb column
+(sign q̇_r,i). Friction on the reference velocity, as Slotine and Li compensate it: the plant's
+b·q̇ + τ_c·sign q̇ differs from it by b·e_v + τ_c·(sign q̇ − sign q̇_r), which has the sign of
+e_v, so it only adds damping to the Lyapunov argument of (3.67). On q̇ itself the columns made
+the law unstable: at a joint at rest, sign q̇ chatters and its θ drifts to negative friction
+(the 6-joint squat diverged at 1 kHz; docs/design.md D19).
 """
 
 from __future__ import annotations
@@ -29,16 +32,17 @@ def slotine_li_regressor(leg, q, dq, dqr, ddqr) -> np.ndarray:
     return inertial + 0.25 * (plus - minus)
 
 
-def extra_columns(dq, ddqr) -> np.ndarray:
-    """The rotor-inertia, viscous and Coulomb columns, shape (n, 3n): joint i's three in a row."""
-    n = len(dq)
+def extra_columns(dqr, ddqr) -> np.ndarray:
+    """The rotor-inertia, viscous and Coulomb columns, shape (n, 3n): joint i's three in a row
+    (q̈_r,i, q̇_r,i, sign q̇_r,i)."""
+    n = len(dqr)
     out = np.zeros((n, 3 * n))
     for i in range(n):
-        out[i, 3 * i: 3 * i + 3] = (ddqr[i], dq[i], np.sign(dq[i]))
+        out[i, 3 * i: 3 * i + 3] = (ddqr[i], dqr[i], np.sign(dqr[i]))
     return out
 
 
 def extended_regressor(leg, q, dq, dqr, ddqr) -> np.ndarray:
     """[Y | rotor inertia, viscous, Coulomb per joint], shape (n, 10·bodies + 3n)."""
-    return np.hstack([slotine_li_regressor(leg, q, dq, dqr, ddqr), extra_columns(dq, ddqr)])
+    return np.hstack([slotine_li_regressor(leg, q, dq, dqr, ddqr), extra_columns(dqr, ddqr)])
 
