@@ -10,7 +10,7 @@ from importlib import resources
 import numba
 import numpy as np
 
-from adaptleg.models.regressor_codegen import CompiledRegressor
+from adaptleg.models.leg_codegen import GeneratedLeg
 from adaptleg.models.slotine_li_regressor import slotine_li_regressor
 from adaptleg.models.urdf_leg import UrdfLeg
 
@@ -31,12 +31,12 @@ def _loop(function, states, out, calls):
 def regressor_timings(calls: int) -> list[dict]:
     urdf = resources.files("adaptleg.data").joinpath("legs").joinpath("thor_6dof.urdf")
     leg = UrdfLeg.from_urdf(str(urdf))
-    compiled = CompiledRegressor(leg)
+    generated = GeneratedLeg(leg)
     states = np.random.default_rng(0).normal(size=(64, 4, leg.n))
     out = np.zeros(leg.n * 10 * leg.body_count)
-    _loop(compiled.function, states, out, 10)  # compiled before the clock starts
+    _loop(generated.regressor, states, out, 10)  # compiled before the clock starts
     start = time.perf_counter()
-    _loop(compiled.function, states, out, calls)
+    _loop(generated.regressor, states, out, calls)
     generated_ns = (time.perf_counter() - start) / calls * 1e9
     start = time.perf_counter()
     for k in range(PYTHON_CALLS):
