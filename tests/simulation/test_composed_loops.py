@@ -72,11 +72,29 @@ def test_composed_hardware_loops_reproduce_the_fused_loop_to_the_bit(name):
     _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
 
 
+URDF = {  # legs from a URDF (the urdf extra): the n-joint law with strut forces
+    "urdf-tracking": {"duration_s": 0.1, "plant.variation_percent": 30.0},
+    "urdf-squat": {"duration_s": 0.1},
+    "urdf-sagittal-tracking": {"duration_s": 0.1, "ideal": False},
+}
+
+
+@pytest.mark.parametrize("name", list(URDF))
+def test_composed_urdf_loops_reproduce_the_fused_loop_to_the_bit(name):
+    """The URDF plant, the n-joint controller object and the strut allocation under the
+    scheduler: every signal and metric equal to the fused loop's."""
+    pytest.importorskip("pinocchio")
+    pytest.importorskip("casadi")
+    scenario = get_scenario(name)
+    settings = URDF[name]
+    _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
+
+
 def test_every_scenario_has_both_engines():
     """The equivalence tests above cover every registered scenario."""
     from adaptleg.scenarios import scenario_names
 
-    covered = set(JOINT_SPACE) | set(FORCE_RIGS) | set(HARDWARE)
+    covered = set(JOINT_SPACE) | set(FORCE_RIGS) | set(HARDWARE) | set(URDF)
     assert covered == set(scenario_names())
     assert all(get_scenario(n).defaults["engine"] == "compiled" for n in covered)
 

@@ -1,5 +1,6 @@
 """`adaptleg bench` produces every case with the keys a tracker reads (no time is asserted)."""
 
+import importlib.util
 import json
 
 import pytest
@@ -26,6 +27,9 @@ def test_quick_bench_cases_and_keys():
     assert any("direct_step" in n for n in names) and any("batch" in n for n in names)
     assert "knee-sim" in format_benchmarks(cases)
     assert sum(n.startswith("link round trip") for n in names) == 2
+    if importlib.util.find_spec("pinocchio") and importlib.util.find_spec("casadi"):
+        assert sum(n.startswith("regressor 6-joint") for n in names) == 2
+        assert "urdf-tracking" in names
 
 
 def test_bench_json_from_the_cli(capsys, monkeypatch):

@@ -8,10 +8,11 @@ callable with the same result (a module whose class adds ``__call__``).
 import sys
 import types
 
-# Registration order is the thesis's chapter order (3, 4, 5), so the imports stay unsorted.
+# Registration order is the thesis's chapter order (3, 4, 5, 6), so the imports stay unsorted.
 # isort: off
 from adaptleg.scenarios import sagittal_simulations, force_experiments  # noqa: F401
 from adaptleg.scenarios import knee_sim, hybrid_experiments  # noqa: F401
+from adaptleg.scenarios import urdf_simulations  # noqa: F401  (chapter 6's future work)
 # isort: on
 
 from adaptleg.scenarios.registry import get_scenario, scenario_names

@@ -1,7 +1,9 @@
 """A plant as a component: its dynamics, its state, its held actuation, one integration step.
 
 The dynamics are a plant NamedTuple registered with ``rk4.register_plant`` (``FixedShinKnee``,
-``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``, or one of your own). ``Plant`` holds the state
+``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``, or one of your own), or a plant whose state
+size is its own (``UrdfLegPlant``: 2n for n joints) that brings its integrator as
+``integrate(x, actuation, first_step, dt, steps)`` and its ``state_size``. ``Plant`` holds the state
 and the actuation (held between controller samples: zero-order hold) and advances with the shared
 RK4, step k starting at t = k·dt exactly as the compiled loops do, so a loop composed of
 components integrates to the bit what the fused loop integrates.
@@ -32,8 +34,10 @@ class Plant:
     """
 
     def __init__(self, dynamics, x0, dt_s: float, actuation_size: int) -> None:
-        registered_plant(dynamics)
-        size = type(dynamics).STATE_SIZE
+        own_integrator = callable(getattr(dynamics, "integrate", None))
+        if not own_integrator:
+            registered_plant(dynamics)
+        size = dynamics.state_size if own_integrator else type(dynamics).STATE_SIZE
         state = np.array(x0, dtype=float)
         if state.shape != (size,) or not np.all(np.isfinite(state)):
             raise InvalidInputError(
@@ -41,6 +45,7 @@ class Plant:
                 f"got shape {state.shape}"
             )
         self.dynamics = dynamics
+        self._own_integrator = own_integrator
         self.dt_s = gain_checks.positive("dt_s", dt_s)
         self._x = state
         self._actuation = (0.0,) * actuation_size
@@ -72,5 +77,8 @@ class Plant:
 
     def advance(self, steps: int = 1) -> None:
         """Integrate ``steps`` RK4 steps with the actuation held."""
-        rk4_advance(self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
+        if self._own_integrator:
+            self.dynamics.integrate(self._x, self._actuation, self.steps, self.dt_s, steps)
+        else:
+            rk4_advance(self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
         self.steps += steps

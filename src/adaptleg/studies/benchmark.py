@@ -311,18 +311,19 @@ def run_benchmarks(
         done(warm_cli_run(repeats))
     done(squat_batch(20 if quick else 1000, 1))  # minutes per run: one timed run
     done(*link_round_trips(1.0 if quick else 5.0))
-    done(*regressor_cases(20_000 if quick else 200_000))
+    done(*urdf_cases(20_000 if quick else 200_000, repeats, duration))
     return cases
 
 
-def regressor_cases(calls: int) -> list[dict]:
-    """The 6-joint leg's Slotine–Li regressor: its generated C in a compiled loop, and
-    Pinocchio's (three joint-torque regressors) from Python; none without adaptleg[urdf]."""
+def urdf_cases(calls: int, repeats: int, duration: dict) -> list[dict]:
+    """The 6-joint leg's Slotine–Li regressor (its generated C in a compiled loop, and
+    Pinocchio's, three joint-torque regressors, from Python) and its 20 s ``urdf-tracking`` run
+    (10 kHz plant, 1 kHz law); none without adaptleg[urdf]."""
     from adaptleg.errors import AdaptLegError
     from adaptleg.studies.regressor_bench import regressor_timings
 
     try:
-        return regressor_timings(calls)
+        return [*regressor_timings(calls), _median_kernel("urdf-tracking", duration, repeats)]
     except AdaptLegError:  # Pinocchio or CasADi not installed
         return []
 

@@ -1,0 +1,233 @@
+"""The adaptive joint-space impedance law (3.65), (3.67) with projection (3.76), for any leg of
+n joints and any parameter set: the thesis's law with its hand-derived W·θ replaced by the
+generated Slotine–Li regressor of a URDF leg (``models.leg_codegen``).
+
+Per joint i the reference model of ``reference_model`` gives e, e_v, q_rv and q̇_rv
+((3.29)–(3.37), (3.57)); with Y_s the chosen columns of the extended regressor
+[Y(q, q̇, q_rv, q̇_rv) | rotor inertia, viscous, Coulomb per joint] (``slotine_li_regressor``):
+
+    τ = Y_s·θ − K_s·e − K_d·e_v                                                  (3.65)
+    θ̇ = Proj(θ, −Γ·Y_sᵀ·e_v)                                                    (3.67), (3.76)
+
+The parameter set is the columns the law adapts: all of them (the full set: θ* = π, 10 per
+body and 3 per joint) or the base parameters' leading columns (``BaseParameters.independent``:
+θ* = π_b, the fewest that give every torque). The discretization is the sagittal law's: the
+output uses θ_k, θ_{k+1} = θ_k + dt·Proj(θ_k, ·) with the radial safeguard; the reference advances
+exactly. The joint torques are the output: a plant with struts maps them to forces through its
+Jacobian (τ = (∂L/∂q)ᵀ·f), the plant integrating τ, so the pair is the identity.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from adaptleg.compiled import kernel
+from adaptleg.control import gain_checks
+from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
+from adaptleg.control.projection import projected_euler_step_into
+from adaptleg.control.reference_model import (
+    ReferenceModelParams,
+    make_reference_params,
+    reference_advance_joint,
+    reference_input,
+    velocity_reference,
+)
+from adaptleg.errors import InvalidInputError
+
+# sign q̇_r of the Coulomb column, smoothed to sat(q̇_r/ε): with the bare sign the column is a
+# relay at a joint at rest (q̇_r ≈ −λ·e chatters about 0) and its θ drifted until the 1 kHz
+# 6-joint squat diverged (docs/design.md D19). 0.05 rad/s = 2.9 °/s.
+COULOMB_BOUNDARY_RAD_PER_S = 0.05
+EXTRA_COLUMNS_PER_JOINT = 3  # rotor inertia (q̈_r,i), viscous (q̇_r,i), Coulomb (sign q̇_r,i)
+
+
+class JointSpaceAdaptiveParams(NamedTuple):
+    """Gains of (3.65), (3.67) for an n-joint leg, and its regressor kernel.
+
+    Attributes:
+        reference: Reference models per joint.
+        stiffness: K_s diagonal [N·m/rad], (n,); damping: K_d diagonal [N·m·s/rad], (n,).
+        adaptation_gain: Γ diagonal, one per adapted column (zeros: no adaptation).
+        theta_max, theta_epsilon: Projection bound (3.75); ``inf`` disables projection.
+        columns: The columns of the extended regressor the law adapts, int64 (p,).
+        inertial_columns: 10·bodies: the columns the generated kernel writes (the rest,
+            3 per joint, are computed here).
+        regressor: The leg's generated Y kernel (``GeneratedLeg.regressor``).
+        coulomb_boundary: ε [rad/s] of the Coulomb column's sat(q̇_r/ε) (a boundary layer).
+    """
+
+    reference: ReferenceModelParams
+    stiffness: np.ndarray
+    damping: np.ndarray
+    adaptation_gain: np.ndarray
+    theta_max: float
+    theta_epsilon: float
+    columns: np.ndarray
+    inertial_columns: int
+    regressor: object
+    coulomb_boundary: float
+
+
+class JointSpaceAdaptiveState(NamedTuple):
+    """State and buffers (double-buffered, like every controller state).
+
+    Attributes:
+        reference: [[q_r, q̇_r] per joint], (n, 2) [rad, rad/s].
+        theta: θ, (p,).
+        regressor: Y of the last step, column-major, (n·10·bodies,).
+        velocity_reference: [q_rv; q̇_rv], (2, n) [rad/s, rad/s²].
+        errors: [e; e_v], (2n,) [rad, rad/s] ((3.35), (3.37)).
+        adaptation_rate: −Γ·Y_sᵀ·e_v before projection, (p,).
+        torques: τ of the last step [N·m], (n,).
+        fault_count: Consecutive steps with non-finite input.
+    """
+
+    reference: np.ndarray
+    theta: np.ndarray
+    regressor: np.ndarray
+    velocity_reference: np.ndarray
+    errors: np.ndarray
+    adaptation_rate: np.ndarray
+    torques: np.ndarray
+    fault_count: int
+
+
+def make_joint_space_adaptive_params(generated, columns, stiffness, damping, adaptation_gain,
+                                     omega_n_rad_per_s=3.0, zeta=1.0, lambda_p_per_s=1.0,
+                                     theta_max=math.inf, theta_epsilon=0.1,
+                                     coulomb_boundary_rad_per_s=COULOMB_BOUNDARY_RAD_PER_S):
+    """Validated gains for the leg whose kernels are ``generated`` (a ``GeneratedLeg``);
+    scalars of the reference model apply to every joint.
+
+    Args:
+        columns: Indices into the extended regressor (10·bodies + 3·n columns), no repeats.
+    """
+    n, inertial = generated.n, generated.columns
+    total = inertial + EXTRA_COLUMNS_PER_JOINT * n
+    chosen = np.asarray(columns)
+    if (chosen.ndim != 1 or chosen.size == 0 or not np.issubdtype(chosen.dtype, np.integer)
+            or chosen.min() < 0 or chosen.max() >= total or np.unique(chosen).size != chosen.size):
+        raise InvalidInputError(f"columns: expected distinct column indices in [0, {total}) "
+                                f"(10·bodies + 3·joints), got {chosen.tolist()}")  # fmt: skip
+    return JointSpaceAdaptiveParams(
+        reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, n),
+        stiffness=gain_checks.vector("stiffness", stiffness, n),
+        damping=gain_checks.vector("damping", damping, n),
+        adaptation_gain=gain_checks.vector("adaptation_gain", adaptation_gain, chosen.size,
+                                           gain_checks.non_negative),  # fmt: skip
+        theta_max=gain_checks.bound("theta_max", theta_max),
+        theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
+        columns=chosen.astype(np.int64),
+        inertial_columns=int(inertial),
+        regressor=generated.regressor,
+        coulomb_boundary=gain_checks.positive("coulomb_boundary_rad_per_s",
+                                              coulomb_boundary_rad_per_s),  # fmt: skip
+    )
+
+
+def joint_space_initial_state(params: JointSpaceAdaptiveParams, q0, theta0, dq0=None):
+    """State at t = 0: q_r(0) = q(0), q̇_r(0) = q̇(0), θ(0) = θ0 (one line on a bad value)."""
+    n = params.stiffness.size
+    q0 = _finite_vector("q0", q0, n)
+    dq0 = np.zeros(n) if dq0 is None else _finite_vector("dq0", dq0, n)
+    theta = _finite_vector("theta0", theta0, params.columns.size)
+    return JointSpaceAdaptiveState(
+        reference=np.column_stack([q0, dq0]),
+        theta=theta,
+        regressor=np.zeros(n * params.inertial_columns),
+        velocity_reference=np.zeros((2, n)),
+        errors=np.zeros(2 * n),
+        adaptation_rate=np.zeros(theta.size),
+        torques=np.zeros(n),
+        fault_count=0,
+    )
+
+
+def _finite_vector(name: str, value, size: int) -> np.ndarray:
+    array = np.array(value, dtype=float)
+    if array.shape != (size,) or not np.all(np.isfinite(array)):
+        raise InvalidInputError(f"{name}: expected {size} finite values, got shape {array.shape}")
+    return array
+
+
+@kernel(inline="always")
+def regressor_entry(state, params, row, column):
+    """Y_ext[row, column]: the generated Y's entry, or an extra column's (joint k = (c − 10·B)
+    // 3: q̈_r,k, q̇_r,k, sign q̇_r,k in row k, zero elsewhere; ``slotine_li_regressor``)."""
+    n = state.torques.size
+    inertial = params.inertial_columns
+    if column < inertial:
+        return state.regressor[column * n + row]
+    k, kind = divmod(column - inertial, 3)
+    if k != row:
+        return 0.0
+    if kind == 0:
+        return state.velocity_reference[1, k]
+    qrv = state.velocity_reference[0, k]
+    if kind == 1:
+        return qrv
+    return min(1.0, max(-1.0, qrv / params.coulomb_boundary))  # sign q̇_r in a boundary layer
+
+
+@kernel
+def _copy_state(state, spare):
+    spare.reference[:] = state.reference
+    spare.theta[:] = state.theta
+    spare.regressor[:] = state.regressor
+    spare.velocity_reference[:] = state.velocity_reference
+    spare.errors[:] = state.errors
+    spare.adaptation_rate[:] = state.adaptation_rate
+    spare.torques[:] = state.torques
+
+
+@kernel(inline="always")
+def joint_space_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
+    """One sample of (3.65), (3.67): returns (torques τ [N·m], new state). Allocation-free;
+    the spare state receives the new state (it must not share arrays with ``state``)."""
+    n = q.size
+    finite = all_finite(q) and all_finite(dq) and all_finite(qd) and all_finite(dqd)
+    finite = finite and all_finite(ddqd) and valid_period(dt)
+    ref = params.reference
+    qrv, dqrv = spare.velocity_reference[0], spare.velocity_reference[1]
+    errors = spare.errors
+    for i in range(n):
+        wn, zeta = ref.omega_n_rad_per_s[i], ref.zeta[i]
+        r = reference_input(wn, zeta, qd[i], dqd[i], ddqd[i])  # (3.32)
+        position, velocity = state.reference[i, 0], state.reference[i, 1]
+        errors[i], errors[n + i], qrv[i], dqrv[i] = velocity_reference(
+            wn, zeta, ref.lambda_p_per_s[i], q[i], dq[i], position, velocity, r
+        )  # (3.35)-(3.37), (3.57)
+        spare.reference[i, 0], spare.reference[i, 1] = reference_advance_joint(
+            ref, i, position, velocity, r, dt
+        )
+    params.regressor(q.ctypes.data, dq.ctypes.data, qrv.ctypes.data, dqrv.ctypes.data,
+                     spare.regressor.ctypes.data)  # fmt: skip
+    tau, rate = spare.torques, spare.adaptation_rate
+    for i in range(n):
+        tau[i] = -params.stiffness[i] * errors[i] - params.damping[i] * errors[n + i]  # (3.65)
+    for j in range(params.columns.size):
+        c = params.columns[j]
+        along = 0.0
+        for i in range(n):
+            y = regressor_entry(spare, params, i, c)
+            tau[i] += y * state.theta[j]
+            along += y * errors[n + i]
+        rate[j] = -params.adaptation_gain[j] * along  # (3.67)
+    projected_euler_step_into(
+        spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
+    )  # (3.76)
+    total = 0.0
+    for i in range(n):
+        total += tau[i]
+    finite = finite and math.isfinite(total + np.sum(spare.theta))
+    faults = 0
+    if not finite:  # hold: the last torques, θ and the references frozen, one more fault
+        _copy_state(state, spare)
+        faults = next_fault_count(state.fault_count, False)
+    new = JointSpaceAdaptiveState(spare.reference, spare.theta, spare.regressor,
+                                  spare.velocity_reference, spare.errors, spare.adaptation_rate,
+                                  spare.torques, faults)  # fmt: skip
+    return new.torques, new

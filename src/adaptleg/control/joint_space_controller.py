@@ -1,0 +1,73 @@
+"""The n-joint adaptive impedance law (``joint_space_adaptive``) as an object, for composed loops
+and hosts: it owns its gains (prepared for its period), its state and the spare buffers, and its
+``step`` returns torques the caller owns.
+
+Not a ``SteppedAlgorithm``: those flatten their gains to float vectors, and these gains carry the
+leg's generated regressor kernel. A step from Python goes through numba's dispatch (a few µs);
+the fused loop (``simulation.urdf_loop``) calls the same compiled step with none.
+
+    generated = GeneratedLeg(UrdfLeg.from_urdf("thor_6dof.urdf"))
+    gains = make_joint_space_adaptive_params(generated, columns, K_s, K_d, gamma)
+    ctl = JointSpaceAdaptiveController(gains, q0, theta0, period_s=1e-3)
+    tau = ctl.step(q, dq, qd, dqd, ddqd)                               # [N·m], a new array
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptleg.control import gain_checks
+from adaptleg.control.joint_space_adaptive import (
+    JointSpaceAdaptiveParams,
+    joint_space_adaptive_step,
+    joint_space_initial_state,
+)
+from adaptleg.control.reference_model import gains_for_period
+from adaptleg.control.state_buffers import spare_state
+from adaptleg.errors import InvalidInputError
+
+
+class JointSpaceAdaptiveController:
+    """(3.65), (3.67) for n joints.
+
+    Args:
+        gains: ``make_joint_space_adaptive_params(...)``.
+        q0, dq0: Joint angles [rad] and rates [rad/s] at t = 0 (q_r(0) = q0).
+        theta0: θ(0), one per adapted column.
+        period_s: The controller's period [s].
+    """
+
+    def __init__(self, gains: JointSpaceAdaptiveParams, q0, theta0, period_s: float,
+                 dq0=None) -> None:  # fmt: skip
+        if not isinstance(gains, JointSpaceAdaptiveParams):
+            raise InvalidInputError("gains: expected make_joint_space_adaptive_params(...)")
+        self.period_s = gain_checks.positive("period_s", period_s)
+        self.gains = gains_for_period(gains, self.period_s)
+        self.n = gains.stiffness.size
+        self._initial = joint_space_initial_state(self.gains, q0, theta0, dq0)
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the initial state."""
+        self._state = spare_state(self._initial)
+        self._spare = spare_state(self._initial)
+
+    @property
+    def state(self):
+        """A snapshot of the state after the last step (arrays are copies)."""
+        return spare_state(self._state)
+
+    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
+        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → τ [N·m] (n,)."""
+        inputs = []
+        for name, value in zip(("q", "dq", "qd", "dqd", "ddqd"), (q, dq, qd, dqd, ddqd),
+                               strict=True):  # fmt: skip
+            array = np.ascontiguousarray(value, dtype=float)
+            if array.shape != (self.n,):
+                raise InvalidInputError(f"{name}: expected shape ({self.n},), got {array.shape}")
+            inputs.append(array)
+        q, dq, qd, dqd, ddqd = inputs
+        torques, new = joint_space_adaptive_step(self.gains, self._state, q, dq, qd, dqd, ddqd,
+                                                 self.period_s, self._spare)  # fmt: skip
+        self._state, self._spare = new, self._state
+        return torques.copy()

@@ -1,0 +1,304 @@
+"""Scenarios of legs from a URDF (the ``urdf`` extra): the thesis's adaptive impedance law
+(3.65), (3.67) with the generated regressor, on the 6-joint THOR-like leg standing on its fixed
+foot, and on THOR's sagittal leg written as a URDF (to set beside ``sagittal-tracking``).
+
+Chosen here (docs/design.md D19), the thesis having no n-joint leg:
+* the controller knows the leg as drawn (the URDF), with no rotor inertia and no friction; the
+  plant is that leg with each body's parameters scaled by 1 ± ``plant.variation_percent`` (a
+  printing's density, drawn with ``plant.seed``), the payload as a point mass, and the
+  ``plant.*`` rotor inertias and friction;
+* ``parameters = "base"`` adapts the base parameters (pivoted QR), ``"full"`` all 10 per body
+  and 3 per joint; ``controller`` is ``adaptive`` (θ(0) = fraction·θ*_CAD, adapting),
+  ``fixed`` (the same θ(0), Γ = 0: what the adaptation buys) or ``ideal`` (θ*_CAD, Γ = 0);
+* Γ_j = γ / E‖Y_j‖² with E over 200 random states of the leg (``gains.adaptation_gain`` = γ):
+  each parameter then adapts on a comparable time scale whatever its unit (kg, kg·m, kg·m²),
+  where one Γ for all would leave the inertias' columns, 100× smaller than the masses', still;
+* the squat: the knee −25°·(1 − cos(2π·t/10)) of the hardware squats (5.4), the ankle pitch
+  −0.4892·q_knee (5.47), the hip pitch −(q_ankle + q_knee) (the pelvis upright), 20 lb on the
+  pelvis.
+"""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from adaptleg.analysis.divergence import divergence_metrics
+from adaptleg.analysis.tracking_metrics import joint_tracking_metrics
+from adaptleg.control.joint_space_adaptive import (
+    EXTRA_COLUMNS_PER_JOINT,
+    joint_space_initial_state,
+    make_joint_space_adaptive_params,
+)
+from adaptleg.control.strut_allocation import actuator_names, make_actuation_map
+from adaptleg.errors import ConfigurationError
+from adaptleg.models.base_parameters import base_parameters, stacked_regressor
+from adaptleg.models.inertial_edits import printing_variation, with_point_mass
+from adaptleg.models.payload import KG_PER_LB
+from adaptleg.models.slotine_li_regressor import extra_columns
+from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
+from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.simulation.run import Metric, Run
+from adaptleg.simulation.trajectory import trajectory_from_config
+from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant
+from adaptleg.simulation.urdf_loop import UrdfLoopLeg, simulate_urdf, simulate_urdf_composed
+
+CONTROLLERS = ("adaptive", "fixed", "ideal")
+PARAMETER_SETS = ("base", "full")
+# Which of each joint's extra columns (rotor inertia, viscous, Coulomb) the law may adapt.
+FRICTION_COLUMNS = {"none": (), "viscous": (0, 1), "coulomb": (0, 1, 2)}
+NORMALIZING_STATES = 200
+SQUAT_ANKLE_PER_KNEE = -0.4892  # (5.47)
+SQUAT_DEPTH_DEG = 25.0  # q_knee = −25°·(1 − cos(2π·t/10)), 5.4
+SQUAT_OMEGA = 2.0 * math.pi / 10.0
+
+PER_JOINT_KEYS = ("initial.q_deg", "gains.stiffness", "gains.damping", "gains.lambda_p_per_s",
+                  "gains.omega_n_rad_per_s", "gains.zeta", "trajectory.amplitude_deg",
+                  "trajectory.omega_rad_per_s", "trajectory.phase_rad", "trajectory.offset_deg",
+                  "plant.rotor_inertia_kg_m2", "plant.viscous_n_m_s_per_rad",
+                  "plant.coulomb_n_m")  # fmt: skip
+
+
+def shipped_leg(name: str) -> Path:
+    """A leg of ``adaptleg/data/legs`` by file name."""
+    return Path(str(resources.files("adaptleg.data").joinpath("legs").joinpath(name)))
+
+
+def _six(*values) -> list[float]:
+    return [float(v) for v in values]
+
+
+SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip roll, hip yaw
+    **RATE_DEFAULTS,
+    "ideal": False,  # the 1 kHz controller over the 10 kHz plant
+    "urdf_file": "",  # empty: the shipped thor_6dof.urdf
+    "actuators_file": "",  # empty: the URDF's "<stem>_actuators.toml" if shipped; "none": none
+    "joints": [],  # empty: every movable joint
+    "controller": "adaptive",
+    "parameters": "base",
+    "law.friction_columns": "viscous",  # rotor inertia and viscous; "coulomb" adds Coulomb's
+    "initial.theta_fraction": 0.5,
+    "initial.q_deg": _six(-2, -4, -31, 2, 2, -3),  # 2-6° off the reference's start
+    "gains.stiffness": _six(300, 300, 150, 100, 100, 20),
+    "gains.damping": _six(30, 30, 15, 10, 10, 2),
+    "gains.lambda_p_per_s": _six(1, 1, 1, 1, 1, 1),
+    "gains.omega_n_rad_per_s": _six(3, 3, 3, 3, 3, 3),
+    "gains.zeta": _six(1, 1, 1, 1, 1, 1),
+    "gains.adaptation_gain": 1000.0,
+    "gains.theta_max": 500.0,
+    "gains.theta_epsilon": 0.1,
+    "payload_kg": 0.0,
+    "payload.link": "pelvis",
+    "payload.point_mm": [0.0, 50.0, 0.0],
+    "plant.variation_percent": 0.0,
+    "plant.seed": 0,
+    "plant.rotor_inertia_kg_m2": _six(0, 0, 0, 0, 0, 0),
+    "plant.viscous_n_m_s_per_rad": _six(0, 0, 0, 0, 0, 0),
+    "plant.coulomb_n_m": _six(0, 0, 0, 0, 0, 0),
+    "trajectory.amplitude_deg": _six(5, -20, 20, -10, 8, 15),
+    "trajectory.omega_rad_per_s": _six(1, 1, 1, 1, 1.3, 0.7),
+    "trajectory.phase_rad": _six(0, 0, 0, 0, 0, 0),
+    "trajectory.offset_deg": _six(0, 0, -25, 0, 0, 0),  # the knee bent: -45° to -5°
+}
+_KNEE_PEAK = SQUAT_DEPTH_DEG  # the cosine's amplitude; offsets make each joint start at 0
+SQUAT = {
+    **SIX_JOINTS,
+    "payload_kg": 20.0 * KG_PER_LB,
+    "initial.q_deg": _six(0, 0, 0, 0, 0, 0),
+    "trajectory.offset_deg": _six(0, SQUAT_ANKLE_PER_KNEE * -_KNEE_PEAK, -_KNEE_PEAK,
+                                  (1 + SQUAT_ANKLE_PER_KNEE) * _KNEE_PEAK, 0, 0),
+    "trajectory.amplitude_deg": _six(0, SQUAT_ANKLE_PER_KNEE * _KNEE_PEAK, _KNEE_PEAK,
+                                     -(1 + SQUAT_ANKLE_PER_KNEE) * _KNEE_PEAK, 0, 0),
+    "trajectory.omega_rad_per_s": _six(*[SQUAT_OMEGA] * 6),
+    "trajectory.phase_rad": _six(*[math.pi / 2] * 6),
+}
+SAGITTAL = {  # sagittal-tracking's values (3.4), on thor_sagittal.urdf
+    **SIX_JOINTS,
+    "ideal": True,
+    "urdf_file": "",  # empty here: the shipped thor_sagittal.urdf
+    "payload.link": "thigh",
+    "payload.point_mm": [0.0, 418.0, 0.0],  # the hip, as payload.thigh_with_hip_payload
+    "initial.q_deg": [-4.0, -6.0],
+    "gains.stiffness": [150.0, 50.0],
+    "gains.damping": [15.0, 5.0],
+    "gains.lambda_p_per_s": [1.0, 1.0],
+    "gains.omega_n_rad_per_s": [3.0, 3.0],
+    "gains.zeta": [1.0, 1.0],
+    "plant.rotor_inertia_kg_m2": [0.0, 0.0],
+    "plant.viscous_n_m_s_per_rad": [0.0, 0.0],
+    "plant.coulomb_n_m": [0.0, 0.0],
+    "trajectory.amplitude_deg": [-20.0, 30.0],
+    "trajectory.omega_rad_per_s": [1.0, 1.0],
+    "trajectory.phase_rad": [0.0, 0.0],
+    "trajectory.offset_deg": [0.0, 0.0],
+}
+TRACKING_SUCCESS_DEG = 1.0  # sagittal-tracking's ±1° (Fig. 3.7), at every joint
+
+
+def _leg_files(config: dict, default: str) -> tuple[Path, Path | None]:
+    urdf = Path(config["urdf_file"]) if config["urdf_file"] else shipped_leg(default)
+    actuators = config["actuators_file"]
+    if actuators == "none":
+        return urdf, None
+    if actuators:
+        return urdf, Path(actuators)
+    sidecar = urdf.with_name(f"{urdf.stem}_actuators.toml")
+    return urdf, sidecar if sidecar.exists() else None
+
+
+def _check_per_joint(config: dict, joints: tuple[str, ...]) -> None:
+    for key in PER_JOINT_KEYS:
+        if len(config[key]) != len(joints):
+            raise ConfigurationError(f"{key}: expected {len(joints)} values, one per joint "
+                                     f"({', '.join(joints)}), got {len(config[key])}")
+
+
+def _extended(inertial: np.ndarray, rotor, viscous, coulomb) -> np.ndarray:
+    """π followed by each joint's (rotor inertia, viscous, Coulomb): the extended columns'."""
+    return np.concatenate([inertial, np.column_stack([rotor, viscous, coulomb]).ravel()])
+
+
+def _stacked(leg, generated, rng: np.random.Generator) -> np.ndarray:
+    q = leg.random_state(rng)
+    dq, dqr, ddqr = rng.normal(size=(3, leg.n))
+    return np.hstack([generated.slotine_li(q, dq, dqr, ddqr), extra_columns(dqr, ddqr)])
+
+
+class UrdfSetup:
+    """What a URDF run is made of, from its configuration (checked on the way)."""
+
+    def __init__(self, config: dict, default_leg: str) -> None:
+        from adaptleg.models.leg_codegen import GeneratedLeg
+        from adaptleg.models.strut_actuators import StrutKinematics, load_struts
+        from adaptleg.models.urdf_leg import UrdfLeg
+
+        for key, allowed in (("controller", CONTROLLERS), ("parameters", PARAMETER_SETS),
+                             ("law.friction_columns", tuple(FRICTION_COLUMNS))):
+            if config[key] not in allowed:
+                raise ConfigurationError(f"{key} = {config[key]!r} (allowed: "
+                                         f"{', '.join(allowed)})")  # fmt: skip
+        urdf, actuators = _leg_files(config, default_leg)
+        self.leg = UrdfLeg.from_urdf(urdf, list(config["joints"]) or None)
+        self.joints = self.leg.joint_names
+        _check_per_joint(config, self.joints)
+        struts = load_struts(actuators) if actuators is not None else ()
+        self.struts = struts
+        if struts:
+            StrutKinematics(self.leg, struts)  # checks the struts' joints and links
+        self.generated = GeneratedLeg(self.leg, struts)
+        drawn = self.leg.inertial_parameters()
+        varied = printing_variation(drawn, config["plant.variation_percent"] / 100.0,
+                                    config["plant.seed"])  # fmt: skip
+        true = with_point_mass(self.leg, varied, config["payload.link"], config["payload_kg"],
+                               np.asarray(config["payload.point_mm"]) / 1e3)  # fmt: skip
+        friction = [np.asarray(config[f"plant.{k}"], dtype=float)
+                    for k in ("rotor_inertia_kg_m2", "viscous_n_m_s_per_rad", "coulomb_n_m")]
+        plant = make_urdf_leg_plant(self.generated,
+                                    make_actuation_map(self.generated, struts, self.joints),
+                                    true, *friction)  # fmt: skip
+        self.loop_leg = UrdfLoopLeg(self.joints, tuple(actuator_names(struts, self.joints)),
+                                    tuple(s.name for s in struts), plant,
+                                    make_actuation_map(self.generated, struts, self.joints))
+        zeros = np.zeros(self.leg.n)
+        self.theta_star_cad, self.theta_star_true, self.columns = self._parameter_set(
+            config, _extended(drawn, zeros, zeros, zeros), _extended(true, *friction))
+        self.gains, self.theta0 = self._gains(config)
+
+    def _parameter_set(self, config, cad: np.ndarray, true: np.ndarray):
+        """(θ*_CAD, θ*_true, columns) of the configured set."""
+        stacked = stacked_regressor(lambda rng: _stacked(self.leg, self.generated, rng),
+                                    NORMALIZING_STATES)  # fmt: skip
+        self._column_energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
+                                      axis=(0, 1)) * self.leg.n  # E‖Y_j‖² (fmt: skip)
+        inertial = self.generated.columns
+        kinds = FRICTION_COLUMNS[config["law.friction_columns"]]
+        allowed = np.array([c for c in range(cad.size)
+                            if c < inertial or (c - inertial) % EXTRA_COLUMNS_PER_JOINT in kinds])
+        if config["parameters"] == "full":
+            return cad[allowed], true[allowed], allowed
+        base = base_parameters(stacked[:, allowed])
+        # (a plant's friction outside the allowed columns is left out of θ*_true)
+        cad_b, true_b = base.of(cad[allowed]), base.of(true[allowed])
+        return cad_b, true_b, allowed[base.independent]
+
+    def _gains(self, config):
+        adaptive = config["controller"] == "adaptive"
+        energy = self._column_energy[self.columns]
+        gamma = config["gains.adaptation_gain"] / np.maximum(energy, 1e-12) if adaptive else (
+            np.zeros(self.columns.size))
+        theta0 = (self.theta_star_cad if config["controller"] == "ideal"
+                  else config["initial.theta_fraction"] * self.theta_star_cad)  # fmt: skip
+        gains = make_joint_space_adaptive_params(
+            self.generated, self.columns, config["gains.stiffness"], config["gains.damping"],
+            gamma, config["gains.omega_n_rad_per_s"], config["gains.zeta"],
+            config["gains.lambda_p_per_s"],
+            config["gains.theta_max"] if adaptive else math.inf, config["gains.theta_epsilon"],
+        )  # fmt: skip
+        joint_space_initial_state(gains, np.radians(config["initial.q_deg"]), theta0)  # checked
+        return gains, theta0
+
+
+def _metrics(run: Run, setup: UrdfSetup) -> dict:
+    metrics: dict = {}
+    for joint in setup.joints:
+        metrics |= joint_tracking_metrics(run, joint)
+    worst = max(metrics[f"{j}.max_abs_position_error"].value for j in setup.joints)
+    metrics["tracking.max_abs_position_error"] = Metric(worst, "deg", "within ±1° at every "
+                                                        "joint (as Fig. 3.7)")  # fmt: skip
+    torques = np.column_stack([run.signal(f"torque_{j}_n_m") for j in setup.joints])
+    metrics["max_abs_torque"] = Metric(float(np.max(np.abs(torques))), "N·m")
+    theta = np.array([run.signal(name)[-1] for name in run.layout.theta])
+    star = setup.theta_star_true
+    metrics["theta.distance_to_true"] = Metric(
+        float(np.linalg.norm(theta - star) / np.linalg.norm(star)), "", None)
+    metrics["theta.count"] = Metric(int(theta.size), "")
+    outside_stroke = False
+    for strut in setup.struts:
+        force = run.signal(f"force_{strut.name}_n")
+        metrics[f"strut.{strut.name}.max_abs_force"] = Metric(float(np.max(np.abs(force))), "N")
+        length = run.signal(f"length_{strut.name}_m")
+        low, high = strut.stroke_m
+        outside_stroke |= bool(np.any((length < low) | (length > high)))
+    if setup.struts:
+        metrics["struts.left_stroke"] = Metric(outside_stroke, "")
+    model = setup.leg.model
+    q = np.column_stack([run.signal(f"q_{j}_rad") for j in setup.joints])
+    outside = (q < model.lowerPositionLimit) | (q > model.upperPositionLimit)
+    metrics["leg.left_joint_range"] = Metric(bool(np.any(outside)), "")
+    metrics |= divergence_metrics(run)
+    return metrics
+
+
+def _runner(name: str, default_leg: str):
+    def run(config: dict) -> Run:
+        setup = UrdfSetup(config, default_leg)
+        trajectory = trajectory_from_config(config)
+        simulate = engine_from_config(config, simulate_urdf, simulate_urdf_composed)
+        result = simulate(name, config, setup.loop_leg, setup.gains, setup.theta0,
+                          np.radians(config["initial.q_deg"]), trajectory,
+                          timing_from_config(config))  # fmt: skip
+        result.metrics.update(_metrics(result, setup))
+        return result
+
+    return run
+
+
+SUCCESS = (("tracking.max_abs_position_error", TRACKING_SUCCESS_DEG),)
+register(Scenario(
+    "urdf-tracking", "6-joint THOR-like leg from its URDF, sinusoids at every joint, adaptive "
+    "impedance control with the generated regressor", "3.65, 3.67 generalized (chapter 6)",
+    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS,
+))  # fmt: skip
+register(Scenario(
+    "urdf-squat", "6-joint leg on its fixed foot squatting 25° (knee) with 20 lb on the pelvis",
+    "5.4's squat, 3.65, 3.67 generalized", SQUAT, _runner("urdf-squat", "thor_6dof.urdf"),
+    SUCCESS,
+))  # fmt: skip
+register(Scenario(
+    "urdf-sagittal-tracking", "sagittal-tracking on THOR's 2-DOF leg read from its URDF "
+    "(generated regressor, base parameters)", "3.4, Figs 3.6-3.9", SAGITTAL,
+    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS,
+))  # fmt: skip
