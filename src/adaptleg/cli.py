@@ -49,8 +49,8 @@ def _command_model(args: argparse.Namespace) -> int:
 
     if args.urdf is not None:
         return _model_from_urdf(args)
-    if args.actuators is not None or args.joints is not None:
-        raise AdaptLegError("--actuators and --joints go with --urdf FILE")
+    if args.actuators is not None or args.joints is not None or args.emit_c is not None:
+        raise AdaptLegError("--actuators, --joints and --emit-c go with --urdf FILE")
 
     leg = SagittalLeg.thor() if args.leg is None else SagittalLeg.from_file(args.leg)
     if args.payload_kg:
@@ -68,7 +68,31 @@ def _model_from_urdf(args: argparse.Namespace) -> int:
     leg = UrdfLeg.from_urdf(args.urdf, joints)
     struts = StrutKinematics(leg, load_struts(args.actuators)) if args.actuators else None
     print(urdf_report(leg, struts))
+    if args.emit_c is not None:
+        _emit_c(leg, struts.struts if struts else (), Path(args.emit_c), args.float32)
     return 0
+
+
+def _emit_c(leg, struts, directory: Path, float32: bool) -> None:
+    """The leg's generated C into ``directory`` (new, written whole or not at all)."""
+    import shutil
+    import tempfile
+
+    from adaptleg.models.leg_codegen import write_leg_sources
+
+    if directory.exists():
+        raise AdaptLegError(f"--emit-c {directory}: exists (name a new directory)")
+    if not directory.parent.is_dir():
+        raise AdaptLegError(f"--emit-c {directory}: its parent is not a directory")
+    partial = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=directory.parent))
+    try:
+        files = write_leg_sources(leg, struts, partial, "float" if float32 else "double")
+        partial.rename(directory)
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
+    names = ", ".join(f.name for f in files)
+    print(f"  generated C ({'float' if float32 else 'double'}): {directory}/ ({names})")
 
 
 def _command_list(args: argparse.Namespace) -> int:
@@ -236,6 +260,10 @@ def build_parser() -> argparse.ArgumentParser:
     model.add_argument("--urdf", metavar="FILE", help="a leg from a URDF (needs adaptleg[urdf])")
     model.add_argument("--actuators", metavar="FILE", help="its ball-screw struts (TOML)")
     model.add_argument("--joints", metavar="A,B", help="the URDF's joints to keep (others locked)")
+    model.add_argument("--emit-c", metavar="DIR",
+                       help="write the leg's generated C (regressor, M and h, struts) to DIR")
+    model.add_argument("--float32", action="store_true",
+                       help="with --emit-c: in float, for a board's single-precision FPU")
     model.set_defaults(handler=_command_model)
 
     listing = commands.add_parser("list", help="list the scenarios and their thesis figures")

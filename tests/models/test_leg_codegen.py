@@ -4,6 +4,10 @@ loop (a loop compiled once serves every leg), cached by the model's hash."""
 
 from __future__ import annotations
 
+import ctypes
+import shutil
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -80,3 +84,65 @@ def test_the_library_is_built_once_per_model_and_the_key_follows_the_model():
     assert first.stat().st_mtime_ns == built_at
     other = LEG_MAKERS["thor_sagittal"]()
     assert model_key(other) != model_key(leg)
+
+
+def _float_sources(tmp_path):
+    from test_urdf_legs import LEGS
+
+    from adaptleg.models.leg_codegen import write_leg_sources
+    from adaptleg.models.strut_actuators import load_struts
+
+    struts = load_struts(str(LEGS / "thor_6dof_actuators.toml"))
+    directory = tmp_path / "float"
+    directory.mkdir()
+    write_leg_sources(thor_6dof(), struts, directory, "float")
+    return directory, struts
+
+
+@pytest.mark.skipif(shutil.which("arm-none-eabi-gcc") is None, reason="no Cortex-M toolchain")
+def test_the_float_sources_build_for_the_cortex_m4f_with_no_double(tmp_path):
+    """The firmware's flags, and -Wdouble-promotion as an error: not one double operation."""
+    directory, _ = _float_sources(tmp_path)
+    flags = ["-std=c99", "-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard",
+             "-O2", "-Wall", "-Wdouble-promotion", "-Werror", "-c"]  # fmt: skip
+    result = subprocess.run(["arm-none-eabi-gcc", *flags, "adaptleg_leg.c", "wrapper.c"],
+                            cwd=directory, capture_output=True, text=True)  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert (directory / "adaptleg_leg.o").stat().st_size > 0
+
+
+def test_the_float_kernels_agree_with_the_double_ones(tmp_path):
+    """The same generated code in float on the host: Y, M, h and ∂L/∂q within float's
+    precision of the double build's (relative to each output's scale)."""
+    directory, struts = _float_sources(tmp_path)
+    result = subprocess.run(["cc", "-O2", "-shared", "-fPIC", "-Wdouble-promotion", "-Werror",
+                             "-o", "libfloat.so", "adaptleg_leg.c", "wrapper.c", "-lm"],
+                            cwd=directory, capture_output=True, text=True)  # fmt: skip
+    assert result.returncode == 0, result.stderr[-2000:]
+    library = ctypes.CDLL(str(directory / "libfloat.so"))
+    leg = thor_6dof()
+    generated = GeneratedLeg(leg, struts)
+    pi = leg.inertial_parameters()
+
+    def call(name, *arrays):
+        getattr(library, name)(*(a.ctypes.data_as(ctypes.c_void_p) for a in arrays))
+
+    for q, dq, dqr, ddqr in random_states(leg, 10, seed=14):
+        inputs = [v.astype(np.float32) for v in (q, dq, dqr, ddqr)]
+        y = np.zeros(leg.n * generated.columns, dtype=np.float32)
+        call("adaptleg_regressor", *inputs, y)
+        expected = generated.slotine_li(q, dq, dqr, ddqr)
+        got = y.reshape(generated.columns, leg.n).T
+        assert np.max(np.abs(got - expected)) <= 1e-5 * max(1.0, np.max(np.abs(expected)))
+        mass, bias = np.zeros(leg.n**2, dtype=np.float32), np.zeros(leg.n, dtype=np.float32)
+        call("adaptleg_mass_and_bias", inputs[0], inputs[1], pi.astype(np.float32), mass, bias)
+        expected_mass, expected_bias = generated.dynamics(q, dq, pi)
+        assert np.allclose(mass.reshape(leg.n, leg.n).T, expected_mass, rtol=0, atol=1e-5)
+        scale = max(1.0, np.max(np.abs(expected_bias)))
+        assert np.allclose(bias, expected_bias, rtol=0, atol=1e-5 * scale)
+        lengths = np.zeros(len(struts), dtype=np.float32)
+        arms = np.zeros(len(struts) * leg.n, dtype=np.float32)
+        call("adaptleg_struts", inputs[0], lengths, arms)
+        expected_lengths, expected_arms = generated.strut_lengths_and_arms(q)
+        assert np.allclose(lengths, expected_lengths, rtol=0, atol=1e-6)
+        assert np.allclose(arms.reshape(leg.n, len(struts)).T, expected_arms, rtol=0, atol=1e-6)

@@ -190,3 +190,21 @@ def test_adaptleg_model_refuses_a_missing_urdf_in_one_line(tmp_path, capsys):
     assert main(["model", "--urdf", str(tmp_path / "none.urdf")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no such URDF file" in err[0]
+
+
+def test_adaptleg_model_emits_the_generated_c_whole_or_not_at_all(tmp_path, capsys):
+    pytest.importorskip("casadi")
+    from adaptleg.cli import main
+
+    urdf, struts = str(LEGS / "thor_6dof.urdf"), str(LEGS / "thor_6dof_actuators.toml")
+    out = tmp_path / "leg_c"
+    assert main(["model", "--urdf", urdf, "--actuators", struts, "--emit-c", str(out),
+                 "--float32"]) == 0  # fmt: skip
+    assert sorted(p.name for p in out.iterdir()) == ["adaptleg_leg.c", "adaptleg_leg.h",
+                                                     "wrapper.c"]  # fmt: skip
+    assert "#define sin(x) sinf(x)" in (out / "adaptleg_leg.c").read_text()
+    assert "generated C (float)" in capsys.readouterr().out
+    assert main(["model", "--urdf", urdf, "--emit-c", str(out)]) == 2  # exists: refused
+    assert "exists" in capsys.readouterr().err
+    assert main(["model", "--emit-c", str(tmp_path / "x")]) == 2  # without --urdf
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["leg_c"]  # nothing half-written

@@ -12,7 +12,7 @@ pytest.importorskip("pinocchio")
 pytest.importorskip("casadi")
 
 from adaptleg.cli import main  # noqa: E402
-from adaptleg.errors import ConfigurationError  # noqa: E402
+from adaptleg.errors import AdaptLegError  # noqa: E402
 from adaptleg.scenarios import get_scenario  # noqa: E402
 
 SAGITTAL_SIGNALS = {"q_ankle_rad": "q_ankle_pitch_rad", "q_knee_rad": "q_knee_pitch_rad",
@@ -130,6 +130,7 @@ def test_the_scenarios_refuse_a_missing_pinocchio_in_one_line(monkeypatch):
         return real_import(name, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "__import__", no_pinocchio)
-    with pytest.raises(Exception, match=r"pip install 'adaptleg\[urdf\]'"):
+    with pytest.raises(AdaptLegError, match=r"pip install 'adaptleg\[urdf\]'") as refused:
         get_scenario("urdf-tracking").run(["duration_s=0.1"])
-    assert issubclass(ConfigurationError, Exception)
+    assert "\n" not in str(refused.value)
+    assert get_scenario("urdf-tracking").available  # (the modules are installed here)

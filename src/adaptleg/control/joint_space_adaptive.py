@@ -153,7 +153,7 @@ def _finite_vector(name: str, value, size: int) -> np.ndarray:
     return array
 
 
-@kernel(inline="always")
+@kernel
 def regressor_entry(state, params, row, column):
     """Y_ext[row, column]: the generated Y's entry, or an extra column's (joint k = (c − 10·B)
     // 3: q̈_r,k, q̇_r,k, sign q̇_r,k in row k, zero elsewhere; ``slotine_li_regressor``)."""
@@ -183,7 +183,7 @@ def _copy_state(state, spare):
     spare.torques[:] = state.torques
 
 
-@kernel(inline="always")
+@kernel
 def joint_space_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """One sample of (3.65), (3.67): returns (torques τ [N·m], new state). Allocation-free;
     the spare state receives the new state (it must not share arrays with ``state``)."""

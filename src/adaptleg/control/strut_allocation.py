@@ -59,12 +59,12 @@ def actuator_names(struts, joint_names) -> list[str]:
     return [s.name for s in struts] + [j for j in joint_names if j not in driven]
 
 
-@kernel(inline="always")
+@kernel
 def _arms_at(actuation, q):
     actuation.struts(q.ctypes.data, actuation.lengths.ctypes.data, actuation.arms.ctypes.data)
 
 
-@kernel(inline="always")
+@kernel
 def torques_from_actuation_into(actuation, q, u, tau):
     """τ = A(q)ᵀ·f + S·τ_rotary into ``tau``."""
     m = actuation.driven.size
@@ -79,7 +79,7 @@ def torques_from_actuation_into(actuation, q, u, tau):
         tau[actuation.rotary[r]] += u[m + r]
 
 
-@kernel(inline="always")
+@kernel
 def actuation_from_torques_into(actuation, q, tau, u):
     """u with A_d(q)ᵀ·f = τ_d and the rotary torques copied, into ``u``."""
     m = actuation.driven.size
@@ -96,7 +96,7 @@ def actuation_from_torques_into(actuation, q, tau, u):
         u[m + r] = tau[actuation.rotary[r]]
 
 
-@kernel(inline="always")
+@kernel
 def _solve_into(a, b):
     """b ← a⁻¹·b by Gaussian elimination with partial pivoting (a is overwritten)."""
     m = b.size

@@ -23,6 +23,7 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -206,23 +207,24 @@ def cache_directory() -> Path:
 
 WRAPPER = """
 /* adaptleg: calls with plain arrays around CasADi's generated functions (static work: one
-   thread per library, as in a compiled loop or on a board). */
+   thread per library, as in a compiled loop or on a board). casadi_real is double for the
+   simulator, float for a board (adaptleg model --urdf FILE --emit-c DIR --float32). */
 #include "adaptleg_leg.h"
 static casadi_real w[{w}];
 static casadi_int iw[{iw} + 1];
-void adaptleg_regressor(const double *q, const double *dq, const double *dqr,
-                        const double *ddqr, double *y) {{
+void adaptleg_regressor(const casadi_real *q, const casadi_real *dq, const casadi_real *dqr,
+                        const casadi_real *ddqr, casadi_real *y) {{
     const casadi_real *arg[4] = {{q, dq, dqr, ddqr}};
     casadi_real *res[1] = {{y}};
     adaptleg_slotine_li(arg, res, iw, w, 0);
 }}
-void adaptleg_struts(const double *q, double *lengths, double *arms) {{
+void adaptleg_struts(const casadi_real *q, casadi_real *lengths, casadi_real *arms) {{
     const casadi_real *arg[1] = {{q}};
     casadi_real *res[2] = {{lengths, arms}};
     adaptleg_struts_(arg, res, iw, w, 0);
 }}
-void adaptleg_mass_and_bias(const double *q, const double *dq, const double *pi,
-                            double *mass, double *bias) {{
+void adaptleg_mass_and_bias(const casadi_real *q, const casadi_real *dq,
+                            const casadi_real *pi, casadi_real *mass, casadi_real *bias) {{
     const casadi_real *arg[3] = {{q, dq, pi}};
     casadi_real *res[2] = {{mass, bias}};
     adaptleg_dynamics(arg, res, iw, w, 0);
@@ -230,10 +232,46 @@ void adaptleg_mass_and_bias(const double *q, const double *dq, const double *pi,
 """
 
 
+REALS = {"double": {}, "float": {"casadi_real": "float", "casadi_int": "int"}}
+# In float, CasADi still writes double literals and sin/cos/sqrt: each would promote a board's
+# arithmetic to software double. Literals get an f, the functions their float forms.
+FLOAT_MATH = """
+/* adaptleg: single precision throughout (a Cortex-M4F's FPU has no double). */
+#define sin(x) sinf(x)
+#define cos(x) cosf(x)
+#define sqrt(x) sqrtf(x)
+"""
+_DOUBLE_LITERAL = re.compile(r"(?<![\w.])(\d+\.\d*(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+)(?![\w.])")
+
+
+def _single_precision(source: str) -> str:
+    """CasADi's float code with float literals and float math functions."""
+    head, include, body = source.partition("#include <math.h>\n")
+    return head + include + FLOAT_MATH + _DOUBLE_LITERAL.sub(r"\1f", body)
+
+
+def write_leg_sources(leg, struts, directory: Path, real: str = "double") -> list[Path]:
+    """The C of the leg's kernels (``adaptleg_leg.c``, its header, ``wrapper.c``) into
+    ``directory``, in ``real`` (double, or float for a Cortex-M4F's single-precision FPU)."""
+    ca = casadi()
+    functions = (slotine_li_function(leg), dynamics_function(leg), strut_function(leg, struts))
+    generator = ca.CodeGenerator("adaptleg_leg.c", {"with_header": True, **REALS[real]})
+    for function in functions:
+        generator.add(function)
+    generator.generate(str(directory) + "/")
+    if real == "float":
+        source = directory / "adaptleg_leg.c"
+        source.write_text(_single_precision(source.read_text()))
+    iw = max(f.sz_iw() for f in functions)
+    w = max(f.sz_w() for f in functions)
+    (directory / "wrapper.c").write_text(WRAPPER.format(w=w, iw=iw))
+    return [directory / name for name in ("adaptleg_leg.c", "adaptleg_leg.h", "wrapper.c")]
+
+
 def generated_leg_library(leg, struts=()) -> Path:
     """The compiled kernels of ``leg`` and its ``struts`` (generated and built once per model,
     then cached)."""
-    ca = casadi()
+    casadi()  # (a one-line error without it, before anything is written)
     directory = cache_directory() / model_key(leg, struts)
     library = directory / "libleg.so"
     if library.exists():
@@ -244,14 +282,7 @@ def generated_leg_library(leg, struts=()) -> Path:
                             "(Debian: build-essential)")  # fmt: skip
     partial = directory.with_name(directory.name + f".partial-{os.getpid()}")
     partial.mkdir(parents=True, exist_ok=True)
-    functions = (slotine_li_function(leg), dynamics_function(leg), strut_function(leg, struts))
-    generator = ca.CodeGenerator("adaptleg_leg.c", {"with_header": True})
-    for function in functions:
-        generator.add(function)
-    generator.generate(str(partial) + "/")
-    iw = max(f.sz_iw() for f in functions)
-    w = max(f.sz_w() for f in functions)
-    (partial / "wrapper.c").write_text(WRAPPER.format(w=w, iw=iw))
+    write_leg_sources(leg, struts, partial)
     result = subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", "libleg.so",
                              "adaptleg_leg.c", "wrapper.c", "-lm"], cwd=partial,
                             capture_output=True, text=True)  # fmt: skip

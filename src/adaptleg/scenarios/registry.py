@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -28,6 +29,7 @@ class Scenario:
         success: (metric, bound) pairs: a run succeeds when every metric is ≤ its bound
             (booleans count as 0 and 1): the thesis's figure, what a sweep's success rate counts.
         controller_choices: The registry its ``controller`` key names (None: no choice).
+        needs: The optional modules it runs on (an extra's: ``pinocchio``, ``casadi``).
     """
 
     name: str
@@ -37,6 +39,12 @@ class Scenario:
     runner: Callable[[dict[str, Any]], Run]
     success: tuple[tuple[str, float], ...] = ()
     controller_choices: Registry | None = None
+    needs: tuple[str, ...] = ()
+
+    @property
+    def available(self) -> bool:
+        """Whether the modules it needs are installed (its run says which install otherwise)."""
+        return all(importlib.util.find_spec(module) is not None for module in self.needs)
 
     @property
     def controllers(self) -> tuple[str, ...]:

@@ -287,18 +287,19 @@ def _runner(name: str, default_leg: str):
 
 
 SUCCESS = (("tracking.max_abs_position_error", TRACKING_SUCCESS_DEG),)
+NEEDS = ("pinocchio", "casadi")  # the urdf extra
 register(Scenario(
     "urdf-tracking", "6-joint THOR-like leg from its URDF, sinusoids at every joint, adaptive "
     "impedance control with the generated regressor", "3.65, 3.67 generalized (chapter 6)",
-    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS,
+    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS, needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-squat", "6-joint leg on its fixed foot squatting 25° (knee) with 20 lb on the pelvis",
     "5.4's squat, 3.65, 3.67 generalized", SQUAT, _runner("urdf-squat", "thor_6dof.urdf"),
-    SUCCESS,
+    SUCCESS, needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-sagittal-tracking", "sagittal-tracking on THOR's 2-DOF leg read from its URDF "
     "(generated regressor, base parameters)", "3.4, Figs 3.6-3.9", SAGITTAL,
-    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS,
+    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS, needs=NEEDS,
 ))  # fmt: skip

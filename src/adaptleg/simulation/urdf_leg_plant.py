@@ -62,7 +62,7 @@ def make_urdf_leg_plant(generated, actuation: ActuationMap, inertial, rotor_iner
                         np.zeros((n, n)), np.zeros(n), np.zeros((5, 2 * n)))  # fmt: skip
 
 
-@kernel(inline="always")
+@kernel
 def _solve_spd_into(a, b):
     """b ← a⁻¹·b for symmetric positive definite a (Cholesky in place in a's lower triangle)."""
     n = b.size
@@ -89,7 +89,7 @@ def _solve_spd_into(a, b):
         b[i] = s / a[i, i]
 
 
-@kernel(inline="always")
+@kernel
 def urdf_leg_derivative_into(plant, x, u, out):
     """ẋ = (q̇, q̈) of the plant at x for the actuation u, into ``out``."""
     n = u.size
@@ -109,7 +109,7 @@ def urdf_leg_derivative_into(plant, x, u, out):
     _solve_spd_into(plant.mass, rhs)  # (M symmetric: CasADi's column-major is the same)
 
 
-@kernel(inline="always")
+@kernel
 def urdf_rk4_step(plant, x, u, dt):
     """One classical RK4 step in place on x with u held (``rk4``'s stages, on arrays)."""
     k = plant.stages

@@ -2,7 +2,8 @@
 
 Each scenario runs for one simulated second with each controller it offers (a controller of
 another law type is another compiled loop); what numba compiles goes to its cache on disk, and
-every later process loads it from there.
+every later process loads it from there. A scenario whose optional modules are not installed
+(the URDF legs without ``adaptleg[urdf]``) is skipped.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ def warm_up(on_done: Callable[[str, float], object] | None = None) -> int:
     count = 0
     for name in scenario_names():
         scenario = get_scenario(name)
+        if not scenario.available:
+            continue
         for controller in scenario.controllers or (None,):
             overrides: dict = {"duration_s": WARMUP_DURATION_S}
             if controller is not None:
