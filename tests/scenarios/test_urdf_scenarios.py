@@ -59,7 +59,7 @@ def test_the_sagittal_urdf_adapts_within_the_thesiss_bound():
         {k: m.value for k, m in adaptive.metrics.items()})
 
 
-@pytest.mark.parametrize("variation", [0.0, 30.0])
+@pytest.mark.parametrize("variation", [0.0, pytest.param(30.0, marks=pytest.mark.slow)])
 def test_the_6_joint_leg_tracks_with_adaptation_and_not_without(variation):
     overrides = [f"plant.variation_percent={variation}", "plant.seed=3"]
     adaptive = get_scenario("urdf-tracking").run(overrides)
