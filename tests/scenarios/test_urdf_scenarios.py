@@ -95,7 +95,7 @@ def test_the_full_parameter_set_runs_too():
     ("controller=pd", "controller = 'pd' (allowed: adaptive, fixed, ideal)"),
     ("parameters=minimal", "allowed: base, full"),
     ("law.friction_columns=dry", "allowed: none, viscous, coulomb"),
-    ("payload.link=head", "payload.link = 'head': no such link"),
+    ("payload.link=head;payload_kg=5", "payload.link = 'head': no such link"),
     ("payload_kg=-1", "payload_kg = -1"),
     ("plant.variation_percent=100", "plant.variation_percent = 100"),
     ("joints=[\"knee\"]", "no joint 'knee'"),
@@ -103,7 +103,8 @@ def test_the_full_parameter_set_runs_too():
 ])  # fmt: skip
 def test_bad_urdf_configurations_are_refused_in_one_line(override, fragment, tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["run", "urdf-tracking", "--set", override, "--out", str(out), "--no-plots"]) == 2
+    sets = [arg for item in override.split(";") for arg in ("--set", item)]
+    assert main(["run", "urdf-tracking", *sets, "--out", str(out), "--no-plots"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and fragment in err[0], err
     assert not out.exists()
@@ -134,3 +135,21 @@ def test_the_scenarios_refuse_a_missing_pinocchio_in_one_line(monkeypatch):
         get_scenario("urdf-tracking").run(["duration_s=0.1"])
     assert "\n" not in str(refused.value)
     assert get_scenario("urdf-tracking").available  # (the modules are installed here)
+
+
+@pytest.mark.slow
+def test_a_public_leg_from_example_robot_data_tracks_too():
+    """Talos's left leg (hanging from its pelvis, rotary motors: no sidecar), the same law and
+    gains: the generated path is not THOR's alone."""
+    from adaptleg.models.urdf_leg import example_robot_data_urdf
+
+    urdf = example_robot_data_urdf("talos_data/robots/talos_reduced.urdf")
+    joints = ",".join(f'"leg_left_{i}_joint"' for i in range(1, 7))
+    overrides = [f"urdf_file={urdf}", f"joints=[{joints}]",
+                 "trajectory.offset_deg=[0,0,-20,40,-20,0]",
+                 "trajectory.amplitude_deg=[10,5,-15,20,-10,5]",
+                 "initial.q_deg=[2,2,-23,45,-23,2]"]  # fmt: skip
+    adaptive = get_scenario("urdf-tracking").run(overrides)
+    fixed = get_scenario("urdf-tracking").run([*overrides, "controller=fixed"])
+    assert "struts.left_stroke" not in adaptive.metrics  # no struts
+    assert _max_error(adaptive) < 0.4 and _max_error(fixed) > 4 * _max_error(adaptive)

@@ -25,6 +25,8 @@ def with_point_mass(leg, inertial: np.ndarray, link: str, mass_kg: float,
     if not math.isfinite(mass_kg) or mass_kg < 0.0:
         raise ConfigurationError(f"payload_kg = {mass_kg}: must be a finite number >= 0 [kg]")
     out = np.array(inertial, dtype=float)
+    if mass_kg == 0.0:  # (the link is not read: another URDF need not have the default's)
+        return out
     model = leg.model
     if not model.existBodyName(link):
         bodies = [f.name for f in model.frames if f.type == leg.pin.FrameType.BODY]
@@ -34,8 +36,6 @@ def with_point_mass(leg, inertial: np.ndarray, link: str, mass_kg: float,
     if frame.parentJoint == 0:
         raise ConfigurationError(f"payload.link = {link!r}: fixed to the ground, it carries "
                                  "nothing (name a link above a joint)")  # fmt: skip
-    if mass_kg == 0.0:
-        return out
     p = frame.placement.act(np.asarray(point_m, dtype=float))  # in the joint's frame
     block = out[PARAMETERS_PER_BODY * (frame.parentJoint - 1):][:PARAMETERS_PER_BODY]
     block[0] += mass_kg
