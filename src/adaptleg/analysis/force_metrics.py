@@ -1,12 +1,17 @@
-"""Force-tracking metrics of a force-rig ``Run`` (chapter 4), on the true load-cell force.
+"""Force-tracking metrics of a force-rig ``Run`` (chapter 4), on the true load-cell force and on
+what the thesis's figures plot, the filtered ADC counts.
 
 ``force.rms_error`` and ``force.max_abs_error`` [N] of F − F_d; ``force.rms_error_pct``: the RMS
 error in % of the desired force's peak-to-peak; ``force.oscillation``: the RMS of the part of the
-error above 5 Hz (FFT high-pass), the chattering the thesis saw; ``current.max_abs`` [A],
-``current.limit_hit`` (the drive's peak limit cut the command at least once), ``current.rms`` and
-``current.continuous_exceeded`` (RMS above the drive's continuous rating); for the inverted leg
-``knee.angle_range`` [deg]. Everything from ``start_s`` on (the first samples are the loop
-starting up).
+error above 5 Hz (FFT high-pass), the chattering the thesis saw; ``force.rms_error_counts`` and
+``force.max_abs_error_counts`` [counts]: the same errors as the controller saw them (filtered
+counts − desired counts), like with like against Figs 4.6–4.21; ``current.max_abs`` [A],
+``current.limit_hit`` (the drive's peak limit cut the command at least once), ``current.rms``
+and ``current.continuous_exceeded`` (RMS above the drive's continuous rating); for the inverted
+leg ``knee.angle_range`` [deg]. Everything from ``start_s`` on (the first samples are the loop
+starting up), the current's limit included. ``force.step_at_start`` [N]: |F_d(0) − F(0)|, the
+step a desired force that starts away from the held one (a cosine from its peak) asks for at
+t = 0 — a step response, whatever the trajectory's name.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ def force_metrics(run: Run, start_s: float, continuous_current_a: float, thesis=
     error = run.signal("force_n")[keep] - run.signal("desired_force_n")[keep]
     desired = run.signal("desired_force_n")[keep]
     current = run.signal("current_a")[keep]
+    counts_error = run.signal("measured_counts")[keep] - run.signal("desired_counts")[keep]
     dt = float(np.median(np.diff(run.time_s)))
     span = float(np.ptp(desired))
     rms = float(np.sqrt(np.mean(error**2)))
@@ -45,8 +51,12 @@ def force_metrics(run: Run, start_s: float, continuous_current_a: float, thesis=
         "force.max_abs_error": Metric(float(np.max(np.abs(error))), "N"),
         "force.rms_error_pct": Metric(100.0 * rms / span if span > 0 else math.nan, "%"),
         "force.oscillation": Metric(high_frequency_rms(error, dt), "N"),
+        "force.rms_error_counts": Metric(float(np.sqrt(np.mean(counts_error**2))), "counts"),
+        "force.max_abs_error_counts": Metric(float(np.max(np.abs(counts_error))), "counts"),
+        "force.step_at_start": Metric(
+            float(abs(run.signal("desired_force_n")[0] - run.signal("force_n")[0])), "N"),
         "current.max_abs": Metric(float(np.max(np.abs(current))), "A"),
-        "current.limit_hit": Metric(bool(np.any(run.signal("current_limited") > 0)), ""),
+        "current.limit_hit": Metric(bool(np.any(run.signal("current_limited")[keep] > 0)), ""),
         "current.rms": Metric(float(np.sqrt(np.mean(current**2))), "A"),
         "current.continuous_exceeded": Metric(
             bool(np.sqrt(np.mean(current**2)) > continuous_current_a), ""

@@ -26,6 +26,9 @@ THESIS = {
     "knee.max_abs_position_error": "within ±0.2° (Fig. 5.6)",
     "knee.max_abs_velocity_error": "within ±0.7 °/s (Fig. 5.6)",
 }
+# The thesis's own bounds are the criterion: a run above them is reported as above, not passed
+# by a wider bound (ours: 0.206° and 0.761 °/s at the ideal 10 kHz controller).
+BOUNDS = {"knee.max_abs_position_error": (0.2, "°"), "knee.max_abs_velocity_error": (0.7, "°/s")}
 
 DEFAULTS = {
     **RATE_DEFAULTS,
@@ -68,6 +71,11 @@ def run_knee_sim(config: dict):
         config["initial.theta"], config["initial.q_rad"], trajectory, timing_from_config(config),
     )  # fmt: skip
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
+    for key, (bound, unit) in BOUNDS.items():
+        metric = run.metrics[key]
+        if metric.value > bound:  # say so where it is read
+            above = f"{metric.thesis}: above it by {metric.value - bound:.3g} {unit}"
+            run.metrics[key] = metric._replace(thesis=above)
     run.metrics.update(force_and_theta_metrics(run, ("knee",), run.layout.theta))
     run.metrics.update(divergence_metrics(run, {"q_knee_rad": leg.sagittal.knee_actuator}))
     return run
@@ -80,6 +88,6 @@ register(
         thesis="5.3, Figs 5.4-5.8",
         defaults=DEFAULTS,
         runner=run_knee_sim,
-        success=(("knee.max_abs_position_error", 0.23),),  # the thesis: ±0.2°
+        success=tuple((key, bound) for key, (bound, _) in BOUNDS.items()),
     )
 )
