@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -60,3 +61,16 @@ def test_every_gain_scales_by_degrees_per_radian():
     c = 180.0 / math.pi
     assert math.isclose(gains.stiffness, 2.0 * c) and math.isclose(gains.damping, 0.1 * c)
     np.testing.assert_allclose(gains.adaptation_gain, (c, 0.0, 0.03 * c))
+
+
+def test_the_all_degree_reading_adapts_theta3_c_squared_faster():
+    """With q̇_rv in deg/s² too, θ3° [N·m/(deg/s²)] = θ3/c adapts at −γ3°·e_v°·q̇_rv°, i.e.
+    θ̇3 = −c³·γ3°·e_v·q̇_rv in SI: only γ3 changes, by c²; an unknown reading is refused."""
+    c = 180.0 / math.pi
+    ours = knee_gains_from_degree_units(17.0, 1.0, (1.25, 20.0, 0.03))
+    all_degree = knee_gains_from_degree_units(17.0, 1.0, (1.25, 20.0, 0.03), "deg")
+    assert all_degree.adaptation_gain[:2] == ours.adaptation_gain[:2]
+    assert math.isclose(all_degree.adaptation_gain[2], 0.03 * c**3)
+    assert math.isclose(all_degree.adaptation_gain[2] / ours.adaptation_gain[2], c**2)
+    with pytest.raises(ValueError, match="allowed: rad, deg"):
+        knee_gains_from_degree_units(17.0, 1.0, (1.25, 20.0, 0.03), "grad")

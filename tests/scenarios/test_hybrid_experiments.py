@@ -123,3 +123,20 @@ def test_a_folding_knee_is_reported():
         .metrics
     )
     assert metrics["leg.left_joint_range"].value is True
+
+
+@pytest.mark.slow
+def test_the_all_degree_theta3_reading_pumps_theta3_and_ours_does_not():
+    """docs/design.md E11's measurement: with q̇_rv in deg/s² for θ3 the pushes drive θ3 (an
+    inertia, ≈ 1.7 kg·m²) past 1000 kg·m² and the knee off by > 4°; a bound on ‖θ‖ (the law's
+    projection, θ_max = 60) still lets θ3 reach 30×; with rad/s² θ3 stays within 20 %."""
+    scenario = get_scenario("knee-regulation-push")
+    ours = scenario.run(["knee.theta3_reading=rad"])
+    all_degree = scenario.run(["knee.theta3_reading=deg"])
+    bounded = scenario.run(["knee.theta3_reading=deg", "knee.theta_max=60"])
+    theta3_0 = ours.signal("theta_3")[0]
+    assert np.max(np.abs(ours.signal("theta_3") - theta3_0)) < 0.2 * theta3_0
+    assert np.max(all_degree.signal("theta_3")) > 1000.0
+    assert np.max(bounded.signal("theta_3")) > 30 * theta3_0
+    error = "knee.max_abs_position_error"
+    assert all_degree.metrics[error].value > 4.0 > 2.0 > ours.metrics[error].value

@@ -44,10 +44,14 @@ class KneeGainsSI(NamedTuple):
     adaptation_gain: tuple[float, float, float]
 
 
+THETA3_READINGS = ("rad", "deg")  # q̇_rv of θ3's regressor in rad/s² (ours) or deg/s² too
+
+
 def knee_gains_from_degree_units(
     stiffness_n_m_per_deg: float,
     damping_n_m_s_per_deg: float,
     adaptation_gain_per_deg: Sequence[float] | np.ndarray,
+    theta3_reading: str = "rad",
 ) -> KneeGainsSI:
     """SI gains equal to the law (5.22)–(5.28) with e, e_v in degrees (see the module docstring).
 
@@ -55,12 +59,19 @@ def knee_gains_from_degree_units(
         stiffness_n_m_per_deg: K1° [N·m/deg].
         damping_n_m_s_per_deg: K2° [N·m·s/deg].
         adaptation_gain_per_deg: (γ1°, γ2°, γ3°), acting on e_v in deg/s.
+        theta3_reading: ``"rad"``: γ3° multiplies q̇_rv in rad/s² (γ3 = c·γ3°, our reading);
+            ``"deg"``: in deg/s² as well, the all-degree reading (γ3 = c³·γ3°: θ3 then adapts
+            c² = 3283× faster; docs/design.md E11 has both measured).
 
     Returns:
         The gains that ``make_knee_adaptive_params`` takes, acting on radians.
     """
+    if theta3_reading not in THETA3_READINGS:
+        raise ValueError(f"theta3_reading = {theta3_reading!r} (allowed: rad, deg)")
     c = DEG_PER_RAD
     gamma1, gamma2, gamma3 = (c * float(g) for g in adaptation_gain_per_deg)
+    if theta3_reading == "deg":
+        gamma3 *= c * c
     return KneeGainsSI(
         stiffness=c * float(stiffness_n_m_per_deg),
         damping=c * float(damping_n_m_s_per_deg),

@@ -63,6 +63,8 @@ COMMON = {
     "knee.damping_n_m_s_per_deg": 0.1,
     "knee.lambda_p_per_s": 2.0,
     "knee.adaptation_gain_per_deg": [1.0, 10.0, 0.03],
+    "knee.theta3_reading": "rad",  # q̇_rv in rad/s² for θ3 (docs/design.md E11); or "deg"
+    "knee.theta_max": math.inf,  # the projection (3.74)-(3.76) on θ; inf: none, the thesis's
     "knee.omega_n_rad_per_s": 3.0,
     "knee.zeta": 1.0,
     "force.kp": 0.23,

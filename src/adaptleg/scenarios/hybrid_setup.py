@@ -16,7 +16,7 @@ import numpy as np
 from adaptleg.control.ankle_pid import AnklePIDState, ankle_pid_initial_state, make_ankle_pid_params
 from adaptleg.control.force_pi import ForcePIState, force_pi_initial_state, make_force_pi_params
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
-from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
+from adaptleg.control.knee_gain_units import THETA3_READINGS, knee_gains_from_degree_units
 from adaptleg.control.knee_variants import knee_controller_setup
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.errors import ConfigurationError
@@ -146,8 +146,12 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
         config["controller"], config["knee.adaptation_gain_per_deg"], config["initial.theta"],
         p.thigh, p.gravity_m_per_s2,
     )  # fmt: skip
+    reading = config["knee.theta3_reading"]
+    if reading not in THETA3_READINGS:
+        raise ConfigurationError(f"knee.theta3_reading = {reading!r} (allowed: "
+                                 f"{', '.join(THETA3_READINGS)})")  # fmt: skip
     gains = knee_gains_from_degree_units(
-        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"], gamma
+        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"], gamma, reading
     )
     slope = fit_squat_line(p.shin.length_m, p.thigh.length_m).slope
     chain = actuator.load_cell
@@ -157,6 +161,7 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
             adaptation_gain=gains.adaptation_gain,
             omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
             lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
+            theta_max=config["knee.theta_max"],
         ),
         force=make_force_pi_params(
             config["force.kp"], config["force.ki"], kp_slope=config["force.kp_slope"],
