@@ -153,3 +153,11 @@ def test_a_public_leg_from_example_robot_data_tracks_too():
     fixed = get_scenario("urdf-tracking").run([*overrides, "controller=fixed"])
     assert "struts.left_stroke" not in adaptive.metrics  # no struts
     assert _max_error(adaptive) < 0.4 and _max_error(fixed) > 4 * _max_error(adaptive)
+
+
+def test_a_urdf_run_is_saved_with_its_figures(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", "urdf-tracking", "--set", "duration_s=0.3", "--out", str(out)]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"position_tracking.png", "tracking_errors.png", "adaptive_parameters.png",
+            "actuators_torques.png", "signals.parquet", "metrics.json"} <= names  # fmt: skip

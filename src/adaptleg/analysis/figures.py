@@ -179,6 +179,39 @@ FORCE_FIGURES = {
 }
 
 
+def parameter_estimates(run: Run, path: Path) -> None:
+    """Every θ_i in one axes: a URDF leg adapts dozens of (base) parameters."""
+    figure, axis = plt.subplots(figsize=(9, 5))
+    for name in run.layout.theta:
+        axis.plot(run.time_s, run.signal(name), linewidth=0.8)
+    axis.set_ylabel(f"θ: {len(run.layout.theta)} adapted parameters")
+    axis.set_xlabel("time [s]")
+    save_figure(figure, path)
+
+
+def actuators_and_torques(run: Run, path: Path) -> None:
+    """A URDF leg's strut forces [N], rotary motors' torques [N·m] and joint torques [N·m]."""
+    figure, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    groups = (("force_", "strut force [N]"), ("motor_", "motor torque [N·m]"),
+              ("torque_", "joint torque [N·m]"))  # fmt: skip
+    for axis, (prefix, label) in zip(axes, groups, strict=True):
+        for name in (n for n in run.signals if n.startswith(prefix)):
+            axis.plot(run.time_s, run.signal(name), label=name[len(prefix):].rsplit("_n", 1)[0])
+        axis.set_ylabel(label)
+        if axis.lines:
+            axis.legend(loc="upper right", fontsize="small")
+    axes[-1].set_xlabel("time [s]")
+    save_figure(figure, path)
+
+
+URDF_FIGURES = {
+    "position_tracking.png": position_tracking,
+    "tracking_errors.png": tracking_errors,
+    "adaptive_parameters.png": parameter_estimates,
+    "actuators_torques.png": actuators_and_torques,
+}
+
+
 HYBRID_FIGURES = {
     "position_tracking.png": position_tracking,
     "tracking_errors.png": tracking_errors,
@@ -188,8 +221,9 @@ HYBRID_FIGURES = {
 
 
 def write_figures(run: Run, directory: Path) -> list[Path]:
-    """Write the run's figures (joint tracking, force loop, or hybrid) into ``directory``."""
-    figures = {"force": FORCE_FIGURES, "hybrid": HYBRID_FIGURES}.get(run.layout.family, FIGURES)
+    """Write the run's figures (joint tracking, force loop, hybrid, URDF) into ``directory``."""
+    families = {"force": FORCE_FIGURES, "hybrid": HYBRID_FIGURES, "urdf": URDF_FIGURES}
+    figures = families.get(run.layout.family, FIGURES)
     paths = []
     for filename, draw in figures.items():
         path = Path(directory) / filename

@@ -111,7 +111,7 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
 
 def _layout(leg: UrdfLoopLeg, columns) -> RunLayout:
     theta = tuple(name for name, _ in columns if name.startswith("theta_"))
-    return RunLayout(joints=leg.joints, theta=theta)
+    return RunLayout(family="urdf", joints=leg.joints, theta=theta)
 
 
 def simulate_urdf(scenario: str, config: dict, leg: UrdfLoopLeg, gains, theta0, q0, trajectory,
