@@ -63,3 +63,16 @@ def test_nested_toml():
     """Dotted keys become tables; top-level keys come first."""
     assert nest({"a.b": 1, "c": 2}) == {"c": 2, "a": {"b": 1}}
     assert config_toml({"a.b": 1, "c": 2}).startswith("c = 2")
+
+
+def test_every_scenarios_configuration_reads_back_from_its_config_toml():
+    """A run directory's config.toml is read again as overrides (a replay, a rerun): every
+    scenario's defaults survive the round trip (no value TOML writes that resolve refuses)."""
+    import adaptleg
+    from adaptleg.config import config_toml, flatten, resolve_config, tomllib
+    from adaptleg.scenarios import get_scenario
+
+    for name in adaptleg.scenarios():
+        defaults = get_scenario(name).defaults
+        written = flatten(tomllib.loads(config_toml(defaults)))
+        assert resolve_config(defaults, written) == resolve_config(defaults, {}), name

@@ -64,7 +64,7 @@ COMMON = {
     "knee.lambda_p_per_s": 2.0,
     "knee.adaptation_gain_per_deg": [1.0, 10.0, 0.03],
     "knee.theta3_reading": "rad",  # q̇_rv in rad/s² for θ3 (docs/design.md E11); or "deg"
-    "knee.theta_max": math.inf,  # the projection (3.74)-(3.76) on θ; inf: none, the thesis's
+    "knee.theta_max": 0.0,  # the projection (3.74)-(3.76)'s bound on ‖θ‖; 0: none (the thesis's)
     "knee.omega_n_rad_per_s": 3.0,
     "knee.zeta": 1.0,
     "force.kp": 0.23,

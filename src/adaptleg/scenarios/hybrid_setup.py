@@ -139,6 +139,14 @@ def _force_periods_per_knee_period(config: dict) -> int:
     return round(ratio)
 
 
+def _theta_bound(theta_max: float) -> float:
+    """The knee law's θ_max from ``knee.theta_max`` (0: no bound, as the thesis ran it)."""
+    if theta_max < 0.0:
+        raise ConfigurationError(f"knee.theta_max = {theta_max:g}: must be > 0 (a bound on ‖θ‖) "
+                                 "or 0 (no bound)")  # fmt: skip
+    return theta_max if theta_max > 0.0 else math.inf
+
+
 def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridControllers, np.ndarray]:
     """The gains of every loop and the sensor models, and the knee law's θ(0)."""
     p = leg.parameters
@@ -161,7 +169,7 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
             adaptation_gain=gains.adaptation_gain,
             omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
             lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
-            theta_max=config["knee.theta_max"],
+            theta_max=_theta_bound(config["knee.theta_max"]),
         ),
         force=make_force_pi_params(
             config["force.kp"], config["force.ki"], kp_slope=config["force.kp_slope"],
