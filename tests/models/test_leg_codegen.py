@@ -111,6 +111,7 @@ def test_the_float_sources_build_for_the_cortex_m4f_with_no_double(tmp_path):
     assert (directory / "adaptleg_leg.o").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_the_float_kernels_agree_with_the_double_ones(tmp_path):
     """The same generated code in float on the host: Y, M, h and ∂L/∂q within float's
     precision of the double build's (relative to each output's scale)."""

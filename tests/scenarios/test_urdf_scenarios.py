@@ -155,6 +155,7 @@ def test_a_public_leg_from_example_robot_data_tracks_too():
     assert _max_error(adaptive) < 0.4 and _max_error(fixed) > 4 * _max_error(adaptive)
 
 
+@pytest.mark.slow
 def test_a_urdf_run_is_saved_with_its_figures(tmp_path):
     out = tmp_path / "run"
     assert main(["run", "urdf-tracking", "--set", "duration_s=0.3", "--out", str(out)]) == 0
