@@ -47,13 +47,16 @@ def test_the_sagittal_urdf_runs_the_hand_derived_legs_trajectories(hand, generic
 
 
 def test_the_sagittal_urdf_adapts_within_the_thesiss_bound():
-    """The generic law on the 6 base parameters (+ rotor inertia and viscous per joint) meets
-    Fig. 3.7's ±1°, as the thesis's 10-parameter law does, and adapts: better than fixed."""
+    """The generic law on the 6 base parameters meets Fig. 3.7's ±1°, as the thesis's
+    10-parameter law does, and adapts: better than fixed."""
     adaptive = get_scenario("urdf-sagittal-tracking").run([])
     fixed = get_scenario("urdf-sagittal-tracking").run(["controller=fixed"])
-    # 6 inertial, a viscous column per joint, and the knee's rotor inertia: the ankle's folds
-    # into the shin's inertia about the ankle axis (both multiply q̈_r,1 alone)
-    assert adaptive.metrics["theta.count"].value == 6 + 2 + 1
+    assert adaptive.metrics["theta.count"].value == 6
+    # with the rotor-inertia and viscous columns: + a viscous column per joint and the knee's
+    # rotor inertia (the ankle's folds into the shin's inertia about the ankle axis)
+    extended = get_scenario("urdf-sagittal-tracking").run(["law.friction_columns=viscous",
+                                                             "duration_s=1"])  # fmt: skip
+    assert extended.metrics["theta.count"].value == 6 + 2 + 1
     assert _max_error(adaptive) < 0.2 < 0.6 < _max_error(fixed) < 1.0
     assert get_scenario("urdf-sagittal-tracking").passed(
         {k: m.value for k, m in adaptive.metrics.items()})
@@ -74,6 +77,16 @@ def test_the_6_joint_leg_tracks_with_adaptation_and_not_without(variation):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("payload_kg", [0.0, 18.14, 36.29])  # 0, 40, 80 lb
+def test_the_6_joint_leg_tracks_any_payload_up_to_80_lb_without_diverging(payload_kg):
+    """The default law (no friction columns) at 1 kHz under the heaviest payload of the
+    thesis's rod; with rotor-inertia and viscous columns at the same γ it diverged at 70 lb."""
+    run = get_scenario("urdf-tracking").run([f"payload_kg={payload_kg}",
+                                             "plant.variation_percent=30"])  # fmt: skip
+    assert not run.metrics["run.diverged"].value and _max_error(run) < 5.0
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("payload_kg", [9.07, 31.75])  # 20 lb, 70 lb
 def test_the_6_joint_leg_squats_with_a_payload(payload_kg):
     overrides = [f"payload_kg={payload_kg}", "plant.variation_percent=30"]
@@ -86,13 +99,13 @@ def test_the_6_joint_leg_squats_with_a_payload(payload_kg):
 
 def test_the_full_parameter_set_runs_too():
     run = get_scenario("urdf-tracking").run(["parameters=full", "duration_s=4"])
-    assert run.metrics["theta.count"].value == 60 + 2 * 6
+    assert run.metrics["theta.count"].value == 60
     assert _max_error(run) < 0.5
 
 
 @pytest.mark.parametrize(("override", "fragment"), [
     ("gains.stiffness=[1,2]", "gains.stiffness: expected 6 values, one per joint"),
-    ("controller=pd", "controller = 'pd' (allowed: adaptive, fixed, ideal)"),
+    ("controller=pd", "'pd': not a URDF leg controller (allowed: adaptive, fixed, ideal)"),
     ("parameters=minimal", "allowed: base, full"),
     ("law.friction_columns=dry", "allowed: none, viscous, coulomb"),
     ("payload.link=head;payload_kg=5", "payload.link = 'head': no such link"),
@@ -162,3 +175,13 @@ def test_a_urdf_run_is_saved_with_its_figures(tmp_path):
     names = {p.name for p in out.iterdir()}
     assert {"position_tracking.png", "tracking_errors.png", "adaptive_parameters.png",
             "actuators_torques.png", "signals.parquet", "metrics.json"} <= names  # fmt: skip
+
+
+@pytest.mark.slow
+def test_adaptleg_compare_runs_the_three_urdf_controllers_on_the_same_legs(tmp_path, capsys):
+    out = tmp_path / "comparison"
+    assert main(["compare", "urdf-tracking", "--samples", "2", "--vary",
+                 "plant.seed=integers(0,1000)", "--set", "plant.variation_percent=30",
+                 "--set", "duration_s=3", "--out", str(out)]) == 0  # fmt: skip
+    table = capsys.readouterr().out
+    assert all(f"| {c} |" in table for c in ("adaptive", "fixed", "ideal"))

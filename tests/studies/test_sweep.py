@@ -140,3 +140,17 @@ def test_a_distribution_that_draws_a_negative_scale_is_refused():
     """normal(1, 0.5) for a mass scale draws values ≤ 0 somewhere: refused before running."""
     with pytest.raises(ConfigurationError, match="scale ≤ 0"):
         run_sweep("squat", 200, vary={"plant.thigh_mass_scale": Distribution("normal", (1, 0.5))})
+
+
+def test_a_diverged_samples_missing_metrics_count_as_non_finite():
+    """A diverged sample's NaN metrics come back from its worker as None: the summary counts
+    them as non-finite and takes the others' statistics (it raised a TypeError)."""
+    from adaptleg.studies.sweep import Sweep, sweep_summary
+
+    sweep = Sweep("x", 3, 0, {}, {}, [{}, {}, {}],
+                  [{"e": 0.5, "run.diverged": False}, {"e": None, "run.diverged": True},
+                   {"e": 0.7, "run.diverged": False}], {"e": "deg"}, [True, False, True],
+                  (("e", 1.0),))  # fmt: skip
+    summary = sweep_summary(sweep)
+    entry = summary["metrics"]["e"]
+    assert entry["non_finite"] == 1 and entry["max"] == 0.7

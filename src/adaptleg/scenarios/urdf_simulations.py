@@ -39,6 +39,7 @@ from adaptleg.models.base_parameters import base_parameters, stacked_regressor
 from adaptleg.models.inertial_edits import printing_variation, with_point_mass
 from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.slotine_li_regressor import extra_columns
+from adaptleg.registry import Registry
 from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.run import Metric, Run
@@ -46,7 +47,11 @@ from adaptleg.simulation.trajectory import trajectory_from_config
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant
 from adaptleg.simulation.urdf_loop import UrdfLoopLeg, simulate_urdf, simulate_urdf_composed
 
-CONTROLLERS = ("adaptive", "fixed", "ideal")
+# name -> (adapts, θ(0) as a fraction of θ*_CAD: None for the configured initial.theta_fraction)
+URDF_CONTROLLERS: Registry[tuple[bool, float | None]] = Registry("URDF leg controller")
+URDF_CONTROLLERS.register("adaptive")((True, None))
+URDF_CONTROLLERS.register("fixed")((False, None))  # the same θ(0), Γ = 0: what adaptation buys
+URDF_CONTROLLERS.register("ideal")((False, 1.0))  # θ*_CAD, Γ = 0
 PARAMETER_SETS = ("base", "full")
 # Which of each joint's extra columns (rotor inertia, viscous, Coulomb) the law may adapt.
 FRICTION_COLUMNS = {"none": (), "viscous": (0, 1), "coulomb": (0, 1, 2)}
@@ -79,7 +84,7 @@ SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip 
     "joints": [],  # empty: every movable joint
     "controller": "adaptive",
     "parameters": "base",
-    "law.friction_columns": "viscous",  # rotor inertia and viscous; "coulomb" adds Coulomb's
+    "law.friction_columns": "none",  # or "viscous" (rotor inertia, viscous) or "coulomb" (+ it)
     "initial.theta_fraction": 0.5,
     "initial.q_deg": _six(-2, -4, -31, 2, 2, -3),  # 2-6° off the reference's start
     "gains.stiffness": _six(300, 300, 150, 100, 100, 20),
@@ -175,7 +180,8 @@ class UrdfSetup:
         from adaptleg.models.strut_actuators import StrutKinematics, load_struts
         from adaptleg.models.urdf_leg import UrdfLeg
 
-        for key, allowed in (("controller", CONTROLLERS), ("parameters", PARAMETER_SETS),
+        self.controller = URDF_CONTROLLERS.get(config["controller"])
+        for key, allowed in (("parameters", PARAMETER_SETS),
                              ("law.friction_columns", tuple(FRICTION_COLUMNS))):
             if config[key] not in allowed:
                 raise ConfigurationError(f"{key} = {config[key]!r} (allowed: "
@@ -225,12 +231,12 @@ class UrdfSetup:
         return cad_b, true_b, allowed[base.independent]
 
     def _gains(self, config):
-        adaptive = config["controller"] == "adaptive"
+        adaptive, fraction = self.controller
         energy = self._column_energy[self.columns]
         gamma = config["gains.adaptation_gain"] / np.maximum(energy, 1e-12) if adaptive else (
             np.zeros(self.columns.size))
-        theta0 = (self.theta_star_cad if config["controller"] == "ideal"
-                  else config["initial.theta_fraction"] * self.theta_star_cad)  # fmt: skip
+        fraction = config["initial.theta_fraction"] if fraction is None else fraction
+        theta0 = fraction * self.theta_star_cad
         gains = make_joint_space_adaptive_params(
             self.generated, self.columns, config["gains.stiffness"], config["gains.damping"],
             gamma, config["gains.omega_n_rad_per_s"], config["gains.zeta"],
@@ -291,15 +297,17 @@ NEEDS = ("pinocchio", "casadi")  # the urdf extra
 register(Scenario(
     "urdf-tracking", "6-joint THOR-like leg from its URDF, sinusoids at every joint, adaptive "
     "impedance control with the generated regressor", "3.65, 3.67 generalized (chapter 6)",
-    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS, needs=NEEDS,
+    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS, URDF_CONTROLLERS,
+    needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-squat", "6-joint leg on its fixed foot squatting 25° (knee) with 20 lb on the pelvis",
     "5.4's squat, 3.65, 3.67 generalized", SQUAT, _runner("urdf-squat", "thor_6dof.urdf"),
-    SUCCESS, needs=NEEDS,
+    SUCCESS, URDF_CONTROLLERS, needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-sagittal-tracking", "sagittal-tracking on THOR's 2-DOF leg read from its URDF "
     "(generated regressor, base parameters)", "3.4, Figs 3.6-3.9", SAGITTAL,
-    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS, needs=NEEDS,
+    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS, URDF_CONTROLLERS,
+    needs=NEEDS,
 ))  # fmt: skip

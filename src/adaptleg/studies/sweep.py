@@ -185,7 +185,8 @@ def sweep_summary(sweep: Sweep) -> dict[str, Any]:
     for key, first in sweep.metrics[0].items():
         if not _is_number(first):
             continue
-        values = np.array([float(m[key]) for m in sweep.metrics])
+        # (a diverged sample's NaN metrics come back from its worker as None)
+        values = np.array([math.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
         finite = values[np.isfinite(values)]
         entry: dict[str, Any] = {"unit": sweep.units.get(key, "")}
         if finite.size:
