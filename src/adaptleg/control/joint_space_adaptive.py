@@ -56,7 +56,7 @@ class JointSpaceAdaptiveParams(NamedTuple):
         inertial_columns: 10·bodies: the columns the generated kernel writes (the rest,
             3 per joint, are computed here).
         regressor: The leg's generated Y kernel (``GeneratedLeg.regressor``).
-        coulomb_boundary: ε [rad/s] of the Coulomb column's sat(q̇_r/ε) (a boundary layer).
+        coulomb_boundary_rad_per_s: ε of the Coulomb column's sat(q̇_r/ε) (a boundary layer).
     """
 
     reference: ReferenceModelParams
@@ -68,7 +68,7 @@ class JointSpaceAdaptiveParams(NamedTuple):
     columns: np.ndarray
     inertial_columns: int
     regressor: object
-    coulomb_boundary: float
+    coulomb_boundary_rad_per_s: float
 
 
 class JointSpaceAdaptiveState(NamedTuple):
@@ -123,7 +123,7 @@ def make_joint_space_adaptive_params(generated, columns, stiffness, damping, ada
         columns=chosen.astype(np.int64),
         inertial_columns=int(inertial),
         regressor=generated.regressor,
-        coulomb_boundary=gain_checks.positive("coulomb_boundary_rad_per_s",
+        coulomb_boundary_rad_per_s=gain_checks.positive("coulomb_boundary_rad_per_s",
                                               coulomb_boundary_rad_per_s),  # fmt: skip
     )
 
@@ -161,7 +161,7 @@ def regressor_entry(state, params, row, column):
     inertial = params.inertial_columns
     if column < inertial:
         return state.regressor[column * n + row]
-    k, kind = divmod(column - inertial, 3)
+    k, kind = divmod(column - inertial, EXTRA_COLUMNS_PER_JOINT)
     if k != row:
         return 0.0
     if kind == 0:
@@ -169,7 +169,7 @@ def regressor_entry(state, params, row, column):
     qrv = state.velocity_reference[0, k]
     if kind == 1:
         return qrv
-    return min(1.0, max(-1.0, qrv / params.coulomb_boundary))  # sign q̇_r in a boundary layer
+    return min(1.0, max(-1.0, qrv / params.coulomb_boundary_rad_per_s))  # sign q̇_r, smoothed
 
 
 @kernel
@@ -219,10 +219,8 @@ def joint_space_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     projected_euler_step_into(
         spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
     )  # (3.76)
-    total = 0.0
-    for i in range(n):
-        total += tau[i]
-    finite = finite and math.isfinite(total + np.sum(spare.theta))
+    # A finite input can still overflow: one sum is non-finite when any term is.
+    finite = finite and math.isfinite(np.sum(tau) + np.sum(spare.theta))
     faults = 0
     if not finite:  # hold: the last torques, θ and the references frozen, one more fault
         _copy_state(state, spare)

@@ -29,10 +29,10 @@ class ActuationMap(NamedTuple):
     struts: object  # GeneratedLeg.struts
     driven: np.ndarray  # int64 (m,): the joints the struts drive, ascending
     rotary: np.ndarray  # int64 (n − m,): the other joints, ascending
-    lengths: np.ndarray  # (m,) scratch
-    arms: np.ndarray  # (n, m) scratch (column-major A)
-    matrix: np.ndarray  # (m, m) scratch
-    torques: np.ndarray  # (n,) scratch
+    lengths: np.ndarray  # L [m], one per strut: scratch
+    arms: np.ndarray  # ∂L/∂q [m/rad], n × struts (A column-major): scratch
+    matrix: np.ndarray  # A_dᵀ, struts × struts: scratch
+    torques: np.ndarray  # τ [N·m], one per joint: scratch
 
 
 def make_actuation_map(generated, struts, joint_names) -> ActuationMap:

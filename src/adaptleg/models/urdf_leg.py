@@ -102,6 +102,13 @@ class UrdfLeg:
         return rng.uniform(low, high)
 
 
+def shipped_leg(name: str) -> Path:
+    """A file of the legs adaptleg ships (``adaptleg/data/legs``), by name: ``thor_6dof.urdf``."""
+    from importlib import resources
+
+    return Path(str(resources.files("adaptleg.data").joinpath("legs").joinpath(name)))
+
+
 def example_robot_data_urdf(relative: str) -> Path:
     """A URDF of the ``example-robot-data`` package (its robots directory), loaded by path, not
     copied here: e.g. ``talos_data/robots/talos_reduced.urdf``."""

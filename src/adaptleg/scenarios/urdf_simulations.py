@@ -21,7 +21,6 @@ Chosen here (docs/design.md D19), the thesis having no n-joint leg:
 from __future__ import annotations
 
 import math
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +38,7 @@ from adaptleg.models.base_parameters import base_parameters, stacked_regressor
 from adaptleg.models.inertial_edits import printing_variation, with_point_mass
 from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.slotine_li_regressor import extra_columns
+from adaptleg.models.urdf_leg import shipped_leg
 from adaptleg.registry import Registry
 from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
@@ -65,11 +65,6 @@ PER_JOINT_KEYS = ("initial.q_deg", "gains.stiffness", "gains.damping", "gains.la
                   "trajectory.omega_rad_per_s", "trajectory.phase_rad", "trajectory.offset_deg",
                   "plant.rotor_inertia_kg_m2", "plant.viscous_n_m_s_per_rad",
                   "plant.coulomb_n_m")  # fmt: skip
-
-
-def shipped_leg(name: str) -> Path:
-    """A leg of ``adaptleg/data/legs`` by file name."""
-    return Path(str(resources.files("adaptleg.data").joinpath("legs").joinpath(name)))
 
 
 def _six(*values) -> list[float]:
@@ -202,6 +197,7 @@ class UrdfSetup:
                                np.asarray(config["payload.point_mm"]) / 1e3)  # fmt: skip
         friction = [np.asarray(config[f"plant.{k}"], dtype=float)
                     for k in ("rotor_inertia_kg_m2", "viscous_n_m_s_per_rad", "coulomb_n_m")]
+        # Two maps: the plant's and the controller's, each with its own scratch arrays.
         plant = make_urdf_leg_plant(self.generated,
                                     make_actuation_map(self.generated, struts, self.joints),
                                     true, *friction)  # fmt: skip
@@ -209,16 +205,17 @@ class UrdfSetup:
                                     tuple(s.name for s in struts), plant,
                                     make_actuation_map(self.generated, struts, self.joints))
         zeros = np.zeros(self.leg.n)
-        self.theta_star_cad, self.theta_star_true, self.columns = self._parameter_set(
-            config, _extended(drawn, zeros, zeros, zeros), _extended(true, *friction))
-        self.gains, self.theta0 = self._gains(config)
-
-    def _parameter_set(self, config, cad: np.ndarray, true: np.ndarray):
-        """(θ*_CAD, θ*_true, columns) of the configured set."""
         stacked = stacked_regressor(lambda rng: _stacked(self.leg, self.generated, rng),
                                     NORMALIZING_STATES)  # fmt: skip
-        self._column_energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
-                                      axis=(0, 1)) * self.leg.n  # E‖Y_j‖² (fmt: skip)
+        self.theta_star_cad, self.theta_star_true, self.columns = self._parameter_set(
+            config, stacked, _extended(drawn, zeros, zeros, zeros), _extended(true, *friction))
+        # E‖Y_j‖² over the stacked states (n rows each), for Γ_j = γ / E‖Y_j‖²
+        energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
+                         axis=(0, 1)) * self.leg.n  # fmt: skip
+        self.gains, self.theta0 = self._gains(config, energy[self.columns])
+
+    def _parameter_set(self, config, stacked: np.ndarray, cad: np.ndarray, true: np.ndarray):
+        """(θ*_CAD, θ*_true, columns) of the configured set."""
         inertial = self.generated.columns
         kinds = FRICTION_COLUMNS[config["law.friction_columns"]]
         allowed = np.array([c for c in range(cad.size)
@@ -230,9 +227,8 @@ class UrdfSetup:
         cad_b, true_b = base.of(cad[allowed]), base.of(true[allowed])
         return cad_b, true_b, allowed[base.independent]
 
-    def _gains(self, config):
+    def _gains(self, config, energy: np.ndarray):
         adaptive, fraction = self.controller
-        energy = self._column_energy[self.columns]
         gamma = config["gains.adaptation_gain"] / np.maximum(energy, 1e-12) if adaptive else (
             np.zeros(self.columns.size))
         fraction = config["initial.theta_fraction"] if fraction is None else fraction
@@ -259,7 +255,7 @@ def _metrics(run: Run, setup: UrdfSetup) -> dict:
     theta = np.array([run.signal(name)[-1] for name in run.layout.theta])
     star = setup.theta_star_true
     metrics["theta.distance_to_true"] = Metric(
-        float(np.linalg.norm(theta - star) / np.linalg.norm(star)), "", None)
+        float(np.linalg.norm(theta - star) / np.linalg.norm(star)), "")
     metrics["theta.count"] = Metric(int(theta.size), "")
     outside_stroke = False
     for strut in setup.struts:

@@ -31,9 +31,9 @@ class UrdfLegPlant(NamedTuple):
     mass_and_bias: object  # GeneratedLeg.mass_and_bias
     actuation: ActuationMap  # u -> τ (its own scratch)
     inertial: np.ndarray  # π, 10 per body [kg, kg·m, kg·m²]
-    rotor_inertia: np.ndarray  # J_rotor per joint, reflected [kg·m²]
-    viscous: np.ndarray  # b per joint [N·m·s/rad]
-    coulomb: np.ndarray  # τ_c per joint [N·m]
+    rotor_inertia_kg_m2: np.ndarray  # J_rotor per joint, reflected
+    viscous_n_m_s_per_rad: np.ndarray  # b per joint
+    coulomb_n_m: np.ndarray  # τ_c per joint
     mass: np.ndarray  # (n, n) scratch
     bias: np.ndarray  # (n,) scratch
     stages: np.ndarray  # (5, 2n) scratch: k1..k4 and the stage's state
@@ -48,8 +48,8 @@ class UrdfLegPlant(NamedTuple):
         urdf_rk4_advance(self, x, np.asarray(actuation, dtype=float), first_step, dt, steps)
 
 
-def make_urdf_leg_plant(generated, actuation: ActuationMap, inertial, rotor_inertia=None,
-                        viscous=None, coulomb=None):  # fmt: skip
+def make_urdf_leg_plant(generated, actuation: ActuationMap, inertial, rotor_inertia_kg_m2=None,
+                        viscous_n_m_s_per_rad=None, coulomb_n_m=None):  # fmt: skip
     """The plant of the leg whose kernels are ``generated`` with inertial parameters π, driven
     through ``actuation`` (a map of its own: ``strut_allocation.make_actuation_map``)."""
     n = generated.n
@@ -58,7 +58,8 @@ def make_urdf_leg_plant(generated, actuation: ActuationMap, inertial, rotor_iner
         return np.zeros(n) if value is None else np.array(value, dtype=float).reshape(n)
 
     return UrdfLegPlant(generated.mass_and_bias, actuation, np.array(inertial, dtype=float),
-                        per_joint(rotor_inertia), per_joint(viscous), per_joint(coulomb),
+                        per_joint(rotor_inertia_kg_m2), per_joint(viscous_n_m_s_per_rad),
+                        per_joint(coulomb_n_m),
                         np.zeros((n, n)), np.zeros(n), np.zeros((5, 2 * n)))  # fmt: skip
 
 
@@ -100,11 +101,11 @@ def urdf_leg_derivative_into(plant, x, u, out):
                         plant.mass.ctypes.data, plant.bias.ctypes.data)  # fmt: skip
     rhs = out[n:]
     for i in range(n):
-        friction = plant.viscous[i] * dq[i]
+        friction = plant.viscous_n_m_s_per_rad[i] * dq[i]
         if dq[i] != 0.0:
-            friction += plant.coulomb[i] * (1.0 if dq[i] > 0.0 else -1.0)
+            friction += plant.coulomb_n_m[i] * (1.0 if dq[i] > 0.0 else -1.0)
         rhs[i] = tau[i] - plant.bias[i] - friction
-        plant.mass[i, i] += plant.rotor_inertia[i]
+        plant.mass[i, i] += plant.rotor_inertia_kg_m2[i]
         out[i] = dq[i]
     _solve_spd_into(plant.mass, rhs)  # (M symmetric: CasADi's column-major is the same)
 

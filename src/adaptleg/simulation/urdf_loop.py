@@ -153,9 +153,11 @@ def simulate_urdf_composed(scenario: str, config: dict, leg: UrdfLoopLeg, gains,
         seen["state"] = controller.state
 
     def lengths() -> np.ndarray:
-        out = np.zeros(m)
-        strut_lengths_into(leg.actuation, plant.state[:n], out)
-        return out
+        """The struts' lengths at the plant's step, computed once per logged row."""
+        if seen.get("lengths_at") != plant.steps:
+            seen["lengths_at"], seen["lengths"] = plant.steps, np.zeros(m)
+            strut_lengths_into(leg.actuation, plant.state[:n], seen["lengths"])
+        return seen["lengths"]
 
     values = {}
     for j, joint in enumerate(joints):

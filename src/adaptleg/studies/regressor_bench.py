@@ -5,14 +5,13 @@ called from Python (three joint-torque regressors per evaluation)."""
 from __future__ import annotations
 
 import time
-from importlib import resources
 
 import numba
 import numpy as np
 
 from adaptleg.models.leg_codegen import GeneratedLeg
 from adaptleg.models.slotine_li_regressor import slotine_li_regressor
-from adaptleg.models.urdf_leg import UrdfLeg
+from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
 
 PYTHON_CALLS = 2_000
 
@@ -29,8 +28,7 @@ def _loop(function, states, out, calls):
 
 
 def regressor_timings(calls: int) -> list[dict]:
-    urdf = resources.files("adaptleg.data").joinpath("legs").joinpath("thor_6dof.urdf")
-    leg = UrdfLeg.from_urdf(str(urdf))
+    leg = UrdfLeg.from_urdf(shipped_leg("thor_6dof.urdf"))
     generated = GeneratedLeg(leg)
     states = np.random.default_rng(0).normal(size=(64, 4, leg.n))
     out = np.zeros(leg.n * 10 * leg.body_count)
