@@ -10,6 +10,9 @@ import and no compilation is on the stack and no KeyboardInterrupt is already be
 a short SIGALRM timer raises it again until ``restore`` says it arrived. Later Ctrl-Cs are ignored,
 so the clean-up the first one started (workers stopped, a claimed directory removed) is not cut
 short. One raised where Python can only print it (a finaliser) is not printed: it comes again.
+An interrupt can also leave an object half built (tqdm's bar interrupted in its constructor): its
+finaliser then fails when the exiting process collects it, after the command has said it was
+interrupted. Once an interrupted command is done, finalisers' errors are not printed.
 """
 
 from __future__ import annotations
@@ -73,6 +76,14 @@ def _unraisable(info) -> None:
 _previous_unraisable = sys.unraisablehook
 
 
+def _after_interrupt(info) -> None:
+    """Once an interrupted command is done: a finaliser's error is that of an object the
+    interrupt left half built, collected as the process exits; other errors are printed."""
+    if getattr(info.object, "__name__", None) == "__del__":
+        return
+    _previous_unraisable(info)
+
+
 def install() -> tuple:
     """Install the handlers; returns the previous ones for ``restore``."""
     global _requested, _handled, _previous_unraisable
@@ -97,5 +108,5 @@ def restore(previous: tuple) -> None:
     signal.setitimer(signal.ITIMER_REAL, 0.0)
     signal.signal(signal.SIGINT, signal.SIG_IGN if _requested else previous[0])
     signal.signal(signal.SIGALRM, previous[1])
-    sys.unraisablehook = _previous_unraisable
+    sys.unraisablehook = _after_interrupt if _requested else _previous_unraisable
     _requested = _handled = False

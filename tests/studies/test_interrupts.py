@@ -1,5 +1,6 @@
 """Ctrl-C in a sweep: every worker stops, one line, exit 130, nothing on disk — at any moment."""
 
+import gc
 import os
 import random
 import signal
@@ -110,3 +111,38 @@ def test_an_interrupt_swallowed_by_a_finaliser_is_not_printed_but_other_errors_a
         interrupts._requested = False
         interrupts.restore(previous)
     assert [type(e) for e in printed] == [ValueError]
+
+
+def test_after_an_interrupted_command_a_half_built_objects_finaliser_is_not_printed(monkeypatch):
+    """An interrupt inside a constructor (tqdm's, seen in CI) leaves an object whose finaliser
+    fails as the process exits, after 'interrupted' was printed: quiet then; other unraisable
+    errors still printed, and a command that was not interrupted leaves the hook as it was."""
+    from types import SimpleNamespace
+
+    from adaptleg import interrupts
+
+    printed = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda info: printed.append(info.exc_value))
+    monkeypatch.setattr(interrupts, "_previous_unraisable", sys.unraisablehook)
+
+    class HalfBuilt:
+        def __init__(self):
+            raise KeyboardInterrupt  # before ``pos`` is set, as tqdm was
+
+        def __del__(self):
+            self.pos  # noqa: B018  (AttributeError, as tqdm's close)
+
+    previous = interrupts.install()
+    interrupts._requested = True  # as after a SIGINT, without sending one
+    with pytest.raises(KeyboardInterrupt) as caught:  # its traceback keeps the object alive
+        HalfBuilt()
+    interrupts.restore(previous)
+    del caught  # collected after the command, as at the process's exit
+    gc.collect()
+    other = ValueError("not a finaliser's")
+    sys.unraisablehook(SimpleNamespace(exc_value=other, object=None))
+    assert printed == [other]
+    sys.unraisablehook = printed.append  # (monkeypatch restores the real one)
+    previous = interrupts.install()
+    interrupts.restore(previous)  # not interrupted: the hook is the one before
+    assert sys.unraisablehook == printed.append
