@@ -1,4 +1,5 @@
-"""adaptleg's commands: model, list, show, run, compare, sweep, bench, emulate, hardware, warmup.
+"""adaptleg's commands: model, list, show, run, compare, sweep, bench, lab-sensitivity, emulate,
+hardware, warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.
@@ -229,6 +230,26 @@ def _command_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_lab_sensitivity(args: argparse.Namespace) -> int:
+    from adaptleg.studies.lab_sensitivity import markdown_table, sensitivity_table
+
+    def show(label: str) -> None:
+        print(f"running {label}", file=sys.stderr, flush=True)
+
+    out = None if args.out is None else Path(args.out)
+    if out is not None and not out.parent.is_dir():  # before minutes of runs, not after
+        raise AdaptLegError(f"--out {out}: its directory does not exist")
+    table = markdown_table(sensitivity_table(progress=show))
+    if out is None:
+        print(table, end="")
+        return 0
+    partial = out.with_name(out.name + ".partial")
+    partial.write_text(table, "utf-8")
+    partial.replace(out)  # all of it or nothing
+    print(f"wrote {out}")
+    return 0
+
+
 class _OneLineParser(argparse.ArgumentParser):
     """argparse, with its usage errors in the one-line form of every other error (exit 2)."""
 
@@ -330,6 +351,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument("--quick", action="store_true", help="short runs (a smoke test)")
     bench.set_defaults(handler=_command_bench)
+
+    lab = commands.add_parser(
+        "lab-sensitivity", help="which lab effect explains which hardware observation (table)")
+    lab.add_argument("--out", metavar="FILE", help="write the Markdown table to FILE")
+    lab.set_defaults(handler=_command_lab_sensitivity)
 
     from adaptleg.cli_hardware import add_commands
 

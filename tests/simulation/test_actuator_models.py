@@ -111,7 +111,7 @@ def test_drive_bandwidth_is_first_order(actuator):
     config = {"actuator_file": "", "leg_file": "", "payload_kg": 0.0, "joint_damping_n_m_s": 0.0}
     _, rig, _ = build_force_rig(config, inverted=False, command_sign=-1.0)
     slow = rig._replace(motor=rig.motor._replace(current_bandwidth_hz=200.0))
-    x, command = (0.0, 0.0, 0.0, 0.0, 1.0), (3.0,)
+    x, command = (0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0), (3.0,)  # i = 1 A, a rigid clamp
     lagging = rig_derivative(slow, x, command, 0.0)
     assert lagging[4] == pytest.approx((3.0 - 1.0) * 2 * math.pi * 200.0)
     # The nut feels the lagging current (1 A), not the command (3 A).

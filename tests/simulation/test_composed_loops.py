@@ -46,12 +46,14 @@ FORCE_RIGS = ("stand-pi-step", "stand-pi-sine", "stand-mrac", "stand-adppi", "in
               "inverted-adppi")  # fmt: skip
 
 
+@pytest.mark.parametrize("realism", ["ideal", "lab"])
 @pytest.mark.parametrize("name", FORCE_RIGS)
-def test_composed_force_rigs_reproduce_the_fused_loop_to_the_bit(name):
+def test_composed_force_rigs_reproduce_the_fused_loop_to_the_bit(name, realism):
     """Chapter 4's rigs from components (ForceRig, LoadCellADC, LowPassFilter, the force law):
-    every signal and metric equal to the fused loop's, noise included."""
+    every signal and metric equal to the fused loop's, noise included, and with the lab's
+    effects (play, clamp, pickup, PWM steps)."""
     scenario = get_scenario(name)
-    settings = {"duration_s": 0.8, "metrics_start_s": 0.5}
+    settings = {"duration_s": 0.8, "metrics_start_s": 0.5, "realism": realism}
     _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
 
 
@@ -63,12 +65,14 @@ HARDWARE = {  # 5.4: short, the push scenario with one push inside the run
 }  # fmt: skip
 
 
+@pytest.mark.parametrize("realism", ["ideal", "lab"])
 @pytest.mark.parametrize("name", list(HARDWARE))
-def test_composed_hardware_loops_reproduce_the_fused_loop_to_the_bit(name):
+def test_composed_hardware_loops_reproduce_the_fused_loop_to_the_bit(name, realism):
     """Fig. 5.9's loops from components (encoders, AIVSDE, the knee controller at 100 Hz over
-    the PI force loop at 1 kHz, the ankle PID, the drives): every signal and metric equal."""
+    the PI force loop at 1 kHz, the ankle PID, the drives): every signal and metric equal, in
+    the ideal bench and the lab's."""
     scenario = get_scenario(name)
-    settings = HARDWARE[name]
+    settings = {**HARDWARE[name], "realism": realism}
     _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
 
 

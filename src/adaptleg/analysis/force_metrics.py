@@ -25,14 +25,39 @@ from adaptleg.simulation.run import Metric, Run
 OSCILLATION_CUTOFF_HZ = 5.0
 
 
+def high_frequency_part(signal: np.ndarray, dt: float, cutoff_hz: float) -> np.ndarray:
+    """The components of ``signal`` above ``cutoff_hz`` (an FFT high-pass, mean removed)."""
+    spectrum = np.fft.rfft(signal - signal.mean())
+    frequencies = np.fft.rfftfreq(signal.size, dt)
+    spectrum[frequencies < cutoff_hz] = 0.0
+    return np.fft.irfft(spectrum, n=signal.size)
+
+
 def high_frequency_rms(
     signal: np.ndarray, dt: float, cutoff_hz: float = OSCILLATION_CUTOFF_HZ
 ) -> float:
     """RMS of the components of ``signal`` above ``cutoff_hz`` (mean removed)."""
-    spectrum = np.fft.rfft(signal - signal.mean())
-    frequencies = np.fft.rfftfreq(signal.size, dt)
-    spectrum[frequencies < cutoff_hz] = 0.0
-    return float(np.sqrt(np.mean(np.fft.irfft(spectrum, n=signal.size) ** 2)))
+    return float(np.sqrt(np.mean(high_frequency_part(signal, dt, cutoff_hz) ** 2)))
+
+
+BOUND_REACHED = 0.99  # a gain at 99 % of its bound has reached it
+
+
+def adaptive_gain_bound_metrics(run: Run, bounds) -> dict:
+    """ADP-PI's K̂ against its bounds (4.4.2, Figs 4.18 and 4.20): ``adppi.k_hat_j_bound_time_s``,
+    when |K̂_j| first reached its bound (NaN: never, or no bound), and
+    ``adppi.k_hat_j_peak_of_bound``, its largest |K̂_j| as a fraction of the bound."""
+    metrics = {}
+    t = run.time_s
+    for j, bound in enumerate(bounds, start=1):
+        k_hat = np.abs(run.signal(f"k_hat_{j}"))
+        finite = math.isfinite(bound) and bound < 1e8  # the scenarios' 1e9 means unbounded
+        reached = np.flatnonzero(k_hat >= BOUND_REACHED * bound) if finite else np.array([])
+        metrics[f"adppi.k_hat_{j}_bound_time_s"] = Metric(
+            float(t[reached[0]]) if reached.size else math.nan, "s")
+        metrics[f"adppi.k_hat_{j}_peak_of_bound"] = Metric(
+            float(np.max(k_hat) / bound) if finite else math.nan, "-")  # fmt: skip
+    return metrics
 
 
 def force_metrics(run: Run, start_s: float, continuous_current_a: float, thesis=None) -> dict:

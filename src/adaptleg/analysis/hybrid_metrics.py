@@ -22,6 +22,53 @@ THESIS_FIGURES = {  # scenario → metric → the thesis's figure
 }
 
 
+OSCILLATION_CUTOFF_HZ = 2.0  # above the squat's 0.1 Hz and the pushes' recovery
+VISIBLE_DEG = 0.05  # peak to peak: a line's width on the ±2° scale of Figs 5.20, 5.26, 5.31
+
+
+def _oscillation_metrics(run: Run, error_deg: np.ndarray, settled: np.ndarray) -> dict:
+    """The vibration the thesis saw (5.4.4): ``knee.position_oscillation_p2p`` [deg], the peak to
+    peak (0.5–99.5 percentile) of the knee's error above 2 Hz, and ``knee.position_oscillation_
+    visible``, whether it reaches ``VISIBLE_DEG``; ``knee.velocity_oscillation`` [deg/s], the RMS
+    of the estimated knee velocity above 2 Hz (Fig. 5.21)."""
+    rate_hz = 1.0 / float(run.time_s[1] - run.time_s[0])
+    shake = _high_pass(error_deg, rate_hz)[settled]
+    p2p = float(np.percentile(shake, 99.5) - np.percentile(shake, 0.5))
+    velocity = _high_pass(np.degrees(run.signal("dq_knee_estimate_rad_per_s")), rate_hz)
+    return {
+        "knee.position_oscillation_p2p": Metric(p2p, "deg"),
+        "knee.position_oscillation_visible": Metric(bool(p2p >= VISIBLE_DEG), ""),
+        "knee.velocity_oscillation": Metric(float(np.sqrt(np.mean(velocity[settled] ** 2))),
+                                            "deg/s"),
+    }  # fmt: skip
+
+
+def _high_pass(signal: np.ndarray, rate_hz: float) -> np.ndarray:
+    """``signal`` above ``OSCILLATION_CUTOFF_HZ``: a 2nd-order Butterworth run forwards and
+    backwards (no phase lag; unlike an FFT's cut, no wrap-around step where a run's end differs
+    from its start)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    sos = butter(2, OSCILLATION_CUTOFF_HZ, "highpass", fs=rate_hz, output="sos")
+    return sosfiltfilt(sos, signal)
+
+
+def _force_error_by_depth(run: Run, force_error: np.ndarray, settled: np.ndarray) -> dict:
+    """Where the knee's force errors are (5.4.4: "largest at the deepest points of the squats"):
+    ``force.max_abs_error_deep`` and ``_shallow`` [N], over the samples whose desired knee angle
+    is in the deeper or the shallower half of its range; none without a range of 1° or more or
+    without settled samples in both halves."""
+    desired = run.signal("qd_knee_rad")
+    if np.ptp(desired) < np.radians(1.0):
+        return {}
+    deep = desired < 0.5 * (desired.min() + desired.max())  # flexion is negative
+    if not (np.any(deep & settled) and np.any(~deep & settled)):
+        return {}  # a run too short to reach both halves after its start-up
+    largest = {name: float(np.max(np.abs(force_error[part & settled])))
+               for name, part in (("deep", deep), ("shallow", ~deep))}  # fmt: skip
+    return {f"force.max_abs_error_{name}": Metric(value, "N") for name, value in largest.items()}
+
+
 def hybrid_metrics(
     run: Run, pushes: np.ndarray, continuous_current_a: float, joint_range: JointRange, name: str
 ) -> dict[str, Metric]:
@@ -53,6 +100,8 @@ def hybrid_metrics(
     metrics["theta_final"] = Metric([float(run.signal(f"theta_{i}")[-1]) for i in (1, 2, 3)], "")
     e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
+    metrics.update(_oscillation_metrics(run, e, settled))
+    metrics.update(_force_error_by_depth(run, force_error, settled))
     if len(pushes):
         metrics.update(push_metrics(run, "knee", pushes))
     metrics.update(joint_range_metric(run, joint_range))

@@ -25,7 +25,11 @@ from __future__ import annotations
 
 import math
 
-from adaptleg.analysis.force_metrics import force_metrics, knee_angle_range
+from adaptleg.analysis.force_metrics import (
+    adaptive_gain_bound_metrics,
+    force_metrics,
+    knee_angle_range,
+)
 from adaptleg.control.force_laws import FORCE_CONTROLLERS
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.filters import make_low_pass_params
@@ -33,6 +37,7 @@ from adaptleg.models.actuator_geometry import actuator_length
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.payload import thigh_with_hip_payload
+from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS, realism_from_config
 from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.actuator_parameters import (
@@ -58,6 +63,7 @@ RIG_DEFAULTS = {
     "seed": 1,  # sensor noise
     "metrics_start_s": 0.5,
     "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
+    **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
 }
 INVERTED = {"leg_file": "", "payload_kg": 5.0, "joint_damping_n_m_s": 1.0}
 
@@ -86,9 +92,17 @@ LEG_TRAJECTORIES = {
 }
 
 
+# The lab effects each setup has a place for: the stand's rod end is fixed (no knee, no clamp).
+STAND_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "drive_bandwidth",
+                 "pwm_resolution", "screw_friction", "mount_damping")  # fmt: skip
+LEG_EFFECTS = (*STAND_EFFECTS, "knee_backlash", "knee_friction", "clamp_compliance")
+
+
 def build_force_rig(config: dict, inverted: bool, command_sign: float):
-    """(actuator description, ``ForceRig``, q0) of the stand or the inverted leg for ``config``."""
-    actuator = load_actuator_description(config["actuator_file"] or None)
+    """(actuator description, ``ForceRig``, q0) of the stand or the inverted leg for ``config``,
+    with its realism's effects."""
+    realism = realism_from_config(config, LEG_EFFECTS if inverted else STAND_EFFECTS)
+    actuator = realism.actuator(load_actuator_description(config["actuator_file"] or None))
     motor = actuator.motor._replace(command_sign=command_sign)
     transmission = actuator.transmission
     leg = load_leg_description(config.get("leg_file") or None)
@@ -111,7 +125,13 @@ def build_force_rig(config: dict, inverted: bool, command_sign: float):
         geometry=geometry,
         joint_damping_n_m_s=config.get("joint_damping_n_m_s", 0.0),
         rod_length_0_m=float(actuator_length(q0, geometry)),
+        knee_play_m=realism.knee_play_m,
+        knee_friction_n_m=realism.knee_friction[0],
+        knee_friction_velocity_rad_per_s=realism.knee_friction[1],
     )
+    stiffness, damping, inertia = realism.clamp()
+    rig = rig._replace(clamp_stiffness_n_m_per_rad=stiffness, clamp_damping_n_m_s_per_rad=damping,
+                       clamp_inertia_kg_m2=inertia)  # fmt: skip
     return actuator, rig, q0
 
 
@@ -139,7 +159,9 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     start_force = PRELOAD_N if not inverted else 0.0
     # Start at rest holding the initial force: the nut offset carries it, the controller's
     # integral the current that holds it (so the loop starts in equilibrium, as the thesis's did).
-    x0 = [start_force / rig.transmission.stiffness_n_per_m, 0.0, q0, 0.0, 0.0]
+    # (With play, the spring starts beyond the loaded side's half play.)
+    play = math.copysign(0.5 * rig.knee_play_m, start_force) if start_force else 0.0
+    x0 = [start_force / rig.transmission.stiffness_n_per_m + play, 0.0, q0, 0.0, 0.0, 0.0, 0.0]
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
     states = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
@@ -153,6 +175,8 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     )
     if inverted:
         run.metrics.update(knee_angle_range(run, config["metrics_start_s"]))
+    if law_name == "ADP-PI":
+        run.metrics.update(adaptive_gain_bound_metrics(run, config["gains.k_bounds"]))
     return run
 
 

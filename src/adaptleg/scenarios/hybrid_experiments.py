@@ -32,6 +32,7 @@ from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
 from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
@@ -50,6 +51,7 @@ COMMON = {
     "actuator_file": "",
     "seed": 1,
     "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
+    **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
     "payload_lb": 20.0,
     "squat": False,
     "initial.q2_deg": 0.0,

@@ -29,6 +29,7 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.models.squat_kinematics import fit_squat_line
+from adaptleg.scenarios.lab_realism import realism_from_config
 from adaptleg.scenarios.plant_variation import plant_description
 from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.actuator_parameters import (
@@ -191,8 +192,14 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
     return controllers, theta0
 
 
+# The lab effects the hybrid leg has a place for (its drives have no current state; no clamp).
+HYBRID_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "pwm_resolution",
+                  "screw_friction", "mount_damping", "knee_backlash", "knee_friction")  # fmt: skip
+
+
 def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
-    actuator = load_actuator_description(config["actuator_file"] or None)
+    realism = realism_from_config(config, HYBRID_EFFECTS)
+    actuator = realism.actuator(load_actuator_description(config["actuator_file"] or None))
     transmission = actuator.transmission
     p = leg.parameters
     # Toppling stiffness sideways: m·g·h = −∂G1/∂q1 at upright (the sagittal analogue).
@@ -219,6 +226,9 @@ def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
             config["pushes.magnitude_n"], config["pushes.duration_s"],
             config["pushes.starts_s"], config["pushes.directions"],
         ),
+        knee_play_m=realism.knee_play_m,
+        knee_friction_n_m=realism.knee_friction[0],
+        knee_friction_velocity_rad_per_s=realism.knee_friction[1],
     )  # fmt: skip
 
 
@@ -230,7 +240,9 @@ def _equilibrium(plant: HybridPlant, q0: np.ndarray):
     k = plant.transmission.stiffness_n_per_m
     x0 = np.zeros(12)
     x0[0:2] = q0
-    x0[6], x0[8], x0[10] = knee_force / k, ankle_force / k, ankle_force / k
+    # the knee's play taken up on the loaded side (its spring starts beyond the half play)
+    knee_offset = math.copysign(0.5 * plant.knee_play_m, knee_force) if plant.knee_play_m else 0.0
+    x0[6], x0[8], x0[10] = knee_force / k + knee_offset, ankle_force / k, ankle_force / k
     return knee_force, ankle_force, x0
 
 

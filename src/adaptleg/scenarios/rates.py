@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from adaptleg.errors import ConfigurationError
+from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS, realism_from_config
 from adaptleg.simulation.timing import Timing, make_timing
 
 ENGINES = ("compiled", "composed")
@@ -26,6 +27,7 @@ RATE_DEFAULTS = {
     "controller_rate_hz": 1000.0,  # used when ideal = false (the hardware's 1 kHz loop)
     "log_rate_hz": 1000.0,
     "engine": "compiled",
+    **REALISM_DEFAULTS,  # these scenarios run "ideal" only (scenarios.lab_realism)
 }
 
 
@@ -64,7 +66,9 @@ def engine_from_config(config: dict, compiled: Callable[..., Any], composed: Cal
 
 
 def timing_from_config(config: dict) -> Timing:
-    """``Timing`` of a resolved configuration."""
+    """``Timing`` of a resolved configuration (of a joint-space scenario: ``realism`` must be
+    ``ideal``, their joints have no sensors or drives to make real)."""
+    realism_from_config(config, supported=())
     return make_timing(
         config["duration_s"],
         config["plant_rate_hz"],

@@ -39,6 +39,9 @@ class MotorDrive(NamedTuple):
     continuous_current_a: float
     current_bandwidth_hz: float
     command_sign: float
+    # The PWM duty's resolution as a current step [A] (0: continuous); a lab effect, not in the
+    # actuator file (``scenarios.lab_realism``).
+    command_step_a: float = 0.0
 
 
 class Transmission(NamedTuple):
@@ -62,6 +65,8 @@ class LoadCellChain(NamedTuple):
         adc_reference_v: ADC input range 0..this [V]; the conditioning maps ±limit onto it.
         adc_levels: 2^bits.
         noise_v_rms, tone_v, tone_hz: White noise and interference at the amplifier output.
+        pickup_v, pickup_hz: A second tone: the drive's PWM switching, sampled without an
+            anti-aliasing filter (it aliases to |pickup_hz − n·sampling rate|).
         filter_cutoff_hz: Software single-pole low-pass on the counts (5.4.4).
         capacity_n: Rated capacity [N].
     """
@@ -75,6 +80,10 @@ class LoadCellChain(NamedTuple):
     tone_hz: float
     filter_cutoff_hz: float
     capacity_n: float
+    # The drive's PWM switching picked up by the unshielded signal path [V] at its frequency [Hz];
+    # a lab effect, not in the actuator file (``scenarios.lab_realism``).
+    pickup_v: float = 0.0
+    pickup_hz: float = 20_000.0
 
 
 @dataclass(frozen=True)

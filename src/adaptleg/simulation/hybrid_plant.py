@@ -23,7 +23,12 @@ from adaptleg.models.ankle_3d import ankle_actuator_terms
 from adaptleg.models.parameters import AnkleLateralOffsets, SagittalParameters
 from adaptleg.models.sagittal_dynamics import forward_dynamics_from_torques
 from adaptleg.simulation.actuator_parameters import MotorDrive, Transmission
-from adaptleg.simulation.linear_actuator import compliance_force, nut_acceleration
+from adaptleg.simulation.linear_actuator import (
+    compliance_force,
+    compliance_force_with_play,
+    joint_friction_torque,
+    nut_acceleration,
+)
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.rk4 import register_plant
 
@@ -44,6 +49,9 @@ class HybridPlant(NamedTuple):
     knee_rod_length_0_m: float
     ankle_rod_length_0_m: np.ndarray  # (2,)
     pushes: np.ndarray  # rows (start [s], duration [s], F_x, F_y [N]) of the hip pushes
+    knee_play_m: float = 0.0  # backlash in the knee's load path along its actuator (a lab effect)
+    knee_friction_n_m: float = 0.0  # the knee joint's Coulomb friction (a lab effect)
+    knee_friction_velocity_rad_per_s: float = 1e-3  # its smoothing velocity
 
     STATE_SIZE = 12
 
@@ -54,7 +62,8 @@ def actuator_forces_and_torques(x, plant):
     torques [N·m]."""
     length, arm = length_and_moment_arm(x[1], plant.leg.knee_actuator)
     stretch = x[6] - (length - plant.knee_rod_length_0_m)
-    knee = compliance_force(stretch, x[7] - arm * x[3], plant.transmission)
+    knee = compliance_force_with_play(stretch, x[7] - arm * x[3], plant.transmission,
+                                      plant.knee_play_m)  # fmt: skip
     f1, pitch1, roll1 = _ankle_actuator(0, x, plant)
     f2, pitch2, roll2 = _ankle_actuator(1, x, plant)
     # (B.8): τ = J_iᵀ·F_i summed over both actuators; (3.8) at the knee.
@@ -77,6 +86,9 @@ def hybrid_derivative(plant, x, u, t):
     """ẋ for held motor currents u = (knee, ankle 1, ankle 2) [A], the pushes' hip force at t."""
     fx, fy = hip_force_at(plant.pushes, t)
     knee, ankle1, ankle2, pitch, roll, knee_torque = actuator_forces_and_torques(x, plant)
+    if plant.knee_friction_n_m > 0.0:
+        knee_torque -= joint_friction_torque(x[3], plant.knee_friction_n_m,
+                                             plant.knee_friction_velocity_rad_per_s)  # fmt: skip
     ddq1, ddq2 = forward_dynamics_from_torques(
         x[0], x[1], x[2], x[3], pitch, knee_torque, fx, fy, plant.leg
     )

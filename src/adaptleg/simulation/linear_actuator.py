@@ -6,6 +6,7 @@
     m_r·s̈ = F_screw − F_friction(ṡ) − F       nut on the screw, m_r = J_rotor·(2π/lead)²
     F_friction = F_c·ṡ/√(ṡ² + v_s²) + b·ṡ      Coulomb (smoothed, for fixed-step RK4) + viscous
     F = k·δ + c·δ̇                             series compliance; δ = nut position − rod end
+    F = k·(δ ∓ b/2) + c·δ̇ beyond ±b/2, else 0  the same with play b (backlash, a lab effect)
 
 F is what the load cell measures and what pushes on the joint (τ = f_m(q)·F, (3.7)). The drive's
 peak limit is enforced and every step that hits it is reported (``drive_current``).
@@ -32,6 +33,8 @@ def drive_current(command_a, motor):
         return limit, True
     if current < -limit:
         return -limit, True
+    if motor.command_step_a > 0.0:  # the PWM duty's resolution (a lab effect)
+        current = math.floor(current / motor.command_step_a + 0.5) * motor.command_step_a
     return current, False
 
 
@@ -44,12 +47,34 @@ def friction_force(velocity_m_per_s, transmission):
 
 
 @kernel
+def joint_friction_torque(velocity_rad_per_s, coulomb_n_m, smoothing_rad_per_s):
+    """A joint's Coulomb friction, smoothed as the nut's: τ_c·q̇/√(q̇² + q̇_s²) [N·m]; with a small
+    q̇_s it holds like stiction (a joint creeps at ≈ q̇_s·τ/τ_c below the break-away torque)."""
+    v = velocity_rad_per_s
+    return coulomb_n_m * v / math.sqrt(v * v + smoothing_rad_per_s * smoothing_rad_per_s)
+
+
+@kernel
 def compliance_force(stretch_m, stretch_rate_m_per_s, transmission):
     """F = k·δ + c·δ̇ [N], the force in the load cell."""
     return (
         transmission.stiffness_n_per_m * stretch_m
         + transmission.damping_n_s_per_m * stretch_rate_m_per_s
     )
+
+
+@kernel
+def compliance_force_with_play(stretch_m, stretch_rate_m_per_s, transmission, play_m):
+    """F of a compliance with play ``play_m`` (backlash): no force while |δ| ≤ play/2, then the
+    spring and its damper from the contact on; ``play_m = 0`` is ``compliance_force`` exactly."""
+    if play_m <= 0.0:
+        return compliance_force(stretch_m, stretch_rate_m_per_s, transmission)
+    half = 0.5 * play_m
+    if stretch_m > half:
+        return compliance_force(stretch_m - half, stretch_rate_m_per_s, transmission)
+    if stretch_m < -half:
+        return compliance_force(stretch_m + half, stretch_rate_m_per_s, transmission)
+    return 0.0
 
 
 @kernel

@@ -2,7 +2,7 @@
 
 Load cell → amplifier (CSG110-style, ±limit V) → conditioning onto 0..reference V → ADC:
 
-    V = clip(volts_per_newton·F + noise + tone·sin(2π·f·t), ±limit)
+    V = clip(volts_per_newton·F + noise + tone·sin(2π·f·t) + pickup·sin(2π·f_pwm·t), ±limit)
     counts = clip(floor((reference/2 + V·reference/(2·limit)) / reference · levels), 0, levels − 1)
 
 so zero force reads mid-scale and ``counts_per_newton`` = levels·volts_per_newton/(2·limit)
@@ -43,6 +43,8 @@ def adc_counts(force_n, noise_v, t, chain):
     """The ADC reading (a whole count) of load-cell force ``force_n`` at time t."""
     volts = chain.volts_per_newton * force_n + noise_v
     volts += chain.tone_v * math.sin(2.0 * math.pi * chain.tone_hz * t)
+    if chain.pickup_v > 0.0:  # the drive's PWM, aliased by sampling without a filter
+        volts += chain.pickup_v * math.sin(2.0 * math.pi * chain.pickup_hz * t)
     volts = min(max(volts, -chain.amplifier_limit_v), chain.amplifier_limit_v)
     adc_volts = 0.5 * chain.adc_reference_v * (1.0 + volts / chain.amplifier_limit_v)
     count = math.floor(adc_volts / chain.adc_reference_v * chain.adc_levels)
