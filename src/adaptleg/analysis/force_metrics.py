@@ -25,19 +25,14 @@ from adaptleg.simulation.run import Metric, Run
 OSCILLATION_CUTOFF_HZ = 5.0
 
 
-def high_frequency_part(signal: np.ndarray, dt: float, cutoff_hz: float) -> np.ndarray:
-    """The components of ``signal`` above ``cutoff_hz`` (an FFT high-pass, mean removed)."""
-    spectrum = np.fft.rfft(signal - signal.mean())
-    frequencies = np.fft.rfftfreq(signal.size, dt)
-    spectrum[frequencies < cutoff_hz] = 0.0
-    return np.fft.irfft(spectrum, n=signal.size)
-
-
 def high_frequency_rms(
     signal: np.ndarray, dt: float, cutoff_hz: float = OSCILLATION_CUTOFF_HZ
 ) -> float:
     """RMS of the components of ``signal`` above ``cutoff_hz`` (mean removed)."""
-    return float(np.sqrt(np.mean(high_frequency_part(signal, dt, cutoff_hz) ** 2)))
+    spectrum = np.fft.rfft(signal - signal.mean())
+    frequencies = np.fft.rfftfreq(signal.size, dt)
+    spectrum[frequencies < cutoff_hz] = 0.0
+    return float(np.sqrt(np.mean(np.fft.irfft(spectrum, n=signal.size) ** 2)))
 
 
 BOUND_REACHED = 0.99  # a gain at 99 % of its bound has reached it

@@ -35,6 +35,7 @@ class Check(NamedTuple):
 
 ANY = Check(lambda v: True, "any finite number")
 POSITIVE = Check(lambda v: v > 0.0, "a finite number > 0")
+NON_NEGATIVE = Check(lambda v: v >= 0.0, "a finite number >= 0")
 ANGLE = Check(lambda v: -180.0 <= v <= 180.0, "a finite number in [-180, 180]")
 
 

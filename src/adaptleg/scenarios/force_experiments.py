@@ -49,6 +49,7 @@ from adaptleg.simulation.composed_loops import simulate_force_rig_composed
 from adaptleg.simulation.force_loop import simulate_force_rig
 from adaptleg.simulation.force_rig import ForceRig
 from adaptleg.simulation.force_trajectory import force_trajectory
+from adaptleg.simulation.linear_actuator import stretch_holding
 from adaptleg.simulation.sensors import counts_per_newton
 from adaptleg.simulation.timing import make_timing
 
@@ -159,9 +160,8 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     start_force = PRELOAD_N if not inverted else 0.0
     # Start at rest holding the initial force: the nut offset carries it, the controller's
     # integral the current that holds it (so the loop starts in equilibrium, as the thesis's did).
-    # (With play, the spring starts beyond the loaded side's half play.)
-    play = math.copysign(0.5 * rig.knee_play_m, start_force) if start_force else 0.0
-    x0 = [start_force / rig.transmission.stiffness_n_per_m + play, 0.0, q0, 0.0, 0.0, 0.0, 0.0]
+    x0 = [stretch_holding(start_force, rig.transmission, rig.knee_play_m), 0.0, q0, 0.0, 0.0,
+          0.0, 0.0]  # fmt: skip
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
     states = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
@@ -224,7 +224,8 @@ def _scenario(name, description, thesis, law_name, inverted, defaults, preset_of
     def runner(config):
         return _run(name, law_name, inverted, preset_of(config), config)
 
-    register(Scenario(name, description, thesis, defaults, runner))
+    effects = LEG_EFFECTS if inverted else STAND_EFFECTS
+    register(Scenario(name, description, thesis, defaults, runner, lab_effects=effects))
 
 
 def _preset(table: dict, key: str, choices: dict[str, str]):
@@ -297,5 +298,5 @@ def _run_inverted_adppi(config):
 register(Scenario(
     "inverted-adppi",
     "inverted leg, ADP-PI of 4.4.2; experiment=1 (113 N) | 2 (85 N, sine term in φ)",
-    "4.4.2, Figs 4.17-4.20", INVERTED_ADPPI, _run_inverted_adppi,
+    "4.4.2, Figs 4.17-4.20", INVERTED_ADPPI, _run_inverted_adppi, lab_effects=LEG_EFFECTS,
 ))  # fmt: skip

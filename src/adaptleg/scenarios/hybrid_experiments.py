@@ -31,7 +31,7 @@ import math
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
-from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS, hybrid_setup_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
 from adaptleg.scenarios.rates import engine_from_config
@@ -143,7 +143,8 @@ HYBRID_SCENARIOS = ("knee-regulation", "knee-regulation-push", "squat")
 def _register(name: str, description: str, thesis: str, defaults: dict, success=()) -> None:
     runner = functools.partial(_run_hybrid, name)
     register(
-        Scenario(name, description, thesis, defaults, runner, tuple(success), KNEE_CONTROLLERS)
+        Scenario(name, description, thesis, defaults, runner, tuple(success), KNEE_CONTROLLERS,
+                 lab_effects=HYBRID_EFFECTS)  # fmt: skip
     )
 
 

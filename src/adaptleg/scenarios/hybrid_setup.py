@@ -40,7 +40,7 @@ from adaptleg.simulation.actuator_parameters import (
 )
 from adaptleg.simulation.hybrid_loop import HybridControllers
 from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
-from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.linear_actuator import drive_current, stretch_holding
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sensors import counts_from_force
 from adaptleg.simulation.timing import Timing, make_timing
@@ -237,12 +237,11 @@ def _equilibrium(plant: HybridPlant, q0: np.ndarray):
     g = gravity_vector(q0, plant.leg)
     knee_force = g[1] / moment_arm(q0[1], plant.leg.knee_actuator)
     ankle_force = g[0] / (2.0 * moment_arm(q0[0], plant.leg.ankle_actuator))
-    k = plant.transmission.stiffness_n_per_m
+    screw = plant.transmission
     x0 = np.zeros(12)
     x0[0:2] = q0
-    # the knee's play taken up on the loaded side (its spring starts beyond the half play)
-    knee_offset = math.copysign(0.5 * plant.knee_play_m, knee_force) if plant.knee_play_m else 0.0
-    x0[6], x0[8], x0[10] = knee_force / k + knee_offset, ankle_force / k, ankle_force / k
+    x0[6] = stretch_holding(knee_force, screw, plant.knee_play_m)  # the knee's play taken up
+    x0[8] = x0[10] = stretch_holding(ankle_force, screw)
     return knee_force, ankle_force, x0
 
 

@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 from adaptleg.errors import ConfigurationError, ParameterFileError
 from adaptleg.models.parameter_schema import (
+    NON_NEGATIVE,
     POSITIVE,
     Check,
     Field,
@@ -34,28 +35,27 @@ BUILTIN_PROFILE = "lab_realism.toml"
 REALISMS = ("ideal", "lab")
 REALISM_DEFAULTS = {"realism": "ideal", "lab.effects": [], "lab.profile_file": ""}
 
-_NON_NEGATIVE = Check(lambda v: v >= 0.0, "a finite number >= 0")
 _RATIO = Check(lambda v: 0.0 <= v < 1.0, "a number in [0, 1)")
 # effect → its table's fields (TOML key with its unit, scale to SI, check, unit)
 _EFFECT_FIELDS = {
-    "load_cell_noise": (Field("noise_mv_rms", 1e-3, _NON_NEGATIVE, "mV"),),
+    "load_cell_noise": (Field("noise_mv_rms", 1e-3, NON_NEGATIVE, "mV"),),
     "mains_pickup": (
-        Field("interference_mv", 1e-3, _NON_NEGATIVE, "mV"),
+        Field("interference_mv", 1e-3, NON_NEGATIVE, "mV"),
         Field("interference_hz", 1.0, POSITIVE, "Hz"),
     ),
     "pwm_pickup": (
-        Field("pickup_mv", 1e-3, _NON_NEGATIVE, "mV"),
+        Field("pickup_mv", 1e-3, NON_NEGATIVE, "mV"),
         Field("pickup_hz", 1.0, POSITIVE, "Hz"),
     ),
     "drive_bandwidth": (Field("current_bandwidth_hz", 1.0, POSITIVE, "Hz"),),
-    "pwm_resolution": (Field("current_step_ma", 1e-3, _NON_NEGATIVE, "mA"),),
-    "knee_backlash": (Field("play_mm", 1e-3, _NON_NEGATIVE, "mm"),),
+    "pwm_resolution": (Field("current_step_ma", 1e-3, NON_NEGATIVE, "mA"),),
+    "knee_backlash": (Field("play_mm", 1e-3, NON_NEGATIVE, "mm"),),
     "knee_friction": (
-        Field("coulomb_n_m", 1.0, _NON_NEGATIVE, "N·m"),
+        Field("coulomb_n_m", 1.0, NON_NEGATIVE, "N·m"),
         Field("smoothing_deg_per_s", math.pi / 180.0, POSITIVE, "deg/s"),
     ),
-    "screw_friction": (Field("coulomb_n", 1.0, _NON_NEGATIVE, "N"),),
-    "mount_damping": (Field("damping_n_s_per_m", 1.0, _NON_NEGATIVE, "N·s/m"),),
+    "screw_friction": (Field("coulomb_n", 1.0, NON_NEGATIVE, "N"),),
+    "mount_damping": (Field("damping_n_s_per_m", 1.0, NON_NEGATIVE, "N·s/m"),),
     "clamp_compliance": (
         Field("frequency_hz", 1.0, POSITIVE, "Hz"),
         Field("damping_ratio", 1.0, _RATIO, "-"),

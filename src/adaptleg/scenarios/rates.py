@@ -15,7 +15,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from adaptleg.errors import ConfigurationError
-from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS, realism_from_config
+from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.simulation.timing import Timing, make_timing
 
 ENGINES = ("compiled", "composed")
@@ -27,7 +27,7 @@ RATE_DEFAULTS = {
     "controller_rate_hz": 1000.0,  # used when ideal = false (the hardware's 1 kHz loop)
     "log_rate_hz": 1000.0,
     "engine": "compiled",
-    **REALISM_DEFAULTS,  # these scenarios run "ideal" only (scenarios.lab_realism)
+    **REALISM_DEFAULTS,  # these scenarios run "ideal" only (no ``lab_effects``: registry)
 }
 
 
@@ -66,9 +66,7 @@ def engine_from_config(config: dict, compiled: Callable[..., Any], composed: Cal
 
 
 def timing_from_config(config: dict) -> Timing:
-    """``Timing`` of a resolved configuration (of a joint-space scenario: ``realism`` must be
-    ``ideal``, their joints have no sensors or drives to make real)."""
-    realism_from_config(config, supported=())
+    """``Timing`` of a resolved configuration."""
     return make_timing(
         config["duration_s"],
         config["plant_rate_hz"],

@@ -12,6 +12,7 @@ from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.config import resolve_config
 from adaptleg.errors import ConfigurationError
 from adaptleg.registry import Registry
+from adaptleg.scenarios.lab_realism import realism_from_config
 from adaptleg.scenarios.rates import ChecksPassedSignal, checks_only
 from adaptleg.simulation.run import Run
 
@@ -30,6 +31,8 @@ class Scenario:
             (booleans count as 0 and 1): the thesis's figure, what a sweep's success rate counts.
         controller_choices: The registry its ``controller`` key names (None: no choice).
         needs: The optional modules it runs on (an extra's: ``pinocchio``, ``casadi``).
+        lab_effects: The ``realism = "lab"`` effects its plant has a place for
+            (``scenarios.lab_realism``); none: it runs ``ideal`` only, and ``lab`` is refused.
     """
 
     name: str
@@ -40,6 +43,7 @@ class Scenario:
     success: tuple[tuple[str, float], ...] = ()
     controller_choices: Registry | None = None
     needs: tuple[str, ...] = ()
+    lab_effects: tuple[str, ...] = ()
 
     @property
     def available(self) -> bool:
@@ -70,12 +74,20 @@ class Scenario:
         checks, up to where it would simulate), without running; errors as ``run``'s."""
         listed = overrides if isinstance(overrides, dict) else list(overrides)
         config = resolve_config(self.defaults, listed)
+        self._check_realism(config)
         with checks_only(), contextlib.suppress(ChecksPassedSignal):
             self.runner(config)
         return config
 
+    def _check_realism(self, config: dict[str, Any]) -> None:
+        """A scenario without lab effects refuses ``lab`` here, for every runner; the others'
+        runners read their realism where they build the plant."""
+        if not self.lab_effects:
+            realism_from_config(config, supported=())
+
     def run_config(self, config: dict[str, Any]) -> Run:
         """Run a resolved configuration; the ``Run`` knows how to draw its figures."""
+        self._check_realism(config)
         run = self.runner(config)
         if "run.diverged" not in run.metrics:  # a runner that knows the actuators checks more
             run.metrics.update(divergence_metrics(run))

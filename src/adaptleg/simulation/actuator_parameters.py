@@ -13,6 +13,7 @@ from typing import NamedTuple
 
 from adaptleg.errors import ParameterFileError
 from adaptleg.models.parameter_schema import (
+    NON_NEGATIVE,
     POSITIVE,
     Check,
     Field,
@@ -24,7 +25,6 @@ from adaptleg.models.parameter_schema import (
 BUILTIN_ACTUATOR = "thor_actuator.toml"
 LB_TO_N = 4.4482216152605
 
-NON_NEGATIVE = Check(lambda v: v >= 0.0, "a finite number >= 0")
 FRACTION = Check(lambda v: 0.0 < v <= 1.0, "a number in (0, 1]")
 SIGN = Check(lambda v: v in (1.0, -1.0), "1 or -1")
 BITS = Check(lambda v: v == int(v) and 1 <= v <= 32, "a whole number of bits in [1, 32]")

@@ -77,6 +77,13 @@ def compliance_force_with_play(stretch_m, stretch_rate_m_per_s, transmission, pl
     return 0.0
 
 
+def stretch_holding(force_n: float, transmission, play_m: float = 0.0) -> float:
+    """The stretch δ [m] at which the compliance holds ``force_n`` at rest: F/k, beyond half the
+    play on the loaded side (none at zero force: the play is centred)."""
+    offset = math.copysign(0.5 * play_m, force_n) if force_n else 0.0
+    return force_n / transmission.stiffness_n_per_m + offset
+
+
 @kernel
 def nut_acceleration(current_a, nut_velocity, load_force, force_per_amp, mass_kg, transmission):
     """s̈ = (F_screw − F_friction − F) / m_r [m/s²]."""

@@ -61,18 +61,6 @@ IDEAL, LAB = "ideal", "lab"
 COLUMNS = (IDEAL, LAB, *LAB_EFFECTS)
 
 
-def _effects_of(scenario: str) -> tuple[str, ...]:
-    """The lab effects a scenario has a place for (the others are blank in its rows)."""
-    from adaptleg.scenarios.force_experiments import LEG_EFFECTS, STAND_EFFECTS
-    from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS
-
-    if scenario.startswith("stand-"):
-        return STAND_EFFECTS
-    if scenario.startswith("inverted-"):
-        return LEG_EFFECTS
-    return HYBRID_EFFECTS
-
-
 def _column_overrides(column: str) -> list[str]:
     if column == IDEAL:
         return ["realism=ideal"]
@@ -93,7 +81,8 @@ def sensitivity_table(
     for observation in observations:
         values = {}
         for column in columns:
-            if column not in (IDEAL, LAB) and column not in _effects_of(observation.scenario):
+            scenario = get_scenario(observation.scenario)
+            if column not in (IDEAL, LAB) and column not in scenario.lab_effects:
                 values[column] = math.nan
                 continue
             key = (observation.scenario, observation.overrides, column)
@@ -101,7 +90,7 @@ def sensitivity_table(
                 if progress:
                     progress(f"{observation.scenario} {' '.join(observation.overrides)} {column}")
                 overrides = [*observation.overrides, *_column_overrides(column)]
-                runs[key] = get_scenario(observation.scenario).run(overrides).metrics
+                runs[key] = scenario.run(overrides).metrics
             values[column] = float(runs[key][observation.metric].value)
         rows.append((observation, values))
     return rows
