@@ -13,6 +13,7 @@ from adaptleg.models.actuator_geometry import (
     mechanism_jacobian,
     moment_arm,
     moment_arm_from_vectors,
+    moment_arm_of,
     moment_arm_zeros,
     range_contains_singularity,
 )
@@ -107,3 +108,10 @@ def test_public_moment_arm_shapes(thor):
     grid = np.zeros((3, 4))
     assert adaptleg.moment_arm(grid, geometry).shape == (3, 4)
     assert adaptleg.moment_arm(0.0, geometry) == pytest.approx(0.0658596, abs=1e-6)
+
+
+def test_the_moment_arm_from_a_callers_sine_and_cosine_is_the_same_number():
+    """The loops pass the sines and cosines they have (``moment_arm_of``): to the bit the same."""
+    geometry = adaptleg.SagittalLeg.thor().parameters.knee_actuator
+    for q in np.linspace(-2.0, 0.5, 41):
+        assert moment_arm_of(math.cos(q), math.sin(q), geometry) == moment_arm(q, geometry)

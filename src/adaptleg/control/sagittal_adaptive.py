@@ -35,7 +35,7 @@ from adaptleg.control.reference_model import (
     velocity_reference,
 )
 from adaptleg.control.sagittal_law import FullLaw, ReducedLaw, torques_and_rates_into
-from adaptleg.models.actuator_geometry import moment_arm
+from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import (
     THETA_SIZE,
@@ -257,8 +257,9 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         params.law, params.stiffness, params.damping, params.adaptation_gain, w, state.theta,
         errors, tau, rate,
     )  # fmt: skip
-    spare.forces[0] = tau[0] / moment_arm(q[0], params.ankle_actuator)  # B⁻¹, (3.13)
-    spare.forces[1] = tau[1] / moment_arm(q[1], params.knee_actuator)
+    # B⁻¹, (3.13); math's sine and cosine, which the compiler shares with the regressor's
+    spare.forces[0] = tau[0] / moment_arm_of(math.cos(q[0]), math.sin(q[0]), params.ankle_actuator)
+    spare.forces[1] = tau[1] / moment_arm_of(math.cos(q[1]), math.sin(q[1]), params.knee_actuator)
     projected_euler_step_into(
         spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
     )

@@ -60,9 +60,21 @@ def length_and_moment_arm(q_rad, geometry):
 
     f_m is the closed form of (3.8): joint torque per unit actuator force.
     """
+    return length_and_moment_arm_of(np.cos(q_rad), np.sin(q_rad), geometry)
+
+
+@kernel
+def moment_arm_of(cos_q, sin_q, geometry):
+    """f_m of (3.8) [m] from cos q and sin q: a loop that has them already (the dynamics, the
+    regressor) saves the sine and cosine of a call per actuator."""
+    return length_and_moment_arm_of(cos_q, sin_q, geometry)[1]
+
+
+@kernel
+def length_and_moment_arm_of(cos_q, sin_q, geometry):
+    """(‖l_A‖ of (3.4), f_m of (3.8)) [m] from cos q and sin q (scalars or arrays)."""
     x1, y1, x2, y2 = geometry.x1_m, geometry.y1_m, geometry.x2_m, geometry.y2_m
-    c = np.cos(q_rad)
-    s = np.sin(q_rad)
+    c, s = cos_q, sin_q
     numerator = (x2 * y1 - x1 * y2) * c + (x1 * x2 + y1 * y2) * s
     length = np.sqrt((x2 - x1 * c + y1 * s) ** 2 + (y1 * c - y2 + x1 * s) ** 2)
     return length, numerator / length

@@ -20,24 +20,36 @@ import math
 import numpy as np
 
 from adaptleg.compiled import kernel
-from adaptleg.models.actuator_geometry import moment_arm
+from adaptleg.models.actuator_geometry import moment_arm, moment_arm_of
 
 
 @kernel
-def _thigh_coupling(q2, p):
+def joint_trig(q1, q2):
+    """(sin q1, cos q1, sin q2, cos q2, sin φ, cos φ), φ = q1 + q2: every sine and cosine the
+    dynamics take, computed once per evaluation and passed to the ``*_of`` kernels below."""
+    phi = q1 + q2
+    return math.sin(q1), math.cos(q1), math.sin(q2), math.cos(q2), math.sin(phi), math.cos(phi)
+
+
+@kernel
+def _thigh_coupling(s2, c2, p):
     """L1·m2·(l_cm2x·sin q2 + l_cm2y·cos q2) and its q2-derivative h (appear in (3.18)–(3.24))."""
     t = p.thigh
     k = p.shin.length_m * t.mass_kg
-    s = math.sin(q2)
-    c = math.cos(q2)
-    return k * (t.com_x_m * s + t.com_y_m * c), k * (t.com_x_m * c - t.com_y_m * s)
+    return k * (t.com_x_m * s2 + t.com_y_m * c2), k * (t.com_x_m * c2 - t.com_y_m * s2)
 
 
 @kernel
 def mass_matrix_entries(q2, p):
     """(D11, D12 = D21, D22) of (3.18)–(3.20) [kg·m²]."""
+    return mass_matrix_of(math.sin(q2), math.cos(q2), p)
+
+
+@kernel
+def mass_matrix_of(s2, c2, p):
+    """``mass_matrix_entries`` from sin q2 and cos q2."""
     shin, thigh = p.shin, p.thigh
-    coupling, _ = _thigh_coupling(q2, p)
+    coupling, _ = _thigh_coupling(s2, c2, p)
     d22 = thigh.inertia_kg_m2 + thigh.mass_kg * (thigh.com_x_m**2 + thigh.com_y_m**2)
     d11 = (
         shin.inertia_kg_m2
@@ -52,19 +64,31 @@ def mass_matrix_entries(q2, p):
 @kernel
 def coriolis_entries(q2, dq1, dq2, p):
     """(C11, C12, C21, C22) by the Christoffel form (3.11), written out as (3.22)–(3.25)."""
-    _, h = _thigh_coupling(q2, p)
+    return coriolis_of(math.sin(q2), math.cos(q2), dq1, dq2, p)
+
+
+@kernel
+def coriolis_of(s2, c2, dq1, dq2, p):
+    """``coriolis_entries`` from sin q2 and cos q2."""
+    _, h = _thigh_coupling(s2, c2, p)
     return h * dq2, h * (dq1 + dq2), -h * dq1, 0.0
 
 
 @kernel
 def gravity_entries(q1, q2, p):
     """(G1, G2) = ∂V/∂q, (3.27)–(3.28) [N·m]."""
+    s1, c1, _, _, s12, c12 = joint_trig(q1, q2)
+    return gravity_of(s1, c1, s12, c12, p)
+
+
+@kernel
+def gravity_of(s1, c1, s12, c12, p):
+    """``gravity_entries`` from the sines and cosines of q1 and φ = q1 + q2."""
     shin, thigh, g = p.shin, p.thigh, p.gravity_m_per_s2
-    phi = q1 + q2
-    g2 = thigh.mass_kg * g * (thigh.com_x_m * math.cos(phi) - thigh.com_y_m * math.sin(phi))
+    g2 = thigh.mass_kg * g * (thigh.com_x_m * c12 - thigh.com_y_m * s12)
     g1 = (
-        shin.mass_kg * g * shin.com_x_m * math.cos(q1)
-        - (thigh.mass_kg * g * shin.length_m + shin.mass_kg * g * shin.com_y_m) * math.sin(q1)
+        shin.mass_kg * g * shin.com_x_m * c1
+        - (thigh.mass_kg * g * shin.length_m + shin.mass_kg * g * shin.com_y_m) * s1
         + g2
     )
     return g1, g2
@@ -73,22 +97,35 @@ def gravity_entries(q1, q2, p):
 @kernel
 def hip_jacobian_entries(q1, q2, p):
     """(J11, J12, J21, J22) of J_H(q) = ∂(hip position)/∂q, (3.81) [m/rad]."""
+    s1, c1, _, _, s12, c12 = joint_trig(q1, q2)
+    return hip_jacobian_of(s1, c1, s12, c12, p)
+
+
+@kernel
+def hip_jacobian_of(s1, c1, s12, c12, p):
+    """``hip_jacobian_entries`` from the sines and cosines of q1 and φ = q1 + q2."""
     l1, l2 = p.shin.length_m, p.thigh.length_m
-    phi = q1 + q2
-    j12 = -l2 * math.cos(phi)
-    j22 = -l2 * math.sin(phi)
-    return -l1 * math.cos(q1) + j12, j12, -l1 * math.sin(q1) + j22, j22
+    j12 = -l2 * c12
+    j22 = -l2 * s12
+    return -l1 * c1 + j12, j12, -l1 * s1 + j22, j22
 
 
 @kernel(inline="always")
 def forward_dynamics_from_torques(q1, q2, dq1, dq2, tau1, tau2, fx, fy, p):
     """(q̈1, q̈2) = D⁻¹(τ + J_Hᵀ·F_d − C·q̇ − G), (3.14)–(3.16), (3.81), for joint torques τ [N·m]."""
-    c11, c12, c21, c22 = coriolis_entries(q2, dq1, dq2, p)
-    g1, g2 = gravity_entries(q1, q2, p)
-    j11, j12, j21, j22 = hip_jacobian_entries(q1, q2, p)
-    r1 = tau1 + j11 * fx + j21 * fy - (c11 * dq1 + c12 * dq2 + g1)
+    return forward_dynamics_of(joint_trig(q1, q2), dq1, dq2, tau1, tau2, fx, fy, p)
+
+
+@kernel(inline="always")
+def forward_dynamics_of(trig, dq1, dq2, tau1, tau2, fx, fy, p):
+    """``forward_dynamics_from_torques`` from ``joint_trig``'s sines and cosines."""
+    s1, c1, s2, c2, s12, c12 = trig
+    c11, c12_, c21, c22 = coriolis_of(s2, c2, dq1, dq2, p)
+    g1, g2 = gravity_of(s1, c1, s12, c12, p)
+    j11, j12, j21, j22 = hip_jacobian_of(s1, c1, s12, c12, p)
+    r1 = tau1 + j11 * fx + j21 * fy - (c11 * dq1 + c12_ * dq2 + g1)
     r2 = tau2 + j12 * fx + j22 * fy - (c21 * dq1 + c22 * dq2 + g2)
-    d11, d12, d22 = mass_matrix_entries(q2, p)
+    d11, d12, d22 = mass_matrix_of(s2, c2, p)
     det = d11 * d22 - d12 * d12  # Cramer's rule on the symmetric 2×2 D
     return (d22 * r1 - d12 * r2) / det, (d11 * r2 - d12 * r1) / det
 
@@ -96,9 +133,10 @@ def forward_dynamics_from_torques(q1, q2, dq1, dq2, tau1, tau2, fx, fy, p):
 @kernel(inline="always")
 def forward_dynamics_scalars(q1, q2, dq1, dq2, u1, u2, fx, fy, p):
     """(q̈1, q̈2) for actuator forces u [N]: τ = B·u = (f_m,a(q1)·u1, f_m,k(q2)·u2) (3.13)."""
-    tau1 = moment_arm(q1, p.ankle_actuator) * u1
-    tau2 = moment_arm(q2, p.knee_actuator) * u2
-    return forward_dynamics_from_torques(q1, q2, dq1, dq2, tau1, tau2, fx, fy, p)
+    trig = joint_trig(q1, q2)
+    tau1 = moment_arm_of(trig[1], trig[0], p.ankle_actuator) * u1
+    tau2 = moment_arm_of(trig[3], trig[2], p.knee_actuator) * u2
+    return forward_dynamics_of(trig, dq1, dq2, tau1, tau2, fx, fy, p)
 
 
 @kernel
