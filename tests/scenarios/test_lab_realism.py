@@ -178,3 +178,23 @@ def test_mount_damping_makes_the_70_lb_oscillation_visible_and_not_the_20_lb_one
     key = "knee.position_oscillation_visible"
     assert get_scenario("squat").run({**alone, "payload_lb": 70.0}).metrics[key].value
     assert not get_scenario("squat").run({**alone, "payload_lb": 20.0}).metrics[key].value
+
+
+def test_the_hybrid_legs_drives_lag_their_commands_and_start_holding_the_leg():
+    """With the lab's current-loop bandwidth each drive's current is a state, di/dt = (i_cmd −
+    i)·2π·f; at x(0) with the holding commands the leg starts at rest (no acceleration)."""
+    from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+    from adaptleg.simulation.hybrid_plant import hybrid_derivative
+
+    config = get_scenario("squat").check({"realism": "lab", "lab.effects": ["drive_bandwidth"]})
+    setup = hybrid_setup_from_config(config)
+    bandwidth = setup.plant.knee_motor.current_bandwidth_hz
+    assert bandwidth > 0.0
+    holding = tuple(setup.x0[12:15])
+    at_rest = hybrid_derivative(setup.plant, setup.x0, holding, 0.0)
+    assert max(abs(v) for v in at_rest) < 1e-9
+    x = setup.x0.copy()
+    x[12] += 0.5  # the knee's current 0.5 A above its command
+    rates = hybrid_derivative(setup.plant, x, holding, 0.0)
+    assert rates[12] == pytest.approx(-0.5 * 2.0 * math.pi * bandwidth)
+    assert rates[13] == rates[14] == 0.0

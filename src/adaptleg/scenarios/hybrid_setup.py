@@ -51,7 +51,7 @@ class HybridSetup(NamedTuple):
     """Everything a run of Fig. 5.9's loops starts from (SI units; forces of the PI in counts)."""
 
     plant: HybridPlant
-    x0: np.ndarray  # (12,): q1, q2, q̇1, q̇2, roll, roll rate, nut offsets and rates
+    x0: np.ndarray  # (15,): q1, q2, q̇1, q̇2, roll, roll rate, nut offsets and rates, currents
     controllers: HybridControllers  # the knee's gains prepared for its period
     theta0: np.ndarray  # (θ1, θ2, θ3)(0) of the knee law
     force_state: ForcePIState  # its integral holds the knee current of the equilibrium
@@ -192,9 +192,10 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
     return controllers, theta0
 
 
-# The lab effects the hybrid leg has a place for (its drives have no current state; no clamp).
-HYBRID_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "pwm_resolution",
-                  "screw_friction", "mount_damping", "knee_backlash", "knee_friction")  # fmt: skip
+# The lab effects the hybrid leg has a place for (all but the inverted leg's clamp).
+HYBRID_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "drive_bandwidth",
+                  "pwm_resolution", "screw_friction", "mount_damping", "knee_backlash",
+                  "knee_friction")  # fmt: skip
 
 
 def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
@@ -238,10 +239,13 @@ def _equilibrium(plant: HybridPlant, q0: np.ndarray):
     knee_force = g[1] / moment_arm(q0[1], plant.leg.knee_actuator)
     ankle_force = g[0] / (2.0 * moment_arm(q0[0], plant.leg.ankle_actuator))
     screw = plant.transmission
-    x0 = np.zeros(12)
+    x0 = np.zeros(15)
     x0[0:2] = q0
     x0[6] = stretch_holding(knee_force, screw, plant.knee_play_m)  # the knee's play taken up
     x0[8] = x0[10] = stretch_holding(ankle_force, screw)
+    # the currents that hold them (a drive with a current-loop lag starts at its command)
+    x0[12] = knee_force / plant.force_per_amp
+    x0[13] = x0[14] = ankle_force / plant.force_per_amp
     return knee_force, ankle_force, x0
 
 

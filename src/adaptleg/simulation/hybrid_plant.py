@@ -8,7 +8,10 @@ follow the 3-D ankle of Appendix B ((B.1)–(B.8): the sum of their forces drive
 difference roll). Hip pushes enter through J_Hᵀ·F_d (3.81).
 
 State x = [q1, q2, q̇1, q̇2, roll, roll rate, then (nut position, rate) of the knee, ankle 1 and
-ankle 2 actuators] (SI); actuation u = the three motor currents [A] (signed and limited).
+ankle 2 actuators, then their three motor currents] (SI); actuation u = the three drives' current
+commands [A] (signed and limited). The currents follow their commands at once (they stay at x(0))
+unless a drive has a current-loop bandwidth (the lab's ``drive_bandwidth``): then each is the
+first-order lag di/dt = (i_cmd − i)·2π·f_bw of ``linear_actuator``.
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ class HybridPlant(NamedTuple):
     knee_friction_n_m: float = 0.0  # the knee joint's Coulomb friction (a lab effect)
     knee_friction_velocity_rad_per_s: float = 1e-3  # its smoothing velocity
 
-    STATE_SIZE = 12
+    STATE_SIZE = 15
 
 
 @kernel(inline="always")
@@ -96,12 +99,26 @@ def hybrid_derivative(plant, x, u, t):
         plant.roll_inertia_kg_m2
     )
     a = plant.force_per_amp, plant.nut_mass_kg, plant.transmission
+    i0, di0 = _drive(plant.knee_motor, u[0], x[12])
+    i1, di1 = _drive(plant.ankle_motor, u[1], x[13])
+    i2, di2 = _drive(plant.ankle_motor, u[2], x[14])
     return (
         x[2], x[3], ddq1, ddq2, x[5], ddroll,
-        x[7], nut_acceleration(u[0], x[7], knee, a[0], a[1], a[2]),
-        x[9], nut_acceleration(u[1], x[9], ankle1, a[0], a[1], a[2]),
-        x[11], nut_acceleration(u[2], x[11], ankle2, a[0], a[1], a[2]),
+        x[7], nut_acceleration(i0, x[7], knee, a[0], a[1], a[2]),
+        x[9], nut_acceleration(i1, x[9], ankle1, a[0], a[1], a[2]),
+        x[11], nut_acceleration(i2, x[11], ankle2, a[0], a[1], a[2]),
+        di0, di1, di2,
     )  # fmt: skip
+
+
+@kernel(inline="always")
+def _drive(motor, command_a, current_a):
+    """(the motor's current [A], its rate [A/s]): the command itself without a current-loop
+    bandwidth, else the lagging state and its first-order rate."""
+    bandwidth = motor.current_bandwidth_hz
+    if bandwidth > 0.0:
+        return current_a, (command_a - current_a) * 2.0 * np.pi * bandwidth
+    return command_a, 0.0
 
 
 register_plant(HybridPlant, hybrid_derivative)
