@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numba
 from numba import njit
+from numba.extending import overload
 
 from adaptleg.errors import AdaptLegError
 
@@ -53,3 +54,13 @@ def kernel(function=None, **options):
     """Compile ``function`` with the project's options (``@kernel`` or ``@kernel(...)``)."""
     decorator = njit(**{**COMPILE_OPTIONS, **options})
     return decorator if function is None else decorator(function)
+
+
+def compiled_overload(function):
+    """``numba.extending.overload`` of ``function`` with the kernels' error model.
+
+    An overload's implementation is compiled with its own options, numba's defaults unless told:
+    a derivative inlined into the RK4 step's overload had its divisions checked again, and the
+    sagittal plant's steps took 20 % longer.
+    """
+    return overload(function, jit_options={"error_model": COMPILE_OPTIONS["error_model"]})

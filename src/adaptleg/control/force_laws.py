@@ -15,9 +15,7 @@ import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from numba.extending import overload
-
-from adaptleg.compiled import kernel
+from adaptleg.compiled import compiled_overload, kernel
 from adaptleg.control.force_adppi import (
     ADPPIParams,
     adppi_initial_state,
@@ -86,7 +84,7 @@ def _law_of(gains) -> ForceLaw | None:
     return _BY_GAINS.get(getattr(gains, "instance_class", None))  # type: ignore[arg-type]
 
 
-@overload(force_law_step)
+@compiled_overload(force_law_step)
 def _force_law_step(gains, state, spare, measured, desired, dt):
     law = _law_of(gains)
     if law is None:
@@ -99,7 +97,7 @@ def _force_law_step(gains, state, spare, measured, desired, dt):
     return impl
 
 
-@overload(force_law_logged)
+@compiled_overload(force_law_logged)
 def _force_law_logged(gains, state):
     law = _law_of(gains)
     if law is None:

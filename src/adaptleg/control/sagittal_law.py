@@ -13,9 +13,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba.extending import overload
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import compiled_overload, kernel
 from adaptleg.models.regressor import THETA_SIZE
 
 
@@ -43,19 +42,23 @@ def theta_into(law, theta, out):
 # dropped the step's earlier writes to ``spare.reference`` whenever the spare state came from
 # another call (a borrowed view, even a compiled identity function); LLVM inlines it anyway.
 # tests/test_borrowed_arrays.py is the regression test.
-@overload(torques_and_rates_into)
+#
+# Sums run in locals, stored once: an array may alias another for all LLVM knows, so
+# ``tau[i] +=`` stored and reloaded τ and W at every term.
+@compiled_overload(torques_and_rates_into)
 def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
     if getattr(law, "instance_class", None) is ReducedLaw:
 
         def reduced(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
             p = law.parameter_map
             for i in range(2):
-                tau[i] = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]
+                total = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]
                 for j in range(THETA_SIZE):
                     mapped = 0.0
                     for k in range(theta.size):
                         mapped += p[j, k] * theta[k]
-                    tau[i] += w[i, j] * mapped
+                    total += w[i, j] * mapped
+                tau[i] = total
             for k in range(theta.size):
                 total = 0.0
                 for j in range(THETA_SIZE):
@@ -66,16 +69,17 @@ def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, ra
 
     def full(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
         for i in range(2):
-            tau[i] = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]  # (3.65)
+            total = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]  # (3.65)
             for j in range(THETA_SIZE):
-                tau[i] += w[i, j] * theta[j]
+                total += w[i, j] * theta[j]
+            tau[i] = total
         for j in range(THETA_SIZE):
             rate[j] = -gamma[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])  # (3.67)
 
     return full
 
 
-@overload(theta_into)
+@compiled_overload(theta_into)
 def _theta_into(law, theta, out):
     if getattr(law, "instance_class", None) is ReducedLaw:
 

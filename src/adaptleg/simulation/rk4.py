@@ -20,9 +20,7 @@ derivative should be compiled ``inline="always"``: called as a function, the pla
 
 from __future__ import annotations
 
-from numba.extending import overload
-
-from adaptleg.compiled import kernel
+from adaptleg.compiled import compiled_overload, kernel
 from adaptleg.errors import InvalidInputError
 
 # Plant class -> its derivative kernel ``(plant, x, u, t) -> ẋ``.
@@ -75,7 +73,7 @@ def _step_source(n: int) -> str:
 # Not ``inline="always"``: numba's IR inlining of this overload into the loops miscompiled
 # sagittal-tracking (wrong results, found by the loops' bit-identity check); see also
 # control/sagittal_law.py.
-@overload(rk4_step)
+@compiled_overload(rk4_step)
 def _rk4_step(plant, x, u, t, dt):
     plant_class = getattr(plant, "instance_class", None)
     if plant_class not in _DERIVATIVES:
