@@ -39,9 +39,10 @@ from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import (
     THETA_SIZE,
-    diagonal_inertia_regressor_into,
-    regressor_into,
+    diagonal_inertia_regressor_of_into,
+    regressor_of_into,
 )
+from adaptleg.models.sagittal_dynamics import joint_trig
 
 
 class SagittalAdaptiveParams(NamedTuple):
@@ -191,16 +192,18 @@ def _joint_vector(name: str, value) -> np.ndarray:
 
 
 @kernel(inline="always")
-def _pack(spare, fault_count):
+def with_fault_count(buffers, fault_count):
+    """A state of ``buffers``' arrays and ``fault_count`` (what the step returns; a loop that
+    keeps its two buffers in place rebuilds its state with it)."""
     return SagittalAdaptiveState(
-        spare.reference,
-        spare.theta,
-        spare.regressor,
-        spare.velocity_reference,
-        spare.errors,
-        spare.adaptation_rate,
-        spare.forces,
-        spare.torques,
+        buffers.reference,
+        buffers.theta,
+        buffers.regressor,
+        buffers.velocity_reference,
+        buffers.errors,
+        buffers.adaptation_rate,
+        buffers.forces,
+        buffers.torques,
         fault_count,
     )
 
@@ -232,6 +235,9 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     # One return path for both cases: returning the held state early made every step 1.4× slower.
     finite = all_finite(q) and all_finite(dq) and all_finite(qd) and all_finite(dqd)
     finite = finite and all_finite(ddqd) and valid_period(dt)
+    # The sines and cosines of q for W and B, taken once and before the step writes its buffers
+    # (after a write the compiler must assume q changed, as an array may alias another).
+    trig = joint_trig(q[0], q[1])
     ref = params.reference
     qrv = spare.velocity_reference[0]
     dqrv = spare.velocity_reference[1]
@@ -247,9 +253,9 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
             ref, i, position, velocity, r, dt
         )
     if params.diagonal_inertia:
-        diagonal_inertia_regressor_into(spare.regressor, q, dq, qrv, dqrv)
+        diagonal_inertia_regressor_of_into(spare.regressor, trig, dq, qrv, dqrv)
     else:
-        regressor_into(spare.regressor, q, dq, qrv, dqrv)
+        regressor_of_into(spare.regressor, trig, dq, qrv, dqrv)
     w = spare.regressor
     tau = spare.torques
     rate = spare.adaptation_rate
@@ -257,9 +263,9 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         params.law, params.stiffness, params.damping, params.adaptation_gain, w, state.theta,
         errors, tau, rate,
     )  # fmt: skip
-    # B⁻¹, (3.13); math's sine and cosine, which the compiler shares with the regressor's
-    spare.forces[0] = tau[0] / moment_arm_of(math.cos(q[0]), math.sin(q[0]), params.ankle_actuator)
-    spare.forces[1] = tau[1] / moment_arm_of(math.cos(q[1]), math.sin(q[1]), params.knee_actuator)
+    s1, c1, s2, c2 = trig[0], trig[1], trig[2], trig[3]
+    spare.forces[0] = tau[0] / moment_arm_of(c1, s1, params.ankle_actuator)  # B⁻¹, (3.13)
+    spare.forces[1] = tau[1] / moment_arm_of(c2, s2, params.knee_actuator)
     projected_euler_step_into(
         spare.theta, state.theta, rate, dt, params.theta_max, params.theta_epsilon
     )
@@ -270,5 +276,5 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     if not finite:  # hold: the last output, θ and the references frozen, one more fault
         _copy_state(state, spare)
         faults = next_fault_count(state.fault_count, False)
-    new = _pack(spare, faults)
+    new = with_fault_count(spare, faults)
     return new.forces, new

@@ -14,11 +14,10 @@ thesis's 10-parameter form is kept here because the thesis's adaptive law (3.67)
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from adaptleg.compiled import kernel
+from adaptleg.models.sagittal_dynamics import joint_trig
 
 THETA_SIZE = 10
 
@@ -46,12 +45,14 @@ def regressor_into(out, q, dq, qrv, dqrv):
         q, dq: Joint angles [rad] and velocities [rad/s], shape (2,).
         qrv, dqrv: Velocity reference q_rv (3.36) [rad/s] and its derivative [rad/s²], shape (2,).
     """
-    s2 = math.sin(q[1])
-    c2 = math.cos(q[1])
-    s1 = math.sin(q[0])
-    c1 = math.cos(q[0])
-    s12 = math.sin(q[0] + q[1])
-    c12 = math.cos(q[0] + q[1])
+    regressor_of_into(out, joint_trig(q[0], q[1]), dq, qrv, dqrv)
+
+
+@kernel(inline="always")
+def regressor_of_into(out, trig, dq, qrv, dqrv):
+    """``regressor_into`` from ``sagittal_dynamics.joint_trig``'s sines and cosines of q: a
+    controller that needs them for B(q) too computes them once."""
+    s1, c1, s2, c2, s12, c12 = trig
     half = dqrv[0] + 0.5 * dqrv[1]
     # W_Drv, (3.43)
     out[0, 0] = dqrv[0]
@@ -86,9 +87,15 @@ def diagonal_inertia_regressor_into(out, q, dq, qrv, dqrv):
     dropped from W_Drv (3.43), so D11·q̇_rv1 = (θ_D1 + θ_D2·sin q2 + θ_D3·cos q2)·q̇_rv1 and
     D22·q̇_rv2 = θ_D4·q̇_rv2. A simplification, not an identity: W·θ* ≠ D·q̇_rv + C·q_rv + G.
     """
-    regressor_into(out, q, dq, qrv, dqrv)
-    out[0, 1] = math.sin(q[1]) * dqrv[0]
-    out[0, 2] = math.cos(q[1]) * dqrv[0]
+    diagonal_inertia_regressor_of_into(out, joint_trig(q[0], q[1]), dq, qrv, dqrv)
+
+
+@kernel(inline="always")
+def diagonal_inertia_regressor_of_into(out, trig, dq, qrv, dqrv):
+    """``diagonal_inertia_regressor_into`` from ``joint_trig``'s sines and cosines of q."""
+    regressor_of_into(out, trig, dq, qrv, dqrv)
+    out[0, 1] = trig[2] * dqrv[0]
+    out[0, 2] = trig[3] * dqrv[0]
     out[0, 3] = 0.0
     out[1, 1] = 0.0
     out[1, 2] = 0.0
