@@ -63,9 +63,13 @@ def force_loop(
     limited = False
     period = dt * controller_steps
     row = 0
+    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
+    # every plant step was a tenth of the sagittal loop.
+    next_control = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % controller_steps == 0 and row < log.shape[0]:
+        if k == next_control and row < log.shape[0]:
+            next_control += controller_steps
             force = load_force(x, rig)
             raw = adc_counts(force, noise_v[row], t, chain)
             measured, filter_state = low_pass_step(filter_params, filter_state, raw, period)

@@ -100,9 +100,14 @@ def hybrid_loop(
     limited = False
     faults = 0
     row = 0
+    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
+    # every plant step was a tenth of the sagittal loop.
+    next_fast = 0
+    next_slow = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % fast_steps == 0 and row < log.shape[0]:
+        if k == next_fast and row < log.shape[0]:
+            next_fast += fast_steps
             q1 = encoder_reading(x[0], ctl.encoder_bits)
             q2 = encoder_reading(x[1], ctl.encoder_bits)
             roll = encoder_reading(x[4], ctl.encoder_bits)
@@ -110,7 +115,8 @@ def hybrid_loop(
             d2, est2 = aivsde_step(ctl.estimator, est2, q2 / step_count, fast_period)
             dq1, dq2 = d1 * step_count, d2 * step_count
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
-            if k % slow_steps == 0:
+            if k == next_slow:
+                next_slow += slow_steps
                 # Logged reference between the knee's samples: its model run on from this one.
                 held = (knee_state.reference_position, knee_state.reference_velocity, t)
                 held_r = reference_input(wn, zeta, qd, dqd, ddqd)

@@ -62,16 +62,22 @@ def knee_loop(
     period = dt * controller_steps
     position, velocity = state.reference_position, state.reference_velocity
     row = 0
+    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
+    # every plant step was a tenth of the sagittal loop.
+    next_control = 0
+    next_log = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % controller_steps == 0:
+        if k == next_control:
+            next_control += controller_steps
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
             position, velocity = state.reference_position, state.reference_velocity
             force, new = knee_adaptive_step(
                 gains, state, 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd, period, spare
             )
             state, spare = new, state
-        if k % log_steps == 0 and row < log.shape[0]:
+        if k == next_log and row < log.shape[0]:
+            next_log += log_steps
             log[row, 0] = t
             log[row, 1] = x[0]
             log[row, 2] = x[1]

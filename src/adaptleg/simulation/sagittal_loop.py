@@ -17,7 +17,11 @@ import numpy as np
 from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.sagittal_adaptive import sagittal_adaptive_step, sagittal_initial_state
+from adaptleg.control.sagittal_adaptive import (
+    sagittal_adaptive_step,
+    sagittal_initial_state,
+    with_fault_count,
+)
 from adaptleg.control.sagittal_law import theta_into
 from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.regressor import THETA_SIZE
@@ -48,6 +52,17 @@ COLUMNS = (
 )
 
 
+@kernel(inline="always")
+def _control_sample(gains, newest, faults, x, qd, dqd, ddqd, period, spare, u):
+    """One controller sample from ``newest`` (with ``faults``) into ``spare``; its forces into
+    ``u``; returns the new fault count."""
+    forces, new = sagittal_adaptive_step(
+        gains, with_fault_count(newest, faults), x[:2], x[2:], qd, dqd, ddqd, period, spare
+    )
+    u[0], u[1] = forces[0], forces[1]
+    return new.fault_count
+
+
 @kernel
 def sagittal_loop(
     plant,
@@ -65,26 +80,41 @@ def sagittal_loop(
     """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, gains, trajectory = borrowed((plant, gains, trajectory))
-    state, spare = borrowed(state), borrowed(spare)
+    first, second = borrowed(state), borrowed(spare)
     x = x0.copy()
     u = np.zeros(2)
     force = np.zeros(2)
     qd, dqd, ddqd = np.empty(2), np.empty(2), np.empty(2)
-    reference = state.reference.copy()  # q_r at the last controller sample
+    reference = first.reference.copy()  # q_r at the last controller sample
     row = 0
     period = dt * controller_steps
+    # The two state buffers take turns at two call sites (first → second, then second → first):
+    # swapping the NamedTuples instead made numba carry both, 2 × 58 fields, through every
+    # iteration as stack copies (a tenth of the loop, though the swap ran once per sample).
+    newest_first = True
+    faults = first.fault_count
+    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
+    # every plant step was a tenth of the sagittal loop.
+    next_control = 0
+    next_log = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % controller_steps == 0:
+        if k == next_control:
+            next_control += controller_steps
             for j in range(2):
                 qd[j], dqd[j], ddqd[j] = desired_at(trajectory, j, t)
-            reference[:] = state.reference
-            forces, new = sagittal_adaptive_step(
-                gains, state, x[:2], x[2:], qd, dqd, ddqd, period, spare
-            )
-            u[:] = forces
-            state, spare = new, state
-        if k % log_steps == 0 and row < log.shape[0]:
+            newest_reference = first.reference if newest_first else second.reference
+            for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
+                reference[j, 0], reference[j, 1] = newest_reference[j, 0], newest_reference[j, 1]
+            if newest_first:
+                faults = _control_sample(gains, first, faults, x, qd, dqd, ddqd, period, second, u)
+            else:
+                faults = _control_sample(gains, second, faults, x, qd, dqd, ddqd, period, first, u)
+            newest_first = not newest_first
+        if k == next_log and row < log.shape[0]:
+            next_log += log_steps
+            torques = first.torques if newest_first else second.torques
+            theta = first.theta if newest_first else second.theta
             hip_force_into(force, plant.pushes, t)
             log[row, 0] = t
             for j in range(2):
@@ -94,14 +124,14 @@ def sagittal_loop(
                 log[row, 7 + j] = reference[j, 1]
                 log[row, 9 + j] = qd[j]
                 log[row, 11 + j] = u[j]
-                log[row, 13 + j] = state.torques[j]
+                log[row, 13 + j] = torques[j]
             log[row, 15] = force[0]
             log[row, 16] = force[1]
-            theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
+            theta_into(gains.law, theta, log[row, 17:])  # in the thesis's 10 parameters
             row += 1
         if k < n_steps:
             rk4_step(plant, x, (u[0], u[1]), t, dt)
-    return row, state.fault_count
+    return row, faults
 
 
 def simulate_sagittal(

@@ -80,9 +80,14 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
     reference = state.reference.copy()  # q_r at the last controller sample
     period = dt * controller_steps
     row = 0
+    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
+    # every plant step was a tenth of the sagittal loop.
+    next_control = 0
+    next_log = 0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % controller_steps == 0:
+        if k == next_control:
+            next_control += controller_steps
             for j in range(n):
                 qd[j], dqd[j], ddqd[j] = desired_at(trajectory, j, t)
             reference[:] = state.reference
@@ -91,7 +96,8 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
             tau[:] = torques
             actuation_from_torques_into(actuation, x[:n], tau, u)
             state, spare = new, state
-        if k % log_steps == 0 and row < log.shape[0]:
+        if k == next_log and row < log.shape[0]:
+            next_log += log_steps
             log[row, 0] = t
             for j in range(n):
                 log[row, 1 + j] = x[j]
