@@ -34,7 +34,13 @@ from adaptleg.control.reference_model import (
     reference_input,
     velocity_reference,
 )
-from adaptleg.control.sagittal_law import FullLaw, ReducedLaw, torques_and_rates_into
+from adaptleg.control.sagittal_law import (
+    FullLaw,
+    ReducedLaw,
+    full_torques_and_rates_into,
+    is_full_law,
+    torques_and_rates_into,
+)
 from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import (
@@ -259,10 +265,16 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     w = spare.regressor
     tau = spare.torques
     rate = spare.adaptation_rate
-    torques_and_rates_into(
-        params.law, params.stiffness, params.damping, params.adaptation_gain, w, state.theta,
-        errors, tau, rate,
-    )  # fmt: skip
+    if is_full_law(params.law):
+        full_torques_and_rates_into(
+            params.stiffness, params.damping, params.adaptation_gain, w, state.theta, errors,
+            tau, rate,
+        )  # fmt: skip
+    else:
+        torques_and_rates_into(
+            params.law, params.stiffness, params.damping, params.adaptation_gain, w,
+            state.theta, errors, tau, rate,
+        )  # fmt: skip
     s1, c1, s2, c2 = trig[0], trig[1], trig[2], trig[3]
     spare.forces[0] = tau[0] / moment_arm_of(c1, s1, params.ankle_actuator)  # B⁻¹, (3.13)
     spare.forces[1] = tau[1] / moment_arm_of(c2, s2, params.knee_actuator)

@@ -40,7 +40,7 @@ def theta_into(law, theta, out):
 
 # Not ``inline="always"``: numba's IR-level inlining of this overload into the inlined step
 # dropped the step's earlier writes to ``spare.reference`` whenever the spare state came from
-# another call (a borrowed view, even a compiled identity function); LLVM inlines it anyway.
+# another call (a borrowed view, even a compiled identity function).
 # tests/test_borrowed_arrays.py is the regression test.
 #
 # Sums run in locals, stored once: an array may alias another for all LLVM knows, so
@@ -68,15 +68,34 @@ def _torques_and_rates(law, stiffness, damping, gamma, w, theta, errors, tau, ra
         return reduced
 
     def full(law, stiffness, damping, gamma, w, theta, errors, tau, rate):
-        for i in range(2):
-            total = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]  # (3.65)
-            for j in range(THETA_SIZE):
-                total += w[i, j] * theta[j]
-            tau[i] = total
-        for j in range(THETA_SIZE):
-            rate[j] = -gamma[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])  # (3.67)
+        full_torques_and_rates_into(stiffness, damping, gamma, w, theta, errors, tau, rate)
 
     return full
+
+
+@kernel(inline="always")
+def full_torques_and_rates_into(stiffness, damping, gamma, w, theta, errors, tau, rate):
+    """``torques_and_rates_into`` of ``FullLaw``; the sagittal step runs it inline (numba
+    compiles the overload as a function of its 8 arrays, and that call was 3 % of the loop)."""
+    for i in range(2):
+        total = -stiffness[i] * errors[i] - damping[i] * errors[2 + i]  # (3.65)
+        for j in range(THETA_SIZE):
+            total += w[i, j] * theta[j]
+        tau[i] = total
+    for j in range(THETA_SIZE):
+        rate[j] = -gamma[j] * (w[0, j] * errors[2] + w[1, j] * errors[3])  # (3.67)
+
+
+def is_full_law(law) -> bool:
+    """True for ``FullLaw`` (compiled form below: a constant of the type, which the compiler
+    folds into the branch that uses it)."""
+    raise NotImplementedError("called from compiled code only")
+
+
+@compiled_overload(is_full_law)
+def _is_full_law(law):
+    full = getattr(law, "instance_class", None) is FullLaw
+    return lambda law: full
 
 
 @compiled_overload(theta_into)

@@ -23,7 +23,7 @@ from adaptleg.control.sagittal_adaptive import (
     with_fault_count,
 )
 from adaptleg.control.sagittal_law import theta_into
-from adaptleg.control.state_buffers import spare_state
+from adaptleg.control.state_buffers import buffer_of, buffer_pair
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.rk4 import rk4_step
@@ -52,23 +52,11 @@ COLUMNS = (
 )
 
 
-@kernel(inline="always")
-def _control_sample(gains, newest, faults, x, qd, dqd, ddqd, period, spare, u):
-    """One controller sample from ``newest`` (with ``faults``) into ``spare``; its forces into
-    ``u``; returns the new fault count."""
-    forces, new = sagittal_adaptive_step(
-        gains, with_fault_count(newest, faults), x[:2], x[2:], qd, dqd, ddqd, period, spare
-    )
-    u[0], u[1] = forces[0], forces[1]
-    return new.fault_count
-
-
 @kernel
 def sagittal_loop(
     plant,
     gains,
-    state,
-    spare,
+    buffers,
     x0,
     trajectory,
     dt,
@@ -77,22 +65,19 @@ def sagittal_loop(
     n_steps,
     log,
 ):
-    """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``."""
+    """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``;
+    ``buffers`` is the controller's initial state as a ``state_buffers.buffer_pair``."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
-    plant, gains, trajectory = borrowed((plant, gains, trajectory))
-    first, second = borrowed(state), borrowed(spare)
+    plant, gains, trajectory, buffers = borrowed((plant, gains, trajectory, buffers))
+    newest = 0  # the buffer that holds the newest state; the step writes into the other
+    faults = buffers.fault_count
     x = x0.copy()
     u = np.zeros(2)
     force = np.zeros(2)
     qd, dqd, ddqd = np.empty(2), np.empty(2), np.empty(2)
-    reference = first.reference.copy()  # q_r at the last controller sample
+    reference = buffer_of(buffers, newest).reference.copy()  # q_r at the last controller sample
     row = 0
     period = dt * controller_steps
-    # The two state buffers take turns at two call sites (first → second, then second → first):
-    # swapping the NamedTuples instead made numba carry both, 2 × 58 fields, through every
-    # iteration as stack copies (a tenth of the loop, though the swap ran once per sample).
-    newest_first = True
-    faults = first.fault_count
     # Due steps counted up, not k % steps: an integer division by a run-time divisor at
     # every plant step was a tenth of the sagittal loop.
     next_control = 0
@@ -103,18 +88,18 @@ def sagittal_loop(
             next_control += controller_steps
             for j in range(2):
                 qd[j], dqd[j], ddqd[j] = desired_at(trajectory, j, t)
-            newest_reference = first.reference if newest_first else second.reference
+            state = with_fault_count(buffer_of(buffers, newest), faults)
             for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
-                reference[j, 0], reference[j, 1] = newest_reference[j, 0], newest_reference[j, 1]
-            if newest_first:
-                faults = _control_sample(gains, first, faults, x, qd, dqd, ddqd, period, second, u)
-            else:
-                faults = _control_sample(gains, second, faults, x, qd, dqd, ddqd, period, first, u)
-            newest_first = not newest_first
+                reference[j, 0], reference[j, 1] = state.reference[j, 0], state.reference[j, 1]
+            forces, new = sagittal_adaptive_step(
+                gains, state, x[:2], x[2:], qd, dqd, ddqd, period, buffer_of(buffers, 1 - newest)
+            )
+            u[0], u[1] = forces[0], forces[1]
+            faults = new.fault_count
+            newest = 1 - newest
         if k == next_log and row < log.shape[0]:
             next_log += log_steps
-            torques = first.torques if newest_first else second.torques
-            theta = first.theta if newest_first else second.theta
+            state = buffer_of(buffers, newest)
             hip_force_into(force, plant.pushes, t)
             log[row, 0] = t
             for j in range(2):
@@ -124,10 +109,10 @@ def sagittal_loop(
                 log[row, 7 + j] = reference[j, 1]
                 log[row, 9 + j] = qd[j]
                 log[row, 11 + j] = u[j]
-                log[row, 13 + j] = torques[j]
+                log[row, 13 + j] = state.torques[j]
             log[row, 15] = force[0]
             log[row, 16] = force[1]
-            theta_into(gains.law, theta, log[row, 17:])  # in the thesis's 10 parameters
+            theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
             row += 1
         if k < n_steps:
             rk4_step(plant, x, (u[0], u[1]), t, dt)
@@ -158,7 +143,7 @@ def simulate_sagittal(
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
     start = time.perf_counter()
     written, _ = sagittal_loop(
-        SagittalLegPlant(plant, pushes), gains, state, spare_state(state), x0, trajectory,
+        SagittalLegPlant(plant, pushes), gains, buffer_pair(state), x0, trajectory,
         timing.plant_dt_s,
         timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip

@@ -1,0 +1,94 @@
+"""The two buffers of a double-buffered loop: swapped states and an indexed pair agree."""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from adaptleg import SagittalLeg
+from adaptleg.control.sagittal_adaptive import (
+    make_sagittal_adaptive_params,
+    sagittal_adaptive_step,
+    sagittal_initial_state,
+    with_fault_count,
+)
+from adaptleg.control.state_buffers import buffer_of, buffer_pair, spare_state
+
+Q0 = np.radians([-4.0, -6.0])
+
+
+def _state():
+    leg = SagittalLeg.thor()
+    params = make_sagittal_adaptive_params(leg.parameters, theta_max=30.0)
+    return params, sagittal_initial_state(Q0, 0.5 * leg.theta_star())
+
+
+def test_the_pair_holds_the_state_twice_in_separate_memory():
+    _, state = _state()
+    pair = buffer_pair(state)
+    assert type(pair) is type(state)
+    for name, value in zip(state._fields, state, strict=True):
+        held = getattr(pair, name)
+        if isinstance(value, np.ndarray):
+            assert held.shape == (2, *value.shape)
+            np.testing.assert_array_equal(held[0], value)
+            np.testing.assert_array_equal(held[1], value)
+            assert not np.shares_memory(held, value)
+        else:
+            assert held == value
+
+
+@njit(cache=False)
+def _write_through(pair, index):
+    buffer = buffer_of(pair, index)
+    buffer.theta[0] = 123.0
+    buffer.reference[1, 1] = -7.0
+    return buffer.fault_count
+
+
+def test_buffer_of_gives_views_of_one_row():
+    _, state = _state()
+    pair = buffer_pair(state._replace(fault_count=3))
+    assert _write_through(pair, 1) == 3
+    assert pair.theta[1, 0] == 123.0 and pair.reference[1, 1, 1] == -7.0
+    np.testing.assert_array_equal(pair.theta[0], state.theta)  # the other buffer untouched
+    np.testing.assert_array_equal(pair.reference[0], state.reference)
+
+
+@njit(cache=False)
+def _alternating(params, pair, n, dt):
+    """n steps on a fixed q, taking turns between the pair's buffers as the sagittal loop does."""
+    newest, faults = 0, pair.fault_count
+    q, dq = np.array([-0.05, -0.12]), np.array([0.3, -0.2])
+    forces = np.zeros((n, 2))
+    for k in range(n):
+        t = k * dt
+        qd = np.array([math.sin(t), 0.5 * math.sin(t)])
+        dqd = np.array([math.cos(t), 0.5 * math.cos(t)])
+        state = with_fault_count(buffer_of(pair, newest), faults)
+        out, new = sagittal_adaptive_step(params, state, q, dq, qd, dqd, -qd, dt,
+                                          buffer_of(pair, 1 - newest))  # fmt: skip
+        forces[k] = out
+        faults = new.fault_count
+        newest = 1 - newest
+    return forces, newest
+
+
+def test_taking_turns_in_a_pair_equals_swapping_two_states():
+    params, state = _state()
+    dt, n = 1e-3, 301  # odd: the newest state ends in buffer 1
+    forces, newest = _alternating(params, buffer_pair(state), n, dt)
+    pair = buffer_pair(state)
+    _alternating(params, pair, n, dt)
+    current, spare = state, spare_state(state)
+    q, dq = np.array([-0.05, -0.12]), np.array([0.3, -0.2])
+    for k in range(n):
+        t = k * dt
+        qd = np.array([math.sin(t), 0.5 * math.sin(t)])
+        dqd = np.array([math.cos(t), 0.5 * math.cos(t)])
+        out, new = sagittal_adaptive_step(params, current, q, dq, qd, dqd, -qd, dt, spare)
+        np.testing.assert_array_equal(forces[k], out)
+        current, spare = new, current
+    assert newest == 1
+    for name in ("theta", "reference", "torques", "regressor"):
+        np.testing.assert_array_equal(getattr(pair, name)[newest], getattr(current, name))
