@@ -28,7 +28,7 @@ class Pair(NamedTuple):
     gain: float
 
 
-@njit
+@njit(cache=True)
 def _write_through(pair):
     view = borrowed(pair)
     view.matrix[1, 0] = 7.0
@@ -36,7 +36,7 @@ def _write_through(pair):
     return view.gain, view.matrix.shape[0], view.matrix.shape[1], view.matrix[0, 1]
 
 
-@njit
+@njit(cache=True)
 def _strided_sum(matrix):
     view = borrowed(matrix)
     total = 0.0
@@ -89,7 +89,7 @@ def _sagittal_setups():
     }
 
 
-@njit
+@njit(cache=True)
 def _steps_through_views(params, state, spare, q, dq, qd, dqd, ddqd, n):
     """``n`` steps from compiled code on borrowed views (as the simulation loops run them)."""
     state, spare = borrowed(state), borrowed(spare)
@@ -123,7 +123,7 @@ def test_sagittal_steps_on_views_match_steps_from_python(law):
     assert not np.array_equal(state.theta, 0.5 * theta_star)  # the steps did adapt
 
 
-@njit
+@njit(cache=True)
 def _knee_steps_through_views(params, state, spare, n):
     state, spare = borrowed(state), borrowed(spare)
     zero = np.zeros(2)

@@ -38,7 +38,7 @@ def test_the_pair_holds_the_state_twice_in_separate_memory():
             assert held == value
 
 
-@njit(cache=False)
+@njit(cache=True)
 def _write_through(pair, index):
     buffer = buffer_of(pair, index)
     buffer.theta[0] = 123.0
@@ -55,7 +55,7 @@ def test_buffer_of_gives_views_of_one_row():
     np.testing.assert_array_equal(pair.reference[0], state.reference)
 
 
-@njit(cache=False)
+@njit(cache=True)
 def _alternating(params, pair, n, dt):
     """n steps on a fixed q, taking turns between the pair's buffers as the sagittal loop does."""
     newest, faults = 0, pair.fault_count

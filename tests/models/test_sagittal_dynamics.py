@@ -5,6 +5,8 @@ import pytest
 from hypothesis import given
 
 from adaptleg import InvalidInputError, SagittalLeg
+from adaptleg.simulation.rk4 import rk4_advance
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 
 from conftest import joint_angles, joint_rates, vector2
 from integration_helpers import rk4_step
@@ -73,15 +75,24 @@ def test_upright_hip_and_gravity(thor):
 
 
 def _rk4(leg, q, dq, dt, steps):
+    """``steps`` RK4 steps of the plant the simulator integrates, with u = 0 and no pushes."""
+    x = np.concatenate([q, dq])
+    rk4_advance(SagittalLegPlant(leg.parameters, np.zeros((0, 4))), x, (0.0, 0.0), 0, dt, steps)
+    return x
+
+
+def test_the_compiled_plant_is_the_models_forward_dynamics(thor):
+    """The plant the loops integrate steps as an RK4 of the model's q̈ (3.14)-(3.16) does."""
     zero = np.zeros(2)
 
     def f(x):
-        return np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)])
+        return np.concatenate([x[2:], thor.forward_dynamics(x[:2], x[2:], zero)])
 
-    x = np.concatenate([q, dq])
-    for _ in range(steps):
-        x = rk4_step(f, x, dt)
-    return x
+    x = np.array([0.2, -0.5, 0.0, 1.0])
+    expected = x.copy()
+    for _ in range(200):
+        expected = rk4_step(f, expected, 1e-3)
+    np.testing.assert_allclose(_rk4(thor, x[:2], x[2:], 1e-3, 200), expected, rtol=1e-12)
 
 
 @pytest.mark.parametrize("payload_kg", [0.0, 20.0])

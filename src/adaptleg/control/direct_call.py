@@ -17,8 +17,9 @@ Python array object (4.5 µs of a sagittal step's 6.4). But by the double-buffer
 probe call on copies of the example shows that — every array of the new state, and an array
 output, is the spare's own — ``direct_step`` compiles a wrapper that returns only the scalars
 and rebuilds the state around the spare's arrays in Python. The results have the values of
-``step``'s; only the boxing is skipped. That wrapper is compiled when ``direct_step`` is called
-(≈ 1.5 s, once per process: generated code has no file for numba's cache). It runs the step on
+``step``'s; only the boxing is skipped. That wrapper is compiled when ``direct_step`` is
+first called for its kind, and cached on disk like the kernels (``generated_code``; the
+sagittal step inlined into it took 7 s to compile in every process before). It runs the step on
 borrowed views of its arguments (``adaptleg.borrowed_arrays``), and when the new state's scalars
 equal the spare's the spare itself is the new state. What is left of a sagittal call (≈ 1.7 µs)
 is mostly numba unboxing its 27 arrays (≈ 1.3 µs for a compiled function that does nothing).
@@ -37,10 +38,10 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numba.core.registry import CPUDispatcher
 
 from adaptleg.borrowed_arrays import borrowed
+from adaptleg.control.generated_code import compiled_function
 from adaptleg.errors import InvalidInputError
 
 
@@ -236,6 +237,7 @@ def _compile_wrapper(step, count: int, scalars: list[str], scalar_output: bool, 
     )
     namespace = {"step": step, "borrowed": borrowed}
     for i, (shape, _, strides) in shapes:
-        namespace.update({f"S{i}": shape, f"T{i}": strides})
-    exec(source, namespace)  # noqa: S102  (generated from field names, nothing from outside)
-    return njit(namespace["wrapper"])
+        namespace[f"S{i}"] = shape
+        if strides is not None:
+            namespace[f"T{i}"] = strides
+    return compiled_function(source, namespace, "wrapper")
