@@ -64,8 +64,9 @@ int main(void) {
         double t = k * dt, qd[2], err[2], ev[2], qrv[2], dqrv[2], w[2][10], rate[10];
         double np_[2], nv[2];
         for (int i = 0; i < 2; i++) {
-            qd[i] = amp[i] * sin(t);
-            double r = wn * wn * qd[i] + 2 * wn * amp[i] * cos(t) - amp[i] * sin(t);
+            double s = sin(t), c = cos(t); /* once each: C may not merge two sin() calls */
+            qd[i] = amp[i] * s;
+            double r = wn * wn * qd[i] + 2 * wn * amp[i] * c - amp[i] * s;
             err[i] = x[i] - pos[i];
             qrv[i] = vel[i] - lam * err[i];
             ev[i] = x[2 + i] - qrv[i];
