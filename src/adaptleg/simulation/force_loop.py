@@ -1,6 +1,7 @@
 """The force-control setups of 4.4 (``force_rig.ForceRig``) with a force controller at its rate.
 
-The plant state x = [s, ṡ, q, q̇, i] is integrated with the shared ``rk4_step``. At each
+The plant state x = [s, ṡ, q, q̇, i] is integrated with the rig's RK4 step (``rk4.register_plant``,
+inlined). At each
 controller sample the load cell is read through the sensor chain
 (``sensors.adc_counts``, seeded noise), filtered (``low_pass_step``), and one of the chapter-4
 force controllers (a ``control.force_laws.FORCE_CONTROLLERS`` entry, by its gains) turns the
@@ -17,10 +18,9 @@ from adaptleg.borrowed_arrays import borrowed
 from adaptleg.compiled import kernel
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, force_law_step
 from adaptleg.estimation.filters import low_pass_step
-from adaptleg.simulation.force_rig import ForceRig, load_force
+from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step
 from adaptleg.simulation.force_trajectory import desired_force
 from adaptleg.simulation.linear_actuator import drive_current
-from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.sensors import adc_counts, counts_from_force
 
 # What every run logs; each force law then declares its own logged values (``force_laws``).
@@ -92,7 +92,7 @@ def force_loop(
                 log[row, 9 + j] = logged[j]  # after the time and the 8 COLUMNS
             row += 1
         if k < n_steps:
-            rk4_step(rig, x, (command,), t, dt)
+            rig_step(rig, x, (command,), t, dt)
     return row
 
 

@@ -111,4 +111,5 @@ def rig_derivative(rig, x, u, t):
     return (x[1], nut, dq, ddq, di, x[6], ddphi)
 
 
-register_plant(ForceRig, rig_derivative)
+# One RK4 step of this plant, for the loops that integrate it alone (``rk4.register_plant``).
+rig_step = register_plant(ForceRig, rig_derivative)

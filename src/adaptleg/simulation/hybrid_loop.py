@@ -1,7 +1,7 @@
 """The hybrid closed loop of Fig. 5.9: knee torque control with ankle position control.
 
 Plant: ``hybrid_plant.HybridPlant`` (the leg with its shin, ankle roll, three actuators, hip
-pushes), integrated at 10 kHz with the shared ``rk4_step``.
+pushes), integrated at 10 kHz with its RK4 step (``rk4.register_plant``, inlined).
 
 Controllers, as on the hardware (5.4):
 * 100 Hz: the knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2, v_K × P neglected,
@@ -29,10 +29,9 @@ from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
 from adaptleg.estimation.filters import LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.actuator_parameters import LoadCellChain
-from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques, hybrid_step
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.pushes import hip_force_into
-from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading, sensor_noise
 from adaptleg.simulation.trajectory import desired_at
@@ -174,7 +173,7 @@ def hybrid_loop(
                 log[row, 1 + j] = values[j]
             row += 1
         if k < n_steps:
-            rk4_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
+            hybrid_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
     return row
 
 

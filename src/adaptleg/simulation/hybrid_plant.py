@@ -121,4 +121,5 @@ def _drive(motor, command_a, current_a):
     return command_a, 0.0
 
 
-register_plant(HybridPlant, hybrid_derivative)
+# One RK4 step of this plant, for the loops that integrate it alone (``rk4.register_plant``).
+hybrid_step = register_plant(HybridPlant, hybrid_derivative)

@@ -1,7 +1,8 @@
 """Closed loop of the knee model with the shin fixed (section 5.3): knee controller, RK4.
 
 The plant is ``knee_plant.FixedShinKnee`` ((5.7) with v_K = 0 and q1 ≡ 0, so φ = q2),
-integrated with the shared ``rk4_step``; the knee controller (``knee_adaptive_step``) runs every
+integrated with its RK4 step (``rk4.register_plant``, inlined); the knee controller
+(``knee_adaptive_step``) runs every
 ``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
 controller runs.
 """
@@ -21,8 +22,7 @@ from adaptleg.control.knee_adaptive import (
 )
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.state_buffers import spare_state
-from adaptleg.simulation.knee_plant import FixedShinKnee
-from adaptleg.simulation.rk4 import rk4_step
+from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
@@ -89,7 +89,7 @@ def knee_loop(
             log[row, 8:] = state.theta
             row += 1
         if k < n_steps:
-            rk4_step(plant, x, (force,), t, dt)
+            fixed_shin_knee_step(plant, x, (force,), t, dt)
     return row, state.fault_count
 
 

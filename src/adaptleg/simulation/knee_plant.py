@@ -33,4 +33,5 @@ def fixed_shin_knee_derivative(plant, x, u, t):
     return (x[1], acceleration)
 
 
-register_plant(FixedShinKnee, fixed_shin_knee_derivative)
+# One RK4 step of this plant, for the loops that integrate it alone (``rk4.register_plant``).
+fixed_shin_knee_step = register_plant(FixedShinKnee, fixed_shin_knee_derivative)

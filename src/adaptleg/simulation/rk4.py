@@ -27,12 +27,23 @@ from adaptleg.errors import InvalidInputError
 _DERIVATIVES: dict[type, object] = {}
 
 
-def register_plant(plant_class: type, derivative) -> None:
+def register_plant(plant_class: type, derivative):
     """Make ``rk4_step`` integrate ``plant_class`` (a NamedTuple with ``STATE_SIZE``) with
-    ``derivative``, a compiled kernel ``(plant, x, u, t) -> ẋ`` on tuples of floats."""
+    ``derivative``, a compiled kernel ``(plant, x, u, t) -> ẋ`` on tuples of floats.
+
+    Returns the plant's own step ``(plant, x, u, t, dt)``: the same generated source as
+    ``rk4_step``'s, compiled ``inline="always"``, for a loop that integrates this one plant. Inlined
+    into the loop, the loop's registers are not spilled around a call at every plant step
+    (sagittal-tracking 6 % faster, its signals bit-identical); numba's inlining of the
+    ``rk4_step`` overload itself miscompiled the same loop (see below).
+    """
     if not isinstance(getattr(plant_class, "STATE_SIZE", None), int):
         raise TypeError(f"{plant_class.__name__} needs an integer STATE_SIZE")
     _DERIVATIVES[plant_class] = derivative
+    namespace = {"derivative": derivative}
+    exec(_step_source(plant_class.STATE_SIZE), namespace)  # noqa: S102  (from a state size)
+    # Not cached on its own: it has no source file, and it only ever runs inlined into a loop.
+    return kernel(inline="always", cache=False)(namespace["step"])
 
 
 def registered_plant(plant) -> type:

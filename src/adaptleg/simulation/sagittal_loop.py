@@ -1,7 +1,7 @@
 """Closed loop of the sagittal 2-DOF leg (chapter 3): adaptive/ideal controller, pushes, RK4.
 
 The plant (``sagittal_plant.SagittalLegPlant``: (3.14)–(3.16) with the hip force (3.81)) is
-integrated with the shared ``rk4_step``; the
+integrated with its RK4 step (``rk4.register_plant``, inlined); the
 controller (``sagittal_adaptive_step``) runs every ``controller_steps`` plant steps with its forces
 held in between (zero-order hold); in ideal mode it runs every step. Sensors are perfect here
 (the sensor models belong to the hardware scenarios) and sampled when the controller runs.
@@ -26,9 +26,8 @@ from adaptleg.control.sagittal_law import theta_into
 from adaptleg.control.state_buffers import buffer_of, buffer_pair
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.simulation.pushes import hip_force_into
-from adaptleg.simulation.rk4 import rk4_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
-from adaptleg.simulation.sagittal_plant import SagittalLegPlant
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant, sagittal_leg_step
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -115,7 +114,7 @@ def sagittal_loop(
             theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
             row += 1
         if k < n_steps:
-            rk4_step(plant, x, (u[0], u[1]), t, dt)
+            sagittal_leg_step(plant, x, (u[0], u[1]), t, dt)
     return row, faults
 
 

@@ -35,4 +35,5 @@ def sagittal_leg_derivative(plant, x, u, t):
     return (x[2], x[3], ddq1, ddq2)
 
 
-register_plant(SagittalLegPlant, sagittal_leg_derivative)
+# One RK4 step of this plant, for the loops that integrate it alone (``rk4.register_plant``).
+sagittal_leg_step = register_plant(SagittalLegPlant, sagittal_leg_derivative)
