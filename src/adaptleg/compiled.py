@@ -61,6 +61,6 @@ def compiled_overload(function):
 
     An overload's implementation is compiled with its own options, numba's defaults unless told:
     a derivative inlined into the RK4 step's overload had its divisions checked again, and the
-    sagittal plant's steps took 20 % longer.
+    sagittal plant's 200 000 steps took 0.113 s instead of 0.096 s.
     """
     return overload(function, jit_options={"error_model": COMPILE_OPTIONS["error_model"]})

@@ -77,9 +77,8 @@ def _alternating(params, pair, n, dt):
 def test_taking_turns_in_a_pair_equals_swapping_two_states():
     params, state = _state()
     dt, n = 1e-3, 301  # odd: the newest state ends in buffer 1
-    forces, newest = _alternating(params, buffer_pair(state), n, dt)
     pair = buffer_pair(state)
-    _alternating(params, pair, n, dt)
+    forces, newest = _alternating(params, pair, n, dt)
     current, spare = state, spare_state(state)
     q, dq = np.array([-0.05, -0.12]), np.array([0.3, -0.2])
     for k in range(n):

@@ -275,7 +275,7 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
             params.law, params.stiffness, params.damping, params.adaptation_gain, w,
             state.theta, errors, tau, rate,
         )  # fmt: skip
-    s1, c1, s2, c2 = trig[0], trig[1], trig[2], trig[3]
+    s1, c1, s2, c2, _, _ = trig
     spare.forces[0] = tau[0] / moment_arm_of(c1, s1, params.ankle_actuator)  # B⁻¹, (3.13)
     spare.forces[1] = tau[1] / moment_arm_of(c2, s2, params.knee_actuator)
     projected_euler_step_into(

@@ -100,7 +100,7 @@ def hybrid_loop(
     faults = 0
     row = 0
     # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step was a tenth of the sagittal loop.
+    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
     next_fast = 0
     next_slow = 0
     for k in range(n_steps + 1):

@@ -23,8 +23,9 @@ from __future__ import annotations
 from adaptleg.compiled import compiled_overload, kernel
 from adaptleg.errors import InvalidInputError
 
-# Plant class -> its derivative kernel ``(plant, x, u, t) -> ẋ``.
-_DERIVATIVES: dict[type, object] = {}
+# Plant class -> its RK4 step ``(plant, x, u, t, dt)`` as Python source compiled once (``exec``),
+# around the plant's derivative kernel: what ``rk4_step`` and the plant's inline step compile.
+_STEPS: dict[type, object] = {}
 
 
 def register_plant(plant_class: type, derivative):
@@ -39,17 +40,17 @@ def register_plant(plant_class: type, derivative):
     """
     if not isinstance(getattr(plant_class, "STATE_SIZE", None), int):
         raise TypeError(f"{plant_class.__name__} needs an integer STATE_SIZE")
-    _DERIVATIVES[plant_class] = derivative
     namespace = {"derivative": derivative}
     exec(_step_source(plant_class.STATE_SIZE), namespace)  # noqa: S102  (from a state size)
+    _STEPS[plant_class] = namespace["step"]
     # Not cached on its own: it has no source file, and it only ever runs inlined into a loop.
     return kernel(inline="always", cache=False)(namespace["step"])
 
 
 def registered_plant(plant) -> type:
     """The class of ``plant``, or a one-line error when it has no registered derivative."""
-    if type(plant) not in _DERIVATIVES:
-        known = ", ".join(c.__name__ for c in _DERIVATIVES)
+    if type(plant) not in _STEPS:
+        known = ", ".join(c.__name__ for c in _STEPS)
         raise InvalidInputError(
             f"{type(plant).__name__} is not a registered plant (registered: {known})"
         )
@@ -86,12 +87,7 @@ def _step_source(n: int) -> str:
 # control/sagittal_law.py.
 @compiled_overload(rk4_step)
 def _rk4_step(plant, x, u, t, dt):
-    plant_class = getattr(plant, "instance_class", None)
-    if plant_class not in _DERIVATIVES:
-        return None
-    namespace = {"derivative": _DERIVATIVES[plant_class]}
-    exec(_step_source(plant_class.STATE_SIZE), namespace)  # noqa: S102  (from a state size)
-    return namespace["step"]
+    return _STEPS.get(getattr(plant, "instance_class", None))
 
 
 @kernel

@@ -78,7 +78,7 @@ def sagittal_loop(
     row = 0
     period = dt * controller_steps
     # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step was a tenth of the sagittal loop.
+    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
     next_control = 0
     next_log = 0
     for k in range(n_steps + 1):

@@ -81,7 +81,7 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
     period = dt * controller_steps
     row = 0
     # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step was a tenth of the sagittal loop.
+    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
     next_control = 0
     next_log = 0
     for k in range(n_steps + 1):
