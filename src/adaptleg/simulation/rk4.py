@@ -87,7 +87,8 @@ def _step_source(n: int) -> str:
 # control/sagittal_law.py.
 @compiled_overload(rk4_step)
 def _rk4_step(plant, x, u, t, dt):
-    return _STEPS.get(getattr(plant, "instance_class", None))
+    plant_class = getattr(plant, "instance_class", None)
+    return _STEPS.get(plant_class) if isinstance(plant_class, type) else None
 
 
 @kernel
