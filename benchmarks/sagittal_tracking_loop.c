@@ -3,6 +3,9 @@
  * with the projection (3.76) at every plant step (ideal mode), the reference models advanced
  * exactly (critically damped closed form), logging 27 columns at 1 kHz. Same equations and
  * numbers as the Python scenario; prints the kernel seconds and the final state to compare.
+ * Its sines and cosines are those adaptleg's loop takes: sin q and cos q once per joint and
+ * evaluation, sin(q1 + q2) and cos(q1 + q2) by the angle-sum identities (sincos was 41 % of
+ * this loop; the identities 0.87x of its time).
  *
  * Build: cc -O2 -o sagittal_tracking_loop sagittal_tracking_loop.c -lm
  */
@@ -30,8 +33,8 @@ static void accel(const double x[4], const double u[2], double out[4]) {
     double coup = k * (C2X * s2 + C2Y * c2), h = k * (C2X * c2 - C2Y * s2);
     double d22 = J2 + M2 * (C2X * C2X + C2Y * C2Y);
     double d11 = J1 + M1 * (C1X * C1X + C1Y * C1Y) + M2 * L1 * L1 + d22 + 2 * coup, d12 = d22 + coup;
-    double phi = x[0] + x[1];
-    double g2 = M2 * G * (C2X * cos(phi) - C2Y * sin(phi));
+    double c12 = c1 * c2 - s1 * s2, s12 = s1 * c2 + c1 * s2; /* angle sums: one sincos fewer */
+    double g2 = M2 * G * (C2X * c12 - C2Y * s12);
     double g1 = M1 * G * C1X * c1 - (M2 * G * L1 + M1 * G * C1Y) * s1 + g2;
     double r1 = moment_arm_cs(c1, s1, AK) * u[0] - (h * x[3] * x[2] + h * (x[2] + x[3]) * x[3] + g1);
     double r2 = moment_arm_cs(c2, s2, KN) * u[1] - (-h * x[2] * x[2] + g2);
@@ -75,7 +78,7 @@ int main(void) {
             nv[i] = p10 * pos[i] + p11 * vel[i] + g1 * r;
         }
         double s2 = sin(x[1]), c2 = cos(x[1]), s1 = sin(x[0]), c1 = cos(x[0]);
-        double s12 = sin(x[0] + x[1]), c12 = cos(x[0] + x[1]), half = dqrv[0] + 0.5 * dqrv[1];
+        double s12 = s1 * c2 + c1 * s2, c12 = c1 * c2 - s1 * s2, half = dqrv[0] + 0.5 * dqrv[1];
         double mix = qrv[0] * x[3] + qrv[1] * (x[2] + x[3]);
         double row0[10] = {dqrv[0], s2 * half, c2 * half, dqrv[1], c2 * mix, -s2 * mix, c1, -s1, -s12, c12};
         double row1[10] = {0, 0.5 * dqrv[0] * s2, 0.5 * dqrv[0] * c2, dqrv[0] + dqrv[1],

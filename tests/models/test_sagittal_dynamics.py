@@ -1,10 +1,13 @@
 """Sagittal 2-DOF dynamics (3.9)-(3.28), (3.81): structure, energy, Jacobians, inputs."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given
 
 from adaptleg import InvalidInputError, SagittalLeg
+from adaptleg.models.sagittal_dynamics import joint_trig
 from adaptleg.simulation.rk4 import rk4_advance
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 
@@ -115,3 +118,13 @@ def test_bad_inputs_are_rejected(thor):
         thor.coriolis_matrix([0.0, 0.0], [np.nan, 0.0])
     with pytest.raises(InvalidInputError, match="hip_force"):
         thor.forward_dynamics([0, 0], [0, 0], [0, 0], hip_force=[np.inf, 0.0])
+
+
+@given(q=joint_angles)
+def test_joint_trig_angle_sums_agree_with_the_sine_of_the_sum(q):
+    """sin φ and cos φ by the angle-sum identities equal sin(q1 + q2), cos(q1 + q2) to a few ulp
+    (the dynamics and the regressor take them that way to save a sine-cosine pair)."""
+    s1, c1, s2, c2, s12, c12 = joint_trig(q[0], q[1])
+    assert (s1, c1, s2, c2) == (math.sin(q[0]), math.cos(q[0]), math.sin(q[1]), math.cos(q[1]))
+    assert abs(s12 - math.sin(q[0] + q[1])) <= 4e-16
+    assert abs(c12 - math.cos(q[0] + q[1])) <= 4e-16

@@ -26,9 +26,13 @@ from adaptleg.models.actuator_geometry import moment_arm, moment_arm_of
 @kernel
 def joint_trig(q1, q2):
     """(sin q1, cos q1, sin q2, cos q2, sin φ, cos φ), φ = q1 + q2: every sine and cosine the
-    dynamics take, computed once per evaluation and passed to the ``*_of`` kernels below."""
-    phi = q1 + q2
-    return math.sin(q1), math.cos(q1), math.sin(q2), math.cos(q2), math.sin(phi), math.cos(phi)
+    dynamics take, computed once per evaluation and passed to the ``*_of`` kernels below.
+
+    sin φ and cos φ come from the angle-sum identities rather than from a third sine-cosine
+    pair: the pairs are the dearest part of an evaluation (the plant evaluates four a step), and
+    the identities agree with sin(q1 + q2), cos(q1 + q2) to a few ulp (tested)."""
+    s1, c1, s2, c2 = math.sin(q1), math.cos(q1), math.sin(q2), math.cos(q2)
+    return s1, c1, s2, c2, s1 * c2 + c1 * s2, c1 * c2 - s1 * s2
 
 
 @kernel
