@@ -3,9 +3,9 @@
  * with the projection (3.76) at every plant step (ideal mode), the reference models advanced
  * exactly (critically damped closed form), logging 27 columns at 1 kHz. Same equations and
  * numbers as the Python scenario; prints the kernel seconds and the final state to compare.
- * Its sines and cosines are those adaptleg's loop takes: sin q and cos q once per joint and
- * evaluation, sin(q1 + q2) and cos(q1 + q2) by the angle-sum identities (sincos was 41 % of
- * this loop; the identities 0.87x of its time).
+ * Its sines and cosines are those adaptleg's loop takes: sin t and cos t once a step for both
+ * joints, sin q and cos q once per joint and evaluation, sin(q1 + q2) and cos(q1 + q2) by the
+ * angle-sum identities (sincos was 41 % of this loop; the identities 0.87x of its time).
  *
  * Build: cc -O2 -o sagittal_tracking_loop sagittal_tracking_loop.c -lm
  */
@@ -66,8 +66,8 @@ int main(void) {
     for (long k = 0; k <= n; k++) {
         double t = k * dt, qd[2], err[2], ev[2], qrv[2], dqrv[2], w[2][10], rate[10];
         double np_[2], nv[2];
+        double s = sin(t), c = cos(t); /* once for both joints (adaptleg's loop shares them too) */
         for (int i = 0; i < 2; i++) {
-            double s = sin(t), c = cos(t); /* once each: C may not merge two sin() calls */
             qd[i] = amp[i] * s;
             double r = wn * wn * qd[i] + 2 * wn * amp[i] * c - amp[i] * s;
             err[i] = x[i] - pos[i];

@@ -29,7 +29,7 @@ from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant, sagittal_leg_step
 from adaptleg.simulation.timing import Timing
-from adaptleg.simulation.trajectory import desired_at
+from adaptleg.simulation.trajectory import desired_into
 
 JOINTS = ("ankle", "knee")
 _BASE = (
@@ -85,8 +85,7 @@ def sagittal_loop(
         t = k * dt
         if k == next_control:
             next_control += controller_steps
-            for j in range(2):
-                qd[j], dqd[j], ddqd[j] = desired_at(trajectory, j, t)
+            desired_into(trajectory, t, qd, dqd, ddqd)
             state = with_fault_count(buffer_of(buffers, newest), faults)
             for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
                 reference[j, 0], reference[j, 1] = state.reference[j, 0], state.reference[j, 1]

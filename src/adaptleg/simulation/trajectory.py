@@ -37,11 +37,36 @@ def sine_trajectory(offset_deg, amplitude_deg, omega_rad_per_s, phase_rad) -> Si
 @kernel
 def desired_at(trajectory, joint, t):
     """(q_d, q̇_d, q̈_d) of one joint at time t [rad, rad/s, rad/s²]."""
+    angle = trajectory.omega_rad_per_s[joint] * t + trajectory.phase_rad[joint]
+    return _desired_of(trajectory, joint, math.sin(angle), math.cos(angle))
+
+
+@kernel(inline="always")
+def desired_into(trajectory, t, qd, dqd, ddqd):
+    """``desired_at`` of every joint into ``qd``, ``dqd``, ``ddqd`` (shape (joints,)).
+
+    A joint whose angle ω·t + φ equals the previous joint's reuses its sine and cosine (the
+    thesis's sagittal trajectories share ω and φ): the pair costs as much as a tenth of the
+    sagittal loop's plant, and the result is the same to the bit.
+    """
+    previous, s, c = math.nan, 0.0, 0.0
+    for joint in range(qd.size):
+        angle = trajectory.omega_rad_per_s[joint] * t + trajectory.phase_rad[joint]
+        if angle != previous:
+            s, c, previous = math.sin(angle), math.cos(angle), angle
+        qd[joint], dqd[joint], ddqd[joint] = _desired_of(trajectory, joint, s, c)
+
+
+@kernel(inline="always")
+def _desired_of(trajectory, joint, sin_angle, cos_angle):
+    """(q_d, q̇_d, q̈_d) of one joint from the sine and cosine of its angle ω·t + φ."""
     a = trajectory.amplitude_rad[joint]
     w = trajectory.omega_rad_per_s[joint]
-    angle = w * t + trajectory.phase_rad[joint]
-    s, c = math.sin(angle), math.cos(angle)
-    return trajectory.offset_rad[joint] + a * s, a * w * c, -a * w * w * s
+    return (
+        trajectory.offset_rad[joint] + a * sin_angle,
+        a * w * cos_angle,
+        -a * w * w * sin_angle,
+    )
 
 
 def trajectory_from_config(config: dict) -> SineTrajectory:

@@ -33,7 +33,7 @@ from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.scheduler import Scheduler, Task
 from adaptleg.simulation.timing import Timing
-from adaptleg.simulation.trajectory import desired_at
+from adaptleg.simulation.trajectory import desired_at, desired_into
 from adaptleg.simulation.urdf_leg_plant import urdf_rk4_step
 
 _PER_JOINT = (
@@ -88,8 +88,7 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
         t = k * dt
         if k == next_control:
             next_control += controller_steps
-            for j in range(n):
-                qd[j], dqd[j], ddqd[j] = desired_at(trajectory, j, t)
+            desired_into(trajectory, t, qd, dqd, ddqd)
             reference[:] = state.reference
             torques, new = joint_space_adaptive_step(gains, state, x[:n], x[n:], qd, dqd, ddqd,
                                                      period, spare)  # fmt: skip
