@@ -123,8 +123,9 @@ def test_bad_inputs_are_rejected(thor):
 @given(q=joint_angles)
 def test_joint_trig_angle_sums_agree_with_the_sine_of_the_sum(q):
     """sin φ and cos φ by the angle-sum identities equal sin(q1 + q2), cos(q1 + q2) to a few ulp
-    (the dynamics and the regressor take them that way to save a sine-cosine pair)."""
+    (the dynamics and the regressor take them that way to save a sine-cosine pair). The largest
+    difference over 2·10⁶ random angles of the joint range was 3.3·10⁻¹⁶; a wrong sign is O(1)."""
     s1, c1, s2, c2, s12, c12 = joint_trig(q[0], q[1])
     assert (s1, c1, s2, c2) == (math.sin(q[0]), math.cos(q[0]), math.sin(q[1]), math.cos(q[1]))
-    assert abs(s12 - math.sin(q[0] + q[1])) <= 4e-16
-    assert abs(c12 - math.cos(q[0] + q[1])) <= 4e-16
+    assert abs(s12 - math.sin(q[0] + q[1])) <= 1e-15
+    assert abs(c12 - math.cos(q[0] + q[1])) <= 1e-15

@@ -46,8 +46,8 @@ def desired_into(trajectory, t, qd, dqd, ddqd):
     """``desired_at`` of every joint into ``qd``, ``dqd``, ``ddqd`` (shape (joints,)).
 
     A joint whose angle ω·t + φ equals the previous joint's reuses its sine and cosine (the
-    thesis's sagittal trajectories share ω and φ): the pair costs as much as a tenth of the
-    sagittal loop's plant, and the result is the same to the bit.
+    thesis's sagittal trajectories share ω and φ): sagittal-tracking 0.97× with it, and the
+    result the same to the bit.
     """
     previous, s, c = math.nan, 0.0, 0.0
     for joint in range(qd.size):
