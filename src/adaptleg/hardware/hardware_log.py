@@ -27,7 +27,11 @@ from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Metric, Run, RunLayout, run_from_log
 from adaptleg.simulation.trajectory import desired_at
 
-KEPT = 64  # ticks of records kept for rows still to be made
+# Ticks of records kept for rows still to be made (5 s at the knee's 1 kHz). A host reads one
+# link and then the other, and on a loaded machine a link's messages come in bursts: each knee
+# record must still meet its ankle record. With 64, bursts of a tenth of a second made rows from
+# the knee's older relayed angle instead, and a run's log depended on the machine's load.
+KEPT = 5000
 RAW_COLUMNS = (("knee_encoder_counts", "counts"), ("ankle_relayed_counts", "counts"),
                ("load_cell_adc_counts", "counts"))  # fmt: skip
 HARDWARE_COLUMNS = (*COLUMNS, *RAW_COLUMNS)
@@ -70,8 +74,8 @@ class HardwareLog:
         elif name == "ankle_fast":
             self._ankle[values["tick"]] = values
             self._newest_ankle = max(self._newest_ankle, values["tick"])
-            if len(self._ankle) > KEPT:  # older ones have been used or will not be
-                del self._ankle[min(self._ankle)]
+            if len(self._ankle) > KEPT:  # the oldest (they come in tick order) is done with
+                del self._ankle[next(iter(self._ankle))]
             self._make_rows()
         elif name == "knee_fast" and self._slow is not None and values["tick"] > self._tick:
             self._tick = values["tick"]  # (a tick that ran no law, a fault's, repeats the last)
