@@ -18,7 +18,9 @@ def test_quick_bench_cases_and_keys():
     assert names[:3] == ["knee-sim", "sagittal-tracking", "squat"]
     for case in cases:
         if case["case"].startswith("link round trip"):
-            assert 0 < case["p50_us"] <= case["p99_us"] and case["round_trips"] > 900
+            # every running tick of the 1 s run (1001) has its round trip, however loaded the
+            # machine: also those whose relays came before the emulator began to wait
+            assert 0 < case["p50_us"] <= case["p99_us"] and case["round_trips"] >= 1000
             continue
         assert "kernel_s" in case or "ns_per_call" in case
         if "simulated_s" in case:

@@ -326,16 +326,19 @@ class Emulator:
                 return
 
     def _wait_for_relays(self) -> None:
-        """Until the host has relayed every position sent (the round trip, kept), or at most
-        ``LOCKSTEP_WAIT_S``."""
-        if self._relayed():
-            return
+        """Until the host has relayed every position sent, or at most ``LOCKSTEP_WAIT_S``; the
+        round trip of each running tick is kept, from the send to the relays seen.
+
+        Also when they were seen before the wait began: a loaded machine that delays this
+        process after its send lets the host's relays arrive first, and leaving those ticks out
+        counted a tenth fewer and only the slower round trips."""
         deadline = time.monotonic() + LOCKSTEP_WAIT_S
         while not self._relayed() and time.monotonic() < deadline:
             time.sleep(0.00002)
             self._io()
+        host_relays = self.relay == "host" and all(p.connected for p in self.ports.values())
         running = self.leg.boards["knee"].mode == MODES["running"]
-        if self._relayed() and running and self.relay == "host":
+        if host_relays and running and self._relayed():
             self.relay_waits_s.append(time.perf_counter() - self._sent_at)  # a run's ticks
 
     def report(self) -> dict[str, Any]:
