@@ -63,8 +63,7 @@ def force_loop(
     limited = False
     period = dt * controller_steps
     row = 0
-    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
+    # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_control = 0
     for k in range(n_steps + 1):
         t = k * dt

@@ -99,8 +99,7 @@ def hybrid_loop(
     limited = False
     faults = 0
     row = 0
-    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
+    # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_fast = 0
     next_slow = 0
     for k in range(n_steps + 1):

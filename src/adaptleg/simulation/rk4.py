@@ -35,8 +35,8 @@ def register_plant(plant_class: type, derivative):
     Returns the plant's own step ``(plant, x, u, t, dt)``: the same generated source as
     ``rk4_step``'s, compiled ``inline="always"``, for a loop that integrates this one plant. Inlined
     into the loop, the loop's registers are not spilled around a call at every plant step
-    (sagittal-tracking 6 % faster, its signals bit-identical); numba's inlining of the
-    ``rk4_step`` overload itself miscompiled the same loop (see below).
+    (sagittal-tracking 0.96× of its time, the squat 0.90×, signals bit-identical); numba's
+    inlining of the ``rk4_step`` overload itself miscompiled the same loop (see below).
     """
     if not isinstance(getattr(plant_class, "STATE_SIZE", None), int):
         raise TypeError(f"{plant_class.__name__} needs an integer STATE_SIZE")

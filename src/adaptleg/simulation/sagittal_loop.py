@@ -77,8 +77,7 @@ def sagittal_loop(
     reference = buffer_of(buffers, newest).reference.copy()  # q_r at the last controller sample
     row = 0
     period = dt * controller_steps
-    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
+    # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_control = 0
     next_log = 0
     for k in range(n_steps + 1):

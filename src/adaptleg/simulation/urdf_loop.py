@@ -80,8 +80,7 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
     reference = state.reference.copy()  # q_r at the last controller sample
     period = dt * controller_steps
     row = 0
-    # Due steps counted up, not k % steps: an integer division by a run-time divisor at
-    # every plant step (0.02 s of sagittal-tracking's 200 000 steps).
+    # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_control = 0
     next_log = 0
     for k in range(n_steps + 1):
