@@ -355,12 +355,12 @@ BAD_PERIODS = [math.nan, math.inf, -math.inf, 0.0, -1e-3, 1e6]
 
 
 def _sagittal_step_with(dt, dq):
+    from adaptleg.compiled import spare_state
     from adaptleg.control.sagittal_adaptive import (
         make_sagittal_adaptive_params,
         sagittal_adaptive_step,
         sagittal_initial_state,
     )
-    from adaptleg.control.state_buffers import spare_state
 
     leg = adaptleg.SagittalLeg.thor()
     state = sagittal_initial_state(np.array([0.05, -0.3]), 0.5 * leg.theta_star())
@@ -429,12 +429,12 @@ def test_mrac_step_counts_an_overflow_as_a_fault():
 
 
 def test_knee_step_counts_bad_periods_and_overflow_as_faults():
+    from adaptleg.compiled import spare_state
     from adaptleg.control.knee_adaptive import (
         knee_adaptive_step,
         knee_initial_state,
         make_knee_adaptive_params,
     )
-    from adaptleg.control.state_buffers import spare_state
 
     gains = make_knee_adaptive_params(adaptleg.SagittalLeg.thor().parameters.knee_actuator)
     state = knee_initial_state(-0.3, (0.9, -45.0, 1.9))

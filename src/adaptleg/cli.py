@@ -371,7 +371,7 @@ def main(argv: list[str] | None = None) -> int:
     previous = interrupts.install()
     try:
         args = build_parser().parse_args(argv)
-        from adaptleg.compile_notice import compile_notice
+        from adaptleg.compiled import compile_notice
 
         with compile_notice():
             return args.handler(args)

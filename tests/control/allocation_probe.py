@@ -9,6 +9,7 @@ from numba import njit
 from numba.core.runtime import rtsys
 
 from adaptleg import SagittalLeg
+from adaptleg.compiled import spare_state
 from adaptleg.control.ankle_pid import (
     ankle_pid_initial_state,
     ankle_pid_step,
@@ -27,7 +28,6 @@ from adaptleg.control.sagittal_adaptive import (
     sagittal_adaptive_step,
     sagittal_initial_state,
 )
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.estimation.aivsde import aivsde_initial_state, aivsde_step, make_aivsde_params
 
 Z = np.zeros(2)

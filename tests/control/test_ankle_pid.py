@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from adaptleg.compiled import spare_state
 from adaptleg.control.ankle_pid import (
     ankle_pid_initial_state,
     ankle_pid_step,
     make_ankle_pid_params,
     mix_currents,
 )
-from adaptleg.control.state_buffers import spare_state
 
 DT = 1e-3
 

@@ -279,7 +279,7 @@ def test_arrays_of_another_kind_give_the_float_arrays_results():
 @pytest.mark.parametrize("case", list(CASES))
 def test_flat_vectors_hold_gains_and_state_exactly(case):
     """Flattening and rebuilding every law's gains and initial state gives them back."""
-    from adaptleg.control.flat_state import FlatLayout, flatten, unflatten
+    from adaptleg.compiled import FlatLayout, flatten, unflatten
 
     algorithm = _make(case)
     for value in (algorithm._prepared(CASES[case][0]), algorithm._initial):

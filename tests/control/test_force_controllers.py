@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
+from adaptleg.compiled import spare_state
 from adaptleg.control.force_adppi import adppi_initial_state, adppi_step, make_adppi_params
 from adaptleg.control.force_mrac import make_mrac_params, mrac_initial_state, mrac_step
 from adaptleg.control.force_pi import force_pi_initial_state, force_pi_step, make_force_pi_params
 from adaptleg.control.linear_discretization import zoh_1x1
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import InvalidInputError
 
 DT = 1e-3

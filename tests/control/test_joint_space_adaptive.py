@@ -12,6 +12,7 @@ import pytest
 pytest.importorskip("pinocchio")
 pytest.importorskip("casadi")
 
+from adaptleg.compiled import spare_state  # noqa: E402
 from adaptleg.control.joint_space_adaptive import (  # noqa: E402
     COULOMB_BOUNDARY_RAD_PER_S,
     joint_space_adaptive_step,
@@ -20,7 +21,6 @@ from adaptleg.control.joint_space_adaptive import (  # noqa: E402
 )
 from adaptleg.control.joint_space_controller import JointSpaceAdaptiveController  # noqa: E402
 from adaptleg.control.reference_model import gains_for_period  # noqa: E402
-from adaptleg.control.state_buffers import spare_state  # noqa: E402
 from adaptleg.errors import InvalidInputError  # noqa: E402
 from adaptleg.models.slotine_li_regressor import slotine_li_regressor  # noqa: E402
 from urdf_helpers import generated_leg, random_joint_states, urdf_leg  # noqa: E402

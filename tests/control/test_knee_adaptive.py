@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from adaptleg import SagittalLeg
+from adaptleg.compiled import spare_state
 from adaptleg.control.knee_adaptive import (
     knee_adaptive_step,
     knee_initial_state,
     make_knee_adaptive_params,
 )
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.knee_model import knee_angular_acceleration, knee_velocity_cross_momentum
 

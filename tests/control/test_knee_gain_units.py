@@ -8,13 +8,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from adaptleg import SagittalLeg
+from adaptleg.compiled import spare_state
 from adaptleg.control.knee_adaptive import (
     knee_adaptive_step,
     knee_initial_state,
     make_knee_adaptive_params,
 )
 from adaptleg.control.knee_gain_units import knee_gains_from_degree_units
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.actuator_geometry import moment_arm
 
 SQUAT_GAINS = (17.0, 1.0, (1.25, 20.0, 0.03))  # 5.4.3, as printed

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 from adaptleg import SagittalLeg
+from adaptleg.compiled import spare_state
 from adaptleg.control.sagittal_adaptive import (
     make_ideal_params,
     make_sagittal_adaptive_params,
     sagittal_adaptive_step,
     sagittal_initial_state,
 )
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.models.sagittal_dynamics import forward_dynamics, mass_matrix
 
 from integration_helpers import rk4_step

@@ -16,9 +16,9 @@ import math
 import numpy as np
 import pytest
 
+from adaptleg.compiled import spare_state
 from adaptleg.control.force_pi import ForcePIState, force_pi_step
 from adaptleg.control.knee_adaptive import KneeAdaptiveState, knee_adaptive_step
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.estimation.aivsde import AIVSDEState, aivsde_step
 from adaptleg.estimation.filters import FilterState, low_pass_step
 

@@ -26,7 +26,7 @@ def test_quick_bench_cases_and_keys():
         if "simulated_s" in case:
             assert case["realtime_factor"] == case["simulated_s"] / case["kernel_s"]
     assert any("naive" in n for n in names)
-    assert any("direct_step" in n for n in names) and any("batch" in n for n in names)
+    assert any(n.endswith(", object") for n in names) and any("batch" in n for n in names)
     assert "knee-sim" in format_benchmarks(cases)
     assert sum(n.startswith("link round trip") for n in names) == 2
     if importlib.util.find_spec("pinocchio") and importlib.util.find_spec("casadi"):

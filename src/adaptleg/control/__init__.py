@@ -11,8 +11,8 @@ Conventions shared by every controller and estimator here:
 * ``*_step(params, state, <measurements>, dt_s, ...)`` is numba-compiled and pure: it never
   modifies ``state``. Controllers whose state holds arrays also take a ``spare`` state whose arrays
   are overwritten with the new values, so a 1 kHz loop runs without allocation: keep two states
-  (``state_buffers.spare_state``) and swap them every step (``state, spare = new_state, state``).
-  A compiled loop keeps both in one ``state_buffers.buffer_pair`` and takes turns by index
+  (``adaptleg.compiled.spare_state``) and swap them every step (``state, spare = new, state``).
+  A compiled loop keeps both in one ``adaptleg.compiled.buffer_pair`` and takes turns by index
   (``buffer_of``): numba copies every field of a swapped NamedTuple at every loop iteration.
 * Integrators include the current sample; adaptive laws are forward Euler (the output uses θ_k,
   then θ_{k+1} = θ_k + dt·θ̇_k); linear reference models are advanced exactly (zero-order hold).

@@ -15,7 +15,7 @@ import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from adaptleg.compiled import compiled_overload, kernel
+from adaptleg.compiled import compiled_overload, kernel, spare_state
 from adaptleg.control.force_adppi import (
     ADPPIParams,
     adppi_initial_state,
@@ -29,7 +29,6 @@ from adaptleg.control.force_pi import (
     force_pi_step,
     make_force_pi_params,
 )
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.registry import Registry
 
 _NO_LIMITS = (-math.inf, math.inf)  # the drive limits the current (the thesis had no software one)

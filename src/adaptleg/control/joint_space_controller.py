@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.compiled import spare_state
 from adaptleg.control import gain_checks
 from adaptleg.control.joint_space_adaptive import (
     JointSpaceAdaptiveParams,
@@ -23,7 +24,6 @@ from adaptleg.control.joint_space_adaptive import (
     joint_space_initial_state,
 )
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import InvalidInputError
 
 

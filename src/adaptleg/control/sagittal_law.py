@@ -41,7 +41,7 @@ def theta_into(law, theta, out):
 # Not ``inline="always"``: numba's IR-level inlining of this overload into the inlined step
 # dropped the step's earlier writes to ``spare.reference`` whenever the spare state came from
 # another call (a borrowed view, even a compiled identity function).
-# tests/test_borrowed_arrays.py is the regression test.
+# tests/compiled/test_borrowed.py is the regression test.
 #
 # Sums run in locals, stored once: an array may alias another for all LLVM knows, so
 # ``tau[i] +=`` stored and reloaded τ and W at every term.

@@ -5,8 +5,8 @@ loops want and not what a caller holding results wants: an array a step returns 
 step after next overwrites (docs/design.md, section 4). A ``SteppedAlgorithm`` owns everything a
 step needs — a private copy of the gains, the state, the spare state, the period — and its
 subclasses' ``step`` methods return values the caller owns. It holds gains and state as flat
-float64 vectors (``adaptleg.control.flat_state``) and calls the compiled step through a wrapper
-that rebuilds them as views inside compiled code (``adaptleg.control.flat_step``), so a step
+float64 vectors (``adaptleg.compiled.flatten``) and calls the compiled step through a wrapper
+that rebuilds them as views inside compiled code (``adaptleg.compiled.flat_step``), so a step
 from Python costs about what converting the measurements costs, not numba's dispatch.
 
 Inputs given in another form than the compiled one (a list, an int, an int array) are converted
@@ -22,10 +22,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from adaptleg.compiled import FlatLayout, flat_step, flatten, spare_state, unflatten
 from adaptleg.control import gain_checks
-from adaptleg.control.flat_state import FlatLayout, flatten, unflatten
-from adaptleg.control.flat_step import flat_step
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.errors import InvalidInputError
 
 # A snapshot is what the spare buffer of a double-buffered loop is: the state with fresh arrays.

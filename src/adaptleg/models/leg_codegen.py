@@ -28,20 +28,14 @@ import shutil
 import subprocess
 from pathlib import Path
 
-import numba.experimental.function_type  # noqa: F401  (registers WrapperAddressProtocol's type)
 import numpy as np
-from numba.core import types
-from numba.core.types import WrapperAddressProtocol
 
+from adaptleg.compiled import NativeFunction
 from adaptleg.errors import AdaptLegError
 
 AXES = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0),
         "JointModelRZ": (0.0, 0.0, 1.0)}  # fmt: skip
 GENERATOR_VERSION = 3  # part of the cache key: a change of the generated code rebuilds
-# The C kernels' signatures as numba sees them: pointers as unsigned addresses (the same
-# registers).
-FIVE_POINTERS = types.void(*(types.uintp,) * 5)
-THREE_POINTERS = types.void(*(types.uintp,) * 3)
 
 
 def casadi():
@@ -297,29 +291,6 @@ def generated_leg_library(leg, struts=()) -> Path:
     return library
 
 
-class NativeFunction(WrapperAddressProtocol):
-    """A C function of five ``double *`` (passed as addresses, ``array.ctypes.data``) that a
-    compiled loop takes as an argument: numba reads the address at call time, so the loop is
-    compiled (and cached) once for every leg."""
-
-    def __init__(self, function, signature=FIVE_POINTERS) -> None:
-        self._function = function  # (keeps the library loaded)
-        self._signature = signature
-        address = ctypes.cast(function, ctypes.c_void_p).value
-        if not address:
-            raise AdaptLegError("a generated kernel has no address (the library did not load)")
-        self._address = address
-
-    def __wrapper_address__(self) -> int:
-        return self._address
-
-    def signature(self):
-        return self._signature
-
-    def __call__(self, *addresses: int) -> None:
-        self._function(*addresses)
-
-
 class GeneratedLeg:
     """The generated kernels of a leg and its struts (``NativeFunction``s, column-major arrays:
     CasADi's layout): ``regressor`` writes Y(q, q̇, q̇_r, q̈_r) (n × 10·bodies),
@@ -337,8 +308,7 @@ class GeneratedLeg:
             function = getattr(self._library, name)
             function.argtypes = [ctypes.c_void_p] * arity
             function.restype = None
-            kernels.append(NativeFunction(function, FIVE_POINTERS if arity == 5
-                                          else THREE_POINTERS))  # fmt: skip
+            kernels.append(NativeFunction(function, arity))
         self.regressor, self.mass_and_bias, self.struts = kernels
 
     def strut_lengths_and_arms(self, q) -> tuple[np.ndarray, np.ndarray]:

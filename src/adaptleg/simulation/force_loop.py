@@ -14,8 +14,7 @@ import time
 
 import numpy as np
 
-from adaptleg.borrowed_arrays import borrowed
-from adaptleg.compiled import kernel
+from adaptleg.compiled import borrowed, kernel
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, force_law_step
 from adaptleg.estimation.filters import low_pass_step
 from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step

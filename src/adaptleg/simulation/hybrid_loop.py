@@ -18,13 +18,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.borrowed_arrays import borrowed
-from adaptleg.compiled import kernel
+from adaptleg.compiled import borrowed, kernel, spare_state
 from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, force_pi_step
 from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_adaptive_step
 from adaptleg.control.reference_model import reference_advance, reference_input
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
 from adaptleg.estimation.filters import LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries

@@ -13,15 +13,13 @@ import time
 
 import numpy as np
 
-from adaptleg.borrowed_arrays import borrowed
-from adaptleg.compiled import kernel
+from adaptleg.compiled import borrowed, kernel, spare_state
 from adaptleg.control.knee_adaptive import (
     KNEE_THETA_SIZE,
     knee_adaptive_step,
     knee_initial_state,
 )
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
@@ -53,7 +51,7 @@ def knee_loop(
     log,
 ):
     """Run the fixed-shin knee loop, writing rows of ``COLUMNS`` into ``log``."""
-    # Non-owning views: swapping the states then costs no reference counting (borrowed_arrays).
+    # Non-owning views: swapping the states costs no reference counting (compiled.borrowed).
     state, spare, gains = borrowed(state), borrowed(spare), borrowed(gains)
     x = x0.copy()
     force = 0.0

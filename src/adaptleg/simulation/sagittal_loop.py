@@ -14,8 +14,7 @@ import time
 
 import numpy as np
 
-from adaptleg.borrowed_arrays import borrowed
-from adaptleg.compiled import kernel
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.sagittal_adaptive import (
     sagittal_adaptive_step,
@@ -23,7 +22,6 @@ from adaptleg.control.sagittal_adaptive import (
     with_fault_count,
 )
 from adaptleg.control.sagittal_law import theta_into
-from adaptleg.control.state_buffers import buffer_of, buffer_pair
 from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
@@ -65,7 +63,7 @@ def sagittal_loop(
     log,
 ):
     """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``;
-    ``buffers`` is the controller's initial state as a ``state_buffers.buffer_pair``."""
+    ``buffers`` is the controller's initial state as a ``adaptleg.compiled.buffer_pair``."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, gains, trajectory, buffers = borrowed((plant, gains, trajectory, buffers))
     newest = 0  # the buffer that holds the newest state; the step writes into the other

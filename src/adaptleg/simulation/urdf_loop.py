@@ -14,14 +14,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import kernel, spare_state
 from adaptleg.control.joint_space_adaptive import (
     joint_space_adaptive_step,
     joint_space_initial_state,
 )
 from adaptleg.control.joint_space_controller import JointSpaceAdaptiveController
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.state_buffers import spare_state
 from adaptleg.control.strut_allocation import (
     ActuationMap,
     actuation_from_torques,

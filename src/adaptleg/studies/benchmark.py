@@ -61,7 +61,7 @@ def _ns_per_call(call, repeats: int, calls: int = 20_000) -> float:
 
 def step_cases(repeats: int) -> list[dict]:
     """One step of the sagittal adaptive, knee adaptive and PI force controllers, from Python."""
-    from adaptleg.control.direct_call import direct_step
+    from adaptleg.compiled import spare_state
     from adaptleg.control.force_pi import (
         force_pi_initial_state,
         force_pi_step,
@@ -77,7 +77,6 @@ def step_cases(repeats: int) -> list[dict]:
         sagittal_adaptive_step,
         sagittal_initial_state,
     )
-    from adaptleg.control.state_buffers import spare_state
     from adaptleg.models.sagittal_leg import SagittalLeg
 
     leg = SagittalLeg.thor()
@@ -104,11 +103,9 @@ def step_cases(repeats: int) -> list[dict]:
     cases = [{"case": "step: a Python call that does nothing", "ns_per_call": _ns_per_call(
         lambda: None, repeats)}]  # fmt: skip
     for name, (step, args) in steps.items():
-        direct = direct_step(step, *args)
         algorithm, inputs = objects[name]
         calls = (
             (name, lambda step=step, args=args: step(*args)),
-            (f"{name}, direct_step", lambda direct=direct, args=args: direct(*args)),
             (f"{name}, object", lambda step=algorithm.step, inputs=inputs: step(*inputs)),
         )
         for label, call in calls:
@@ -150,12 +147,12 @@ def naive_knee_sim(simulated_s: float, repeats: int) -> dict:
 
 def _naive_knee_sim_seconds(simulated_s: float) -> float:
     """Wall seconds of one naive knee-sim run (set-up excluded, as for our kernels)."""
+    from adaptleg.compiled import spare_state
     from adaptleg.control.knee_adaptive import (
         knee_adaptive_step,
         knee_initial_state,
         make_knee_adaptive_params,
     )
-    from adaptleg.control.state_buffers import spare_state
     from adaptleg.models.knee_model import knee_angular_acceleration
     from adaptleg.models.parameter_file import load_leg_description
 

@@ -8,7 +8,7 @@ import pytest
 
 PROBE = """
 import adaptleg
-from adaptleg.control import flat_step
+from adaptleg.compiled import flat_step  # noqa: F401
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
 leg = adaptleg.SagittalLeg.thor()
 knee = adaptleg.KneeAdaptiveController(make_knee_adaptive_params(leg.parameters.knee_actuator),

@@ -2,14 +2,14 @@
 
 ``flat_step(step, gains, state, inputs, buffered)`` generates and compiles, once per law and
 layout, ``call(G, S, S2, *inputs, period_s) -> output`` that rebuilds the gains from ``G`` and
-the state from ``S`` as views (``adaptleg.control.flat_state``), runs ``step`` on them (with the
+the state from ``S`` as views (``adaptleg.compiled.flat``), runs ``step`` on them (with the
 spare built on ``S2`` for a double-buffered law), writes the new state into ``S2`` and returns
 the output — a fresh array when the step returns one. The caller then swaps ``S`` and ``S2``.
 
 Only the three vectors and the measurements are converted at the boundary, so a sagittal step
 costs about what unboxing 8 arrays costs instead of 27, and nothing is boxed on the way back but
 the output. The compiled wrapper is generated code, written as a module under the cache
-directory and cached by numba like every kernel (``control.generated_code``): the first process
+directory and cached by numba like every kernel (``adaptleg.compiled.generated``): the first process
 compiles it (≈ 10 s for the sagittal law, whose step it inlines), later ones load it.
 
 Array inputs are checked: the dtype in Python (numba's entry point would read an int64 array's
@@ -25,9 +25,9 @@ from typing import Any
 import numpy as np
 from numba import typeof
 
-from adaptleg.borrowed_arrays import borrowed
-from adaptleg.control.flat_state import FlatLayout, Leaf
-from adaptleg.control.generated_code import compiled_function
+from adaptleg.compiled.borrowed import borrowed
+from adaptleg.compiled.flat import FlatLayout, Leaf
+from adaptleg.compiled.generated import compiled_function
 
 _FLOAT64 = np.dtype(np.float64)
 
@@ -65,7 +65,7 @@ def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, a
         f"    if {' or '.join(unlike) or 'False'}:",
         "        raise ValueError('an array input of another shape or layout')",
         # Views of borrowed vectors: no reference counting for the 30-odd views (see
-        # adaptleg.borrowed_arrays); only the output, a copy, leaves the function.
+        # adaptleg.compiled.borrowed); only the output, a copy, leaves the function.
         "    G, S, S2 = borrowed((G, S, S2))",
         f"    gains = {_rebuilt(gains_layout, 'G', namespace)}",
         f"    state = {_rebuilt(state_layout, 'S', namespace)}",

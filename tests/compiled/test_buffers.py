@@ -6,13 +6,13 @@ import numpy as np
 from numba import njit
 
 from adaptleg import SagittalLeg
+from adaptleg.compiled import buffer_of, buffer_pair, spare_state
 from adaptleg.control.sagittal_adaptive import (
     make_sagittal_adaptive_params,
     sagittal_adaptive_step,
     sagittal_initial_state,
     with_fault_count,
 )
-from adaptleg.control.state_buffers import buffer_of, buffer_pair, spare_state
 
 Q0 = np.radians([-4.0, -6.0])
 

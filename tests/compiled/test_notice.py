@@ -4,7 +4,7 @@ import importlib.util
 import io
 import sys
 
-from adaptleg.compile_notice import MESSAGE, compile_notice
+from adaptleg.compiled.notice import MESSAGE, compile_notice
 
 
 def _fresh_module(tmp_path, name: str, cache: bool):

@@ -7,7 +7,7 @@ import pytest
 from numba import njit, typeof, types
 
 from adaptleg import SagittalLeg
-from adaptleg.borrowed_arrays import borrowed
+from adaptleg.compiled import borrowed, spare_state
 from adaptleg.control.knee_adaptive import (
     knee_adaptive_step,
     knee_initial_state,
@@ -19,7 +19,6 @@ from adaptleg.control.sagittal_adaptive import (
     sagittal_initial_state,
 )
 from adaptleg.control.sagittal_variants import BASE_ENTRIES, base_parameter_map
-from adaptleg.control.state_buffers import spare_state
 
 
 class Pair(NamedTuple):
@@ -182,17 +181,3 @@ def test_no_loop_hands_a_view_back(scenario, module, loop):
     assert kernel.nopython_signatures
     for signature in kernel.nopython_signatures:
         assert not _holds_an_array(signature.return_type), signature
-
-
-def test_numba_outside_the_tested_range_is_one_clear_line():
-    """The installed numba passes; another minor release, or garbage, names the range to install."""
-    import numba
-
-    from adaptleg.compiled import check_numba_version
-    from adaptleg.errors import AdaptLegError
-
-    check_numba_version(numba.__version__)
-    for version in ("0.67.0", "0.69.0rc1", "1.0", "dev"):
-        with pytest.raises(AdaptLegError, match=r"adaptleg needs numba>=0\.68,<0\.69") as info:
-            check_numba_version(version)
-        assert "\n" not in str(info.value) and version in str(info.value)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptleg.compiled import compiled_overload
+from adaptleg.compiled.kernel import compiled_overload
 
 
 def spare_state(state):

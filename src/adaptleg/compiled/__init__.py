@@ -1,0 +1,46 @@
+"""The compiled-code machinery: how the laws, plants and loops are compiled and called.
+
+Everything numba-specific beyond ``@kernel`` lives here, so that ``control/``, ``estimation/``
+and ``simulation/`` hold laws, plants, objects and loops only (README.md beside this file says
+what each piece is for):
+
+* ``kernel``, ``compiled_overload``: the compile options and error model of every kernel;
+* ``KernelCache`` (``cache``): the on-disk cache, fresh while every file a kernel reaches is;
+* ``borrowed``: non-owning array views for the loops (no reference counting);
+* ``spare_state``, ``buffer_pair``, ``buffer_of``: the double buffers of a law's state;
+* ``FlatLayout``, ``flatten``, ``unflatten``, ``flat_step``: gains and state as flat vectors, and
+  the compiled wrapper through which a controller object steps its law;
+* ``compiled_function``, ``cache_directory``: generated code cached like a kernel;
+* ``NativeFunction``: a C function a loop takes as an argument;
+* ``compile_notice``: one line on stderr when the first compilation starts.
+"""
+
+from adaptleg.compiled.borrowed import borrowed
+from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state
+from adaptleg.compiled.cache import KernelCache
+from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
+from adaptleg.compiled.flat_step import flat_step
+from adaptleg.compiled.generated import cache_directory, compiled_function
+from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_overload, kernel
+from adaptleg.compiled.native_function import NativeFunction
+from adaptleg.compiled.notice import compile_notice
+
+__all__ = [
+    "SUPPORTED_NUMBA",
+    "FlatLayout",
+    "KernelCache",
+    "Leaf",
+    "NativeFunction",
+    "borrowed",
+    "buffer_of",
+    "buffer_pair",
+    "cache_directory",
+    "compile_notice",
+    "compiled_function",
+    "compiled_overload",
+    "flat_step",
+    "flatten",
+    "kernel",
+    "spare_state",
+    "unflatten",
+]
