@@ -3,7 +3,7 @@ host written here, in-process and tick by tick: the protocol's answers and the s
 
 import pytest
 
-from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.hardware.board_settings import (
     GAIN_FIELDS,

@@ -1,6 +1,8 @@
 """ctypes mirrors of the firmware's parameter and state structs, and one step call per law.
 
-Each ``C*`` class has the fields of its C struct in the same order (``firmware/include``); the
+Each ``C*`` class has the fields of its C struct in the same order (``firmware/include``), and
+names that struct in ``c_type``: tests/firmware/test_struct_layouts.py compiles the headers and
+checks every size and offset against C's ``sizeof``/``offsetof``. The
 ``*_params`` functions convert the Python gains (float64) to them (float32, as the boards hold
 them). ``c_step`` calls a C step on a struct state it updates in place.
 """
@@ -19,39 +21,47 @@ F6 = c_float * 6
 
 
 class CLowPassParams(ctypes.Structure):
+    c_type = "al_low_pass_params"
     _fields_ = [("cutoff_hz", c_float), ("period_s", c_float), ("alpha", c_float)]
 
 
 class CLowPassState(ctypes.Structure):
+    c_type = "al_low_pass_state"
     _fields_ = [("version", c_uint32), ("value", c_float), ("output", c_float),
                 ("primed", c_uint32), ("fault_count", c_uint32)]  # fmt: skip
 
 
 class CAIVSDEParams(ctypes.Structure):
+    c_type = "al_aivsde_params"
     _fields_ = [(name, c_float) for name in ("k1", "k2", "kb", "alpha_r", "mu")]
 
 
 class CAIVSDEState(ctypes.Structure):
+    c_type = "al_aivsde_state"
     _fields_ = [("version", c_uint32), ("x0", c_float), ("integral", c_float), ("k_r", c_float),
                 ("estimate", c_float), ("fault_count", c_uint32)]  # fmt: skip
 
 
 class CForcePIParams(ctypes.Structure):
+    c_type = "al_force_pi_params"
     _fields_ = [
         (name, c_float) for name in ("kp", "ki", "kp_slope", "kp_max", "output_min", "output_max")
     ]
 
 
 class CForcePIState(ctypes.Structure):
+    c_type = "al_force_pi_state"
     _fields_ = [("version", c_uint32), ("integral", c_float), ("output", c_float),
                 ("fault_count", c_uint32)]  # fmt: skip
 
 
 class CActuatorGeometry(ctypes.Structure):
+    c_type = "al_actuator_geometry"
     _fields_ = [(name, c_float) for name in ("x1", "y1", "x2", "y2")]
 
 
 class CKneeParams(ctypes.Structure):
+    c_type = "al_knee_params"
     _fields_ = [("omega_n", c_float), ("zeta", c_float), ("lambda_p", c_float),
                 ("period_s", c_float), ("transition", F6), ("stiffness", c_float),
                 ("damping", c_float), ("adaptation_gain", F3), ("theta_max", c_float),
@@ -60,6 +70,7 @@ class CKneeParams(ctypes.Structure):
 
 
 class CKneeState(ctypes.Structure):
+    c_type = "al_knee_state"
     _fields_ = [("version", c_uint32), ("reference_position", c_float),
                 ("reference_velocity", c_float), ("theta", F3), ("adaptation_rate", F3),
                 ("error", c_float), ("velocity_error", c_float), ("desired_torque", c_float),
@@ -134,9 +145,8 @@ def knee_state(state) -> CKneeState:
     )  # fmt: skip
 
 
-
-
 class CKneeBoardConfig(ctypes.Structure):
+    c_type = "al_knee_board_config"
     _fields_ = [("knee", CKneeParams), ("force", CForcePIParams), ("filter", CLowPassParams),
                 ("estimator", CAIVSDEParams), ("fast_period_s", c_float),
                 ("ticks_per_knee_period", c_uint32), ("rad_per_count", c_float),
@@ -151,6 +161,7 @@ class CKneeBoardConfig(ctypes.Structure):
 
 
 class CKneeBoard(ctypes.Structure):
+    c_type = "al_knee_board"
     _fields_ = [("version", c_uint32), ("knee", CKneeState), ("force", CForcePIState),
                 ("filter", CLowPassState), ("ankle_rate", CAIVSDEState),
                 ("knee_rate", CAIVSDEState), ("knee_counts", ctypes.c_int32),
@@ -163,6 +174,7 @@ class CKneeBoard(ctypes.Structure):
 class CHostPins(ctypes.Structure):
     """The host HAL's pins (``firmware/hal/al_hal_host.h``)."""
 
+    c_type = "al_hal_host_pins"
     _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("load_cell_adc", c_uint32),
                 ("drive_duty", c_float), ("drive_forward", ctypes.c_int32),
                 ("ankle_encoder_counts", ctypes.c_int32), ("roll_encoder_counts", ctypes.c_int32),
@@ -182,12 +194,14 @@ def knee_board(library: ctypes.CDLL):
 
 
 class CAnklePIDParams(ctypes.Structure):
+    c_type = "al_ankle_pid_params"
     _fields_ = [("kp", F2), ("ki", F2), ("kd", F2), ("period_s", c_float),
                 ("derivative_alpha", c_float), ("current_min", c_float),
                 ("current_max", c_float)]  # fmt: skip
 
 
 class CAnklePIDState(ctypes.Structure):
+    c_type = "al_ankle_pid_state"
     _fields_ = [("version", c_uint32), ("integral", F2), ("previous_error", F2),
                 ("derivative", F2), ("currents", F2), ("primed", c_uint32),
                 ("fault_count", c_uint32)]  # fmt: skip
@@ -218,12 +232,14 @@ def declare_ankle_pid(library: ctypes.CDLL):
 
 
 class CAnkleBoardConfig(ctypes.Structure):
+    c_type = "al_ankle_board_config"
     _fields_ = [("pid", CAnklePIDParams), ("fast_period_s", c_float), ("rad_per_count", c_float),
                 ("squat_slope", c_float), ("command_sign", c_float), ("peak_current_a", c_float),
                 ("pitch_integral0", c_float)]  # fmt: skip
 
 
 class CAnkleBoard(ctypes.Structure):
+    c_type = "al_ankle_board"
     _fields_ = [("version", c_uint32), ("pid", CAnklePIDState),
                 ("pitch_counts", ctypes.c_int32), ("roll_counts", ctypes.c_int32),
                 ("knee_counts", ctypes.c_int32), ("pitch", c_float),

@@ -12,7 +12,6 @@ run applies to it.
 from __future__ import annotations
 
 import ctypes
-import math
 import time
 from typing import Any
 
@@ -21,6 +20,7 @@ import numpy as np
 from adaptleg.control.controllers import AnklePIDController
 from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.firmware import bindings as fw
+from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.scenarios.hybrid_setup import HybridSetup, hybrid_setup_from_config
 from adaptleg.simulation.encoder import Encoder
@@ -32,44 +32,7 @@ from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
-from adaptleg.simulation.sensors import counts_per_newton, zero_force_counts
 from adaptleg.simulation.trajectory import desired_at
-
-
-def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
-    """The board's configuration from the scenario's setup: the same numbers the Python
-    controllers run with, as float32."""
-    c = setup.controllers
-    chain = c.load_cell
-    fast = setup.timing.controller_period_s
-    trajectory = setup.trajectory
-    motor = setup.plant.knee_motor
-    step = 2.0 * math.pi / 2.0**c.encoder_bits
-    half_turn = 2 ** (c.encoder_bits - 1)  # an absolute encoder's word, as a signed count
-
-    return fw.CKneeBoardConfig(
-        fw.knee_params(c.knee), fw.force_pi_params(c.force),
-        fw.low_pass_params(c.force_filter, fast), fw.aivsde_params(c.estimator), fast,
-        setup.knee_steps // setup.timing.controller_steps, step,
-        -half_turn, half_turn - 1, -half_turn, half_turn - 1, int(chain.adc_levels) - 1,
-        counts_per_newton(chain), zero_force_counts(chain), motor.command_sign,
-        motor.peak_current_a, float(trajectory.offset_rad[0]), float(trajectory.amplitude_rad[0]),
-        float(trajectory.omega_rad_per_s[0]), float(trajectory.phase_rad[0]),
-        float(setup.x0[1]), fw.F3(*setup.theta0), setup.force_state.integral,
-        setup.states[3].k_r,
-    )  # fmt: skip
-
-
-def ankle_board_config(setup: HybridSetup) -> fw.CAnkleBoardConfig:
-    """The ankle board's configuration from the scenario's setup, as float32."""
-    c = setup.controllers
-    fast = setup.timing.controller_period_s
-    motor = setup.plant.ankle_motor
-    return fw.CAnkleBoardConfig(
-        fw.ankle_pid_params(c.ankle, fast), fast, 2.0 * math.pi / 2.0**c.encoder_bits,
-        c.squat_slope, motor.command_sign, motor.peak_current_a,
-        float(setup.ankle_state.integral[0]),
-    )  # fmt: skip
 
 
 class _CAnkle:

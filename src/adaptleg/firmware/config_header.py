@@ -19,7 +19,7 @@ import sys
 
 import numpy as np
 
-from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 
 GENERATED = {"knee": "firmware/generated/knee_board_config.h",

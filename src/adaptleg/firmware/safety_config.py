@@ -21,6 +21,7 @@ STUCK_MOTION_RAD = math.radians(0.5)
 
 
 class CSafetyConfig(ctypes.Structure):
+    c_type = "al_safety_config"  # its layout is checked against C's (test_struct_layouts.py)
     _fields_ = [("heartbeat_timeout_ticks", c_uint32), ("relay_timeout_ticks", c_uint32),
                 ("fault_ticks", c_uint32), ("joint_min_rad", c_float), ("joint_max_rad", c_float),
                 ("stuck_motion_rad", c_float), ("damping_gain", c_float)]  # fmt: skip

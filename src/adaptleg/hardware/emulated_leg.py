@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import Any, NamedTuple
 
 from adaptleg.firmware import bindings as fw
-from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.programs import BoardProgram
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.link.messages import MODES

@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from adaptleg.control.reference_model import reference_advance, reference_input
-from adaptleg.firmware.board_in_the_loop import knee_board_config
+from adaptleg.firmware.board_configs import knee_board_config
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.scenarios.registry import draw_figures
 from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES

@@ -14,7 +14,7 @@ from typing import Any, NamedTuple
 
 from adaptleg import interrupts
 from adaptleg.errors import AdaptLegError
-from adaptleg.firmware.board_in_the_loop import ankle_board_config, knee_board_config
+from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.hardware.board_link import BoardLink
 from adaptleg.hardware.board_settings import board_settings

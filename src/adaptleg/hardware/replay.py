@@ -18,7 +18,7 @@ import numpy as np
 from adaptleg.config import flatten, resolve_config, tomllib
 from adaptleg.errors import AdaptLegError
 from adaptleg.firmware import bindings as fw
-from adaptleg.firmware.board_in_the_loop import knee_board_config
+from adaptleg.firmware.board_configs import knee_board_config
 from adaptleg.hardware.hardware_log import RAW_COLUMNS
 from adaptleg.scenarios import get_scenario
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
