@@ -25,7 +25,11 @@ def test_regressor_identity(q, dq, qrv, dqrv, payload):
 def test_gravity_block_with_erratum_1(thor, q):
     """At rest (q_rv = q̇_rv = 0) W·θ* is G(q) of (3.27)-(3.28): W_G column 2 is −sin q1."""
     w = thor.regressor(q, np.zeros(2), np.zeros(2), np.zeros(2))
-    np.testing.assert_allclose(w @ thor.theta_star(), thor.gravity(q), rtol=1e-12)
+    # Rounding is relative to the terms summed, not to G: near a zero of G (the knee's G was
+    # 2.6e-5 N·m from terms of ~1 N·m) the two sums differ in the last bits of the terms.
+    terms = np.abs(w * thor.theta_star()).sum(axis=1)
+    np.testing.assert_allclose(w @ thor.theta_star(), thor.gravity(q), rtol=1e-12,
+                               atol=1e-12 * float(np.max(terms)))  # fmt: skip
     assert w[0, 7] == pytest.approx(-np.sin(q[0]))
 
 
