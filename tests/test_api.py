@@ -1,4 +1,4 @@
-"""The top-level workflow: ``adaptleg.scenarios()``, ``adaptleg.run``, ``Run.save``."""
+"""The top-level workflow: ``adaptleg.scenario_names()``, ``adaptleg.run``, ``Run.save``."""
 
 import json
 
@@ -9,13 +9,15 @@ import adaptleg
 from adaptleg.cli import main
 
 
-def test_scenarios_lists_every_registered_name_before_and_after_importing_the_package():
-    """The function and the imported package both list the scenarios, the thesis's order."""
-    listed = adaptleg.scenarios()
-    import adaptleg.scenarios as package  # binds the package where the function stood
+def test_scenario_names_lists_every_registered_name_before_and_after_importing_the_package():
+    """The function and the imported package both list the scenarios, the thesis's order; the
+    package is a plain module (no callable-module trick)."""
+    listed = adaptleg.scenario_names()
+    import adaptleg.scenarios as package
 
-    assert adaptleg.scenarios() == listed == package.scenario_names()
+    assert adaptleg.scenario_names() == listed == package.scenario_names()
     assert listed[0] == "sagittal-tracking" and "squat" in listed
+    assert type(package) is type(adaptleg) and not callable(package)
 
 
 def test_run_returns_a_run_with_typed_metadata():
@@ -39,7 +41,7 @@ def test_numpy_and_tuple_settings_are_accepted():
 def test_bad_settings_are_one_line_errors():
     """An unknown scenario or key, or a value of the wrong type."""
     for call, message in (
-        (lambda: adaptleg.run("no-such"), "unknown scenario 'no-such'"),
+        (lambda: adaptleg.run("no-such"), "scenario='no-such': not a scenario"),
         (lambda: adaptleg.run("knee-sim", payload=3), "unknown key 'payload'"),
         (lambda: adaptleg.run("knee-sim", duration_s="long"), "duration_s: got 'long'"),
     ):
@@ -65,7 +67,7 @@ def test_the_package_shows_the_workflow():
     """dir(adaptleg) lists the workflow's names, no numpy or private kernels."""
     names = dir(adaptleg)
     assert "np" not in names and not any(n.startswith("_") and n != "__version__" for n in names)
-    for name in ("SagittalLeg", "SagittalAdaptiveController", "run", "scenarios", "Run"):
+    for name in ("SagittalLeg", "SagittalAdaptiveController", "run", "scenario_names", "Run"):
         assert name in names and getattr(adaptleg, name) is not None
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         adaptleg.nothing  # noqa: B018

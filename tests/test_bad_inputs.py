@@ -18,7 +18,7 @@ import adaptleg
 from adaptleg.cli import main
 from adaptleg.errors import AdaptLegError
 
-SCENARIOS = adaptleg.scenarios()
+SCENARIOS = adaptleg.scenario_names()
 
 
 def _cli(argv: list[str], tmp_path: Path, monkeypatch, capsys) -> tuple[int, str, list[Path]]:
@@ -46,12 +46,12 @@ def _assert_one_line_error(err: str, fragment: str) -> None:
 OPTION_CASES = [
     (["frob"], "invalid choice"),
     (["run"], "required: NAME"),
-    (["run", "nope"], "unknown scenario"),
+    (["run", "nope"], "not a scenario"),
     (["run", "squat", "--frob"], "unrecognized arguments"),
     (["run", "squat", "--rate-hz", "x"], "invalid float value"),
     (["run", "squat", "--ideal", "--rate-hz", "5"], "not allowed with"),
     (["show"], "required: NAME"),
-    (["show", "nope"], "unknown scenario"),
+    (["show", "nope"], "not a scenario"),
     (["show", "squat", "--set", "nokey=1"], "unknown key"),
     (["model", "--payload-kg", "x"], "invalid float value"),
     (["model", "--payload-kg", "-5"], "payload_kg = -5"),
@@ -78,7 +78,7 @@ OPTION_CASES = [
     (["sweep", "squat", "--samples", "2", "--vary", "seed=uniform(0, 1)"], "whole number"),
     (["sweep", "squat", "--samples", "2", "--set", "payload_lb=5", "--vary",
       "payload_lb=uniform(0, 1)"], "both fixed"),
-    (["sweep", "nope", "--samples", "2"], "unknown scenario"),
+    (["sweep", "nope", "--samples", "2"], "not a scenario"),
     (["compare"], "required: NAME"),
     (["compare", "force", "--samples", "3"], "--samples not allowed"),
     (["compare", "force", "--duration-s", "0"], "allowed more than 0.5 s"),

@@ -112,11 +112,11 @@ def test_run_rate_option(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("argv", "expected"),
     [
-        (["run", "knee-simm"], "unknown scenario 'knee-simm' (available: sagittal-tracking"),
+        (["run", "knee-simm"], "scenario='knee-simm': not a scenario (allowed: sagittal-tracking"),
         (["run", "knee-sim", "--set", "gains.stifness=3"], "unknown key 'gains.stifness'"),
         (["run", "knee-sim", "--set", "duration_s=soon"], "expected a number"),
         (["run", "knee-sim", "--rate-hz", "3000"], "does not divide"),
-        (["show", "nope"], "unknown scenario"),
+        (["show", "nope"], "not a scenario"),
     ],
 )
 def test_run_errors_exit_2_and_write_nothing(tmp_path, capsys, monkeypatch, argv, expected):

@@ -72,7 +72,7 @@ def test_every_scenarios_configuration_reads_back_from_its_config_toml():
     from adaptleg.config import config_toml, flatten, resolve_config, tomllib
     from adaptleg.scenarios import get_scenario
 
-    for name in adaptleg.scenarios():
+    for name in adaptleg.scenario_names():
         defaults = get_scenario(name).defaults
         written = flatten(tomllib.loads(config_toml(defaults)))
         assert resolve_config(defaults, written) == resolve_config(defaults, {}), name

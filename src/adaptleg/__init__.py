@@ -9,7 +9,7 @@ The workflow, in the names this package hands out:
 * plants and the loop around them: ``Plant`` (state, held actuation, RK4) over a registered
   plant (``FixedShinKnee``, ``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``),
   ``Scheduler`` and its ``Task`` (each at its own period), ``Logger`` of declared ``Column``;
-* the thesis's simulations and experiments: ``scenarios()`` lists them, ``run(name, ...)``
+* the thesis's simulations and experiments: ``scenario_names()`` lists them, ``run(name, ...)``
   runs one and returns a ``Run`` (signals, metrics, configuration; ``Run.save(directory)``);
   ``hybrid_setup(name, ...)`` gives the start of a 5.4 experiment to compose a loop from.
 
@@ -92,8 +92,11 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'adaptleg' has no attribute {name!r}")
 
 
-def scenarios() -> list[str]:
-    """The names of the thesis's scenarios, in the thesis's order (``adaptleg list``)."""
+def scenario_names() -> list[str]:
+    """The names of the thesis's scenarios, in the thesis's order (``adaptleg list``).
+
+    (Not ``scenarios()``: that name is the package ``adaptleg.scenarios``, which importing it
+    binds here.)"""
     from adaptleg.scenarios import scenario_names
 
     return scenario_names()
@@ -103,7 +106,7 @@ def run(scenario: str, settings: dict[str, Any] | None = None, /, **keys: Any) -
     """Run the scenario ``scenario`` and return its ``Run`` (nothing is written to disk).
 
     Args:
-        scenario: A name of ``scenarios()``.
+        scenario: A name of ``scenario_names()``.
         settings: Overrides of the scenario's defaults, by key (``adaptleg show NAME`` lists
             them), for keys that are not Python names (``{"gains.stiffness": [100, 40]}``).
         keys: Overrides whose keys are Python names (``payload_lb=45``).
@@ -176,6 +179,6 @@ __all__ = [
     "load_leg_description",
     "moment_arm",
     "run",
-    "scenarios",
+    "scenario_names",
     "__version__",
 ]

@@ -39,10 +39,12 @@ def _replace(path: Path, old: str, new: str) -> None:
 def test_a_loop_reaches_the_modules_it_inlines_and_not_the_command_line():
     files = reachable_files(PACKAGE / "simulation" / "knee_loop.py")
     reached = {p.relative_to(PACKAGE).as_posix() for p in files if p.is_relative_to(PACKAGE)}
-    # the plant it integrates, the law it steps, a constant of the law (MAX_PERIOD_S), packages
+    # the plant it integrates, the law it steps, a constant of the law (MAX_PERIOD_S), and the
+    # package whose names it imports (compiled/__init__.py re-exports kernel)
     assert {"simulation/knee_plant.py", "models/knee_model.py", "control/knee_adaptive.py",
-            "control/nonfinite.py", "control/__init__.py", "__init__.py"} <= reached  # fmt: skip
-    assert "cli/main.py" not in reached and "hardware/host.py" not in reached
+            "control/nonfinite.py", "compiled/__init__.py"} <= reached  # fmt: skip
+    # not the command line, nor the top-level package a Python import runs but no kernel uses
+    assert not {"cli/main.py", "hardware/host.py", "__init__.py"} & reached
 
 
 def test_the_digest_follows_the_contents_of_a_reached_file(tmp_path):

@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from adaptleg.cli import main
-from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED, EXIT_USER_ERROR
+from adaptleg.cli.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED, EXIT_USER_ERROR
 from emulator_process import EmulatorProcess
 
 

@@ -90,7 +90,7 @@ def test_workers_of_a_killed_sweep_stop(tmp_path):
 def test_an_interrupt_swallowed_by_a_finaliser_is_not_printed_but_other_errors_are(monkeypatch):
     """After a Ctrl-C request, a KeyboardInterrupt Python could only print (raised in a
     finaliser) stays quiet — the timer delivers it again; any other such error is printed."""
-    from adaptleg import interrupts
+    from adaptleg.cli import interrupts
 
     printed = []
     monkeypatch.setattr(sys, "unraisablehook", lambda info: printed.append(info.exc_value))
@@ -119,7 +119,7 @@ def test_after_an_interrupted_command_a_half_built_objects_finaliser_is_not_prin
     errors still printed, and a command that was not interrupted leaves the hook as it was."""
     from types import SimpleNamespace
 
-    from adaptleg import interrupts
+    from adaptleg.cli import interrupts
 
     printed = []
     monkeypatch.setattr(sys, "unraisablehook", lambda info: printed.append(info.exc_value))

@@ -65,8 +65,8 @@ def _package_of(path: Path) -> str | None:
 @functools.cache
 def _imports(path: Path, mtime_ns: int, size: int) -> tuple[Path, ...]:
     """The source files that ``path`` imports directly, read from its syntax tree: adaptleg's
-    modules with their packages' ``__init__``, and for a file outside adaptleg the modules
-    beside it. Memoized on the file's stamp."""
+    modules, and for a file outside adaptleg the modules beside it. Memoized on the file's
+    stamp."""
     try:
         tree = ast.parse(path.read_bytes(), filename=str(path))
     except (OSError, SyntaxError, ValueError):
@@ -86,14 +86,10 @@ def _imports(path: Path, mtime_ns: int, size: int) -> tuple[Path, ...]:
                 base = ".".join([*anchor, base] if base else anchor)
             modules.add(base)
             modules.update(f"{base}.{alias.name}" for alias in node.names)
-    files: set[Path] = set()
-    for module in modules:
-        parts = module.split(".")
-        for end in range(1, len(parts) + 1):  # the module and the packages above it
-            found = _module_file(".".join(parts[:end]), beside)
-            if found is not None:
-                files.add(found)
-    return tuple(sorted(files))
+    # The modules named, not the packages above them: a package's __init__ runs on import, but
+    # what a kernel uses of it comes through a name imported from it (then it is named here).
+    found = (_module_file(module, beside) for module in modules)
+    return tuple(sorted({file for file in found if file is not None}))
 
 
 def _direct_imports(path: Path) -> tuple[Path, ...]:

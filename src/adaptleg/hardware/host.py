@@ -12,7 +12,6 @@ import time
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from adaptleg import interrupts
 from adaptleg.errors import AdaptLegError
 from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
@@ -193,8 +192,13 @@ class Host:
                         self.links[board].repeat("stop", sequence)
 
     def run(self, duration_s: float, progress: Callable[[float], None] | None = None,
-            link_timeout_s: float = 2.0) -> HardwareRun:
-        """Run for ``duration_s`` of the boards' time; the log as a run, however it ended."""
+            link_timeout_s: float = 2.0,
+            on_interrupt: Callable[[], None] | None = None) -> HardwareRun:
+        """Run for ``duration_s`` of the boards' time; the log as a run, however it ended.
+
+        ``on_interrupt`` is called first when a KeyboardInterrupt ends the run (the command
+        line's ``interrupts.handled``: the boards' stop and the log's save must not be cut
+        short by a second one)."""
         samples = math.floor(duration_s / self.setup.timing.controller_period_s + 1e-9) + 1
         ended = "completed"
         last_beat = 0.0
@@ -218,7 +222,8 @@ class Host:
                     break
                 time.sleep(0.0001)
         except KeyboardInterrupt:
-            interrupts.handled()  # the boards' stop and the log's save must not be cut short
+            if on_interrupt is not None:
+                on_interrupt()
             ended = "interrupted"
         except OSError:
             ended = "link lost"

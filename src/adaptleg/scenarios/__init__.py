@@ -1,12 +1,8 @@
 """Named scenarios: every simulation and experiment of the thesis (importing registers them).
 
-``adaptleg.scenarios()`` lists them. Importing this package binds it as the attribute
-``adaptleg.scenarios``, where the function of that name stood, so the package itself is made
-callable with the same result (a module whose class adds ``__call__``).
+``scenario_names()`` lists them (also ``adaptleg.scenario_names()``), ``get_scenario(name)``
+gives one; ``registry.SCENARIOS`` is their ``adaptleg.registry.Registry``.
 """
-
-import sys
-import types
 
 # Registration order is the thesis's chapter order (3, 4, 5, 6), so the imports stay unsorted.
 # isort: off
@@ -16,14 +12,5 @@ from adaptleg.scenarios import urdf_simulations  # noqa: F401  (chapter 6's futu
 # isort: on
 
 from adaptleg.scenarios.registry import get_scenario, scenario_names
-
-
-class _CallablePackage(types.ModuleType):
-    def __call__(self) -> list[str]:
-        """The names of the thesis's scenarios, in the thesis's order."""
-        return scenario_names()
-
-
-sys.modules[__name__].__class__ = _CallablePackage
 
 __all__ = ["get_scenario", "scenario_names"]

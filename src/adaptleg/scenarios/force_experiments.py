@@ -37,8 +37,8 @@ from adaptleg.models.actuator_geometry import actuator_length
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.payload import thigh_with_hip_payload
+from adaptleg.scenarios.engines import ENGINE_DEFAULTS, engine_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS, realism_from_config
-from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.actuator_parameters import (
     load_actuator_description,
@@ -63,7 +63,7 @@ RIG_DEFAULTS = {
     "actuator_file": "",  # empty: the built-in THOR actuator
     "seed": 1,  # sensor noise
     "metrics_start_s": 0.5,
-    "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
+    **ENGINE_DEFAULTS,  # or engine = "composed" (scenarios.engines): the same run, composed
     **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
 }
 INVERTED = {"leg_file": "", "payload_kg": 5.0, "joint_damping_n_m_s": 1.0}

@@ -31,10 +31,10 @@ import math
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
+from adaptleg.scenarios.engines import ENGINE_DEFAULTS, engine_from_config
 from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS, hybrid_setup_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
-from adaptleg.scenarios.rates import engine_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.composed_loops import simulate_hybrid_composed
 from adaptleg.simulation.hybrid_loop import simulate_hybrid
@@ -50,7 +50,7 @@ COMMON = {
     "leg_file": "",
     "actuator_file": "",
     "seed": 1,
-    "engine": "compiled",  # or "composed" (scenarios.rates): the same run from components
+    **ENGINE_DEFAULTS,  # or engine = "composed" (scenarios.engines): the same run, composed
     **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
     "payload_lb": 20.0,
     "squat": False,

@@ -14,7 +14,8 @@ from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
 from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
 from adaptleg.models.parameter_file import load_leg_description
-from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
+from adaptleg.scenarios.engines import engine_from_config
+from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_knee_composed

@@ -10,10 +10,9 @@ from typing import Any
 
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.config import resolve_config
-from adaptleg.errors import ConfigurationError
 from adaptleg.registry import Registry
+from adaptleg.scenarios.engines import ChecksPassedSignal, checks_only
 from adaptleg.scenarios.lab_realism import realism_from_config
-from adaptleg.scenarios.rates import ChecksPassedSignal, checks_only
 from adaptleg.simulation.run import Run
 
 
@@ -102,27 +101,19 @@ def draw_figures(run: Run, directory) -> None:
     write_figures(run, directory)
 
 
-_REGISTRY: dict[str, Scenario] = {}
+SCENARIOS: Registry[Scenario] = Registry("scenario", key="scenario")
 
 
 def register(scenario: Scenario) -> Scenario:
     """Add a scenario (names are unique)."""
-    if scenario.name in _REGISTRY:
-        raise ValueError(f"scenario {scenario.name!r} registered twice")
-    _REGISTRY[scenario.name] = scenario
-    return scenario
+    return SCENARIOS.register(scenario.name)(scenario)
 
 
 def scenario_names() -> list[str]:
     """Registered names, in registration order."""
-    return list(_REGISTRY)
+    return list(SCENARIOS.names())
 
 
 def get_scenario(name: str) -> Scenario:
     """The scenario called ``name``, or a one-line error listing the names."""
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise ConfigurationError(
-            f"unknown scenario {name!r} (available: {', '.join(_REGISTRY)})"
-        ) from None
+    return SCENARIOS.get(name)

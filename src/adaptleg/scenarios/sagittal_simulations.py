@@ -34,8 +34,9 @@ from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params, sa
 from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
+from adaptleg.scenarios.engines import engine_from_config
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
-from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
+from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_sagittal_composed

@@ -40,7 +40,8 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.slotine_li_regressor import extra_columns
 from adaptleg.models.urdf_leg import shipped_leg
 from adaptleg.registry import Registry
-from adaptleg.scenarios.rates import RATE_DEFAULTS, engine_from_config, timing_from_config
+from adaptleg.scenarios.engines import engine_from_config
+from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.run import Metric, Run
 from adaptleg.simulation.trajectory import trajectory_from_config

@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from adaptleg.cli.exit_codes import diverged_exit
 from adaptleg.errors import AdaptLegError
-from adaptleg.exit_codes import diverged_exit
 
 
 def _parse_vary(items: list[str] | None) -> dict:

@@ -7,9 +7,9 @@ import argparse
 import json
 import sys
 
-from adaptleg import interrupts
+from adaptleg.cli import interrupts
+from adaptleg.cli.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
 from adaptleg.errors import AdaptLegError
-from adaptleg.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
 from adaptleg.hardware.transports import DEFAULT_BAUD
 
 
@@ -93,7 +93,7 @@ def command_hardware_run(args: argparse.Namespace) -> int:
                 def progress(done: float) -> None:
                     bar.update(100 * done - bar.n)
 
-                result = host.run(duration_s, progress)
+                result = host.run(duration_s, progress, on_interrupt=interrupts.handled)
         finally:
             knee.close()
             ankle.close()

@@ -11,15 +11,16 @@ import argparse
 import sys
 from pathlib import Path
 
-from adaptleg import __version__, interrupts
+from adaptleg import __version__
 from adaptleg.analysis.metrics_table import metrics_table
-from adaptleg.errors import AdaptLegError
-from adaptleg.exit_codes import (
+from adaptleg.cli import interrupts
+from adaptleg.cli.exit_codes import (
     EXIT_DIVERGED,
     EXIT_INTERRUPTED,
     EXIT_USER_ERROR,
     diverged_exit,
 )
+from adaptleg.errors import AdaptLegError
 
 FORCE_COMPARISON_DURATION_S = 10.0
 
@@ -200,13 +201,13 @@ def _compare(args: argparse.Namespace, out: Path) -> int:
         print(comparison_table(results))
         print(f"comparison: {write_comparison(results, out)}")
         return 0
-    from adaptleg.cli_sweeps import compare_scenario
+    from adaptleg.cli.sweeps import compare_scenario
 
     return compare_scenario(args, out)
 
 
 def _command_sweep(args: argparse.Namespace) -> int:
-    from adaptleg.cli_sweeps import command_sweep
+    from adaptleg.cli.sweeps import command_sweep
 
     return command_sweep(args)
 
@@ -357,7 +358,7 @@ def build_parser() -> argparse.ArgumentParser:
     lab.add_argument("--out", metavar="FILE", help="write the Markdown table to FILE")
     lab.set_defaults(handler=_command_lab_sensitivity)
 
-    from adaptleg.cli_hardware import add_commands
+    from adaptleg.cli.hardware import add_commands
 
     add_commands(commands)
 

@@ -1,0 +1,53 @@
+"""The engine a scenario runs its closed loop on, and the check-only mode of ``adaptleg show``.
+
+``engine`` chooses how the closed loop runs: ``"compiled"``, the fused numba loop (the default,
+≈ 100× faster), or ``"composed"``, the same loop built from the Python components (plant,
+controller objects, scheduler, declared log; ``simulation.composed_loops``) — the same signals,
+to the bit, and the form to start from when composing a loop of your own.
+"""
+
+from __future__ import annotations
+
+import contextvars
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from adaptleg.errors import ConfigurationError
+
+ENGINES = ("compiled", "composed")
+ENGINE_DEFAULTS = {"engine": "compiled"}
+
+
+class ChecksPassedSignal(Exception):  # noqa: N818 (a signal, not an error)
+    """Raised in place of the simulation under ``checks_only``: every check before it passed."""
+
+
+# Whether runners stop where the simulation would start (``adaptleg show``'s validation).
+_checking: contextvars.ContextVar[bool] = contextvars.ContextVar("checking", default=False)
+
+
+@contextmanager
+def checks_only() -> Iterator[None]:
+    """Within the block, a scenario's runner makes every check and builds everything it runs,
+    then raises ``ChecksPassedSignal`` instead of simulating: validation exactly as a run's, because
+    it is the run's own code (every runner picks its simulation through ``engine_from_config``)."""
+    token = _checking.set(True)
+    try:
+        yield
+    finally:
+        _checking.reset(token)
+
+
+def _stop_before_simulating(*args: Any, **kwargs: Any) -> Any:
+    raise ChecksPassedSignal
+
+
+def engine_from_config(config: dict, compiled: Callable[..., Any], composed: Callable[..., Any]):
+    """The simulate function the configuration's ``engine`` names."""
+    engine = config["engine"]
+    if engine not in ENGINES:
+        raise ConfigurationError(f"engine = {engine!r} (allowed: {', '.join(ENGINES)})")
+    if _checking.get():
+        return _stop_before_simulating
+    return compiled if engine == "compiled" else composed
