@@ -403,15 +403,16 @@ def _scalar_steps():
         make_low_pass_params,
     )
 
+    pi, mrac = force_pi_initial_state(), mrac_initial_state(2200.0)
+    aivsde, low_pass = aivsde_initial_state(2200.0), filter_initial_state()
+    # (each state is its own step's spare: they hold no arrays)
     return {
-        "PI": lambda dt, x: force_pi_step(make_force_pi_params(0.6, 0.5), force_pi_initial_state(),
-                                          x, 2200.0, dt),
-        "MRAC": lambda dt, x: mrac_step(make_mrac_params(-5.0, 5.0, 1e-4, 1e-4),
-                                        mrac_initial_state(2200.0), x, 2200.0, dt),
-        "AIVSDE": lambda dt, x: aivsde_step(make_aivsde_params(), aivsde_initial_state(2200.0),
-                                            x, dt),
-        "low-pass": lambda dt, x: low_pass_step(make_low_pass_params(50.0),
-                                                filter_initial_state(), x, dt),
+        "PI": lambda dt, x: force_pi_step(make_force_pi_params(0.6, 0.5), pi, x, 2200.0, dt, pi),
+        "MRAC": lambda dt, x: mrac_step(make_mrac_params(-5.0, 5.0, 1e-4, 1e-4), mrac, x, 2200.0,
+                                        dt, mrac),
+        "AIVSDE": lambda dt, x: aivsde_step(make_aivsde_params(), aivsde, x, dt, aivsde),
+        "low-pass": lambda dt, x: low_pass_step(make_low_pass_params(50.0), low_pass, x, dt,
+                                                low_pass),
     }  # fmt: skip
 
 

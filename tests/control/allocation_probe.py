@@ -69,9 +69,9 @@ def ankle_loop(p, s, spare, q, n):
 @njit
 def scalar_loop(pi, s_pi, mrac, s_mrac, aiv, s_aiv, n):
     for i in range(n):
-        _, s_pi = force_pi_step(pi, s_pi, 0.1 * i, 1.0, 1e-3)
-        _, s_mrac = mrac_step(mrac, s_mrac, 0.1 * i, 1.0, 1e-3)
-        _, s_aiv = aivsde_step(aiv, s_aiv, 0.1 * i, 1e-3)
+        _, s_pi = force_pi_step(pi, s_pi, 0.1 * i, 1.0, 1e-3, s_pi)
+        _, s_mrac = mrac_step(mrac, s_mrac, 0.1 * i, 1.0, 1e-3, s_mrac)
+        _, s_aiv = aivsde_step(aiv, s_aiv, 0.1 * i, 1e-3, s_aiv)
     return s_pi.integral + s_mrac.theta_x + s_aiv.x0
 
 

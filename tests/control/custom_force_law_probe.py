@@ -22,9 +22,9 @@ class ProportionalGains(NamedTuple):
 
 
 @kernel(inline="always")
-def _proportional_step(gains, state, spare, measured, desired, dt):
+def _proportional_step(gains, state, measured, desired, dt, spare):
     output = gains.kp * (measured - desired)  # e_f = x − x_d (4.1), the PI's convention
-    return output, (output,), spare
+    return output, (output,)
 
 
 @kernel(inline="always")

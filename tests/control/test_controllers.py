@@ -119,16 +119,12 @@ def _recomputed(algorithm, case):
     the gains as given (prepared for the period as the object does), not the object's copy."""
     state = snapshot(algorithm._initial)
     spare = snapshot(state)
-    buffered = any(isinstance(v, np.ndarray) for v in state)
     gains = algorithm._prepared(CASES[case][0])
     rows = []
     for k in range(STEPS):
-        tail = (spare,) if buffered else ()
-        args = (gains, state, *_inputs(case, k), algorithm.period_s, *tail)
+        args = (gains, state, *_inputs(case, k), algorithm.period_s, spare)
         output, new = type(algorithm).STEP(*args)
-        if buffered:
-            spare = state
-        state = new
+        state, spare = new, state
         rows.append((np.copy(output) if isinstance(output, np.ndarray) else output, snapshot(new)))
     return rows
 
@@ -153,6 +149,28 @@ def test_kept_outputs_and_states_equal_a_fresh_recomputation(case):
     if isinstance(outputs[0], np.ndarray):
         assert len({id(o) for o in outputs}) == STEPS  # a new array every step
         assert not np.array_equal(outputs[-1], outputs[-2])
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_a_field_read_in_place_is_the_snapshots(case):
+    """``read(name)`` of every field, after steps with a fault among them, equals the field of
+    the snapshot, and an array it returns is the caller's (a new one each time)."""
+    algorithm = _make(case)
+    for k in range(FAULTS[1] + 1):
+        _step(algorithm, _inputs(case, k))
+    state = algorithm.state
+    for name in type(state)._fields:
+        value = algorithm.read(name)
+        np.testing.assert_array_equal(value, getattr(state, name), err_msg=name)
+        assert type(value) is type(getattr(state, name)), name
+        if isinstance(value, np.ndarray):
+            assert value is not algorithm.read(name)
+    assert algorithm.read("fault_count") == algorithm.fault_count == 2  # steps 400 and 401
+
+
+def test_reading_a_field_the_state_does_not_have_is_one_line():
+    with pytest.raises(InvalidInputError, match=r"read\('thetaa'\): not a field .*allowed: "):
+        _make("knee").read("thetaa")
 
 
 def test_four_sagittal_forces_kept_in_a_list_are_four_results():

@@ -15,6 +15,8 @@ from adaptleg.errors import InvalidInputError
 
 DT = 1e-3
 
+# The start of each law, also its spare: PI's and MRAC's states hold no arrays.
+PI_START, MRAC_START = force_pi_initial_state(), mrac_initial_state()
 
 def _first_order(a, b, x, u):
     """Exact step of ẋ = a·x + b·u with u held for DT."""
@@ -26,7 +28,7 @@ def _run_pi(params, target, steps, a=-5.0, b=-20.0):
     """PI on ẋ = a·x + b·u; b < 0 is the thesis hardware's sign (docs/design.md E7)."""
     state, x, log = force_pi_initial_state(), 0.0, []
     for _ in range(steps):
-        u, state = force_pi_step(params, state, x, target, DT)
+        u, state = force_pi_step(params, state, x, target, DT, state)
         log.append((x, u, state.integral))
         x = _first_order(a, b, x, u)
     return np.array(log)
@@ -42,7 +44,7 @@ def test_gain_schedule():
     """k_p,m = min(k_p + ε|e_f|, k_p,max) (5.42): grows with the error, saturates."""
     params = make_force_pi_params(0.05, 0.0, kp_slope=1e-3, kp_max=0.1, output_limits=None)
     for error, expected in ((10.0, 0.06), (-30.0, 0.08), (500.0, 0.1)):
-        u, _ = force_pi_step(params, force_pi_initial_state(), error, 0.0, DT)
+        u, _ = force_pi_step(params, PI_START, error, 0.0, DT, PI_START)
         assert u == pytest.approx(expected * error)
 
 
@@ -62,7 +64,7 @@ def test_anti_windup_holds_integral_while_saturated():
 def test_unsaturated_form_is_reachable():
     """output_limits=None gives the thesis's law u = k_p·e + k_I·∫e exactly."""
     params = make_force_pi_params(0.6, 0.5, output_limits=None)
-    u, state = force_pi_step(params, force_pi_initial_state(), 1e6, 0.0, DT)
+    u, state = force_pi_step(params, PI_START, 1e6, 0.0, DT, PI_START)
     assert u == pytest.approx(0.6 * 1e6 + 0.5 * 1e6 * DT)
 
 
@@ -73,7 +75,7 @@ def test_mrac_converges_to_reference_model():
     for k in range(60_000):
         t = k * DT
         r = 2.0 * math.sin(1.0 * t) + 1.0 * math.sin(3.7 * t)
-        u, state = mrac_step(params, state, x, r, DT)
+        u, state = mrac_step(params, state, x, r, DT, state)
         errors.append(abs(x - state.reference))
         x = _first_order(-1.0, 3.0, x, u)
     errors = np.array(errors)
@@ -154,13 +156,13 @@ def test_adppi_rejects_unstable_reference():
 def test_non_finite_input_holds_every_force_loop(bad):
     """PI, MRAC and ADP-PI hold their output and state on a non-finite measurement."""
     pi = make_force_pi_params(0.2, 0.4)
-    u, s = force_pi_step(pi, force_pi_initial_state(), 10.0, 0.0, DT)
-    held, s2 = force_pi_step(pi, s, bad, 0.0, DT)
+    u, s = force_pi_step(pi, PI_START, 10.0, 0.0, DT, PI_START)
+    held, s2 = force_pi_step(pi, s, bad, 0.0, DT, s)
     assert held == u and s2.integral == s.integral and s2.fault_count == 1
 
     mrac = make_mrac_params(-5.0, 5.0, 1.0, 1.0)
-    u, s = mrac_step(mrac, mrac_initial_state(), 1.0, 2.0, DT)
-    held, s2 = mrac_step(mrac, s, 1.0, bad, DT)
+    u, s = mrac_step(mrac, MRAC_START, 1.0, 2.0, DT, MRAC_START)
+    held, s2 = mrac_step(mrac, s, 1.0, bad, DT, s)
     assert held == u and (s2.theta_x, s2.theta_r) == (s.theta_x, s.theta_r) and s2.fault_count == 1
 
     adppi = make_adppi_params(0.6, 0.5, a=-0.01, b=100.0)

@@ -6,19 +6,24 @@ import numpy as np
 import pytest
 
 from adaptleg.estimation.aivsde import aivsde_initial_state, aivsde_step, make_aivsde_params
-from adaptleg.estimation.filters import backward_difference_step, filter_initial_state
+from adaptleg.estimation.filters import (
+    BackwardDifferenceParams,
+    backward_difference_step,
+    filter_initial_state,
+)
 
 DT = 1e-3  # the 1 kHz loop
 COUNTS_PER_RAD = 2**15 / (2 * math.pi)  # 15-bit absolute encoder (2.2.1)
 
+NO_GAINS = BackwardDifferenceParams()
 
 def _estimate(signal):
     params = make_aivsde_params()  # the values of 5.4.2
     state, bd_state = aivsde_initial_state(signal[0], k_r0=0.1), filter_initial_state()
     out, bd = np.empty_like(signal), np.empty_like(signal)
     for k, r in enumerate(signal):
-        out[k], state = aivsde_step(params, state, r, DT)
-        bd[k], bd_state = backward_difference_step(bd_state, r, DT)
+        out[k], state = aivsde_step(params, state, r, DT, state)
+        bd[k], bd_state = backward_difference_step(NO_GAINS, bd_state, r, DT, bd_state)
     return out, bd
 
 
@@ -50,6 +55,7 @@ def test_tracks_derivative_of_a_smooth_signal():
 def test_non_finite_input_holds():
     """A NaN sample: estimate held, state untouched, fault counted."""
     params = make_aivsde_params()
-    x1, state = aivsde_step(params, aivsde_initial_state(0.0), 1.0, DT)
-    held, state2 = aivsde_step(params, state, math.nan, DT)
+    start = aivsde_initial_state(0.0)
+    x1, state = aivsde_step(params, start, 1.0, DT, start)
+    held, state2 = aivsde_step(params, state, math.nan, DT, state)
     assert held == x1 and state2.x0 == state.x0 and state2.fault_count == 1

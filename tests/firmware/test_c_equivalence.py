@@ -204,7 +204,7 @@ def test_force_pi_equals_python_on_10000_inputs(lib, squat, limits):
     dt = 1e-3
     for case in range(CASES):
         state, measured, desired = _pi_case(rng)
-        output, new = force_pi_step(gains, state, measured, desired, f32(dt))
+        output, new = force_pi_step(gains, state, measured, desired, f32(dt), state)
         c_state = fw.CForcePIState(1, state.integral, state.output, 0)
         c_out = lib.al_force_pi_step(ctypes.byref(c_gains), ctypes.byref(c_state), measured,
                                      desired, f32(dt))  # fmt: skip
@@ -221,7 +221,7 @@ def test_force_pi_holds_on_the_same_faults(lib, squat, value, which):
     gains = squat.controllers.force
     args = {"measured": 2100.0, "desired": 2000.0, "dt": 1e-3, which: value}
     state = ForcePIState(5.0, 1.5, 2)
-    output, new = force_pi_step(gains, state, args["measured"], args["desired"], args["dt"])
+    output, new = force_pi_step(gains, state, args["measured"], args["desired"], args["dt"], state)
     c_state = fw.CForcePIState(1, 5.0, 1.5, 2)
     c_out = lib.al_force_pi_step(ctypes.byref(fw.force_pi_params(gains)), ctypes.byref(c_state),
                                  args["measured"], args["desired"], args["dt"])  # fmt: skip
@@ -238,7 +238,8 @@ def test_low_pass_equals_python_on_10000_inputs(lib, squat):
         value, output, x = (f32(v) for v in rng.uniform(0, 4095, 3))
         if case % 100 == 0:
             x = EDGE_VALUES[case // 100 % 3]
-        y, new = low_pass_step(gains, FilterState(value, output, primed, 0), x, f32(1e-3))
+        state = FilterState(value, output, primed, 0)
+        y, new = low_pass_step(gains, state, x, f32(1e-3), state)
         c_state = fw.CLowPassState(1, value, output, int(primed), 0)
         c_y = lib.al_low_pass_step(ctypes.byref(c_gains), ctypes.byref(c_state), x, f32(1e-3))
         assert c_state.fault_count == new.fault_count, case
@@ -255,7 +256,7 @@ def test_aivsde_equals_python_on_10000_inputs(lib, squat):
         state = AIVSDEState(x0, f32(rng.uniform(-50, 50)), f32(rng.uniform(0, 5)),
                             f32(rng.uniform(-100, 100)), 0)  # fmt: skip
         r = f32(x0 + rng.normal(0, 5)) if case % 100 else EDGE_VALUES[case // 100 % 3]
-        estimate, new = aivsde_step(gains, state, r, f32(1e-3))
+        estimate, new = aivsde_step(gains, state, r, f32(1e-3), state)
         c_state = fw.CAIVSDEState(1, state.x0, state.integral, state.k_r, state.estimate, 0)
         c_est = lib.al_aivsde_step(ctypes.byref(c_gains), ctypes.byref(c_state), r, f32(1e-3))
         assert c_state.fault_count == new.fault_count, case

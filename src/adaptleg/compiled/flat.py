@@ -27,16 +27,27 @@ _SCALARS = (float, int, bool)
 
 @dataclass(frozen=True)
 class Leaf:
-    """One field: a scalar of ``kind`` at ``offset``, or an array of ``shape`` from there."""
+    """One field: a scalar of ``kind`` at ``offset``, or an array of ``shape`` from there, taking
+    ``size`` entries (``Leaf.of`` computes it, once)."""
 
     name: str
     offset: int
     kind: type | None  # float, int or bool for a scalar; None for an array
-    shape: tuple[int, ...] = ()
+    shape: tuple[int, ...]
+    size: int
 
-    @property
-    def size(self) -> int:
-        return 1 if self.kind is not None else int(np.prod(self.shape, dtype=int))
+    @classmethod
+    def of(cls, name: str, offset: int, kind: type | None, shape: tuple[int, ...] = ()) -> Leaf:
+        size = 1 if kind is not None else int(np.prod(shape, dtype=int))
+        return cls(name, offset, kind, shape, size)
+
+    def read(self, vector: np.ndarray):
+        """The field's value in ``vector``: a Python scalar of its kind, or a new array."""
+        if self.kind is None:
+            return vector[self.offset : self.offset + self.size].reshape(self.shape).copy()
+        if self.kind is bool:
+            return bool(vector[self.offset] != 0.0)
+        return self.kind(vector[self.offset])
 
 
 @dataclass(frozen=True)
@@ -61,17 +72,24 @@ class FlatLayout:
         return cls(type(value), tuple(fields), offset, at - offset)
 
     def leaf(self, name: str) -> Leaf:
-        """The top-level scalar or array field ``name``."""
-        return next(f for f in self.fields if isinstance(f, Leaf) and f.name == name)
+        """The top-level scalar or array field ``name`` (``KeyError`` if there is none)."""
+        for entry in self.fields:
+            if isinstance(entry, Leaf) and entry.name == name:
+                return entry
+        raise KeyError(name)
+
+    def leaves(self) -> dict[str, Leaf]:
+        """The top-level scalar and array fields by name."""
+        return {f.name: f for f in self.fields if isinstance(f, Leaf)}
 
 
 def _entry(name: str, field: Any, path: str, at: int) -> Leaf | tuple[str, FlatLayout]:
     if type(field) in _SCALARS:
-        return Leaf(name, at, type(field))
+        return Leaf.of(name, at, type(field))
     if isinstance(field, np.floating):
-        return Leaf(name, at, float)
+        return Leaf.of(name, at, float)
     if isinstance(field, np.ndarray) and field.dtype == np.float64:
-        return Leaf(name, at, None, field.shape)
+        return Leaf.of(name, at, None, field.shape)
     if isinstance(field, tuple) and hasattr(type(field), "_fields"):
         return (name, FlatLayout.of(field, path, at))
     raise TypeError(
@@ -98,15 +116,5 @@ def write(vector: np.ndarray, value: Any, layout: FlatLayout) -> None:
 
 def unflatten(vector: np.ndarray, layout: FlatLayout) -> Any:
     """The NamedTuple ``layout`` describes, read from ``vector`` (arrays are copies)."""
-    values: list[Any] = []
-    for entry in layout.fields:
-        if isinstance(entry, tuple):
-            values.append(unflatten(vector, entry[1]))
-        elif entry.kind is None:
-            block = vector[entry.offset : entry.offset + entry.size]
-            values.append(block.reshape(entry.shape).copy())
-        elif entry.kind is bool:
-            values.append(bool(vector[entry.offset] != 0.0))
-        else:
-            values.append(entry.kind(vector[entry.offset]))
-    return layout.cls(*values)
+    return layout.cls(*(unflatten(vector, entry[1]) if isinstance(entry, tuple)
+                        else entry.read(vector) for entry in layout.fields))  # fmt: skip

@@ -1,10 +1,11 @@
 """A compiled step on flat gains and state vectors: what a controller object calls each sample.
 
-``flat_step(step, gains, state, inputs, buffered)`` generates and compiles, once per law and
-layout, ``call(G, S, S2, *inputs, period_s) -> output`` that rebuilds the gains from ``G`` and
-the state from ``S`` as views (``adaptleg.compiled.flat``), runs ``step`` on them (with the
-spare built on ``S2`` for a double-buffered law), writes the new state into ``S2`` and returns
-the output — a fresh array when the step returns one. The caller then swaps ``S`` and ``S2``.
+``flat_step(step, gains, state, inputs, array_output)`` generates and compiles, once per law
+and layout, ``call(G, S, S2, *inputs, period_s) -> output`` that rebuilds the gains from ``G``,
+the state from ``S`` and the spare from ``S2`` as views (``adaptleg.compiled.flat``), runs
+``step(gains, state, *inputs, period_s, spare)`` (the one signature of every law), writes the
+new state into ``S2`` and returns the output — a fresh array when the step returns one. The
+caller then swaps ``S`` and ``S2``.
 
 Only the three vectors and the measurements are converted at the boundary, so a sagittal step
 costs about what unboxing 8 arrays costs instead of 27, and nothing is boxed on the way back but
@@ -34,14 +35,14 @@ _FLOAT64 = np.dtype(np.float64)
 
 def flat_step(
     step, gains_layout: FlatLayout, state_layout: FlatLayout, example_inputs: tuple,
-    buffered: bool, array_output: bool,
+    array_output: bool,
 ) -> Callable[..., Any]:  # fmt: skip
     """``call(G, S, S2, *inputs, period_s)`` for ``step`` and these layouts (memoized)."""
     input_types = tuple(typeof(v) for v in example_inputs)
     shapes = tuple(np.shape(v) if isinstance(v, np.ndarray) else None for v in example_inputs)
-    key = (step, gains_layout, state_layout, input_types, shapes, buffered, array_output)
+    key = (step, gains_layout, state_layout, input_types, shapes, array_output)
     if key not in _CALLS:
-        _CALLS[key] = _compiled(step, gains_layout, state_layout, input_types, shapes, buffered,
+        _CALLS[key] = _compiled(step, gains_layout, state_layout, input_types, shapes,
                                 array_output)  # fmt: skip
     return _CALLS[key]
 
@@ -50,7 +51,7 @@ def flat_step(
 _CALLS: dict[tuple, Callable[..., Any]] = {}
 
 
-def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, array_output):
+def _compiled(step, gains_layout, state_layout, input_types, shapes, array_output):
     namespace: dict[str, Any] = {"step": step, "borrowed": borrowed}
     names = [f"a{i}" for i in range(len(input_types))]
     arrays = [(i, shape) for i, shape in enumerate(shapes) if shape is not None]
@@ -59,7 +60,6 @@ def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, a
         namespace[f"SH{i}"] = shape
         namespace[f"ST{i}"] = tuple(8 * int(np.prod(shape[k + 1 :], dtype=int))
                                     for k in range(len(shape)))  # fmt: skip
-    spare = ", spare" if buffered else ""
     lines = [
         f"def flat(G, S, S2, {', '.join(names + ['period_s'])}):",
         f"    if {' or '.join(unlike) or 'False'}:",
@@ -69,10 +69,9 @@ def _compiled(step, gains_layout, state_layout, input_types, shapes, buffered, a
         "    G, S, S2 = borrowed((G, S, S2))",
         f"    gains = {_rebuilt(gains_layout, 'G', namespace)}",
         f"    state = {_rebuilt(state_layout, 'S', namespace)}",
+        f"    spare = {_rebuilt(state_layout, 'S2', namespace)}",
+        f"    output, new = step(gains, state, {', '.join([*names, 'period_s'])}, spare)",
     ]
-    if buffered:
-        lines.append(f"    spare = {_rebuilt(state_layout, 'S2', namespace)}")
-    lines.append(f"    output, new = step(gains, state, {', '.join(names)}, period_s{spare})")
     lines += [f"    {line}" for line in _stored(state_layout, "new", "spare", "S2")]
     lines.append("    return output.copy()" if array_output else "    return output")
     compiled: Any = compiled_function("\n".join(lines) + "\n", namespace, "flat")

@@ -8,12 +8,12 @@ Conventions shared by every controller and estimator here:
 
 * ``make_*_params(...)`` validates gains on the Python side and returns an immutable NamedTuple;
   ``*_initial_state(...)`` returns the state at t = 0.
-* ``*_step(params, state, <measurements>, dt_s, ...)`` is numba-compiled and pure: it never
-  modifies ``state``. Controllers whose state holds arrays also take a ``spare`` state whose arrays
-  are overwritten with the new values, so a 1 kHz loop runs without allocation: keep two states
-  (``adaptleg.compiled.spare_state``) and swap them every step (``state, spare = new, state``).
-  A compiled loop keeps both in one ``adaptleg.compiled.buffer_pair`` and takes turns by index
-  (``buffer_of``): numba copies every field of a swapped NamedTuple at every loop iteration.
+* Every law and estimator has one step signature, ``*_step(params, state, <measurements>,
+  dt_s, spare) -> (output, new_state)``, numba-compiled and pure: it never modifies ``state``.
+  A state that holds arrays is double-buffered: the step writes the new arrays into ``spare``'s
+  and returns them in ``new_state``, so a 1 kHz loop runs without allocation (keep two states,
+  ``adaptleg.compiled.spare_state``, and swap them after each step: ``state, spare = new,
+  state``). A state of scalars is returned new and ``spare`` is not written (pass the state).
 * Integrators include the current sample; adaptive laws are forward Euler (the output uses θ_k,
   then θ_{k+1} = θ_k + dt·θ̇_k); linear reference models are advanced exactly (zero-order hold).
 * Non-finite input (a NaN or infinite measurement or reference): the step holds its last output,

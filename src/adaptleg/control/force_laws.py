@@ -42,7 +42,8 @@ class ForceLaw(NamedTuple):
         holding_state: (gains, counts at the start, output holding the start force) → (state,
             spare): the law starts in equilibrium, as the thesis's runs did.
         command_sign: The drive's sign for this law's convention (−1: PI, MRAC; +1: ADP-PI).
-        step: Compiled (gains, state, spare, measured, desired, dt) → (output, state, spare).
+        step: The law's compiled step, in the one signature of every law (``adaptleg.control``):
+            (gains, state, measured, desired, dt, spare) → (output, new state).
         logged: Compiled (state) → a tuple of floats, the values of ``logged_columns``.
         logged_columns: (signal name, unit, axis label) of each logged value.
     """
@@ -69,8 +70,8 @@ def register_force_law(name: str, gains_class: type, law: ForceLaw) -> ForceLaw:
     return law
 
 
-def force_law_step(gains, state, spare, measured, desired, dt) -> tuple:
-    """One sample of the law whose gains these are (compiled only)."""
+def force_law_step(gains, state, measured, desired, dt, spare) -> tuple:
+    """One sample of the law whose gains these are: (output, new state) (compiled only)."""
     raise NotImplementedError("called from compiled code only")
 
 
@@ -84,14 +85,14 @@ def _law_of(gains) -> ForceLaw | None:
 
 
 @compiled_overload(force_law_step)
-def _force_law_step(gains, state, spare, measured, desired, dt):
+def _force_law_step(gains, state, measured, desired, dt, spare):
     law = _law_of(gains)
     if law is None:
         return None
     step = law.step
 
-    def impl(gains, state, spare, measured, desired, dt):
-        return step(gains, state, spare, measured, desired, dt)
+    def impl(gains, state, measured, desired, dt, spare):
+        return step(gains, state, measured, desired, dt, spare)
 
     return impl
 
@@ -110,12 +111,6 @@ def _force_law_logged(gains, state):
 
 
 # --- PI / gain-scheduled PI (4.1)–(4.2), (5.41)–(5.42) ---------------------------------------
-
-
-@kernel(inline="always")
-def _pi_step(gains, state, spare, measured, desired, dt):
-    output, new = force_pi_step(gains, state, measured, desired, dt)
-    return output, new, spare
 
 
 @kernel(inline="always")
@@ -139,12 +134,6 @@ def _pi_holding(gains, counts0: float, output0: float):
 
 
 @kernel(inline="always")
-def _mrac_step(gains, state, spare, measured, desired, dt):
-    output, new = mrac_step(gains, state, measured, desired, dt)
-    return output, new, spare
-
-
-@kernel(inline="always")
 def _mrac_logged(state):
     return (state.theta_x, state.theta_r, state.reference)
 
@@ -162,12 +151,6 @@ def _mrac_holding(gains, counts0: float, output0: float):
 
 
 # --- ADP-PI (4.19)–(4.38) -----------------------------------------------------------------------
-
-
-@kernel(inline="always")
-def _adppi_step(gains, state, spare, measured, desired, dt):
-    output, new = adppi_step(gains, state, measured, desired, dt, spare)
-    return output, new, state  # the state just left is the next spare (double buffering)
 
 
 @kernel(inline="always")
@@ -194,25 +177,25 @@ def _adppi_holding(gains, counts0: float, output0: float):
 
 
 register_force_law("PI", ForcePIParams, ForceLaw(
-    _pi_gains, _pi_holding, -1.0, _pi_step, _pi_logged,
+    _pi_gains, _pi_holding, -1.0, force_pi_step, _pi_logged,
     (("integral_counts_s", "counts·s", "∫e_f [counts·s]"),),
 ))  # fmt: skip
 register_force_law("MRAC", MRACParams, ForceLaw(
-    _mrac_gains, _mrac_holding, -1.0, _mrac_step, _mrac_logged,
+    _mrac_gains, _mrac_holding, -1.0, mrac_step, _mrac_logged,
     (("theta_x", "-", "θ_x"), ("theta_r", "-", "θ_r"),
      ("reference_counts", "counts", "x_r [counts]")),
 ))  # fmt: skip
 register_force_law("ADP-PI", ADPPIParams, ForceLaw(
-    _adppi_gains, _adppi_holding, 1.0, _adppi_step, _adppi_logged,
+    _adppi_gains, _adppi_holding, 1.0, adppi_step, _adppi_logged,
     (("k_hat_1", "-", "K̂1"), ("k_hat_2", "-", "K̂2"), ("w_hat_1", "-", "Ŵ1"),
      ("w_hat_2", "-", "Ŵ2")),
 ))  # fmt: skip
 
 
 @kernel
-def force_law_sample(gains, state, spare, measured, desired, dt) -> tuple:
-    """``force_law_step`` callable from Python: (output, state, spare) of one sample."""
-    return force_law_step(gains, state, spare, measured, desired, dt)
+def force_law_sample(gains, state, measured, desired, dt, spare) -> tuple:
+    """``force_law_step`` callable from Python: (output, new state) of one sample."""
+    return force_law_step(gains, state, measured, desired, dt, spare)
 
 
 @kernel

@@ -73,8 +73,9 @@ def mrac_initial_state(x0: float = 0.0, theta_x0: float = 0.0, theta_r0: float =
 
 
 @kernel
-def mrac_step(params, state, measured, desired, dt):
-    """One sample of (4.3)–(4.18): returns (output, new state)."""
+def mrac_step(params, state, measured, desired, dt, spare):
+    """One sample of (4.3)–(4.18): returns (output, new state). The state holds no arrays:
+    ``spare`` (the common signature's) is not written."""
     if not (math.isfinite(measured - desired) and valid_period(dt)):
         return _held(state)
     x, r = measured, desired

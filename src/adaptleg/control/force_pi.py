@@ -81,8 +81,9 @@ def force_pi_initial_state() -> ForcePIState:
 
 
 @kernel
-def force_pi_step(params, state, measured, desired, dt):
-    """One sample of (4.1)–(4.2) / (5.41)–(5.42): returns (output, new state)."""
+def force_pi_step(params, state, measured, desired, dt, spare):
+    """One sample of (4.1)–(4.2) / (5.41)–(5.42): returns (output, new state). The state holds
+    no arrays: ``spare`` (the common signature's) is not written."""
     if not (math.isfinite(measured - desired) and valid_period(dt)):
         return _held(state)
     error = measured - desired  # (4.1)

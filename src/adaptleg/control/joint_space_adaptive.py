@@ -31,9 +31,7 @@ from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
     make_reference_params,
-    reference_advance_joint,
-    reference_input,
-    velocity_reference,
+    tracking_errors_into,
 )
 from adaptleg.errors import InvalidInputError
 
@@ -190,19 +188,10 @@ def joint_space_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     n = q.size
     finite = all_finite(q) and all_finite(dq) and all_finite(qd) and all_finite(dqd)
     finite = finite and all_finite(ddqd) and valid_period(dt)
-    ref = params.reference
-    qrv, dqrv = spare.velocity_reference[0], spare.velocity_reference[1]
     errors = spare.errors
-    for i in range(n):
-        wn, zeta = ref.omega_n_rad_per_s[i], ref.zeta[i]
-        r = reference_input(wn, zeta, qd[i], dqd[i], ddqd[i])  # (3.32)
-        position, velocity = state.reference[i, 0], state.reference[i, 1]
-        errors[i], errors[n + i], qrv[i], dqrv[i] = velocity_reference(
-            wn, zeta, ref.lambda_p_per_s[i], q[i], dq[i], position, velocity, r
-        )  # (3.35)-(3.37), (3.57)
-        spare.reference[i, 0], spare.reference[i, 1] = reference_advance_joint(
-            ref, i, position, velocity, r, dt
-        )
+    tracking_errors_into(params.reference, state.reference, q, dq, qd, dqd, ddqd, dt, n, errors,
+                         spare.velocity_reference, spare.reference)  # fmt: skip
+    qrv, dqrv = spare.velocity_reference[0], spare.velocity_reference[1]
     params.regressor(q.ctypes.data, dq.ctypes.data, qrv.ctypes.data, dqrv.ctypes.data,
                      spare.regressor.ctypes.data)  # fmt: skip
     tau, rate = spare.torques, spare.adaptation_rate

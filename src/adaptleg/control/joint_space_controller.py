@@ -57,6 +57,16 @@ class JointSpaceAdaptiveController:
         """A snapshot of the state after the last step (arrays are copies)."""
         return spare_state(self._state)
 
+    def read(self, name: str):
+        """One field of the state after the last step (a number, or a new array)."""
+        if name not in type(self._state)._fields:
+            raise InvalidInputError(
+                f"JointSpaceAdaptiveController.read({name!r}): not a field of its state "
+                f"(allowed: {', '.join(type(self._state)._fields)})"
+            )
+        value = getattr(self._state, name)
+        return value.copy() if isinstance(value, np.ndarray) else value
+
     def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
         """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → τ [N·m] (n,)."""
         inputs = []

@@ -103,3 +103,26 @@ def velocity_reference(omega_n, zeta, lambda_p, q, dq, position, velocity, r):
     acceleration = -omega_n * omega_n * position - 2.0 * zeta * omega_n * velocity + r
     dqrv = acceleration - lambda_p * (dq - velocity)
     return e, dq - qrv, qrv, dqrv
+
+
+@kernel(inline="always")
+def tracking_errors_into(params, reference, q, dq, qd, dqd, ddqd, dt, n, errors,
+                         velocity_reference_out, next_reference):  # fmt: skip
+    """For each of the ``n`` joints, from the reference [q_r, q̇_r] at this sample (``reference``,
+    (n, 2)): e and e_v into ``errors`` ([e_1..e_n, e_v,1..e_v,n]), q_rv and q̇_rv into rows 0
+    and 1 of ``velocity_reference_out`` (3.35)–(3.37), (3.57), and the reference one period on
+    into ``next_reference`` (3.29), driven by r of (3.32). The joint-space laws' common first
+    part (the sagittal law passes n = 2, a constant once inlined)."""
+    for i in range(n):
+        wn, zeta = params.omega_n_rad_per_s[i], params.zeta[i]
+        r = reference_input(wn, zeta, qd[i], dqd[i], ddqd[i])  # (3.32)
+        position, velocity = reference[i, 0], reference[i, 1]
+        e, ev, qrv, dqrv = velocity_reference(
+            wn, zeta, params.lambda_p_per_s[i], q[i], dq[i], position, velocity, r
+        )  # (3.35)-(3.37), (3.57)
+        errors[i], errors[n + i] = e, ev
+        velocity_reference_out[0, i], velocity_reference_out[1, i] = qrv, dqrv
+        next_reference[i, 0], next_reference[i, 1] = reference_advance_joint(
+            params, i, position, velocity, r, dt
+        )
+

@@ -30,9 +30,7 @@ from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
     make_reference_params,
-    reference_advance_joint,
-    reference_input,
-    velocity_reference,
+    tracking_errors_into,
 )
 from adaptleg.control.sagittal_law import (
     FullLaw,
@@ -244,20 +242,10 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     # The sines and cosines of q for W and B, taken once and before the step writes its buffers
     # (after a write the compiler must assume q changed, as an array may alias another).
     trig = joint_trig(q[0], q[1])
-    ref = params.reference
-    qrv = spare.velocity_reference[0]
-    dqrv = spare.velocity_reference[1]
     errors = spare.errors
-    for i in range(2):
-        wn, zeta = ref.omega_n_rad_per_s[i], ref.zeta[i]
-        r = reference_input(wn, zeta, qd[i], dqd[i], ddqd[i])
-        position, velocity = state.reference[i, 0], state.reference[i, 1]
-        errors[i], errors[2 + i], qrv[i], dqrv[i] = velocity_reference(
-            wn, zeta, ref.lambda_p_per_s[i], q[i], dq[i], position, velocity, r
-        )
-        spare.reference[i, 0], spare.reference[i, 1] = reference_advance_joint(
-            ref, i, position, velocity, r, dt
-        )
+    tracking_errors_into(params.reference, state.reference, q, dq, qd, dqd, ddqd, dt, 2, errors,
+                         spare.velocity_reference, spare.reference)  # fmt: skip
+    qrv, dqrv = spare.velocity_reference[0], spare.velocity_reference[1]
     if params.diagonal_inertia:
         diagonal_inertia_regressor_of_into(spare.regressor, trig, dq, qrv, dqrv)
     else:

@@ -30,10 +30,6 @@ from adaptleg.errors import InvalidInputError
 snapshot = spare_state
 
 
-def _has_arrays(state) -> bool:
-    return any(isinstance(v, np.ndarray) for v in state)
-
-
 def _check_finite_gains(gains, path: str) -> None:
     """NaN anywhere, or infinity outside a bound (a field named ``*max*``/``*min*``), is refused."""
     for name, value in zip(type(gains)._fields, gains, strict=True):
@@ -83,19 +79,19 @@ class SteppedAlgorithm:
             self._layout = FlatLayout.of(initial_state, "state")
         except TypeError as error:
             raise InvalidInputError(f"{type(self).__name__}: {error}") from None
-        buffered = _has_arrays(initial_state)
-        array_output = isinstance(self._probe(prepared, example_inputs, buffered), np.ndarray)
+        self._leaves = self._layout.leaves()
+        self._fault_offset = self._leaves["fault_count"].offset
+        array_output = isinstance(self._probe(prepared, example_inputs), np.ndarray)
         self._gains_vector = flatten(prepared, gains_layout)
         self._gains = unflatten(self._gains_vector, gains_layout)
         self.reset()
-        self._call = flat_step(self.STEP, gains_layout, self._layout, example_inputs, buffered,
+        self._call = flat_step(self.STEP, gains_layout, self._layout, example_inputs,
                                array_output)  # fmt: skip
 
-    def _probe(self, gains, example_inputs: tuple, buffered: bool):
+    def _probe(self, gains, example_inputs: tuple):
         """The output of one step on copies of the initial state (to know its kind)."""
         state = snapshot(self._initial)
-        tail = (self._period_s, snapshot(state)) if buffered else (self._period_s,)
-        output, _ = self.STEP(gains, state, *example_inputs, *tail)
+        output, _ = self.STEP(gains, state, *example_inputs, self._period_s, snapshot(state))
         return output
 
     def _prepared(self, gains):
@@ -117,10 +113,22 @@ class SteppedAlgorithm:
         """A snapshot of the state after the last step (arrays are copies)."""
         return unflatten(self._state_vector, self._layout)
 
+    def read(self, name: str):
+        """One field of the state after the last step, read in place (a number, or a new
+        array): what a loop reads at every sample, without building the whole snapshot."""
+        try:
+            leaf = self._leaves[name]
+        except KeyError:
+            raise InvalidInputError(
+                f"{type(self).__name__}.read({name!r}): not a field of its state "
+                f"(allowed: {', '.join(self._leaves)})"
+            ) from None
+        return leaf.read(self._state_vector)
+
     @property
     def fault_count(self) -> int:
         """Consecutive steps with non-finite input (0 after a good one)."""
-        return int(self._state_vector[self._layout.leaf("fault_count").offset])
+        return int(self._state_vector[self._fault_offset])
 
     def reset(self) -> None:
         """Back to the initial state."""

@@ -64,8 +64,9 @@ def aivsde_initial_state(r0: float, k_r0: float = 0.1) -> AIVSDEState:
 
 
 @kernel
-def aivsde_step(params, state, r, dt):
-    """One sample of (5.38)–(5.40): returns (estimate of ṙ, new state)."""
+def aivsde_step(params, state, r, dt, spare):
+    """One sample of (5.38)–(5.40): returns (estimate of ṙ, new state); ``spare`` is not
+    written (the state holds no arrays)."""
     if not (math.isfinite(r) and valid_period(dt)):
         return state.estimate, AIVSDEState(
             state.x0, state.integral, state.k_r, state.estimate,

@@ -31,6 +31,10 @@ class FilterState(NamedTuple):
     fault_count: int
 
 
+class BackwardDifferenceParams(NamedTuple):
+    """The backward difference has no gains (the common signature's first argument)."""
+
+
 def make_low_pass_params(cutoff_hz: float) -> LowPassParams:
     """Validated cutoff."""
     return LowPassParams(gain_checks.positive("cutoff_hz", cutoff_hz))
@@ -42,8 +46,9 @@ def filter_initial_state() -> FilterState:
 
 
 @kernel
-def low_pass_step(params, state, x, dt):
-    """One sample of the single-pole filter: returns (y, new state)."""
+def low_pass_step(params, state, x, dt, spare):
+    """One sample of the single-pole filter: returns (y, new state); ``spare`` is not written
+    (the state holds no arrays)."""
     if not (math.isfinite(x) and valid_period(dt)):
         return state.output, FilterState(
             state.value, state.output, state.primed, next_fault_count(state.fault_count, False)
@@ -56,8 +61,9 @@ def low_pass_step(params, state, x, dt):
 
 
 @kernel
-def backward_difference_step(state, x, dt):
-    """(x_k − x_{k−1})/dt: returns (derivative, new state)."""
+def backward_difference_step(params, state, x, dt, spare):
+    """(x_k − x_{k−1})/dt: returns (derivative, new state); ``params`` is a
+    ``BackwardDifferenceParams`` (it has none), ``spare`` is not written."""
     if not (math.isfinite(x) and valid_period(dt)):
         return state.output, FilterState(
             state.value, state.output, state.primed, next_fault_count(state.fault_count, False)

@@ -34,7 +34,7 @@ def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
         motor.peak_current_a, float(trajectory.offset_rad[0]), float(trajectory.amplitude_rad[0]),
         float(trajectory.omega_rad_per_s[0]), float(trajectory.phase_rad[0]),
         float(setup.x0[1]), fw.F3(*setup.theta0), setup.force_state.integral,
-        setup.states[3].k_r,
+        setup.states.ankle_rate.k_r,
     )  # fmt: skip
 
 

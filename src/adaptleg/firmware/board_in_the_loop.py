@@ -66,7 +66,7 @@ def run_with_c_boards(name: str, config: dict[str, Any], ankle_in_c: bool = True
     board = fw.CKneeBoard()
     encoder = Encoder(setup.controllers.encoder_bits)
     init(ctypes.byref(board), ctypes.byref(board_config),
-         setup.states[3].x0, setup.states[4].x0)  # fmt: skip
+         setup.states.ankle_rate.x0, setup.states.knee_rate.x0)  # fmt: skip
     plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
     c_ankle = _CAnkle(lib, setup, pins) if ankle_in_c else None
     log, layout = _simulate(setup, config, plant, lambda ankle_counts: tick(

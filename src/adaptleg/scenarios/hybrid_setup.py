@@ -38,12 +38,12 @@ from adaptleg.simulation.actuator_parameters import (
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.hybrid_loop import HybridControllers
+from adaptleg.simulation.hybrid_loop import HybridControllers, HybridStates
 from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
 from adaptleg.simulation.linear_actuator import drive_current, stretch_holding
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sensors import counts_from_force
-from adaptleg.simulation.timing import Timing, make_timing
+from adaptleg.simulation.timing import Timing, make_timing, steps_per_rate
 from adaptleg.simulation.trajectory import SineTrajectory, desired_at, trajectory_from_config
 
 
@@ -56,7 +56,7 @@ class HybridSetup(NamedTuple):
     theta0: np.ndarray  # (θ1, θ2, θ3)(0) of the knee law
     force_state: ForcePIState  # its integral holds the knee current of the equilibrium
     ankle_state: AnklePIDState  # its pitch integral holds the ankle currents
-    states: tuple  # the initial states in the loops' order (knee, PI, ankle, 2 AIVSDE, filter)
+    states: HybridStates  # every loop's initial state, by name
     knee_force_n: float  # the knee actuator's force holding the leg at q(0)
     trajectory: SineTrajectory  # the knee's desired angle
     timing: Timing
@@ -117,13 +117,13 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
     )  # fmt: skip
     ankle_state = _ankle_holding_state(controllers.ankle, ankle_force / plant.force_per_amp)
     step = 2 * math.pi / 2**actuator.encoder_bits
-    states = (
-        knee_initial_state(q0[1], theta0),
-        pi_state,
-        ankle_state,
-        aivsde_initial_state(q0[0] / step, config["aivsde.k_r0"]),
-        aivsde_initial_state(q0[1] / step, config["aivsde.k_r0"]),
-        filter_initial_state(),
+    states = HybridStates(
+        knee=knee_initial_state(q0[1], theta0),
+        force=pi_state,
+        ankle=ankle_state,
+        ankle_rate=aivsde_initial_state(q0[0] / step, config["aivsde.k_r0"]),
+        knee_rate=aivsde_initial_state(q0[1] / step, config["aivsde.k_r0"]),
+        force_filter=filter_initial_state(),
     )
     return HybridSetup(plant, x0, controllers, np.asarray(theta0, dtype=float), pi_state,
                        ankle_state, states, float(knee_force), trajectory_from_config(config),
@@ -131,13 +131,8 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
 
 
 def _force_periods_per_knee_period(config: dict) -> int:
-    ratio = config["force_rate_hz"] / config["knee_rate_hz"]
-    if config["knee_rate_hz"] <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-        raise ConfigurationError(
-            f"knee_rate_hz = {config['knee_rate_hz']:g}: its period must be a whole number of "
-            f"force-loop periods (force_rate_hz = {config['force_rate_hz']:g})"
-        )
-    return round(ratio)
+    return steps_per_rate("knee_rate_hz", config["knee_rate_hz"], config["force_rate_hz"],
+                          "the force-loop rate force_rate_hz =")  # fmt: skip
 
 
 def _theta_bound(theta_max: float) -> float:

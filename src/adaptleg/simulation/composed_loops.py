@@ -147,7 +147,8 @@ def simulate_force_rig_composed(
         target = desired_force(trajectory, t)
         desired = load_cell.counts_of(target)
         state, spare = seen["state"]
-        u, state, spare = force_law_sample(gains, state, spare, measured, desired, period)
+        u, new = force_law_sample(gains, state, measured, desired, period, spare)
+        state, spare = new, state
         command, limited = drive_current(u, rig.motor)
         current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
         seen.update(state=(state, spare), logged=force_law_values(gains, state))
@@ -172,14 +173,14 @@ def simulate_hybrid_composed(
     ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee."""
     fast, slow = timing.controller_period_s, timing.plant_dt_s * knee_steps
     plant = Plant(plant_parameters, x0, timing.plant_dt_s, 3)
-    knee0, pi0, ankle0, ankle_estimate0, knee_estimate0, _ = states
+    knee0 = states.knee
     knee = KneeAdaptiveController(
         ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
     )
-    force = ForcePIController(ctl.force, fast, state=pi0)
-    ankle = AnklePIDController(ctl.ankle, fast, state=ankle0)
+    force = ForcePIController(ctl.force, fast, state=states.force)
+    ankle = AnklePIDController(ctl.ankle, fast, state=states.ankle)
     estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
-                  for s in (ankle_estimate0, knee_estimate0)]  # fmt: skip
+                  for s in (states.ankle_rate, states.knee_rate)]  # fmt: skip
     low_pass = LowPassFilter(ctl.force_filter, fast)
     load_cell = LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1, seed)
     encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders

@@ -70,10 +70,12 @@ def force_loop(
             next_control += controller_steps
             force = load_force(x, rig)
             raw = adc_counts(force, noise_v[row], t, chain)
-            measured, filter_state = low_pass_step(filter_params, filter_state, raw, period)
+            measured, filter_state = low_pass_step(filter_params, filter_state, raw, period,
+                                                   filter_state)  # fmt: skip
             target = desired_force(trajectory, t)
             desired = counts_from_force(target, chain)
-            u, state, spare = force_law_step(gains, state, spare, measured, desired, period)
+            u, new = force_law_step(gains, state, measured, desired, period, spare)
+            state, spare = new, state
             logged = force_law_logged(gains, state)
             command, limited = drive_current(u, rig.motor)
             current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command

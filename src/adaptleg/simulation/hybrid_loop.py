@@ -19,12 +19,16 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptleg.compiled import borrowed, kernel, spare_state
-from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_step
-from adaptleg.control.force_pi import ForcePIParams, force_pi_step
-from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_adaptive_step
+from adaptleg.control.ankle_pid import AnklePIDParams, AnklePIDState, ankle_pid_step
+from adaptleg.control.force_pi import ForcePIParams, ForcePIState, force_pi_step
+from adaptleg.control.knee_adaptive import (
+    KneeAdaptiveParams,
+    KneeAdaptiveState,
+    knee_adaptive_step,
+)
 from adaptleg.control.reference_model import reference_advance, reference_input
-from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_step
-from adaptleg.estimation.filters import LowPassParams, low_pass_step
+from adaptleg.estimation.aivsde import AIVSDEParams, AIVSDEState, aivsde_step
+from adaptleg.estimation.filters import FilterState, LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.actuator_parameters import LoadCellChain
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques, hybrid_step
@@ -46,6 +50,17 @@ class HybridControllers(NamedTuple):
     force_filter: LowPassParams
     encoder_bits: int
     squat_slope: float  # q_1,d = slope·q2 measured (5.47); 0 holds the ankle at q_1,d = 0
+
+
+class HybridStates(NamedTuple):
+    """The states every loop of Fig. 5.9 starts from."""
+
+    knee: KneeAdaptiveState
+    force: ForcePIState
+    ankle: AnklePIDState
+    ankle_rate: AIVSDEState  # the AIVSDE of the ankle's encoder counts
+    knee_rate: AIVSDEState  # and of the knee's
+    force_filter: FilterState  # the load cell's software low-pass
 
 
 THETA_NAMES = ("theta_1", "theta_2", "theta_3")
@@ -107,8 +122,8 @@ def hybrid_loop(
             q1 = encoder_reading(x[0], ctl.encoder_bits)
             q2 = encoder_reading(x[1], ctl.encoder_bits)
             roll = encoder_reading(x[4], ctl.encoder_bits)
-            d1, est1 = aivsde_step(ctl.estimator, est1, q1 / step_count, fast_period)
-            d2, est2 = aivsde_step(ctl.estimator, est2, q2 / step_count, fast_period)
+            d1, est1 = aivsde_step(ctl.estimator, est1, q1 / step_count, fast_period, est1)
+            d2, est2 = aivsde_step(ctl.estimator, est2, q2 / step_count, fast_period, est2)
             dq1, dq2 = d1 * step_count, d2 * step_count
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
             if k == next_slow:
@@ -136,13 +151,14 @@ def hybrid_loop(
             )
             knee_force = actuator_forces_and_torques(x, plant)[0]
             counts = adc_counts(knee_force, noise_v[row], t, ctl.load_cell)
-            measured, filt = low_pass_step(ctl.force_filter, filt, counts, fast_period)
+            measured, filt = low_pass_step(ctl.force_filter, filt, counts, fast_period, filt)
             u_knee, pi_state = force_pi_step(
                 ctl.force,
                 pi_state,
                 measured,
                 counts_from_force(desired_force, ctl.load_cell),
                 fast_period,
+                pi_state,
             )
             q_meas[0], q_meas[1] = q1, roll
             q_desired_ankle[0] = ctl.squat_slope * q2
@@ -180,13 +196,13 @@ def simulate_hybrid(
     """Run Fig. 5.9's loops compiled and package them as a ``Run`` (metrics added by the caller).
 
     Args:
-        states: Initial (knee, force PI, ankle PID, AIVSDE ankle, AIVSDE knee, low-pass) states.
+        states: The loops' initial ``HybridStates``.
         timing: Plant step and the 1 kHz loops' period; knee_steps: plant steps per knee sample.
     """
     rows = timing.n_steps // timing.controller_steps + 1
     log = empty_log(rows, 1 + len(COLUMNS))
     noise = sensor_noise(rows, ctl.load_cell.noise_v_rms, seed)
-    spares = (spare_state(states[0]), spare_state(states[2]))
+    spares = (spare_state(states.knee), spare_state(states.ankle))
     start = time.perf_counter()
     written = hybrid_loop(
         plant, ctl, states, spares, x0, trajectory, timing.plant_dt_s,

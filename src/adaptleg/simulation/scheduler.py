@@ -17,16 +17,14 @@ step: the order of the compiled loops, so a composition reproduces them to the b
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.errors import ConfigurationError
 from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
-from adaptleg.simulation.timing import whole_steps
+from adaptleg.simulation.timing import steps_per_period
 
 
 class Task(NamedTuple):
@@ -34,19 +32,6 @@ class Task(NamedTuple):
 
     period_s: float
     run: Callable[[float], object]
-
-
-def steps_per_period(name: str, period_s: float, dt_s: float) -> int:
-    """Plant steps in one period, or a one-line error when the period does not divide."""
-    if not math.isfinite(period_s) or period_s <= 0:
-        raise ConfigurationError(f"{name} = {period_s!r}: must be a period > 0 [s]")
-    steps = whole_steps(period_s / dt_s)
-    if steps is None:
-        raise ConfigurationError(
-            f"{name} = {period_s:g} s is not a whole number of plant steps of {dt_s:g} s "
-            f"(allowed: a multiple of {dt_s:g} s)"
-        )
-    return steps
 
 
 class Scheduler:

@@ -45,16 +45,35 @@ def whole_steps(ratio: float) -> int | None:
     return steps
 
 
-def _whole_steps(name: str, rate_hz: float, plant_rate_hz: float) -> int:
-    if not math.isfinite(rate_hz) or rate_hz <= 0:
-        raise ConfigurationError(f"{name} = {rate_hz!r}: must be a rate > 0 [Hz]")
-    steps = whole_steps(plant_rate_hz / rate_hz)
+def _checked_steps(name: str, value: float, what: str, ratio, unlike: str) -> int:
+    """``ratio(value)`` as whole steps, or one line: ``value`` is not ``what`` (a positive
+    finite number), or the ratio is not whole (``unlike`` says why and what is allowed)."""
+    if not math.isfinite(value) or value <= 0:
+        raise ConfigurationError(f"{name} = {value!r}: must be {what}")
+    steps = whole_steps(ratio(value))
     if steps is None:
-        raise ConfigurationError(
-            f"{name} = {rate_hz:g} Hz does not divide the plant rate {plant_rate_hz:g} Hz "
-            f"(allowed: {plant_rate_hz:g} Hz divided by a whole number)"
-        )
+        raise ConfigurationError(f"{name} = {unlike}")
     return steps
+
+
+def steps_per_period(name: str, period_s: float, dt_s: float) -> int:
+    """Plant steps in one period [s], or a one-line error when the period does not divide."""
+    return _checked_steps(
+        name, period_s, "a period > 0 [s]", lambda period: period / dt_s,
+        f"{period_s:g} s is not a whole number of plant steps of {dt_s:g} s "
+        f"(allowed: a multiple of {dt_s:g} s)",
+    )  # fmt: skip
+
+
+def steps_per_rate(name: str, rate_hz: float, base_rate_hz: float,
+                   base: str = "the plant rate") -> int:  # fmt: skip
+    """Periods of ``base_rate_hz`` in one period of ``rate_hz``, or a one-line error naming the
+    rates allowed (``base`` names the faster rate in it)."""
+    return _checked_steps(
+        name, rate_hz, "a rate > 0 [Hz]", lambda rate: base_rate_hz / rate,
+        f"{rate_hz:g} Hz does not divide {base} {base_rate_hz:g} Hz "
+        f"(allowed: {base_rate_hz:g} Hz divided by a whole number)",
+    )  # fmt: skip
 
 
 def make_timing(
@@ -79,9 +98,10 @@ def make_timing(
     controller = (
         1
         if controller_rate_hz is None
-        else _whole_steps("controller_rate_hz", controller_rate_hz, plant_rate_hz)
+        else steps_per_rate("controller_rate_hz", controller_rate_hz, plant_rate_hz)
     )
-    log = _whole_steps("log_rate_hz", min(log_rate_hz, plant_rate_hz / controller), plant_rate_hz)
+    log = steps_per_rate("log_rate_hz", min(log_rate_hz, plant_rate_hz / controller),
+                         plant_rate_hz)  # fmt: skip
     if log % controller:
         raise ConfigurationError(
             f"log_rate_hz = {log_rate_hz:g} Hz is not a whole number of controller periods "

@@ -96,7 +96,7 @@ def step_cases(repeats: int) -> list[dict]:
             knee_adaptive_step,
             (knee, k_state, 0.0, -0.3, 0.0, 0.1, z, -0.2, 0.0, 0.0, 1e-2, k_spare),
         ),
-        "PI force loop": (force_pi_step, (pi, p_state, 2210.0, 2200.0, 1e-3)),
+        "PI force loop": (force_pi_step, (pi, p_state, 2210.0, 2200.0, 1e-3, p_state)),
     }  # fmt: skip
     objects = _controller_objects(leg, sag, knee, pi)
     # The machine's own scale: the steps' figures read best as multiples of an empty call.
