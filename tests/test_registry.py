@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, SagittalSetup
+from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, SagittalSetup, thesis_variant
 from adaptleg.errors import ConfigurationError
 from adaptleg.registry import Registry
 from adaptleg.scenarios import get_scenario
@@ -30,7 +30,7 @@ def test_a_registered_sagittal_controller_runs_by_name():
         gains[6:] = 0.0
         return SagittalSetup(None, False, gains, start)
 
-    SAGITTAL_CONTROLLERS.register("no-gravity-adaptation")(half_adaptive)
+    thesis_variant("no-gravity-adaptation")(half_adaptive)
     try:
         scenario = get_scenario("sagittal-tracking")
         assert "no-gravity-adaptation" in scenario.controllers

@@ -177,7 +177,10 @@ def test_no_loop_hands_a_view_back(scenario, module, loop):
     from adaptleg.scenarios import get_scenario
 
     get_scenario(scenario).run({"duration_s": 0.6})
-    kernel = getattr(importlib.import_module(f"adaptleg.simulation.{module}"), loop)
-    assert kernel.nopython_signatures
-    for signature in kernel.nopython_signatures:
-        assert not _holds_an_array(signature.return_type), signature
+    found = importlib.import_module(f"adaptleg.simulation.{module}")
+    # a template compiled per law (sagittal_loop.loop_for): every law's loop
+    kernels = list(found._LOOPS.values()) if hasattr(found, "loop_for") else [getattr(found, loop)]
+    assert kernels and all(kernel.nopython_signatures for kernel in kernels)
+    for kernel in kernels:
+        for signature in kernel.nopython_signatures:
+            assert not _holds_an_array(signature.return_type), signature

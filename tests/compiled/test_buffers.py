@@ -3,10 +3,11 @@
 import math
 
 import numpy as np
+import pytest
 from numba import njit
 
 from adaptleg import SagittalLeg
-from adaptleg.compiled import buffer_of, buffer_pair, spare_state
+from adaptleg.compiled import buffer_of, buffer_pair, spare_state, store_into
 from adaptleg.control.sagittal_adaptive import (
     make_sagittal_adaptive_params,
     sagittal_adaptive_step,
@@ -29,13 +30,13 @@ def test_the_pair_holds_the_state_twice_in_separate_memory():
     assert type(pair) is type(state)
     for name, value in zip(state._fields, state, strict=True):
         held = getattr(pair, name)
+        assert held.shape == (2, *np.shape(value))  # a scalar field paired too
+        np.testing.assert_array_equal(held[0], value)
+        np.testing.assert_array_equal(held[1], value)
         if isinstance(value, np.ndarray):
-            assert held.shape == (2, *value.shape)
-            np.testing.assert_array_equal(held[0], value)
-            np.testing.assert_array_equal(held[1], value)
             assert not np.shares_memory(held, value)
         else:
-            assert held == value
+            assert type(held[0].item()) is type(value)
 
 
 @njit(cache=True)
@@ -56,20 +57,42 @@ def test_buffer_of_gives_views_of_one_row():
 
 
 @njit(cache=True)
+def _store_made_in_place(pair, index, faults):
+    store_into(pair, index, with_fault_count(buffer_of(pair, index), faults))
+
+
+@njit(cache=True)
+def _store_the_other_buffer(pair, index):
+    store_into(pair, index, buffer_of(pair, 1 - index))
+
+
+def test_storing_writes_the_scalars_and_refuses_arrays_that_are_not_the_buffers_own():
+    """A state made in buffer 0 is stored (its scalars written, the other buffer untouched); a
+    state whose arrays are elsewhere (a step that did not write into its spare) is an error."""
+    _, state = _state()
+    pair = buffer_pair(state)
+    _store_made_in_place(pair, 0, 4)
+    assert pair.fault_count.tolist() == [4, 0]
+    with pytest.raises(ValueError, match="not its spare's"):
+        _store_the_other_buffer(pair, 1)
+
+
+@njit(cache=True)
 def _alternating(params, pair, n, dt):
     """n steps on a fixed q, taking turns between the pair's buffers as the sagittal loop does."""
-    newest, faults = 0, pair.fault_count
+    newest = 0
     q, dq = np.array([-0.05, -0.12]), np.array([0.3, -0.2])
     forces = np.zeros((n, 2))
     for k in range(n):
         t = k * dt
         qd = np.array([math.sin(t), 0.5 * math.sin(t)])
         dqd = np.array([math.cos(t), 0.5 * math.cos(t)])
-        state = with_fault_count(buffer_of(pair, newest), faults)
-        out, new = sagittal_adaptive_step(params, state, q, dq, qd, dqd, -qd, dt,
-                                          buffer_of(pair, 1 - newest))  # fmt: skip
+        if k == n // 2:
+            qd[0] = math.nan  # a fault: the step holds, and its fault count must be kept
+        out, new = sagittal_adaptive_step(params, buffer_of(pair, newest), q, dq, qd, dqd, -qd,
+                                          dt, buffer_of(pair, 1 - newest))  # fmt: skip
+        store_into(pair, 1 - newest, new)
         forces[k] = out
-        faults = new.fault_count
         newest = 1 - newest
     return forces, newest
 
@@ -85,9 +108,13 @@ def test_taking_turns_in_a_pair_equals_swapping_two_states():
         t = k * dt
         qd = np.array([math.sin(t), 0.5 * math.sin(t)])
         dqd = np.array([math.cos(t), 0.5 * math.cos(t)])
+        if k == n // 2:
+            qd[0] = math.nan
         out, new = sagittal_adaptive_step(params, current, q, dq, qd, dqd, -qd, dt, spare)
         np.testing.assert_array_equal(forces[k], out)
+        if k == n // 2:
+            assert new.fault_count == 1
         current, spare = new, current
     assert newest == 1
-    for name in ("theta", "reference", "torques", "regressor"):
+    for name in state._fields:
         np.testing.assert_array_equal(getattr(pair, name)[newest], getattr(current, name))

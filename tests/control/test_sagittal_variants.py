@@ -66,12 +66,16 @@ def test_no_coriolis_map_zeroes_the_coriolis_entries():
 def test_fixed_controllers_do_not_adapt(leg):
     """pd, computed-torque and ideal have Γ = 0; ideal starts at the true θ*, pd at zero."""
     nominal = SagittalLeg.thor().parameters
+    config = {**get_scenario("sagittal-tracking").defaults, "gains.adaptation_gain": [1.0] * 10}
+
+    def setup(name):
+        return controller_setup(name, config, nominal, leg.parameters, np.zeros(2))
+
     for name in ("pd", "computed-torque", "ideal"):
-        _, _, gamma, _ = controller_setup(name, nominal, leg.parameters, np.ones(10), 0.5)
-        assert not np.any(gamma)
-    assert np.array_equal(controller_setup("ideal", nominal, leg.parameters, np.ones(10), 0.5)[3],
-                          leg.theta_star())  # fmt: skip
-    assert not np.any(controller_setup("pd", nominal, leg.parameters, np.ones(10), 0.5)[3])
+        assert not np.any(setup(name).gains.adaptation_gain)
+    assert np.array_equal(setup("ideal").state.theta, leg.theta_star())
+    assert not np.any(setup("pd").state.theta)
+    assert np.all(setup("adaptive").gains.adaptation_gain == 1.0)
 
 
 def test_unknown_controller_lists_the_allowed():

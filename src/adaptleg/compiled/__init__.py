@@ -7,20 +7,21 @@ what each piece is for):
 * ``kernel``, ``compiled_overload``: the compile options and error model of every kernel;
 * ``KernelCache`` (``cache``): the on-disk cache, fresh while every file a kernel reaches is;
 * ``borrowed``: non-owning array views for the loops (no reference counting);
-* ``spare_state``, ``buffer_pair``, ``buffer_of``: the double buffers of a law's state;
+* ``spare_state``, ``buffer_pair``, ``buffer_of``, ``store_into``: the double buffers of a state;
 * ``FlatLayout``, ``flatten``, ``unflatten``, ``flat_step``: gains and state as flat vectors, and
   the compiled wrapper through which a controller object steps its law;
-* ``compiled_function``, ``cache_directory``: generated code cached like a kernel;
+* ``compiled_function``, ``cache_directory``: generated code cached like a kernel; ``specialized``:
+  a loop template compiled for one law (a compile-time plug-in);
 * ``NativeFunction``: a C function a loop takes as an argument;
 * ``compile_notice``: one line on stderr when the first compilation starts.
 """
 
 from adaptleg.compiled.borrowed import borrowed
-from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state
+from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state, store_into
 from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
 from adaptleg.compiled.flat_step import flat_step
-from adaptleg.compiled.generated import cache_directory, compiled_function
+from adaptleg.compiled.generated import cache_directory, compiled_function, specialized
 from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_overload, kernel
 from adaptleg.compiled.native_function import NativeFunction
 from adaptleg.compiled.notice import compile_notice
@@ -42,5 +43,7 @@ __all__ = [
     "flatten",
     "kernel",
     "spare_state",
+    "specialized",
+    "store_into",
     "unflatten",
 ]

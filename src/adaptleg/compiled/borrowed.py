@@ -52,3 +52,19 @@ def borrowed(typingctx, value):
         return _borrow(context, builder, value, args[0])
 
     return value(value), codegen
+
+
+@intrinsic
+def same_data(typingctx, a, b):
+    """Whether arrays ``a`` and ``b`` start at the same address: read from the array structs
+    (``a.ctypes.data`` builds a ctypes view whose reference counting cost a loop half its speed)."""
+    if not (isinstance(a, types.Array) and isinstance(b, types.Array)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        left = context.make_array(a)(context, builder, args[0])
+        right = context.make_array(b)(context, builder, args[1])
+        return builder.icmp_unsigned("==", builder.ptrtoint(left.data, cgutils.intp_t),
+                                     builder.ptrtoint(right.data, cgutils.intp_t))
+
+    return types.boolean(a, b), codegen

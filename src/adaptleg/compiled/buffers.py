@@ -1,37 +1,62 @@
-"""Double buffering of controller states whose fields are arrays (see ``adaptleg.control``)."""
+"""Double buffering of law states (the convention: ``adaptleg.control``).
+
+A step writes its new state into a spare's arrays and never modifies the state it is given.
+Two ways to hold the two buffers, for two kinds of caller:
+
+* from Python, two states swapped after each step (``spare_state`` makes the second):
+  ``out, new = step(..., spare); state, spare = new, state``;
+* inside a compiled loop, both buffers in one value (``buffer_pair``) indexed by which one is
+  newest: ``out, new = step(gains, buffer_of(pair, newest), ..., buffer_of(pair, 1 - newest));
+  store_into(pair, 1 - newest, new); newest = 1 - newest``. numba carries a swapped NamedTuple
+  of arrays through a loop as its fields, copied at every iteration (the sagittal state's 58);
+  an integer index leaves nothing to copy.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.compiled.borrowed import same_data
 from adaptleg.compiled.kernel import compiled_overload
+
+NOT_THE_SPARES = (
+    "a law's step returned a state whose arrays are not its spare's: write the new state into "
+    "the spare's arrays (also to hold one: copy the state's), as every law does"
+)
 
 
 def spare_state(state):
-    """A copy of ``state`` with fresh arrays: the second buffer of a double-buffered loop.
-
-    A step writes its new state into the spare's arrays and never modifies ``state``; swap the
-    two after each step (``state, spare = new_state, state``).
-    """
+    """A copy of ``state`` with fresh arrays: the second buffer of a double-buffered loop."""
     return type(state)(*(v.copy() if isinstance(v, np.ndarray) else v for v in state))
 
 
 def buffer_pair(state):
-    """Both buffers of a double-buffered compiled loop in one value of ``state``'s type: every
-    array field gets a leading axis of 2 (row 0 holds ``state``'s values, row 1 a copy), the
-    other fields are kept. ``buffer_of(pair, i)`` is buffer i, made of views.
-
-    Why not two states swapped after each step: numba keeps a swapped NamedTuple of arrays in
-    registers and stack slots, all its fields copied at every iteration of the loop (the
-    sagittal state has 58), even in iterations without a step. Indexing the pair by an integer
-    leaves nothing to copy.
-    """
-    return type(state)(*(np.stack([v, v]) if isinstance(v, np.ndarray) else v for v in state))
+    """Both buffers of a compiled loop in one value of ``state``'s type: every field gets a
+    leading axis of 2 (an array field of shape s becomes (2, *s), a scalar field a (2,) array of
+    its type); row 0 and row 1 hold ``state``'s values. ``buffer_of(pair, i)`` is buffer i."""
+    return type(state)(*(np.stack([v, v]) if isinstance(v, np.ndarray) else np.array([v, v])
+                         for v in state))  # fmt: skip
 
 
 def buffer_of(pair, index):
-    """Buffer ``index`` (0 or 1) of a ``buffer_pair``, as views (compiled form below)."""
+    """Buffer ``index`` (0 or 1) of a ``buffer_pair``: its arrays are views of the pair's row,
+    its scalars read from it (compiled form below)."""
     raise NotImplementedError("called from compiled code only")
+
+
+def store_into(pair, index, new):
+    """Make buffer ``index`` of ``pair`` hold the state ``new`` that a step made in it: its
+    scalars are written; its arrays must be the buffer's own (the convention: a step writes into
+    its spare), else ``ValueError`` (why not copy it in: docs/design.md, section 4)."""
+    raise NotImplementedError("called from compiled code only")
+
+
+def _generated(name: str, arguments: str, body: list[str], state_class):
+    namespace = {"state_class": state_class, "same_data": same_data,
+                 "NOT_THE_SPARES": NOT_THE_SPARES}  # fmt: skip
+    source = f"def {name}({arguments}):\n" + "".join(f"    {line}\n" for line in body)
+    exec(source, namespace)  # noqa: S102  (from the state's field types)
+    return namespace[name]
 
 
 @compiled_overload(buffer_of)
@@ -39,11 +64,20 @@ def _buffer_of(pair, index):
     state_class = getattr(pair, "instance_class", None)
     if state_class is None:
         return None
-    fields = [
-        f"pair[{i}][index]" if hasattr(field_type, "ndim") else f"pair[{i}]"
-        for i, field_type in enumerate(pair.types)
-    ]
-    namespace = {"state_class": state_class}
-    source = f"def impl(pair, index):\n    return state_class({', '.join(fields)})\n"
-    exec(source, namespace)  # noqa: S102  (from the state's field types)
-    return namespace["impl"]
+    fields = ", ".join(f"pair[{i}][index]" for i in range(len(pair.types)))
+    return _generated("impl", "pair, index", [f"return state_class({fields})"], state_class)
+
+
+@compiled_overload(store_into)
+def _store_into(pair, index, new):
+    state_class = getattr(pair, "instance_class", None)
+    if state_class is None:
+        return None
+    body = []
+    for i, field_type in enumerate(pair.types):
+        if field_type.ndim == 1:  # a scalar field, paired
+            body.append(f"pair[{i}][index] = new[{i}]")
+        else:  # by the convention the step returned the spare's own arrays
+            body += [f"if not same_data(new[{i}], pair[{i}][index]):",
+                     "    raise ValueError(NOT_THE_SPARES)"]  # fmt: skip
+    return _generated("impl", "pair, index, new", body or ["pass"], state_class)

@@ -18,9 +18,11 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import inspect
 import os
 import sys
 import tempfile
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -90,3 +92,40 @@ def _written_module(body: str):
     sys.modules[module_name] = module
     spec.loader.exec_module(module)
     return module
+
+
+def specialized(template, **bound):
+    """The kernel of ``template`` (a plain function) with each global name in ``bound`` bound to
+    the given compiled function: a loop compiled for one law, as if written for it.
+
+    The generated module imports every other global the template uses from the template's own
+    module, and each bound function from its module, so it is cached like any kernel and
+    compiled again when the template, the law or anything they reach changes (``cache``). A
+    bound function that cannot be imported by its module and name (one defined in a function)
+    gives a kernel compiled in memory instead.
+    """
+    code = template.__code__
+    names = set(code.co_names)
+    for constant in code.co_consts:  # the template's nested code (generator expressions)
+        if inspect.iscode(constant):
+            names |= set(constant.co_names)
+    used = sorted(n for n in names if n in template.__globals__ and n not in bound)
+    lines = [f"from {template.__module__} import {name}" for name in used]
+    for alias, value in sorted(bound.items()):
+        line = _import_line(alias, value)
+        if line is None:
+            return _in_memory(template, bound)
+        lines.append(line)
+    source = textwrap.dedent(inspect.getsource(template))
+    header = ["from adaptleg.compiled.kernel import kernel", *lines, "", ""]
+    module = _written_module("\n".join([*header, "@kernel", source]))
+    if module is None:
+        return _in_memory(template, bound)
+    return getattr(module, template.__name__)
+
+
+def _in_memory(template, bound):
+    namespace = {**template.__globals__, **bound}
+    exec(textwrap.dedent(inspect.getsource(template)), namespace)  # noqa: S102
+    return kernel(namespace[template.__name__], cache=False)
+

@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.compiled import unflatten
 from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_initial_state, ankle_pid_step
 from adaptleg.control.force_adppi import ADPPIParams, adppi_initial_state, adppi_step
 from adaptleg.control.force_mrac import MRACParams, mrac_initial_state, mrac_step
 from adaptleg.control.force_pi import ForcePIParams, force_pi_initial_state, force_pi_step
+from adaptleg.control.joint_laws import sagittal_law_of
 from adaptleg.control.knee_adaptive import (
     KneeAdaptiveParams,
     knee_adaptive_step,
@@ -63,6 +65,37 @@ class SagittalAdaptiveController(SteppedAlgorithm):
     def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
         """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
         return self._advance((q, dq, qd, dqd, ddqd))
+
+
+class SagittalLawController(SteppedAlgorithm):
+    """Any registered sagittal law (``control.joint_laws``; the thesis's too) as an object.
+
+    Args:
+        gains: The law's gains; state: its initial state (what ``SAGITTAL_CONTROLLERS``'
+            presets make); period_s: the controller's period [s].
+    """
+
+    INPUTS = ("q", "dq", "qd", "dqd", "ddqd")
+
+    def __init__(self, gains, state, period_s: float) -> None:
+        self.law = sagittal_law_of(gains)
+        self.STEP, self.GAINS = self.law.step, type(gains)
+        super().__init__(gains, lambda: state, period_s, (_JOINTS,) * 5)
+
+    def _prepared(self, gains):
+        return gains_for_period(gains, self._period_s)
+
+    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
+        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
+        return self._advance((q, dq, qd, dqd, ddqd))
+
+    def logged(self) -> np.ndarray:
+        """The law's logged values (``law.logged_columns``) of the last sample: from the state
+        it used and the one it made (a new array)."""
+        out = np.empty(len(self.law.logged_columns))
+        used = unflatten(self._spare_vector, self._layout)  # the swapped-out buffer: intact
+        self.law.logged_into(self._gains, used, self.state, out)
+        return out
 
 
 class KneeAdaptiveController(SteppedAlgorithm):

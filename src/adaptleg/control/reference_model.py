@@ -62,7 +62,10 @@ def for_period(params: ReferenceModelParams, period_s: float) -> ReferenceModelP
 
 
 def gains_for_period(gains, period_s: float):
-    """Controller gains (any NamedTuple with a ``reference`` field) discretized for ``period_s``."""
+    """Controller gains with their ``reference`` model discretized for ``period_s``; gains with
+    no reference model (a law of one's own) are returned as they are."""
+    if not isinstance(getattr(gains, "reference", None), ReferenceModelParams):
+        return gains
     return gains._replace(reference=for_period(gains.reference, period_s))
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
+from adaptleg.control.joint_laws import REQUIRED_COLUMNS, JointLaw, register_sagittal_law
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
@@ -37,6 +38,7 @@ from adaptleg.control.sagittal_law import (
     ReducedLaw,
     full_torques_and_rates_into,
     is_full_law,
+    theta_into,
     torques_and_rates_into,
 )
 from adaptleg.models.actuator_geometry import moment_arm_of
@@ -197,8 +199,7 @@ def _joint_vector(name: str, value) -> np.ndarray:
 
 @kernel(inline="always")
 def with_fault_count(buffers, fault_count):
-    """A state of ``buffers``' arrays and ``fault_count`` (what the step returns; a loop that
-    keeps its two buffers in place rebuilds its state with it)."""
+    """A state of ``buffers``' arrays and ``fault_count`` (what the step returns)."""
     return SagittalAdaptiveState(
         buffers.reference,
         buffers.theta,
@@ -278,3 +279,22 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         faults = next_fault_count(state.fault_count, False)
     new = with_fault_count(spare, faults)
     return new.forces, new
+
+
+@kernel(inline="always")
+def sagittal_logged_into(params, used, state, out):
+    """What the thesis's law logs (``joint_laws.JointLaw``): q_r and q̇_r of the sample (the
+    reference ``used`` tracked), the torques τ of (3.65), and θ in the thesis's 10 parameters
+    (θ itself, or P·θ_p of a reduced variant)."""
+    for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
+        out[j] = used.reference[j, 0]
+        out[2 + j] = used.reference[j, 1]
+        out[4 + j] = state.torques[j]
+    theta_into(params.law, state.theta, out[6:])
+
+
+register_sagittal_law(SagittalAdaptiveParams, JointLaw(
+    sagittal_adaptive_step, sagittal_logged_into,
+    REQUIRED_COLUMNS + tuple((f"theta_{i + 1}", "") for i in range(THETA_SIZE)),
+))  # fmt: skip
+

@@ -1,6 +1,8 @@
 """The controllers a sagittal scenario can run (``controller=...``), for comparison.
 
-All run through ``sagittal_adaptive_step`` with the thesis's K_s, K_d, Λ_p and reference model:
+Each is a preset of ``SAGITTAL_CONTROLLERS``: the gains and initial state of a registered law
+(``control.joint_laws``) from the scenario's configuration. These run the thesis's law
+(``sagittal_adaptive_step``) with its K_s, K_d, Λ_p and reference model (``thesis_variant``):
 
 * ``adaptive``: the thesis's law, 10 parameters, (3.65)/(3.67).
 * ``adaptive-base``: the same law on the 6 base parameters (docs/design.md E3). The 10 entries
@@ -24,11 +26,17 @@ entries kept; ``no-coriolis`` keeps the thesis's Γ without its θ_C entries.
 
 from __future__ import annotations
 
+import functools
+import math
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
+from adaptleg.control.sagittal_adaptive import (
+    make_sagittal_adaptive_params,
+    sagittal_initial_state,
+)
 from adaptleg.models.regressor import THETA_SIZE, theta_star
 from adaptleg.registry import Registry
 
@@ -58,8 +66,8 @@ def selection_map(entries) -> np.ndarray:
 
 
 class SagittalSetup(NamedTuple):
-    """What a sagittal controller runs: P of a reduced law (None: the thesis's 10 parameters),
-    a diagonal D, the adaptation gains and θ(0) of the parameters it adapts."""
+    """A variant of the thesis's law: P of a reduced law (None: the thesis's 10 parameters), a
+    diagonal D, the adaptation gains and θ(0) of the parameters it adapts."""
 
     parameter_map: np.ndarray | None
     diagonal_inertia: bool
@@ -67,63 +75,98 @@ class SagittalSetup(NamedTuple):
     theta0: np.ndarray
 
 
-# name -> setup(nominal, plant, Γ (10), θ*_nominal·fraction) -> SagittalSetup
-SAGITTAL_CONTROLLERS: Registry[Callable[..., SagittalSetup]] = Registry("sagittal controller")
+class ControllerSetup(NamedTuple):
+    """What a sagittal loop runs: a registered law's gains (``control.joint_laws``) and its
+    initial state."""
+
+    gains: Any
+    state: Any
 
 
-def controller_setup(name: str, nominal, plant, adaptation_gain, theta_fraction: float):
-    """The ``SagittalSetup`` of controller ``name`` (a name of ``SAGITTAL_CONTROLLERS``).
+# name -> setup(config, nominal, plant, q0) -> ControllerSetup: what ``controller = NAME`` runs.
+# nominal: the ``SagittalParameters`` drawn (what the controller knows); plant: those simulated
+# (only ``ideal`` reads them); q0: q(0) [rad]; config: the scenario's resolved configuration.
+SAGITTAL_CONTROLLERS: Registry[Callable[..., ControllerSetup]] = Registry("sagittal controller")
 
-    Args:
-        nominal: ``SagittalParameters`` as drawn (what the controller knows).
-        plant: ``SagittalParameters`` simulated (only ``ideal`` reads it).
-        adaptation_gain: The thesis's Γ (10 entries) from the configuration.
-        theta_fraction: θ(0) = fraction·θ*_nominal for the adaptive laws.
+
+def controller_setup(name: str, config: dict, nominal, plant, q0) -> ControllerSetup:
+    """The gains and initial state of controller ``name`` (a name of ``SAGITTAL_CONTROLLERS``).
 
     Raises:
         ConfigurationError: An unknown controller (the registered ones are listed).
     """
-    setup = SAGITTAL_CONTROLLERS.get(name)
-    gamma = np.asarray(adaptation_gain, dtype=float)
-    return setup(nominal, plant, gamma, theta_fraction * theta_star(nominal))
+    return SAGITTAL_CONTROLLERS.get(name)(config, nominal, plant, np.asarray(q0, dtype=float))
+
+
+def thesis_variant(name: str):
+    """Register a variant of the thesis's law under ``name``: the decorated
+    ``variant(nominal, plant, Γ, θ(0) of the 10) -> SagittalSetup`` chooses what it adapts, the
+    configuration's ``gains.*`` give the rest (K_s, K_d, the reference model, the bound)."""
+
+    def register(variant: Callable[..., SagittalSetup]) -> Callable[..., SagittalSetup]:
+        SAGITTAL_CONTROLLERS.register(name)(functools.partial(_thesis_law, variant))
+        return variant
+
+    return register
+
+
+def _thesis_law(variant, config: dict, nominal, plant, q0) -> ControllerSetup:
+    gamma = np.asarray(config["gains.adaptation_gain"], dtype=float)
+    start = config["initial.theta_fraction"] * theta_star(nominal)
+    parameter_map, diagonal, gamma, theta0 = variant(nominal, plant, gamma, start)
+    adapts = bool(np.any(gamma > 0))
+    gains = make_sagittal_adaptive_params(
+        nominal,
+        stiffness=config["gains.stiffness"],
+        damping=config["gains.damping"],
+        adaptation_gain=gamma,
+        omega_n_rad_per_s=config["gains.omega_n_rad_per_s"],
+        zeta=config["gains.zeta"],
+        lambda_p_per_s=config["gains.lambda_p_per_s"],
+        theta_max=config["gains.theta_max"] if adapts else math.inf,  # a fixed θ is not bounded
+        theta_epsilon=config["gains.theta_epsilon"],
+        parameter_map=parameter_map,
+        diagonal_inertia=diagonal,
+    )
+    return ControllerSetup(gains, sagittal_initial_state(q0, theta0, theta_size=gamma.size))
 
 
 _ZERO = np.zeros(THETA_SIZE)
 
 
-@SAGITTAL_CONTROLLERS.register("adaptive")
+@thesis_variant("adaptive")
 def _adaptive(nominal, plant, gamma, start) -> SagittalSetup:
     return SagittalSetup(None, False, gamma, start)
 
 
-@SAGITTAL_CONTROLLERS.register("adaptive-base")
+@thesis_variant("adaptive-base")
 def _adaptive_base(nominal, plant, gamma, start) -> SagittalSetup:
     p = base_parameter_map(nominal.shin.length_m, nominal.gravity_m_per_s2)
     return SagittalSetup(p, False, gamma[list(BASE_ENTRIES)], start[list(BASE_ENTRIES)])
 
 
-@SAGITTAL_CONTROLLERS.register("diagonal-d")
+@thesis_variant("diagonal-d")
 def _diagonal_d(nominal, plant, gamma, start) -> SagittalSetup:
     return SagittalSetup(None, True, gamma, start)
 
 
-@SAGITTAL_CONTROLLERS.register("no-coriolis")
+@thesis_variant("no-coriolis")
 def _no_coriolis(nominal, plant, gamma, start) -> SagittalSetup:
     entries = list(NO_CORIOLIS_ENTRIES)
     return SagittalSetup(selection_map(entries), False, gamma[entries], start[entries])
 
 
-@SAGITTAL_CONTROLLERS.register("pd")
+@thesis_variant("pd")
 def _pd(nominal, plant, gamma, start) -> SagittalSetup:
     return SagittalSetup(None, False, _ZERO, _ZERO)
 
 
-@SAGITTAL_CONTROLLERS.register("computed-torque")
+@thesis_variant("computed-torque")
 def _computed_torque(nominal, plant, gamma, start) -> SagittalSetup:
     return SagittalSetup(None, False, _ZERO, theta_star(nominal))
 
 
-@SAGITTAL_CONTROLLERS.register("ideal")
+@thesis_variant("ideal")
 def _ideal(nominal, plant, gamma, start) -> SagittalSetup:
     return SagittalSetup(None, False, _ZERO, theta_star(plant))
 

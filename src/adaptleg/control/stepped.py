@@ -54,8 +54,8 @@ class SteppedAlgorithm:
     write a ``step`` method with those names that calls ``_advance``.
     """
 
-    STEP: ClassVar[Any]
-    GAINS: ClassVar[type]
+    STEP: Any  # a class's, or an instance's for an object of any registered law
+    GAINS: type
     INPUTS: ClassVar[tuple[str, ...]]
 
     def __init__(self, gains, make_state: Callable[[], Any], period_s: float,

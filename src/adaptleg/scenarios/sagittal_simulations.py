@@ -19,7 +19,6 @@ Chosen here because the thesis does not state them (docs/design.md E8):
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -30,7 +29,6 @@ from adaptleg.analysis.tracking_metrics import (
     joint_tracking_metrics,
     push_metrics,
 )
-from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params, sagittal_initial_state
 from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
@@ -84,41 +82,17 @@ REGULATION_PUSH = {
 }
 
 
-def _gains(config: dict, nominal: SagittalLeg, plant: SagittalLeg):
-    """The controller's gains and θ(0), for ``config["controller"]``."""
-    parameter_map, diagonal, gamma, theta0 = controller_setup(
-        config["controller"], nominal.parameters, plant.parameters,
-        config["gains.adaptation_gain"], config["initial.theta_fraction"],
-    )  # fmt: skip
-    adapts = bool(np.any(gamma > 0))
-    gains = make_sagittal_adaptive_params(
-        nominal.parameters,
-        stiffness=config["gains.stiffness"],
-        damping=config["gains.damping"],
-        adaptation_gain=gamma,
-        omega_n_rad_per_s=config["gains.omega_n_rad_per_s"],
-        zeta=config["gains.zeta"],
-        lambda_p_per_s=config["gains.lambda_p_per_s"],
-        theta_max=config["gains.theta_max"] if adapts else math.inf,  # a fixed θ is not bounded
-        theta_epsilon=config["gains.theta_epsilon"],
-        parameter_map=parameter_map,
-        diagonal_inertia=diagonal,
-    )
-    return gains, theta0
-
-
 def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     """One closed-loop run of the leg ``drawn`` (its ``LegDescription``), printed per config."""
     nominal = SagittalLeg(drawn)  # what the controller knows
     plant = SagittalLeg(plant_description(config, drawn), config["payload_kg"])
-    gains, theta0 = _gains(config, nominal, plant)
-    trajectory = trajectory_from_config(config)
     q0 = np.radians(config["initial.q_deg"])
-    sagittal_initial_state(q0, theta0, theta_size=gains.adaptation_gain.size)  # checked here
+    gains, state = controller_setup(config["controller"], config, nominal.parameters,
+                                    plant.parameters, q0)  # fmt: skip
     simulate = engine_from_config(config, simulate_sagittal, simulate_sagittal_composed)
     return simulate(
-        name, config, plant.parameters, gains, theta0, np.radians(config["initial.q_deg"]),
-        trajectory, pushes, timing_from_config(config),
+        name, config, plant.parameters, gains, state, q0, trajectory_from_config(config), pushes,
+        timing_from_config(config),
     )  # fmt: skip
 
 

@@ -16,6 +16,7 @@ chapters 3 and 5.3, as in the fused loops; the force rigs read the load cell thr
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,11 +24,10 @@ from adaptleg.control.controllers import (
     AnklePIDController,
     ForcePIController,
     KneeAdaptiveController,
-    SagittalAdaptiveController,
+    SagittalLawController,
 )
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_sample, force_law_values
 from adaptleg.control.reference_model import reference_advance, reference_input
-from adaptleg.control.sagittal_law import thesis_parameters
 from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.encoder import Encoder
@@ -45,12 +45,11 @@ from adaptleg.simulation.logger import Column, Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
-from adaptleg.simulation.sagittal_loop import COLUMNS as SAGITTAL_COLUMNS
-from adaptleg.simulation.sagittal_loop import JOINTS
+from adaptleg.simulation.sagittal_loop import JOINTS, columns_of
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.scheduler import Scheduler, Task
 from adaptleg.simulation.timing import Timing
-from adaptleg.simulation.trajectory import desired_at
+from adaptleg.simulation.trajectory import desired_at, desired_into
 
 
 def simulate_knee_composed(
@@ -88,43 +87,45 @@ def simulate_knee_composed(
 
 
 def simulate_sagittal_composed(
-    scenario, config, plant_parameters, gains, theta0, q0, trajectory, pushes, timing: Timing
+    scenario, config, plant_parameters, gains, state, q0, trajectory, pushes, timing: Timing
 ) -> Run:
-    """A chapter-3 run from components: ``SagittalLegPlant``, ``SagittalAdaptiveController``."""
+    """A chapter-3 run from components: ``SagittalLegPlant`` and a ``SagittalLawController`` of
+    the law whose gains these are (the thesis's or a registered one)."""
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
-    dynamics = SagittalLegPlant(plant_parameters, pushes)
-    plant = Plant(dynamics, x0, timing.plant_dt_s, 2)
-    controller = SagittalAdaptiveController(gains, q0, theta0, timing.controller_period_s)
-    state = controller.state
-    seen = {"state": state, "desired": np.zeros(2), "reference": state.reference,
-            "theta": thesis_parameters(gains.law, state.theta)}  # fmt: skip
+    plant = Plant(SagittalLegPlant(plant_parameters, pushes), x0, timing.plant_dt_s, 2)
+    controller = SagittalLawController(gains, state, timing.controller_period_s)
+    columns = columns_of(controller.law)
+    signals = _SagittalSignals(np.zeros(2), np.zeros(len(controller.law.logged_columns)))
 
     def control(t: float) -> None:
         x = plant.state
-        desired = [desired_at(trajectory, j, t) for j in range(2)]
-        qd, dqd, ddqd = (np.array([d[i] for d in desired]) for i in range(3))
-        seen["reference"], seen["desired"] = seen["state"].reference, qd
+        qd, dqd, ddqd = (np.empty(2) for _ in range(3))
+        desired_into(trajectory, t, qd, dqd, ddqd)
         plant.actuation = controller.step(x[:2], x[2:], qd, dqd, ddqd)
-        seen["state"] = controller.state  # what the log reads until the next sample
-        seen["theta"] = thesis_parameters(gains.law, seen["state"].theta)  # P·θ_p if reduced
+        signals.desired = qd
 
-    values = {"hip_force_x_n": lambda: hip_force_at(pushes, plant.time_s)[0],
-              "hip_force_y_n": lambda: hip_force_at(pushes, plant.time_s)[1]}  # fmt: skip
-    for j, joint in enumerate(JOINTS):
-        values |= {
-            f"q_{joint}_rad": lambda j=j: plant.state[j],
-            f"dq_{joint}_rad_per_s": lambda j=j: plant.state[2 + j],
-            f"qr_{joint}_rad": lambda j=j: seen["reference"][j, 0],
-            f"dqr_{joint}_rad_per_s": lambda j=j: seen["reference"][j, 1],
-            f"qd_{joint}_rad": lambda j=j: seen["desired"][j],
-            f"force_{joint}_n": lambda j=j: plant.actuation[j],
-            f"torque_{joint}_n_m": lambda j=j: seen["state"].torques[j],
-        }
-    values |= {f"theta_{i + 1}": (lambda i=i: seen["theta"][i]) for i in range(10)}
-    log = Logger([Column(n, u, values[n]) for n, u in SAGITTAL_COLUMNS], _log_period(timing))
-    layout = RunLayout(joints=JOINTS, theta=tuple(f"theta_{i + 1}" for i in range(10)))
-    scheduler = Scheduler(plant, [Task(controller.period_s, control)], log)
-    return _run(scenario, config, scheduler, timing, layout)
+    def before_the_log(t: float) -> None:  # the law's values of this sample, once a row
+        signals.logged = controller.logged()
+
+    def row() -> np.ndarray:  # the fused loop's order (sagittal_loop.columns_of)
+        x = plant.state
+        return np.concatenate([x[:2], x[2:], signals.desired, plant.actuation,
+                               hip_force_at(pushes, plant.time_s), signals.logged])  # fmt: skip
+
+    log_period = _log_period(timing)
+    log = Logger.of_rows(columns, log_period, row)
+    tasks = [Task(controller.period_s, control), Task(log_period, before_the_log)]
+    layout = RunLayout(joints=JOINTS, theta=controller.law.theta_names)
+    return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
+
+
+@dataclass(slots=True)
+class _SagittalSignals:
+    """What the sagittal log reads besides the plant: q_d and the law's values of the last
+    sample."""
+
+    desired: np.ndarray
+    logged: np.ndarray
 
 
 def simulate_force_rig_composed(

@@ -1,11 +1,14 @@
-"""Closed loop of the sagittal 2-DOF leg (chapter 3): adaptive/ideal controller, pushes, RK4.
+"""Closed loop of the sagittal 2-DOF leg (chapter 3): a joint-space law, pushes, RK4.
 
 The plant (``sagittal_plant.SagittalLegPlant``: (3.14)–(3.16) with the hip force (3.81)) is
-integrated with its RK4 step (``rk4.register_plant``, inlined); the
-controller (``sagittal_adaptive_step``) runs every ``controller_steps`` plant steps with its forces
-held in between (zero-order hold); in ideal mode it runs every step. Sensors are perfect here
-(the sensor models belong to the hardware scenarios) and sampled when the controller runs.
-The whole loop is compiled; it calls the library's own step and model kernels.
+integrated with its RK4 step (``rk4.register_plant``, inlined); the controller — any registered
+sagittal law (``control.joint_laws``; the thesis's is ``sagittal_adaptive_step``) — runs every
+``controller_steps`` plant steps with its forces held in between (zero-order hold); in ideal mode
+it runs every step. Sensors are perfect here (the sensor models belong to the hardware
+scenarios) and sampled when the controller runs.
+
+``sagittal_loop`` is a template: ``loop_for(law)`` compiles it for a law's step and logged
+values (``adaptleg.compiled.specialized``), so each law runs in a loop of its own, inline.
 """
 
 from __future__ import annotations
@@ -14,42 +17,30 @@ import time
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
+from adaptleg.control.joint_laws import SAGITTAL_JOINTS, JointLaw, sagittal_law_of
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.sagittal_adaptive import (
-    sagittal_adaptive_step,
-    sagittal_initial_state,
-    with_fault_count,
-)
-from adaptleg.control.sagittal_law import theta_into
-from adaptleg.models.regressor import THETA_SIZE
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant, sagittal_leg_step
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_into
 
-JOINTS = ("ankle", "knee")
-_BASE = (
-    ("q_{j}_rad", "rad"),
-    ("dq_{j}_rad_per_s", "rad/s"),
-    ("qr_{j}_rad", "rad"),
-    ("dqr_{j}_rad_per_s", "rad/s"),
-    ("qd_{j}_rad", "rad"),
-    ("force_{j}_n", "N"),
-    ("torque_{j}_n_m", "N·m"),
-)
-COLUMNS = (
-    tuple((name.format(j=j), unit) for name, unit in _BASE for j in JOINTS)
-    + (
-        ("hip_force_x_n", "N"),
-        ("hip_force_y_n", "N"),
-    )
-    + tuple((f"theta_{i + 1}", "") for i in range(THETA_SIZE))
-)
+JOINTS = SAGITTAL_JOINTS
+# The loop's own columns; the law's (``JointLaw.logged_columns``) follow them.
+LOOP_COLUMNS = (
+    tuple((name.format(j=j), unit) for name, unit in (
+        ("q_{j}_rad", "rad"), ("dq_{j}_rad_per_s", "rad/s"), ("qd_{j}_rad", "rad"),
+        ("force_{j}_n", "N")) for j in JOINTS)
+    + (("hip_force_x_n", "N"), ("hip_force_y_n", "N"))
+)  # fmt: skip
 
 
-@kernel
+def columns_of(law: JointLaw) -> tuple[tuple[str, str], ...]:
+    """The columns a run of ``law`` logs: the loop's, then the law's."""
+    return LOOP_COLUMNS + law.logged_columns
+
+
 def sagittal_loop(
     plant,
     gains,
@@ -62,17 +53,16 @@ def sagittal_loop(
     n_steps,
     log,
 ):
-    """Run the closed loop for ``n_steps`` plant steps, writing rows of ``COLUMNS`` into ``log``;
-    ``buffers`` is the controller's initial state as a ``adaptleg.compiled.buffer_pair``."""
+    """Run the closed loop for ``n_steps`` plant steps, writing rows of ``columns_of(law)`` into
+    ``log``; ``buffers`` is the law's initial state as an ``adaptleg.compiled.buffer_pair``.
+    A template: ``law_step`` and ``law_logged_into`` are the law's (``loop_for``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, gains, trajectory, buffers = borrowed((plant, gains, trajectory, buffers))
     newest = 0  # the buffer that holds the newest state; the step writes into the other
-    faults = buffers.fault_count
     x = x0.copy()
     u = np.zeros(2)
     force = np.zeros(2)
     qd, dqd, ddqd = np.empty(2), np.empty(2), np.empty(2)
-    reference = buffer_of(buffers, newest).reference.copy()  # q_r at the last controller sample
     row = 0
     period = dt * controller_steps
     # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
@@ -83,35 +73,43 @@ def sagittal_loop(
         if k == next_control:
             next_control += controller_steps
             desired_into(trajectory, t, qd, dqd, ddqd)
-            state = with_fault_count(buffer_of(buffers, newest), faults)
-            for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
-                reference[j, 0], reference[j, 1] = state.reference[j, 0], state.reference[j, 1]
-            forces, new = sagittal_adaptive_step(
-                gains, state, x[:2], x[2:], qd, dqd, ddqd, period, buffer_of(buffers, 1 - newest)
-            )
+            forces, new = law_step(  # noqa: F821  (bound by loop_for)
+                gains, buffer_of(buffers, newest), x[:2], x[2:], qd, dqd, ddqd, period,
+                buffer_of(buffers, 1 - newest),
+            )  # fmt: skip
+            store_into(buffers, 1 - newest, new)
             u[0], u[1] = forces[0], forces[1]
-            faults = new.fault_count
             newest = 1 - newest
         if k == next_log and row < log.shape[0]:
             next_log += log_steps
-            state = buffer_of(buffers, newest)
             hip_force_into(force, plant.pushes, t)
             log[row, 0] = t
             for j in range(2):
                 log[row, 1 + j] = x[j]
                 log[row, 3 + j] = x[2 + j]
-                log[row, 5 + j] = reference[j, 0]
-                log[row, 7 + j] = reference[j, 1]
-                log[row, 9 + j] = qd[j]
-                log[row, 11 + j] = u[j]
-                log[row, 13 + j] = state.torques[j]
-            log[row, 15] = force[0]
-            log[row, 16] = force[1]
-            theta_into(gains.law, state.theta, log[row, 17:])  # in the thesis's 10 parameters
+                log[row, 5 + j] = qd[j]
+                log[row, 7 + j] = u[j]
+            log[row, 9] = force[0]
+            log[row, 10] = force[1]
+            # the state this sample used (intact until the next step) and the one it made
+            law_logged_into(  # noqa: F821  (bound by loop_for)
+                gains, buffer_of(buffers, 1 - newest), buffer_of(buffers, newest), log[row, 11:]
+            )
             row += 1
         if k < n_steps:
             sagittal_leg_step(plant, x, (u[0], u[1]), t, dt)
-    return row, faults
+    return row, buffer_of(buffers, newest).fault_count
+
+
+_LOOPS: dict[JointLaw, object] = {}
+
+
+def loop_for(law: JointLaw):
+    """``sagittal_loop`` compiled for ``law`` (once per process; cached on disk)."""
+    if law not in _LOOPS:
+        _LOOPS[law] = specialized(sagittal_loop, law_step=law.step,
+                                  law_logged_into=law.logged_into)  # fmt: skip
+    return _LOOPS[law]
 
 
 def simulate_sagittal(
@@ -119,7 +117,7 @@ def simulate_sagittal(
     config: dict,
     plant,
     gains,
-    theta0,
+    state,
     q0,
     trajectory,
     pushes: np.ndarray,
@@ -129,20 +127,21 @@ def simulate_sagittal(
 
     Args:
         plant: ``SagittalParameters`` of the true leg (payload included).
-        gains: ``SagittalAdaptiveParams``; theta0: θ(0); q0: q(0) [rad] (q̇(0) = 0, q_r(0) = q(0)).
+        gains: A registered sagittal law's gains (``control.joint_laws``), prepared for the
+            controller's period here; state: its initial state; q0: q(0) [rad] (q̇(0) = 0).
     """
-    state = sagittal_initial_state(q0, theta0, theta_size=gains.adaptation_gain.size)
+    law = sagittal_law_of(gains)
     gains = gains_for_period(gains, timing.controller_period_s)
+    columns = columns_of(law)
     rows = timing.n_steps // timing.log_steps + 1
-    log = empty_log(rows, 1 + len(COLUMNS))
+    log = empty_log(rows, 1 + len(columns))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
+    loop = loop_for(law)
     start = time.perf_counter()
-    written, _ = sagittal_loop(
+    written, _ = loop(
         SagittalLegPlant(plant, pushes), gains, buffer_pair(state), x0, trajectory,
-        timing.plant_dt_s,
-        timing.controller_steps, timing.log_steps, timing.n_steps, log,
+        timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
-    log = log[:written]
-    layout = RunLayout(joints=JOINTS, theta=tuple(f"theta_{i + 1}" for i in range(THETA_SIZE)))
-    return run_from_log(scenario, config, log, COLUMNS, kernel_s, layout)
+    layout = RunLayout(joints=JOINTS, theta=law.theta_names)
+    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
