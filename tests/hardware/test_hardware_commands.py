@@ -5,6 +5,7 @@ with the log kept."""
 from __future__ import annotations
 
 import json
+import select
 import signal
 import subprocess
 import sys
@@ -15,6 +16,7 @@ import pytest
 
 from adaptleg.cli import main
 from adaptleg.cli.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED, EXIT_USER_ERROR
+from adaptleg.cli.hardware import RUNNING
 from emulator_process import EmulatorProcess
 
 
@@ -64,13 +66,31 @@ def test_a_fault_ends_the_command_with_exit_4_one_line_and_the_log(tmp_path):
     assert report["drives_safe"]
 
 
+def _read_until(process: subprocess.Popen, line: str, timeout_s: float) -> None:
+    """Read the process's stderr until ``line`` (one line: what it printed, if it ended first)."""
+    deadline = time.monotonic() + timeout_s
+    seen = []
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([process.stderr], [], [], deadline - time.monotonic())
+        text = process.stderr.readline() if ready else ""  # type: ignore[union-attr]
+        if text.strip() == line:
+            return
+        if not text and process.poll() is not None:
+            break
+        seen.append(text)
+    raise AssertionError(f"no {line!r} from the host: {''.join(seen)[-2000:]}")
+
+
 @pytest.mark.slow
 def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path):
     emulator = EmulatorProcess(("duration_s=60",), pace="realtime")
     try:
         process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=60",
                                "--no-plots")  # fmt: skip
-        time.sleep(8.0)  # imports, hello, start, then a few seconds of the run
+        # Ctrl-C once the boards run (not after a fixed time: a loaded machine takes longer
+        # to import and connect), and after some of their ticks have reached the log
+        _read_until(process, RUNNING, timeout_s=300)
+        time.sleep(0.5)
         process.send_signal(signal.SIGINT)
         _, err = process.communicate(timeout=120)
         report = emulator.report()
@@ -79,7 +99,7 @@ def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path):
     assert process.returncode == EXIT_INTERRUPTED, err
     assert "ended early (interrupted)" in err
     signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
-    assert len(signals) > 500  # the log up to the Ctrl-C
+    assert len(signals) > 0 and signals["time_s"].iloc[-1] < 60.0  # the log up to the Ctrl-C
     assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
 
 

@@ -27,6 +27,10 @@ def test_quick_bench_cases_and_keys():
             assert case["realtime_factor"] == case["simulated_s"] / case["kernel_s"]
     assert any("naive" in n for n in names)
     assert any(n.endswith(", object") for n in names) and any("batch" in n for n in names)
+    composed = [c for c in cases if c["case"].endswith("composed engine")]
+    assert [c["case"] for c in composed] == ["knee-sim, composed engine", "squat, composed engine"]
+    assert all(c["ratio_to_fused"] > 1.0 for c in composed)  # Python is slower than compiled
+    assert any(n.startswith("knee adaptive object: one field") for n in names)
     assert "knee-sim" in format_benchmarks(cases)
     assert sum(n.startswith("link round trip") for n in names) == 2
     if importlib.util.find_spec("pinocchio") and importlib.util.find_spec("casadi"):

@@ -72,6 +72,9 @@ def command_emulate(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if interrupted else 0
 
 
+RUNNING = "adaptleg: the boards are running (Ctrl-C stops them; the log is kept)"
+
+
 def command_hardware_run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -90,7 +93,12 @@ def command_hardware_run(args: argparse.Namespace) -> int:
             with tqdm(total=100, unit="%", desc=args.name, file=sys.stderr, leave=False,
                       disable=None) as bar:  # fmt: skip
 
+                running = []
+
                 def progress(done: float) -> None:
+                    if not running:  # the first heartbeat of the boards' run
+                        running.append(True)
+                        print(RUNNING, file=sys.stderr, flush=True)
                     bar.update(100 * done - bar.n)
 
                 result = host.run(duration_s, progress, on_interrupt=interrupts.handled)

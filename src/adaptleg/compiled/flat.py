@@ -41,7 +41,7 @@ class Leaf:
         size = 1 if kind is not None else int(np.prod(shape, dtype=int))
         return cls(name, offset, kind, shape, size)
 
-    def read(self, vector: np.ndarray):
+    def read(self, vector: np.ndarray) -> Any:
         """The field's value in ``vector``: a Python scalar of its kind, or a new array."""
         if self.kind is None:
             return vector[self.offset : self.offset + self.size].reshape(self.shape).copy()

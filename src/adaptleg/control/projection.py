@@ -63,8 +63,8 @@ def project_into(out, theta, y, theta_max, epsilon):
 def projected_euler_step_into(out, theta, y, dt, theta_max, epsilon):
     """θ⁺ = θ + dt·Proj(θ, y), scaled back onto ∂Ω_1 if the finite step left Ω_1; into ``out``.
 
-    One pass for the step and one for its norm: going through ``project_into`` and then a
-    separate Euler loop cost the 10 kHz sagittal step 85 ns of its 300.
+    One pass for the step and one for its norm, rather than ``project_into`` and then a separate
+    Euler loop: the third pass was a measurable part of the sagittal step (benchmarks/README.md).
     """
     if not math.isfinite(theta_max):
         # No bound: plain Euler, in one straight loop (the common case of the knee law).

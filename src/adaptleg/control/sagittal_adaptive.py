@@ -237,7 +237,7 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         dt: Controller period [s].
         spare: A state whose arrays receive the new state (must not share arrays with ``state``).
     """
-    # One return path for both cases: returning the held state early made every step 1.4× slower.
+    # One return path for both cases: an early return of the held state slowed every step.
     finite = all_finite(q) and all_finite(dq) and all_finite(qd) and all_finite(dqd)
     finite = finite and all_finite(ddqd) and valid_period(dt)
     # The sines and cosines of q for W and B, taken once and before the step writes its buffers
@@ -286,7 +286,7 @@ def sagittal_logged_into(params, used, state, out):
     """What the thesis's law logs (``joint_laws.JointLaw``): q_r and q̇_r of the sample (the
     reference ``used`` tracked), the torques τ of (3.65), and θ in the thesis's 10 parameters
     (θ itself, or P·θ_p of a reduced variant)."""
-    for j in range(2):  # by element: numba's slice assignment took 5 % of the loop
+    for j in range(2):  # by element: numba's slice assignment is slower for two values
         out[j] = used.reference[j, 0]
         out[2 + j] = used.reference[j, 1]
         out[4 + j] = state.torques[j]

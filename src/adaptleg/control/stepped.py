@@ -113,9 +113,10 @@ class SteppedAlgorithm:
         """A snapshot of the state after the last step (arrays are copies)."""
         return unflatten(self._state_vector, self._layout)
 
-    def read(self, name: str):
-        """One field of the state after the last step, read in place (a number, or a new
-        array): what a loop reads at every sample, without building the whole snapshot."""
+    def read(self, name: str, before: bool = False) -> Any:
+        """One field of the state after the last step — or, ``before=True``, of the state that
+        step started from — read in place (a number, or a new array): what a loop logs at every
+        sample, without building the whole snapshot."""
         try:
             leaf = self._leaves[name]
         except KeyError:
@@ -123,7 +124,8 @@ class SteppedAlgorithm:
                 f"{type(self).__name__}.read({name!r}): not a field of its state "
                 f"(allowed: {', '.join(self._leaves)})"
             ) from None
-        return leaf.read(self._state_vector)
+        # After a step the buffers are swapped: the spare holds the state it started from.
+        return leaf.read(self._spare_vector if before else self._state_vector)
 
     @property
     def fault_count(self) -> int:

@@ -27,10 +27,10 @@ from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.hybrid_loop import COLUMNS as HYBRID_COLUMNS
 from adaptleg.simulation.hybrid_loop import THETA_NAMES
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.plant import Plant
-from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
 from adaptleg.simulation.trajectory import desired_at
 
@@ -79,7 +79,6 @@ def run_with_c_boards(name: str, config: dict[str, Any], ankle_in_c: bool = True
 
 def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encoder, c_ankle):
     """The loop: per plant step, at 1 kHz the board's tick and the ankle; the log at 1 kHz."""
-    from adaptleg.simulation.logger import Column, Logger
     from adaptleg.simulation.scheduler import Scheduler, Task
 
     c = setup.controllers
@@ -90,57 +89,47 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
     p = setup.plant
     wn, zeta = c.knee.reference.omega_n_rad_per_s[0], c.knee.reference.zeta[0]
     every = setup.knee_steps // setup.timing.controller_steps
-    s: dict = {"held": (float(setup.x0[1]), 0.0, 0.0), "held_r": 0.0}
+    signals = HybridSignals()
+    knee_sample = [(float(setup.x0[1]), 0.0, 0.0), 0.0]  # the knee's (q_r, q̇_r, t) and its r
 
     def board_tick(t: float) -> None:
         x = plant.state
         readings = [encoder.read(x[i]) for i in (0, 1, 4)]
         pins.knee_encoder_counts = round(encoder.counts(readings[1]))
-        s["force"] = float(actuator_forces_and_torques(x, p)[0])
-        pins.load_cell_adc = int(load_cell.read(s["force"], t))
-        s["desired"] = desired_at(setup.trajectory, 0, t)
+        signals.force_knee_n = float(actuator_forces_and_torques(x, p)[0])
+        pins.load_cell_adc = int(load_cell.read(signals.force_knee_n, t))
+        desired = desired_at(setup.trajectory, 0, t)
+        signals.qd_knee_rad = desired[0]
         if board.ticks % every == 0:  # the knee law runs in this tick: its reference before it
-            s["held"] = (board.knee.reference_position, board.knee.reference_velocity, t)
-            s["held_r"] = reference_input(wn, zeta, *s["desired"])
+            knee_sample[0] = (board.knee.reference_position, board.knee.reference_velocity, t)
+            knee_sample[1] = reference_input(wn, zeta, *desired)
         tick(round(encoder.counts(readings[0])))  # the ankle's angle, relayed without delay
-        held = s["held"]
-        s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
+        held, held_r = knee_sample
+        signals.reference = reference_advance(wn, zeta, held[0], held[1], held_r, t - held[2])
         knee_current = pins.drive_duty * p.knee_motor.peak_current_a * (
             1.0 if pins.drive_forward else -1.0)
         if c_ankle is None:
-            s["qd_ankle"] = c.squat_slope * readings[1]
+            signals.qd_ankle_rad = c.squat_slope * readings[1]
             mixed = ankle.step(np.array([readings[0], readings[2]]),
-                               np.array([s["qd_ankle"], 0.0]))  # fmt: skip
+                               np.array([signals.qd_ankle_rad, 0.0]))  # fmt: skip
             ankle_1, hit_1 = drive_current(mixed[1], p.ankle_motor)  # the thesis's actuator 1
             ankle_2, hit_2 = drive_current(mixed[0], p.ankle_motor)
         else:
             counts = [round(encoder.counts(r)) for r in readings]
             ankle_1, ankle_2, hit_1 = c_ankle.currents(counts[0], counts[2], counts[1])
             hit_2 = False
-            s["qd_ankle"] = c_ankle.board.desired_pitch
-        s["currents"] = (knee_current, ankle_1, ankle_2)
-        s["limited"] = 1.0 if (board.limited or hit_1 or hit_2) else 0.0
+            signals.qd_ankle_rad = c_ankle.board.desired_pitch
+        signals.currents_a = (knee_current, ankle_1, ankle_2)
+        signals.limited = 1.0 if (board.limited or hit_1 or hit_2) else 0.0
         ankle_faults = ankle.fault_count if c_ankle is None else c_ankle.board.pid.fault_count
-        s["faults"] = float(max(board.knee.fault_count, board.force.fault_count, ankle_faults))
-        s["hip_x"] = hip_position_entries(x[0], x[1], p.leg)[0]
-        plant.actuation = s["currents"]
+        signals.fault_count = float(max(board.knee.fault_count, board.force.fault_count,
+                                        ankle_faults))  # fmt: skip
+        signals.hip_x_m = hip_position_entries(x[0], x[1], p.leg)[0]
+        signals.q_knee_measured_rad, signals.dq_knee_estimate_rad_per_s = board.q2, board.dq2
+        signals.set_point_n = board.set_point_n
+        signals.theta = tuple(board.knee.theta)
+        plant.actuation = signals.currents_a
 
-    states_logged = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s",
-                     "q_roll_rad")  # fmt: skip
-    read = {
-        **{n: (lambda i=i: plant.state[i]) for i, n in enumerate(states_logged)},
-        "qm_knee_rad": lambda: board.q2, "dq_knee_estimate_rad_per_s": lambda: board.dq2,
-        "qr_knee_rad": lambda: s["reference"][0], "dqr_knee_rad_per_s": lambda: s["reference"][1],
-        "qd_knee_rad": lambda: s["desired"][0], "qd_ankle_rad": lambda: s["qd_ankle"],
-        "force_knee_n": lambda: s["force"], "desired_force_knee_n": lambda: board.set_point_n,
-        "current_knee_a": lambda: s["currents"][0], "current_ankle_1_a": lambda: s["currents"][1],
-        "current_ankle_2_a": lambda: s["currents"][2], "current_limited": lambda: s["limited"],
-        "hip_x_m": lambda: s["hip_x"],
-        "hip_force_x_n": lambda: hip_force_at(p.pushes, plant.time_s)[0],
-        **{f"theta_{i + 1}": (lambda i=i: board.knee.theta[i]) for i in range(3)},
-        "fault_count": lambda: s["faults"],
-    }  # fmt: skip
-    log = Logger([Column(n, u, read[n]) for n, u in HYBRID_COLUMNS], fast)
-    scheduler = Scheduler(plant, [Task(fast, board_tick)], log)
+    scheduler = Scheduler(plant, [Task(fast, board_tick)], hybrid_log(plant, signals, fast))
     layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES, pushes=p.pushes)
     return (lambda: scheduler.run(setup.timing.n_steps * setup.timing.plant_dt_s)), layout

@@ -44,6 +44,6 @@ class BoardLink:
     def poll(self) -> list[Decoded]:
         """The messages that have arrived."""
         # Not ``in_waiting``: pyserial's socket:// answers it with 0 or 1 (readable or not), and
-        # a byte per poll made a 1 kHz stream 13x slower than the boards.
+        # a byte per poll cannot keep up with a 1 kHz stream.
         data = self.stream.read(READ_CHUNK_BYTES)
         return self.reader.feed(data) if data else []

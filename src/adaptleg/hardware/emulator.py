@@ -331,7 +331,7 @@ class Emulator:
 
         Also when they were seen before the wait began: a loaded machine that delays this
         process after its send lets the host's relays arrive first, and leaving those ticks out
-        counted a tenth fewer and only the slower round trips."""
+        would count only the slower round trips."""
         deadline = time.monotonic() + LOCKSTEP_WAIT_S
         while not self._relayed() and time.monotonic() < deadline:
             time.sleep(0.00002)

@@ -11,6 +11,10 @@ fused loops' to the bit, so neither can drift from the other. Joint sensors are 
 chapters 3 and 5.3, as in the fused loops; the force rigs read the load cell through
 ``LoadCellADC`` and the software ``LowPassFilter``; the hardware loops of 5.4 add the
 ``Encoder`` and the AIVSDE.
+
+Each loop logs the fused loop's columns (its ``COLUMNS``, or ``columns_of(law)``) through one
+row function in their order (``Logger.of_rows``), from the plant and the few values its tasks
+hand on, kept in a small typed structure; controller objects are read in place (``read``).
 """
 
 from __future__ import annotations
@@ -34,14 +38,14 @@ from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
 from adaptleg.simulation.force_rig import load_force
 from adaptleg.simulation.force_trajectory import desired_force
-from adaptleg.simulation.hybrid_loop import COLUMNS as HYBRID_COLUMNS
 from adaptleg.simulation.hybrid_loop import THETA_NAMES
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
 from adaptleg.simulation.knee_loop import COLUMNS as KNEE_COLUMNS
 from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.load_cell import LoadCellADC
-from adaptleg.simulation.logger import Column, Logger
+from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
@@ -58,29 +62,21 @@ def simulate_knee_composed(
     """knee-sim (5.3) from components: ``FixedShinKnee``, ``KneeAdaptiveController``."""
     plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
     knee = KneeAdaptiveController(gains, q0, theta0, timing.controller_period_s)
-    seen = {"reference": (float(q0), 0.0), "desired": 0.0, "force": 0.0, "state": knee.state}
+    desired = [0.0]  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
         q, dq = plant.state
         qd, dqd, ddqd = desired_at(trajectory, 0, t)
-        before = seen["state"]
-        seen["reference"] = (before.reference_position, before.reference_velocity)
-        seen["desired"] = qd
-        seen["force"] = knee.step(0.0, q, 0.0, dq, qd, dqd, ddqd)
-        seen["state"] = knee.state  # what the log reads until the next sample
-        plant.actuation = (seen["force"],)
+        plant.actuation = (knee.step(0.0, q, 0.0, dq, qd, dqd, ddqd),)
+        desired[0] = qd
 
-    values = {
-        "q_knee_rad": lambda: plant.state[0],
-        "dq_knee_rad_per_s": lambda: plant.state[1],
-        "qr_knee_rad": lambda: seen["reference"][0],
-        "dqr_knee_rad_per_s": lambda: seen["reference"][1],
-        "qd_knee_rad": lambda: seen["desired"],
-        "force_knee_n": lambda: seen["force"],
-        "torque_knee_n_m": lambda: seen["state"].desired_torque,
-        **{f"theta_{i + 1}": (lambda i=i: seen["state"].theta[i]) for i in range(3)},
-    }
-    log = Logger([Column(n, u, values[n]) for n, u in KNEE_COLUMNS], _log_period(timing))
+    def row() -> list[float]:  # knee_loop.COLUMNS: the reference this sample used, its output
+        q, dq = plant.state
+        return [q, dq, knee.read("reference_position", before=True),
+                knee.read("reference_velocity", before=True), desired[0], plant.actuation[0],
+                knee.read("desired_torque"), *knee.read("theta")]  # fmt: skip
+
+    log = Logger.of_rows(KNEE_COLUMNS, _log_period(timing), row)
     layout = RunLayout(joints=("knee",), theta=tuple(f"theta_{i + 1}" for i in range(3)))
     return _run(scenario, config, Scheduler(plant, [Task(knee.period_s, control)], log),
                 timing, layout)  # fmt: skip
@@ -139,27 +135,26 @@ def simulate_force_rig_composed(
     load_cell = LoadCellADC(chain, timing.n_steps // timing.controller_steps + 1, seed)
     low_pass = LowPassFilter(filter_params, period)
     law = FORCE_CONTROLLERS.get(law_name)
-    seen: dict = {"state": states, "logged": (0.0,) * len(law.logged_columns)}
+    state, spare = states
+    row: list[float] = []  # force_loop.COLUMNS, then the law's logged values
 
     def control(t: float) -> None:
+        nonlocal state, spare
         x = plant.state
         force = load_force(x, rig)
         measured = low_pass.step(load_cell.read(force, t))
         target = desired_force(trajectory, t)
         desired = load_cell.counts_of(target)
-        state, spare = seen["state"]
         u, new = force_law_sample(gains, state, measured, desired, period, spare)
         state, spare = new, state
         command, limited = drive_current(u, rig.motor)
         current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
-        seen.update(state=(state, spare), logged=force_law_values(gains, state))
-        seen["row"] = (force, target, measured, desired, u, current, 1.0 if limited else 0.0, x[2])
+        row[:] = [force, target, measured, desired, u, current, 1.0 if limited else 0.0, x[2],
+                  *force_law_values(gains, state)]  # fmt: skip
         plant.actuation = (command,)
 
-    columns = [Column(n, u, lambda i=i: seen["row"][i]) for i, (n, u) in enumerate(FORCE_COLUMNS)]
-    columns += [Column(n, u, lambda i=i: seen["logged"][i])
-                for i, (n, u, _) in enumerate(law.logged_columns)]  # fmt: skip
-    log = Logger(columns, period)
+    columns = FORCE_COLUMNS + tuple((n, u) for n, u, _ in law.logged_columns)
+    log = Logger.of_rows(columns, period, lambda: row)
     layout = RunLayout("force", force_controller=law_name)
     return _run(scenario, config, Scheduler(plant, [Task(period, control)], log), timing, layout)
 
@@ -174,74 +169,83 @@ def simulate_hybrid_composed(
     ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee."""
     fast, slow = timing.controller_period_s, timing.plant_dt_s * knee_steps
     plant = Plant(plant_parameters, x0, timing.plant_dt_s, 3)
-    knee0 = states.knee
-    knee = KneeAdaptiveController(
-        ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
-    )
-    force = ForcePIController(ctl.force, fast, state=states.force)
-    ankle = AnklePIDController(ctl.ankle, fast, state=states.ankle)
-    estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
-                  for s in (states.ankle_rate, states.knee_rate)]  # fmt: skip
-    low_pass = LowPassFilter(ctl.force_filter, fast)
-    load_cell = LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1, seed)
-    encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders
-    count = encoder.step_rad
-    wn, zeta = ctl.knee.reference.omega_n_rad_per_s[0], ctl.knee.reference.zeta[0]
-    s: dict = {"held": (knee0.reference_position, knee0.reference_velocity, 0.0), "held_r": 0.0,
-               "set_point": 0.0, "knee": knee.state}  # fmt: skip
-
-    def sense(t: float) -> None:  # 1 kHz: encoders, AIVSDE (in counts), the desired knee angle
-        x = plant.state
-        s["q1"], s["q2"], s["roll"] = (encoder.read(x[i]) for i in (0, 1, 4))
-        s["dq1"] = estimators[0].step(encoder.counts(s["q1"])) * count
-        s["dq2"] = estimators[1].step(encoder.counts(s["q2"])) * count
-        s["desired"] = desired_at(trajectory, 0, t)
-
-    def knee_loop(t: float) -> None:  # the knee's rate: (5.22)-(5.28)
-        before = s["knee"]
-        s["held"] = (before.reference_position, before.reference_velocity, t)
-        s["held_r"] = reference_input(wn, zeta, *s["desired"])
-        s["set_point"] = knee.step(s["q1"], s["q2"], s["dq1"], s["dq2"], *s["desired"])
-        s["knee"] = knee.state
-
-    def act(t: float) -> None:  # 1 kHz: the knee's force loop, the ankle PID, the drives
-        x = plant.state
-        held = s["held"]
-        s["reference"] = reference_advance(wn, zeta, held[0], held[1], s["held_r"], t - held[2])
-        s["force"] = actuator_forces_and_torques(x, plant_parameters)[0]
-        measured = low_pass.step(load_cell.read(s["force"], t))
-        u_knee = force.step(measured, load_cell.counts_of(s["set_point"]))
-        s["qd_ankle"] = ctl.squat_slope * s["q2"]
-        mixed = ankle.step(np.array([s["q1"], s["roll"]]), np.array([s["qd_ankle"], 0.0]))
-        drives = (drive_current(u_knee, plant_parameters.knee_motor),
-                  drive_current(mixed[1], plant_parameters.ankle_motor),  # the thesis's
-                  drive_current(mixed[0], plant_parameters.ankle_motor))  # actuator 1: −offset
-        s["currents"] = tuple(current for current, _ in drives)
-        s["limited"] = 1.0 if any(hit for _, hit in drives) else 0.0
-        s["faults"] = float(max(knee.fault_count, force.fault_count, ankle.fault_count))
-        s["hip_x"] = hip_position_entries(x[0], x[1], plant_parameters.leg)[0]
-        plant.actuation = s["currents"]
-
-    states_logged = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s",
-                     "q_roll_rad")  # fmt: skip
-    read = {
-        **{n: (lambda i=i: plant.state[i]) for i, n in enumerate(states_logged)},
-        "qm_knee_rad": lambda: s["q2"], "dq_knee_estimate_rad_per_s": lambda: s["dq2"],
-        "qr_knee_rad": lambda: s["reference"][0], "dqr_knee_rad_per_s": lambda: s["reference"][1],
-        "qd_knee_rad": lambda: s["desired"][0], "qd_ankle_rad": lambda: s["qd_ankle"],
-        "force_knee_n": lambda: s["force"], "desired_force_knee_n": lambda: s["set_point"],
-        "current_knee_a": lambda: s["currents"][0], "current_ankle_1_a": lambda: s["currents"][1],
-        "current_ankle_2_a": lambda: s["currents"][2], "current_limited": lambda: s["limited"],
-        "hip_x_m": lambda: s["hip_x"],
-        "hip_force_x_n": lambda: hip_force_at(plant_parameters.pushes, plant.time_s)[0],
-        **{f"theta_{i + 1}": (lambda i=i: s["knee"].theta[i]) for i in range(3)},
-        "fault_count": lambda: s["faults"],
-    }  # fmt: skip
-    log = Logger([Column(n, u, read[n]) for n, u in HYBRID_COLUMNS], fast)
-    tasks = [Task(fast, sense), Task(slow, knee_loop), Task(fast, act)]
+    loops = _Fig59Loops(plant, ctl, states, trajectory, fast, slow,
+                        LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1,
+                                    seed))  # fmt: skip
+    tasks = [Task(fast, loops.sense), Task(slow, loops.knee_sample), Task(fast, loops.act)]
     layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
                        pushes=plant_parameters.pushes)  # fmt: skip
+    log = hybrid_log(plant, loops.signals, fast)
     return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
+
+
+class _Fig59Loops:
+    """Fig. 5.9's controllers and sensors, and what passes between their tasks."""
+
+    def __init__(self, plant, ctl, states, trajectory, fast: float, slow: float,
+                 load_cell: LoadCellADC) -> None:  # fmt: skip
+        knee0 = states.knee
+        self.plant, self.ctl, self.trajectory, self.load_cell = plant, ctl, trajectory, load_cell
+        self.knee = KneeAdaptiveController(
+            ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
+        )
+        self.force = ForcePIController(ctl.force, fast, state=states.force)
+        self.ankle = AnklePIDController(ctl.ankle, fast, state=states.ankle)
+        self.estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
+                           for s in (states.ankle_rate, states.knee_rate)]  # fmt: skip
+        self.low_pass = LowPassFilter(ctl.force_filter, fast)
+        self.encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders
+        self.omega_n = ctl.knee.reference.omega_n_rad_per_s[0]
+        self.zeta = ctl.knee.reference.zeta[0]
+        # the knee's reference at its last sample (q_r, q̇_r, t) and its input r (5.10)
+        self.held = (knee0.reference_position, knee0.reference_velocity, 0.0)
+        self.held_r = 0.0
+        self.angles: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ankle, knee, roll [rad]
+        self.rates: tuple[float, float] = (0.0, 0.0)  # the AIVSDE's ankle, knee rates [rad/s]
+        self.desired: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the knee's q_d, q̇_d, q̈_d
+        self.signals = HybridSignals(theta=tuple(self.knee.read("theta")))
+
+    def sense(self, t: float) -> None:
+        """1 kHz: the encoders, the AIVSDE (in counts), the knee's desired angle."""
+        x, encoder, count = self.plant.state, self.encoder, self.encoder.step_rad
+        self.angles = (encoder.read(x[0]), encoder.read(x[1]), encoder.read(x[4]))
+        ankle, knee = self.estimators
+        self.rates = (ankle.step(encoder.counts(self.angles[0])) * count,
+                      knee.step(encoder.counts(self.angles[1])) * count)  # fmt: skip
+        self.desired = desired_at(self.trajectory, 0, t)
+        self.signals.q_knee_measured_rad = self.angles[1]
+        self.signals.dq_knee_estimate_rad_per_s = self.rates[1]
+        self.signals.qd_knee_rad = self.desired[0]
+
+    def knee_sample(self, t: float) -> None:
+        """The knee's rate: (5.22)-(5.28), its reference held from here on."""
+        knee = self.knee
+        self.held = (knee.read("reference_position"), knee.read("reference_velocity"), t)
+        self.held_r = reference_input(self.omega_n, self.zeta, *self.desired)
+        (q1, q2, _), (dq1, dq2), (qd, dqd, ddqd) = self.angles, self.rates, self.desired
+        self.signals.set_point_n = knee.step(q1, q2, dq1, dq2, qd, dqd, ddqd)
+        self.signals.theta = tuple(knee.read("theta"))
+
+    def act(self, t: float) -> None:
+        """1 kHz: the knee's force loop, the ankle PID, the drives."""
+        x, p, s, held = self.plant.state, self.plant.dynamics, self.signals, self.held
+        s.reference = reference_advance(self.omega_n, self.zeta, held[0], held[1], self.held_r,
+                                        t - held[2])  # fmt: skip
+        s.force_knee_n = actuator_forces_and_torques(x, p)[0]
+        measured = self.low_pass.step(self.load_cell.read(s.force_knee_n, t))
+        u_knee = self.force.step(measured, self.load_cell.counts_of(s.set_point_n))
+        s.qd_ankle_rad = self.ctl.squat_slope * self.angles[1]
+        mixed = self.ankle.step(np.array([self.angles[0], self.angles[2]]),
+                                np.array([s.qd_ankle_rad, 0.0]))  # fmt: skip
+        drives = (drive_current(u_knee, p.knee_motor),
+                  drive_current(mixed[1], p.ankle_motor),  # the thesis's actuator 1: −offset
+                  drive_current(mixed[0], p.ankle_motor))  # fmt: skip
+        s.currents_a = tuple(current for current, _ in drives)
+        s.limited = 1.0 if any(hit for _, hit in drives) else 0.0
+        s.fault_count = float(max(self.knee.fault_count, self.force.fault_count,
+                                  self.ankle.fault_count))  # fmt: skip
+        s.hip_x_m = hip_position_entries(x[0], x[1], p.leg)[0]
+        self.plant.actuation = s.currents_a
 
 
 def _log_period(timing: Timing) -> float:

@@ -13,9 +13,9 @@ Each plant is a NamedTuple of its parameters with a class attribute ``STATE_SIZE
 Numba compiles one step per plant class (static dispatch by type: no function pointer, so the
 loops that call it stay cacheable, which a derivative passed as an argument would not be). The
 step's source is written out for the class's state size, every stage a tuple of scalars, so the
-stages live in registers: with stages in scratch arrays the sagittal loop took 25 % longer. The
-derivative should be compiled ``inline="always"``: called as a function, the plant's parameters
-(dozens of floats) are passed by value four times a step, and the sagittal loop took 45 % longer.
+stages live in registers rather than in scratch arrays. The derivative should be compiled
+``inline="always"``: called as a function, the plant's parameters (dozens of floats) are passed
+by value four times a step. (What each cost: benchmarks/README.md.)
 """
 
 from __future__ import annotations

@@ -57,14 +57,20 @@ class Scheduler:
         """Run for ``duration_s`` from the plant's current step; returns the log's table (the
         rows at every log period, both ends included)."""
         n_steps = int(round(duration_s / self.plant.dt_s))
-        first = self.plant.steps
-        for k in range(first, first + n_steps + 1):
+        k, end = self.plant.steps, self.plant.steps + n_steps
+        periods = [*self._task_steps, *([self._log_steps] if self.logger is not None else [])]
+        while True:
             t = k * self.plant.dt_s
             for task, steps in zip(self.tasks, self._task_steps, strict=True):
                 if k % steps == 0:
                     task.run(t)
             if self.logger is not None and k % self._log_steps == 0:
                 self.logger.take(t)
-            if k < first + n_steps:
-                self.plant.advance()
+            if k == end:
+                break
+            # Nothing runs before the next due step: the plant goes there in one call (the same
+            # RK4 steps with the same held actuation as one call a step).
+            due = min([(k // steps + 1) * steps for steps in periods] + [end])
+            self.plant.advance(due - k)
+            k = due
         return self.logger.table() if self.logger is not None else np.empty((0, 1))

@@ -110,6 +110,11 @@ def step_cases(repeats: int) -> list[dict]:
         )
         for label, call in calls:
             cases.append({"case": f"step: {label}", "ns_per_call": _ns_per_call(call, repeats)})
+    knee = objects["knee adaptive"][0]
+    for label, call in (("one field of its state, read(\"theta\")", lambda: knee.read("theta")),
+                        ("its whole state, .state", lambda: knee.state)):  # fmt: skip
+        cases.append({"case": f"knee adaptive object: {label}",
+                      "ns_per_call": _ns_per_call(call, repeats)})  # fmt: skip
     return cases
 
 
@@ -295,6 +300,7 @@ def run_benchmarks(
     done(_median_kernel("sagittal-tracking", {"ideal": True, **duration}, repeats))
     done(_median_kernel("squat", {"payload_lb": 70.0, **duration}, repeats))
     done(*step_cases(repeats))
+    done(*composed_cases(cases[0], cases[2], duration))
     naive = naive_knee_sim(0.2 if quick else 2.0, repeats)
     naive["ratio_to_ours"] = cases[0]["realtime_factor"] / naive["realtime_factor"]
     done(naive)
@@ -309,6 +315,20 @@ def run_benchmarks(
     done(squat_batch(20 if quick else 1000, 1))  # minutes per run: one timed run
     done(*link_round_trips(1.0 if quick else 5.0))
     done(*urdf_cases(20_000 if quick else 200_000, repeats, duration))
+    return cases
+
+
+def composed_cases(fused_knee: dict, fused_squat: dict, duration: dict) -> list[dict]:
+    """knee-sim and the 70 lb squat through the composed engine (plant, controller objects,
+    scheduler, log in Python; one timed run each, after the fused cases warmed the kernels),
+    with their ratio to the fused loops' kernel time."""
+    cases = []
+    for name, overrides, fused in (("knee-sim", {"ideal": True}, fused_knee),
+                                   ("squat", {"payload_lb": 70.0}, fused_squat)):  # fmt: skip
+        composed = _median_kernel(name, {**overrides, **duration, "engine": "composed"}, 1)
+        composed["case"] = f"{name}, composed engine"
+        composed["ratio_to_fused"] = composed["kernel_s"] / fused["kernel_s"]
+        cases.append(composed)
     return cases
 
 
@@ -352,6 +372,8 @@ def format_case(c: dict) -> str:
         note = f"ours is {c['ratio_to_ours']:.0f}x faster"
     if "ratio_ours_to_c" in c:
         note = f"ours / C = {c['ratio_ours_to_c']:.2f}"
+    if "ratio_to_fused" in c:
+        note = f"{c['ratio_to_fused']:.0f}x the fused loop (target 25x)"
     if "p99_us" in c:
         note = f"p50 {c['p50_us']:.0f} µs, p99 {c['p99_us']:.0f} µs ({c['round_trips']} ticks)"
 
