@@ -166,3 +166,18 @@ def test_counts_and_seeds_must_be_whole_numbers_in_range(capsys, argv):
         main(argv)
     assert info.value.code == 2
     assert "allowed a whole number" in capsys.readouterr().err
+
+
+def test_an_interrupt_is_reported_on_a_line_of_its_own(monkeypatch, capsys):
+    """A progress bar that Ctrl-C cut short leaves its line unfinished (seen in CI): the
+    message still starts a line of its own, and the exit code says interrupted."""
+    import adaptleg.cli.commands as cli_main
+    from adaptleg.cli.exit_codes import EXIT_INTERRUPTED
+
+    def cut_short(args):
+        print("squat:   0%|          | 0/200", end="", file=sys.stderr)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_main, "_command_list", cut_short)
+    assert main(["list"]) == EXIT_INTERRUPTED
+    assert capsys.readouterr().err.splitlines()[-1] == "adaptleg: interrupted (nothing written)"

@@ -44,7 +44,7 @@ def test_a_loop_reaches_the_modules_it_inlines_and_not_the_command_line():
     assert {"simulation/knee_plant.py", "models/knee_model.py", "control/knee_adaptive.py",
             "control/nonfinite.py", "compiled/__init__.py"} <= reached  # fmt: skip
     # not the command line, nor the top-level package a Python import runs but no kernel uses
-    assert not {"cli/main.py", "hardware/host.py", "__init__.py"} & reached
+    assert not {"cli/commands.py", "hardware/host.py", "__init__.py"} & reached
 
 
 def test_the_digest_follows_the_contents_of_a_reached_file(tmp_path):

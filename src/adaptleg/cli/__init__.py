@@ -1,9 +1,9 @@
 """The command line (``adaptleg``): parsing, printing, exit codes and Ctrl-C handling.
 
-``main`` (``main.py``) parses and dispatches; ``sweeps`` and ``hardware`` add their commands;
+``main`` (``commands.py``) parses and dispatches; ``sweeps`` and ``hardware`` add their commands;
 ``exit_codes`` says what each exit status means; ``interrupts`` makes a Ctrl-C one clean stop.
 """
 
-from adaptleg.cli.main import main
+from adaptleg.cli.commands import main
 
 __all__ = ["main"]

@@ -11,9 +11,11 @@ Conventions shared by every controller and estimator here:
 * Every law and estimator has one step signature, ``*_step(params, state, <measurements>,
   dt_s, spare) -> (output, new_state)``, numba-compiled and pure: it never modifies ``state``.
   A state that holds arrays is double-buffered: the step writes the new arrays into ``spare``'s
-  and returns them in ``new_state``, so a 1 kHz loop runs without allocation (keep two states,
-  ``adaptleg.compiled.spare_state``, and swap them after each step: ``state, spare = new,
-  state``). A state of scalars is returned new and ``spare`` is not written (pass the state).
+  and returns them in ``new_state``, so a 1 kHz loop runs without allocation: from Python keep
+  two states (``adaptleg.compiled.spare_state``) and swap them after each step; every compiled
+  loop keeps both in one ``buffer_pair`` and stores each new state with ``store_into``
+  (``adaptleg.compiled.buffers``). A state of scalars is returned new and ``spare`` is not
+  written (pass the state itself).
 * Integrators include the current sample; adaptive laws are forward Euler (the output uses θ_k,
   then θ_{k+1} = θ_k + dt·θ̇_k); linear reference models are advanced exactly (zero-order hold).
 * Non-finite input (a NaN or infinite measurement or reference): the step holds its last output,

@@ -15,7 +15,7 @@ import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from adaptleg.compiled import compiled_overload, kernel, spare_state
+from adaptleg.compiled import compiled_overload, kernel
 from adaptleg.control.force_adppi import (
     ADPPIParams,
     adppi_initial_state,
@@ -39,8 +39,8 @@ class ForceLaw(NamedTuple):
 
     Attributes:
         gains_from_config: config → its gains (reads the ``gains.*`` keys it declares).
-        holding_state: (gains, counts at the start, output holding the start force) → (state,
-            spare): the law starts in equilibrium, as the thesis's runs did.
+        holding_state: (gains, counts at the start, output holding the start force) → the
+            state the law starts from, in equilibrium as the thesis's runs did.
         command_sign: The drive's sign for this law's convention (−1: PI, MRAC; +1: ADP-PI).
         step: The law's compiled step, in the one signature of every law (``adaptleg.control``):
             (gains, state, measured, desired, dt, spare) → (output, new state).
@@ -49,7 +49,7 @@ class ForceLaw(NamedTuple):
     """
 
     gains_from_config: Callable[[dict], Any]
-    holding_state: Callable[[Any, float, float], tuple]
+    holding_state: Callable[[Any, float, float], Any]
     command_sign: float
     step: Any
     logged: Any
@@ -126,8 +126,7 @@ def _pi_gains(config: dict):
 
 
 def _pi_holding(gains, counts0: float, output0: float):
-    state = force_pi_initial_state()._replace(integral=output0 / gains.ki)
-    return state, state
+    return force_pi_initial_state()._replace(integral=output0 / gains.ki)
 
 
 # --- direct MRAC (4.3)–(4.18) -------------------------------------------------------------------
@@ -146,8 +145,7 @@ def _mrac_gains(config: dict):
 
 
 def _mrac_holding(gains, counts0: float, output0: float):
-    state = mrac_initial_state(counts0)
-    return state, state
+    return mrac_initial_state(counts0)
 
 
 # --- ADP-PI (4.19)–(4.38) -----------------------------------------------------------------------
@@ -173,7 +171,7 @@ def _adppi_holding(gains, counts0: float, output0: float):
     integral0 = -output0 / gains.ki
     state = adppi_initial_state(gains, counts0)._replace(integral=integral0)
     state.reference[1] = integral0
-    return state, spare_state(state)
+    return state
 
 
 register_force_law("PI", ForcePIParams, ForceLaw(

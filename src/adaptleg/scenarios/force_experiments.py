@@ -164,11 +164,11 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
           0.0, 0.0]  # fmt: skip
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
-    states = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
+    state = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
     simulate = engine_from_config(config, simulate_force_rig, simulate_force_rig_composed)
     run = simulate(
         name, config, rig, chain, make_low_pass_params(chain.filter_cutoff_hz), law_name, gains,
-        states, trajectory, x0, timing, config["seed"],
+        state, trajectory, x0, timing, config["seed"],
     )  # fmt: skip
     run.metrics.update(
         force_metrics(run, config["metrics_start_s"], actuator.motor.continuous_current_a)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from adaptleg.compiled import spare_state
 from adaptleg.control.controllers import (
     AnklePIDController,
     ForcePIController,
@@ -125,7 +126,7 @@ class _SagittalSignals:
 
 
 def simulate_force_rig_composed(
-    scenario, config, rig, chain, filter_params, law_name, gains, states, trajectory, x0,
+    scenario, config, rig, chain, filter_params, law_name, gains, state, trajectory, x0,
     timing: Timing, seed: int,
 ) -> Run:
     """A chapter-4 run from components: ``ForceRig``, ``LoadCellADC``, ``LowPassFilter`` and the
@@ -135,7 +136,7 @@ def simulate_force_rig_composed(
     load_cell = LoadCellADC(chain, timing.n_steps // timing.controller_steps + 1, seed)
     low_pass = LowPassFilter(filter_params, period)
     law = FORCE_CONTROLLERS.get(law_name)
-    state, spare = states
+    spare = spare_state(state)
     row: list[float] = []  # force_loop.COLUMNS, then the law's logged values
 
     def control(t: float) -> None:

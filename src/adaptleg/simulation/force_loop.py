@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, kernel
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, force_law_step
 from adaptleg.estimation.filters import low_pass_step
 from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step
@@ -42,8 +42,7 @@ def force_loop(
     filter_params,
     filter_state,
     gains,
-    state,
-    spare,
+    buffers,
     trajectory,
     noise_v,
     x0,
@@ -52,10 +51,12 @@ def force_loop(
     n_steps,
     log,
 ):
-    """Run a setup with a force controller; one row of ``COLUMNS`` per controller sample."""
+    """Run a setup with a force controller; one row of ``COLUMNS`` per controller sample.
+    ``buffers`` is the law's initial state as an ``adaptleg.compiled.buffer_pair``."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     rig, chain, filter_params, gains = borrowed((rig, chain, filter_params, gains))
-    state, spare, trajectory = borrowed((state, spare, trajectory))
+    buffers, trajectory = borrowed((buffers, trajectory))
+    newest = 0  # the buffer that holds the newest state; the step writes into the other
     x = x0.copy()
     command = 0.0
     u = 0.0
@@ -74,9 +75,11 @@ def force_loop(
                                                    filter_state)  # fmt: skip
             target = desired_force(trajectory, t)
             desired = counts_from_force(target, chain)
-            u, new = force_law_step(gains, state, measured, desired, period, spare)
-            state, spare = new, state
-            logged = force_law_logged(gains, state)
+            u, new = force_law_step(gains, buffer_of(buffers, newest), measured, desired, period,
+                                    buffer_of(buffers, 1 - newest))  # fmt: skip
+            store_into(buffers, 1 - newest, new)
+            newest = 1 - newest
+            logged = force_law_logged(gains, buffer_of(buffers, newest))
             command, limited = drive_current(u, rig.motor)
             current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
             log[row, 0] = t
@@ -104,14 +107,14 @@ def simulate_force_rig(
     filter_params,
     law_name: str,
     gains,
-    states: tuple,
+    state,
     trajectory,
     x0,
     timing,
     seed: int,
 ):
     """Run a setup with the force law ``law_name`` and package it as a ``Run`` (metrics are added
-    by the caller); ``states`` is the law's (state, spare)."""
+    by the caller); ``state`` is the law's state at the start."""
     from adaptleg.estimation.filters import filter_initial_state
     from adaptleg.simulation.run import RunLayout, empty_log, run_from_log
     from adaptleg.simulation.sensors import sensor_noise
@@ -122,7 +125,7 @@ def simulate_force_rig(
     noise = sensor_noise(rows, chain.noise_v_rms, seed)
     start = time.perf_counter()
     written = force_loop(
-        rig, chain, filter_params, filter_initial_state(), gains, states[0], states[1],
+        rig, chain, filter_params, filter_initial_state(), gains, buffer_pair(state),
         trajectory, noise, np.asarray(x0, float), timing.plant_dt_s,
         timing.controller_steps, timing.n_steps, log,
     )  # fmt: skip

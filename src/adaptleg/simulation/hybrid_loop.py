@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, kernel, spare_state
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
 from adaptleg.control.ankle_pid import AnklePIDParams, AnklePIDState, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, ForcePIState, force_pi_step
 from adaptleg.control.knee_adaptive import (
@@ -81,7 +81,7 @@ def hybrid_loop(
     plant,
     ctl,
     states,
-    spares,
+    pairs,
     x0,
     trajectory,
     dt,
@@ -94,9 +94,10 @@ def hybrid_loop(
     """Run Fig. 5.9's loops; one row of ``COLUMNS`` per 1 kHz sample. Returns the rows written."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, ctl, trajectory = borrowed((plant, ctl, trajectory))
-    states, spares = borrowed(states), borrowed(spares)
-    knee_state, pi_state, ankle_state, est1, est2, filt = states
-    knee_spare, ankle_spare = spares
+    states, pairs = borrowed(states), borrowed(pairs)
+    _, pi_state, _, est1, est2, filt = states  # states of scalars: each step returns a new one
+    knee_pair, ankle_pair = pairs  # states with arrays: double-buffered (compiled.buffer_pair)
+    knee_newest, ankle_newest = 0, 0  # which buffer of each pair holds the newest state
     x = x0.copy()
     currents = np.zeros(3)
     force = np.zeros(2)
@@ -107,6 +108,7 @@ def hybrid_loop(
     fast_period, slow_period = dt * fast_steps, dt * slow_steps
     desired_force = 0.0
     wn, zeta = ctl.knee.reference.omega_n_rad_per_s[0], ctl.knee.reference.zeta[0]
+    knee_state = buffer_of(knee_pair, knee_newest)
     held = (knee_state.reference_position, knee_state.reference_velocity, 0.0)
     held_r = 0.0
     limited = False
@@ -129,6 +131,7 @@ def hybrid_loop(
             if k == next_slow:
                 next_slow += slow_steps
                 # Logged reference between the knee's samples: its model run on from this one.
+                knee_state = buffer_of(knee_pair, knee_newest)
                 held = (knee_state.reference_position, knee_state.reference_velocity, t)
                 held_r = reference_input(wn, zeta, qd, dqd, ddqd)
                 desired_force, new_knee = knee_adaptive_step(
@@ -143,9 +146,10 @@ def hybrid_loop(
                     dqd,
                     ddqd,
                     slow_period,
-                    knee_spare,
+                    buffer_of(knee_pair, 1 - knee_newest),
                 )
-                knee_spare, knee_state = knee_state, new_knee
+                store_into(knee_pair, 1 - knee_newest, new_knee)
+                knee_newest = 1 - knee_newest
             reference_position, reference_velocity = reference_advance(
                 wn, zeta, held[0], held[1], held_r, t - held[2]
             )
@@ -163,15 +167,19 @@ def hybrid_loop(
             q_meas[0], q_meas[1] = q1, roll
             q_desired_ankle[0] = ctl.squat_slope * q2
             ankle_currents, new_ankle = ankle_pid_step(
-                ctl.ankle, ankle_state, q_meas, q_desired_ankle, fast_period, ankle_spare
-            )
-            ankle_spare, ankle_state = ankle_state, new_ankle
+                ctl.ankle, buffer_of(ankle_pair, ankle_newest), q_meas, q_desired_ankle,
+                fast_period, buffer_of(ankle_pair, 1 - ankle_newest),
+            )  # fmt: skip
+            store_into(ankle_pair, 1 - ankle_newest, new_ankle)
+            ankle_newest = 1 - ankle_newest
             currents[0], hit0 = drive_current(u_knee, plant.knee_motor)
             # The thesis's actuator 1 is the one at −offset here (the roll sign of (5.37)).
             currents[1], hit1 = drive_current(ankle_currents[1], plant.ankle_motor)
             currents[2], hit2 = drive_current(ankle_currents[0], plant.ankle_motor)
             limited = hit0 or hit1 or hit2
-            faults = max(knee_state.fault_count, pi_state.fault_count, ankle_state.fault_count)
+            knee_state = buffer_of(knee_pair, knee_newest)
+            faults = max(knee_state.fault_count, pi_state.fault_count,
+                         buffer_of(ankle_pair, ankle_newest).fault_count)  # fmt: skip
             hip_x, _ = hip_position_entries(x[0], x[1], plant.leg)
             hip_force_into(force, plant.pushes, t)
             values = (
@@ -202,10 +210,10 @@ def simulate_hybrid(
     rows = timing.n_steps // timing.controller_steps + 1
     log = empty_log(rows, 1 + len(COLUMNS))
     noise = sensor_noise(rows, ctl.load_cell.noise_v_rms, seed)
-    spares = (spare_state(states.knee), spare_state(states.ankle))
+    pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
     start = time.perf_counter()
     written = hybrid_loop(
-        plant, ctl, states, spares, x0, trajectory, timing.plant_dt_s,
+        plant, ctl, states, pairs, x0, trajectory, timing.plant_dt_s,
         timing.controller_steps, knee_steps, timing.n_steps, noise, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start

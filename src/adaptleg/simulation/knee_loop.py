@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, kernel, spare_state
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
 from adaptleg.control.knee_adaptive import (
     KNEE_THETA_SIZE,
     knee_adaptive_step,
@@ -40,8 +40,7 @@ COLUMNS = (
 def knee_loop(
     plant,
     gains,
-    state,
-    spare,
+    buffers,
     x0,
     trajectory,
     dt,
@@ -50,15 +49,18 @@ def knee_loop(
     n_steps,
     log,
 ):
-    """Run the fixed-shin knee loop, writing rows of ``COLUMNS`` into ``log``."""
-    # Non-owning views: swapping the states costs no reference counting (compiled.borrowed).
-    state, spare, gains = borrowed(state), borrowed(spare), borrowed(gains)
+    """Run the fixed-shin knee loop, writing rows of ``COLUMNS`` into ``log``; ``buffers`` is
+    the law's initial state as an ``adaptleg.compiled.buffer_pair``."""
+    # Non-owning views of the arguments: the loop then does no reference counting on them.
+    buffers, gains = borrowed(buffers), borrowed(gains)
+    newest = 0  # the buffer that holds the newest state; the step writes into the other
     x = x0.copy()
     force = 0.0
     qd = 0.0
     zero = np.zeros(2)
     period = dt * controller_steps
-    position, velocity = state.reference_position, state.reference_velocity
+    position = buffer_of(buffers, newest).reference_position
+    velocity = buffer_of(buffers, newest).reference_velocity
     row = 0
     # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_control = 0
@@ -68,11 +70,14 @@ def knee_loop(
         if k == next_control:
             next_control += controller_steps
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
+            state = buffer_of(buffers, newest)
             position, velocity = state.reference_position, state.reference_velocity
             force, new = knee_adaptive_step(
-                gains, state, 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd, period, spare
-            )
-            state, spare = new, state
+                gains, state, 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd, period,
+                buffer_of(buffers, 1 - newest),
+            )  # fmt: skip
+            store_into(buffers, 1 - newest, new)
+            newest = 1 - newest
         if k == next_log and row < log.shape[0]:
             next_log += log_steps
             log[row, 0] = t
@@ -82,12 +87,13 @@ def knee_loop(
             log[row, 4] = velocity
             log[row, 5] = qd
             log[row, 6] = force
+            state = buffer_of(buffers, newest)
             log[row, 7] = state.desired_torque
             log[row, 8:] = state.theta
             row += 1
         if k < n_steps:
             fixed_shin_knee_step(plant, x, (force,), t, dt)
-    return row, state.fault_count
+    return row, buffer_of(buffers, newest).fault_count
 
 
 def simulate_knee(
@@ -114,7 +120,7 @@ def simulate_knee(
     log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS))
     start = time.perf_counter()
     written, _ = knee_loop(
-        FixedShinKnee(model, geometry, gravity), gains, state, spare_state(state),
+        FixedShinKnee(model, geometry, gravity), gains, buffer_pair(state),
         np.array([q0, 0.0]), trajectory,
         timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip

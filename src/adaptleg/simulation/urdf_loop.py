@@ -10,11 +10,12 @@ held in between), the log row when due, then one RK4 step. Sensors are perfect.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel, spare_state
+from adaptleg.compiled import buffer_of, buffer_pair, kernel, store_into
 from adaptleg.control.joint_space_adaptive import (
     joint_space_adaptive_step,
     joint_space_initial_state,
@@ -27,7 +28,7 @@ from adaptleg.control.strut_allocation import (
     actuation_from_torques_into,
     strut_lengths_into,
 )
-from adaptleg.simulation.logger import Column, Logger
+from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.scheduler import Scheduler, Task
@@ -68,15 +69,17 @@ def urdf_columns(leg: UrdfLoopLeg, theta_size: int) -> tuple[tuple[str, str], ..
 
 
 @kernel
-def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, controller_steps,
+def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_steps,
               log_steps, n_steps, log):  # fmt: skip
-    """Run ``n_steps`` plant steps, writing rows of ``urdf_columns`` into ``log``."""
+    """Run ``n_steps`` plant steps, writing rows of ``urdf_columns`` into ``log``; ``buffers``
+    is the law's initial state as an ``adaptleg.compiled.buffer_pair``."""
+    newest = 0  # the buffer that holds the newest state; the step writes into the other
     n = x0.size // 2
     m = actuation.driven.size
     x = x0.copy()
     tau, u = np.zeros(n), np.zeros(n)
     qd, dqd, ddqd = np.empty(n), np.empty(n), np.empty(n)
-    reference = state.reference.copy()  # q_r at the last controller sample
+    reference = buffer_of(buffers, newest).reference.copy()  # q_r at the last sample
     period = dt * controller_steps
     row = 0
     # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
@@ -87,12 +90,15 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
         if k == next_control:
             next_control += controller_steps
             desired_into(trajectory, t, qd, dqd, ddqd)
+            state = buffer_of(buffers, newest)
             reference[:] = state.reference
-            torques, new = joint_space_adaptive_step(gains, state, x[:n], x[n:], qd, dqd, ddqd,
-                                                     period, spare)  # fmt: skip
+            torques, new = joint_space_adaptive_step(
+                gains, state, x[:n], x[n:], qd, dqd, ddqd, period, buffer_of(buffers, 1 - newest)
+            )
             tau[:] = torques
             actuation_from_torques_into(actuation, x[:n], tau, u)
-            state, spare = new, state
+            store_into(buffers, 1 - newest, new)
+            newest = 1 - newest
         if k == next_log and row < log.shape[0]:
             next_log += log_steps
             log[row, 0] = t
@@ -105,11 +111,11 @@ def urdf_loop(plant, actuation, gains, state, spare, x0, trajectory, dt, control
                 log[row, 1 + 5 * n + j] = tau[j]
                 log[row, 1 + 6 * n + j] = u[j]
             strut_lengths_into(actuation, x[:n], log[row, 1 + 7 * n: 1 + 7 * n + m])
-            log[row, 1 + 7 * n + m:] = state.theta
+            log[row, 1 + 7 * n + m:] = buffer_of(buffers, newest).theta
             row += 1
         if k < n_steps:
             urdf_rk4_step(plant, x, u, dt)
-    return row, state.fault_count
+    return row, buffer_of(buffers, newest).fault_count
 
 
 def _layout(leg: UrdfLoopLeg, columns) -> RunLayout:
@@ -130,7 +136,7 @@ def simulate_urdf(scenario: str, config: dict, leg: UrdfLoopLeg, gains, theta0, 
     log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(columns))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(len(leg.joints))])
     start = time.perf_counter()
-    written, _ = urdf_loop(leg.plant, leg.actuation, gains, state, spare_state(state), x0,
+    written, _ = urdf_loop(leg.plant, leg.actuation, gains, buffer_pair(state), x0,
                            trajectory, timing.plant_dt_s, timing.controller_steps,
                            timing.log_steps, timing.n_steps, log)  # fmt: skip
     kernel_s = time.perf_counter() - start
@@ -140,49 +146,42 @@ def simulate_urdf(scenario: str, config: dict, leg: UrdfLoopLeg, gains, theta0, 
 def simulate_urdf_composed(scenario: str, config: dict, leg: UrdfLoopLeg, gains, theta0, q0,
                            trajectory, timing: Timing) -> Run:  # fmt: skip
     """The same run from components (``engine = "composed"``)."""
-    joints, n, m = leg.joints, len(leg.joints), len(leg.struts)
+    n, m = len(leg.joints), len(leg.struts)
     plant = Plant(leg.plant, np.concatenate([np.asarray(q0, float), np.zeros(n)]),
                   timing.plant_dt_s, n)  # fmt: skip
     controller = JointSpaceAdaptiveController(gains, q0, theta0, timing.controller_period_s)
-    seen = {"state": controller.state, "desired": np.zeros(n), "torques": np.zeros(n)}
-    seen["reference"] = seen["state"].reference
+    sample = _UrdfSample(controller.read("reference"), np.zeros(n), np.zeros(n))
 
     def control(t: float) -> None:
         x = plant.state
         desired = np.array([desired_at(trajectory, j, t) for j in range(n)])
-        seen["reference"], seen["desired"] = seen["state"].reference, desired[:, 0]
-        seen["torques"] = controller.step(x[:n], x[n:], *desired.T)
-        plant.actuation = actuation_from_torques(leg.actuation, x[:n], seen["torques"])
-        seen["state"] = controller.state
+        sample.reference, sample.desired = controller.read("reference"), desired[:, 0]
+        sample.torques = controller.step(x[:n], x[n:], *desired.T)
+        plant.actuation = actuation_from_torques(leg.actuation, x[:n], sample.torques)
 
-    def lengths() -> np.ndarray:
-        """The struts' lengths at the plant's step, computed once per logged row."""
-        if seen.get("lengths_at") != plant.steps:
-            seen["lengths_at"], seen["lengths"] = plant.steps, np.zeros(m)
-            strut_lengths_into(leg.actuation, plant.state[:n], seen["lengths"])
-        return seen["lengths"]
+    def row() -> np.ndarray:  # urdf_columns' order, the fused loop's
+        x = plant.state
+        lengths = np.zeros(m)
+        strut_lengths_into(leg.actuation, x[:n], lengths)
+        return np.concatenate([x[:n], x[n:], sample.reference[:, 0], sample.reference[:, 1],
+                               sample.desired, sample.torques, plant.actuation, lengths,
+                               controller.read("theta")])  # fmt: skip
 
-    values = {}
-    for j, joint in enumerate(joints):
-        values |= {
-            f"q_{joint}_rad": lambda j=j: plant.state[j],
-            f"dq_{joint}_rad_per_s": lambda j=j: plant.state[n + j],
-            f"qr_{joint}_rad": lambda j=j: seen["reference"][j, 0],
-            f"dqr_{joint}_rad_per_s": lambda j=j: seen["reference"][j, 1],
-            f"qd_{joint}_rad": lambda j=j: seen["desired"][j],
-            f"torque_{joint}_n_m": lambda j=j: seen["torques"][j],
-        }
-    for k, (name, _) in enumerate(urdf_columns(leg, 0)[6 * n: 7 * n]):
-        values[name] = lambda k=k: plant.actuation[k]
-    for k, strut in enumerate(leg.struts):
-        values[f"length_{strut}_m"] = lambda k=k: lengths()[k]
-    size = seen["state"].theta.size
-    values |= {f"theta_{i + 1}": (lambda i=i: seen["state"].theta[i]) for i in range(size)}
-    columns = urdf_columns(leg, size)
-    log = Logger([Column(name, unit, values[name]) for name, unit in columns],
-                 timing.plant_dt_s * timing.log_steps)  # fmt: skip
+    columns = urdf_columns(leg, controller.read("theta").size)
+    log = Logger.of_rows(columns, timing.plant_dt_s * timing.log_steps, row)
     scheduler = Scheduler(plant, [Task(controller.period_s, control)], log)
     start = time.perf_counter()
     table = scheduler.run(timing.n_steps * timing.plant_dt_s)
     elapsed = time.perf_counter() - start
     return run_from_log(scenario, config, table, log.units, elapsed, _layout(leg, columns))
+
+
+@dataclass(slots=True)
+class _UrdfSample:
+    """What the log reads of the last controller sample: the reference it tracked, q_d, τ."""
+
+    reference: np.ndarray  # (n, 2): q_r, q̇_r
+    desired: np.ndarray
+    torques: np.ndarray
+
+

@@ -380,7 +380,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"adaptleg: error: {exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
-        print("adaptleg: interrupted (nothing written)", file=sys.stderr)
+        # A progress bar the interrupt cut short leaves its line unfinished (seen in CI): the
+        # message starts a line of its own (on a terminal, over the bar).
+        start = "\r\033[K" if sys.stderr.isatty() else "\n"
+        print(f"{start}adaptleg: interrupted (nothing written)", file=sys.stderr)
         return EXIT_INTERRUPTED
     finally:
         interrupts.restore(previous)
