@@ -118,3 +118,9 @@ def test_taking_turns_in_a_pair_equals_swapping_two_states():
     assert newest == 1
     for name in state._fields:
         np.testing.assert_array_equal(getattr(pair, name)[newest], getattr(current, name))
+
+
+def test_a_state_that_is_not_a_named_tuple_is_refused_in_one_line():
+    with pytest.raises(TypeError, match="a law's state is a NamedTuple .* not a tuple"):
+        buffer_pair((0.0,))
+

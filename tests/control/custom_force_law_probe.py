@@ -21,10 +21,14 @@ class ProportionalGains(NamedTuple):
     kp: float
 
 
+class ProportionalState(NamedTuple):
+    output: float
+
+
 @kernel(inline="always")
 def _proportional_step(gains, state, measured, desired, dt, spare):
     output = gains.kp * (measured - desired)  # e_f = x − x_d (4.1), the PI's convention
-    return output, (output,)
+    return output, ProportionalState(output)
 
 
 @kernel(inline="always")
@@ -33,7 +37,8 @@ def _proportional_logged(state):
 
 
 def main():
-    law = ForceLaw(lambda config: ProportionalGains(0.3), lambda g, c, o: (o,), -1.0,
+    law = ForceLaw(lambda config: ProportionalGains(0.3),
+                   lambda g, c, o: ProportionalState(o), -1.0,
                    _proportional_step, _proportional_logged,
                    (("output_a", "A", "u"), ("twice_a", "A", "2u")))  # fmt: skip
     register_force_law("P", ProportionalGains, law)
@@ -44,7 +49,7 @@ def main():
     x0 = [PRELOAD_N / rig.transmission.stiffness_n_per_m, 0.0, 0.0, 0.0, 0.0]
     run = simulate_force_rig(
         "p-test", config, rig, actuator.load_cell, make_low_pass_params(50.0), "P",
-        ProportionalGains(0.3), (0.0,),
+        ProportionalGains(0.3), ProportionalState(0.0),
         force_trajectory([0.0], [PRELOAD_N], 20.0, 5.0, 0.0), x0, timing, 1,
     )  # fmt: skip
     np.testing.assert_array_equal(run.signals["twice_a"], 2.0 * run.signals["output_a"])

@@ -33,7 +33,16 @@ def spare_state(state):
 def buffer_pair(state):
     """Both buffers of a compiled loop in one value of ``state``'s type: every field gets a
     leading axis of 2 (an array field of shape s becomes (2, *s), a scalar field a (2,) array of
-    its type); row 0 and row 1 hold ``state``'s values. ``buffer_of(pair, i)`` is buffer i."""
+    its type); row 0 and row 1 hold ``state``'s values. ``buffer_of(pair, i)`` is buffer i.
+
+    Raises:
+        TypeError: ``state`` is not a NamedTuple (every law's state is one).
+    """
+    if not (isinstance(state, tuple) and hasattr(type(state), "_fields")):
+        raise TypeError(
+            f"a law's state is a NamedTuple of numbers and float arrays, not a "
+            f"{type(state).__name__}"
+        )
     return type(state)(*(np.stack([v, v]) if isinstance(v, np.ndarray) else np.array([v, v])
                          for v in state))  # fmt: skip
 
