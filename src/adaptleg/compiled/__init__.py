@@ -5,6 +5,7 @@ and ``simulation/`` hold laws, plants, objects and loops only (README.md beside 
 what each piece is for):
 
 * ``kernel``, ``compiled_overload``: the compile options and error model of every kernel;
+  ``compiled_entry``: a kernel's compiled code for fixed argument types, called without dispatch;
 * ``KernelCache`` (``cache``): the on-disk cache, fresh while every file a kernel reaches is;
 * ``borrowed``: non-owning array views for the loops (no reference counting);
 * ``spare_state``, ``buffer_pair``, ``buffer_of``, ``store_into``: the double buffers of a state;
@@ -22,7 +23,7 @@ from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
 from adaptleg.compiled.flat_step import flat_step
 from adaptleg.compiled.generated import cache_directory, compiled_function, specialized
-from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_overload, kernel
+from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_entry, compiled_overload, kernel
 from adaptleg.compiled.native_function import NativeFunction
 from adaptleg.compiled.notice import compile_notice
 
@@ -37,6 +38,7 @@ __all__ = [
     "buffer_pair",
     "cache_directory",
     "compile_notice",
+    "compiled_entry",
     "compiled_function",
     "compiled_overload",
     "flat_step",

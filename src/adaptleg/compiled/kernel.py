@@ -74,3 +74,18 @@ def compiled_overload(function):
     """``numba.extending.overload`` of ``function`` with the kernels' error model (an
     overload's implementation is compiled with its own options, numba's defaults unless told)."""
     return overload(function, jit_options={"error_model": ERROR_MODEL})
+
+
+def compiled_entry(dispatcher, *example_args):
+    """The code ``dispatcher`` compiled for the types of ``example_args``, to call from Python
+    without numba's per-call dispatch (typing a NamedTuple argument costs microseconds: 5 µs of
+    a plant's 5.4 µs RK4 step, measured in benchmarks/README.md).
+
+    The caller passes arguments of exactly those types at every call: nothing is checked (an
+    array of another dtype would be read as the compiled one). For arguments a caller owns and
+    holds fixed — a plant's parameters, its own state vector — not for a user's inputs.
+    """
+    signature = tuple(numba.typeof(value) for value in example_args)
+    dispatcher.compile(signature)
+    return dispatcher.overloads[signature].entry_point
+

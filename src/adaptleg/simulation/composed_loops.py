@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adaptleg.compiled import spare_state
+from adaptleg.compiled import compiled_entry, spare_state
 from adaptleg.control.controllers import (
     AnklePIDController,
     ForcePIController,
@@ -63,11 +63,12 @@ def simulate_knee_composed(
     """knee-sim (5.3) from components: ``FixedShinKnee``, ``KneeAdaptiveController``."""
     plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
     knee = KneeAdaptiveController(gains, q0, theta0, timing.controller_period_s)
+    desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # (without numba's dispatch)
     desired = [0.0]  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
         q, dq = plant.state
-        qd, dqd, ddqd = desired_at(trajectory, 0, t)
+        qd, dqd, ddqd = desired_of(trajectory, 0, t)
         plant.actuation = (knee.step(0.0, q, 0.0, dq, qd, dqd, ddqd),)
         desired[0] = qd
 
@@ -187,6 +188,7 @@ class _Fig59Loops:
                  load_cell: LoadCellADC) -> None:  # fmt: skip
         knee0 = states.knee
         self.plant, self.ctl, self.trajectory, self.load_cell = plant, ctl, trajectory, load_cell
+        self.desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # without dispatch
         self.knee = KneeAdaptiveController(
             ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
         )
@@ -213,7 +215,7 @@ class _Fig59Loops:
         ankle, knee = self.estimators
         self.rates = (ankle.step(encoder.counts(self.angles[0])) * count,
                       knee.step(encoder.counts(self.angles[1])) * count)  # fmt: skip
-        self.desired = desired_at(self.trajectory, 0, t)
+        self.desired = self.desired_of(self.trajectory, 0, t)
         self.signals.q_knee_measured_rad = self.angles[1]
         self.signals.dq_knee_estimate_rad_per_s = self.rates[1]
         self.signals.qd_knee_rad = self.desired[0]

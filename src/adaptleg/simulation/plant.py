@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.compiled import compiled_entry
 from adaptleg.control import gain_checks
 from adaptleg.errors import InvalidInputError
 from adaptleg.simulation.rk4 import registered_plant, rk4_advance
@@ -50,6 +51,7 @@ class Plant:
         self._x = state
         self._actuation = (0.0,) * actuation_size
         self.steps = 0
+        self._rk4 = None  # the compiled RK4 for this plant's argument types (first advance)
 
     @property
     def state(self) -> np.ndarray:
@@ -68,7 +70,7 @@ class Plant:
 
     @actuation.setter
     def actuation(self, values) -> None:
-        held = tuple(float(v) for v in values)
+        held = tuple(map(float, values))
         if len(held) != len(self._actuation):
             raise InvalidInputError(
                 f"actuation: expected {len(self._actuation)} values, got {len(held)}"
@@ -80,5 +82,8 @@ class Plant:
         if self._own_integrator:
             self.dynamics.integrate(self._x, self._actuation, self.steps, self.dt_s, steps)
         else:
-            rk4_advance(self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
+            arguments = (self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
+            if self._rk4 is None:  # without numba's dispatch: these arguments keep their types
+                self._rk4 = compiled_entry(rk4_advance, *arguments)
+            self._rk4(*arguments)
         self.steps += steps

@@ -56,21 +56,26 @@ class Scheduler:
     def run(self, duration_s: float) -> np.ndarray:
         """Run for ``duration_s`` from the plant's current step; returns the log's table (the
         rows at every log period, both ends included)."""
-        n_steps = int(round(duration_s / self.plant.dt_s))
-        k, end = self.plant.steps, self.plant.steps + n_steps
-        periods = [*self._task_steps, *([self._log_steps] if self.logger is not None else [])]
+        plant, logger, log_steps = self.plant, self.logger, self._log_steps
+        n_steps = int(round(duration_s / plant.dt_s))
+        k, end = plant.steps, plant.steps + n_steps
+        tasks = [(task.run, steps) for task, steps in zip(self.tasks, self._task_steps,
+                                                          strict=True)]  # fmt: skip
+        periods = [*self._task_steps, *([log_steps] if logger is not None else [])]
         while True:
-            t = k * self.plant.dt_s
-            for task, steps in zip(self.tasks, self._task_steps, strict=True):
+            t = k * plant.dt_s
+            for run, steps in tasks:
                 if k % steps == 0:
-                    task.run(t)
-            if self.logger is not None and k % self._log_steps == 0:
-                self.logger.take(t)
+                    run(t)
+            if logger is not None and k % log_steps == 0:
+                logger.take(t)
             if k == end:
                 break
             # Nothing runs before the next due step: the plant goes there in one call (the same
             # RK4 steps with the same held actuation as one call a step).
-            due = min([(k // steps + 1) * steps for steps in periods] + [end])
-            self.plant.advance(due - k)
+            due = end
+            for steps in periods:
+                due = min(due, k - k % steps + steps)
+            plant.advance(due - k)
             k = due
-        return self.logger.table() if self.logger is not None else np.empty((0, 1))
+        return logger.table() if logger is not None else np.empty((0, 1))
