@@ -146,3 +146,21 @@ def test_after_an_interrupted_command_a_half_built_objects_finaliser_is_not_prin
     previous = interrupts.install()
     interrupts.restore(previous)  # not interrupted: the hook is the one before
     assert sys.unraisablehook == printed.append
+
+
+def test_an_interrupt_waits_while_multiprocessing_registers_a_finaliser_but_not_in_a_wait():
+    """Frames of multiprocessing's util.py (Finalize) are unsafe; its pool's waits are not."""
+    import multiprocessing.pool
+    import multiprocessing.util
+
+    from adaptleg.cli import interrupts
+
+    def frame_in(module) -> bool:
+        namespace: dict = {"sys": sys, "unsafe": interrupts._inside_unsafe}
+        exec(compile("def probe():\n    return unsafe(sys._getframe())\n", module.__file__,
+                     "exec"), namespace)  # fmt: skip
+        return namespace["probe"]()
+
+    assert frame_in(multiprocessing.util)
+    assert not frame_in(multiprocessing.pool)
+

@@ -26,9 +26,12 @@ _requested = False
 _handled = False  # the request has arrived where it is handled for good (``handled``)
 
 
-# Where an exception would leave a library half done: an import, and numba compiling (an
-# interrupted LLVM pass builder raised from its finaliser at exit).
-_UNSAFE = ("<frozen importlib", "/numba/", "/llvmlite/")
+# Where an exception would leave a library half done: an import, numba compiling (an
+# interrupted LLVM pass builder raised from its finaliser at exit), and multiprocessing's
+# finaliser registry (a ``Finalize`` interrupted in its constructor was called at exit and
+# printed a traceback; seen in CI). Not the rest of multiprocessing: a sweep waits on its
+# workers' results there, and must stop when asked.
+_UNSAFE = ("<frozen importlib", "/numba/", "/llvmlite/", "/multiprocessing/util.py")
 
 
 def _inside_unsafe(frame: FrameType | None) -> bool:
