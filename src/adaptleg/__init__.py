@@ -124,7 +124,7 @@ def hybrid_setup(
 ) -> HybridSetup:
     """Fig. 5.9's leg as a 5.4 scenario starts it: the ``HybridPlant`` and its start in static
     equilibrium, every loop's gains, the controllers' initial states, the desired knee angle —
-    what a loop of your own composes (README, "Composing a closed loop").
+    what a loop of your own composes (docs/library.md, "Composing a closed loop").
 
     Args:
         scenario: ``knee-regulation``, ``knee-regulation-push`` or ``squat``.

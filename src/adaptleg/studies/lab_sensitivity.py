@@ -2,8 +2,8 @@
 
 For each of the thesis's hardware observations (issue 18's list, docs/design.md D20), the metric
 that measures it in ``ideal``, in ``lab`` (every effect the scenario has a place for), and with
-each lab effect alone. ``adaptleg lab-sensitivity`` prints it as a Markdown table (the README's
-"Why the hardware was worse than the simulation").
+each lab effect alone. ``adaptleg lab-sensitivity`` prints it as a Markdown table
+(docs/experiments.md, "Why the hardware was worse than the simulation").
 """
 
 from __future__ import annotations
