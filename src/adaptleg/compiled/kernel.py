@@ -78,8 +78,8 @@ def compiled_overload(function):
 
 def compiled_entry(dispatcher, *example_args):
     """The code ``dispatcher`` compiled for the types of ``example_args``, to call from Python
-    without numba's per-call dispatch (typing a NamedTuple argument costs microseconds: 5 µs of
-    a plant's 5.4 µs RK4 step, measured in benchmarks/README.md).
+    without numba's per-call dispatch (typing a NamedTuple argument costs more than most steps
+    it calls: benchmarks/README.md).
 
     The caller passes arguments of exactly those types at every call: nothing is checked (an
     array of another dtype would be read as the compiled one). For arguments a caller owns and

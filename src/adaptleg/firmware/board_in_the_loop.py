@@ -90,9 +90,11 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
     wn, zeta = c.knee.reference.omega_n_rad_per_s[0], c.knee.reference.zeta[0]
     every = setup.knee_steps // setup.timing.controller_steps
     signals = HybridSignals()
-    knee_sample = [(float(setup.x0[1]), 0.0, 0.0), 0.0]  # the knee's (q_r, q̇_r, t) and its r
+    held = (float(setup.x0[1]), 0.0, 0.0)  # the knee's (q_r, q̇_r, t) at its last sample
+    held_r = 0.0  # and its r (5.10)
 
     def board_tick(t: float) -> None:
+        nonlocal held, held_r
         x = plant.state
         readings = [encoder.read(x[i]) for i in (0, 1, 4)]
         pins.knee_encoder_counts = round(encoder.counts(readings[1]))
@@ -101,10 +103,9 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
         desired = desired_at(setup.trajectory, 0, t)
         signals.qd_knee_rad = desired[0]
         if board.ticks % every == 0:  # the knee law runs in this tick: its reference before it
-            knee_sample[0] = (board.knee.reference_position, board.knee.reference_velocity, t)
-            knee_sample[1] = reference_input(wn, zeta, *desired)
+            held = (board.knee.reference_position, board.knee.reference_velocity, t)
+            held_r = reference_input(wn, zeta, *desired)
         tick(round(encoder.counts(readings[0])))  # the ankle's angle, relayed without delay
-        held, held_r = knee_sample
         signals.reference = reference_advance(wn, zeta, held[0], held[1], held_r, t - held[2])
         knee_current = pins.drive_duty * p.knee_motor.peak_current_a * (
             1.0 if pins.drive_forward else -1.0)

@@ -64,18 +64,18 @@ def simulate_knee_composed(
     plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
     knee = KneeAdaptiveController(gains, q0, theta0, timing.controller_period_s)
     desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # (without numba's dispatch)
-    desired = [0.0]  # q_d of the last sample (the log's)
+    qd_rad = 0.0  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
+        nonlocal qd_rad
         q, dq = plant.state
-        qd, dqd, ddqd = desired_of(trajectory, 0, t)
-        plant.actuation = (knee.step(0.0, q, 0.0, dq, qd, dqd, ddqd),)
-        desired[0] = qd
+        qd_rad, dqd, ddqd = desired_of(trajectory, 0, t)
+        plant.actuation = (knee.step(0.0, q, 0.0, dq, qd_rad, dqd, ddqd),)
 
     def row() -> list[float]:  # knee_loop.COLUMNS: the reference this sample used, its output
         q, dq = plant.state
         return [q, dq, knee.read("reference_position", before=True),
-                knee.read("reference_velocity", before=True), desired[0], plant.actuation[0],
+                knee.read("reference_velocity", before=True), qd_rad, plant.actuation[0],
                 knee.read("desired_torque"), *knee.read("theta")]  # fmt: skip
 
     log = Logger.of_rows(KNEE_COLUMNS, _log_period(timing), row)
