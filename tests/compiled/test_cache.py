@@ -6,6 +6,7 @@ it loaded the old compiled code. Each test here runs a kernel in a fresh process
 between without a change must load from the cache (so the tests cannot pass by not caching).
 """
 
+import inspect
 import os
 import shutil
 import subprocess
@@ -37,12 +38,22 @@ def _replace(path: Path, old: str, new: str) -> None:
 
 
 def test_a_loop_reaches_the_modules_it_inlines_and_not_the_command_line():
-    files = reachable_files(PACKAGE / "simulation" / "knee_loop.py")
+    """The knee loop compiled for the thesis's law (a module generated from the template)."""
+    from adaptleg import SagittalLeg
+    from adaptleg.control.joint_laws import KNEE_LAWS
+    from adaptleg.control.knee_adaptive import make_knee_adaptive_params
+    from adaptleg.simulation.knee_loop import loop_for
+
+    gains = make_knee_adaptive_params(SagittalLeg.thor().parameters.knee_actuator)
+    loop = loop_for(KNEE_LAWS.of(gains))
+    files = reachable_files(Path(inspect.getfile(loop.py_func)))
     reached = {p.relative_to(PACKAGE).as_posix() for p in files if p.is_relative_to(PACKAGE)}
-    # the plant it integrates, the law it steps, a constant of the law (MAX_PERIOD_S), and the
-    # package whose names it imports (compiled/__init__.py re-exports kernel)
-    assert {"simulation/knee_plant.py", "models/knee_model.py", "control/knee_adaptive.py",
-            "control/nonfinite.py", "compiled/__init__.py"} <= reached  # fmt: skip
+    # the template, the plant it integrates, the law it steps, a constant of the law
+    # (MAX_PERIOD_S), and the package whose names it imports (compiled/__init__.py re-exports
+    # kernel)
+    assert {"simulation/knee_loop.py", "simulation/knee_plant.py", "models/knee_model.py",
+            "control/knee_adaptive.py", "control/nonfinite.py",
+            "compiled/__init__.py"} <= reached  # fmt: skip
     # not the command line, nor the top-level package a Python import runs but no kernel uses
     assert not {"cli/commands.py", "hardware/host.py", "__init__.py"} & reached
 
@@ -97,8 +108,9 @@ def test_numba_alone_would_have_run_the_old_constant(tmp_path):
 KNEE_LOOP = """
 import adaptleg
 run = adaptleg.run("knee-sim", duration_s=0.2)
-from adaptleg.simulation.knee_loop import knee_loop
-print(repr(float(run.signals["theta_1"][-1])), sum(knee_loop.stats.cache_hits.values()))
+from adaptleg.simulation.knee_loop import _LOOPS
+[loop] = _LOOPS.values()
+print(repr(float(run.signals["theta_1"][-1])), sum(loop.stats.cache_hits.values()))
 """
 
 

@@ -123,7 +123,7 @@ def _recomputed(algorithm, case):
     rows = []
     for k in range(STEPS):
         args = (gains, state, *_inputs(case, k), algorithm.period_s, spare)
-        output, new = type(algorithm).STEP(*args)
+        output, new = algorithm.STEP(*args)
         state, spare = new, state
         rows.append((np.copy(output) if isinstance(output, np.ndarray) else output, snapshot(new)))
     return rows

@@ -10,8 +10,15 @@ import pytest
 
 from adaptleg.cli import main
 from adaptleg.compiled import kernel
-from adaptleg.control.joint_laws import REQUIRED_COLUMNS, JointLaw, register_sagittal_law
-from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, ControllerSetup
+from adaptleg.control.joint_laws import (
+    SAGITTAL_JOINTS,
+    SAGITTAL_LAWS,
+    ControllerSetup,
+    JointLaw,
+    law_columns,
+    required_columns,
+)
+from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS
 from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.scenarios import get_scenario
@@ -56,8 +63,11 @@ def joint_pd_logged_into(gains, used, state, out):
     out[6] = state.torques[0] - used.torques[0]  # a column of its own, from both states
 
 
-LAW = JointLaw(joint_pd_step, joint_pd_logged_into,
-               REQUIRED_COLUMNS + (("torque_change_ankle_n_m", "N·m"),))  # fmt: skip
+def joint_pd_columns(joints, state):
+    return required_columns(joints) + (("torque_change_ankle_n_m", "N·m"),)
+
+
+LAW = JointLaw(joint_pd_step, joint_pd_logged_into, joint_pd_columns)
 
 
 def joint_pd_preset(config, nominal, plant, q0) -> ControllerSetup:
@@ -69,10 +79,11 @@ def joint_pd_preset(config, nominal, plant, q0) -> ControllerSetup:
 
 @pytest.fixture(scope="module", autouse=True)
 def registered():
-    register_sagittal_law(JointPDGains, LAW)
+    SAGITTAL_LAWS.register(JointPDGains, LAW)
     SAGITTAL_CONTROLLERS.register("joint-pd")(joint_pd_preset)
     yield
     SAGITTAL_CONTROLLERS._entries.pop("joint-pd")
+    SAGITTAL_LAWS.unregister(JointPDGains)
 
 
 SHORT = {"controller": "joint-pd", "duration_s": 1.0}
@@ -108,8 +119,11 @@ def test_the_law_is_compared_with_the_thesis_law(tmp_path, capsys):
 
 
 def test_a_law_that_does_not_log_the_reference_first_is_refused():
-    class OtherGains(NamedTuple):
-        kp: float
+    wrong = LAW._replace(logged_columns=lambda joints, state: (("x", "-"),))
+    with pytest.raises(ValueError, match="logs qr_ankle_rad, qr_knee_rad, dqr_ankle_rad_per_s"):
+        law_columns(wrong, SAGITTAL_JOINTS, None)
 
-    with pytest.raises(ValueError, match="logs qr_ankle_rad, qr_knee_rad"):
-        register_sagittal_law(OtherGains, LAW._replace(logged_columns=(("x", "-"),)))
+
+def test_a_gains_class_belongs_to_one_law():
+    with pytest.raises(ValueError, match="JointPDGains already belongs to another sagittal law"):
+        SAGITTAL_LAWS.register(JointPDGains, LAW)

@@ -4,6 +4,8 @@ included), and the fused loop equals the loop composed from components to the bi
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import pytest
 
@@ -12,16 +14,19 @@ pytest.importorskip("casadi")
 
 from scipy.integrate import solve_ivp  # noqa: E402
 
+from adaptleg.compiled import kernel  # noqa: E402
 from adaptleg.config import resolve_config  # noqa: E402
+from adaptleg.control.joint_laws import URDF_LAWS, JointLaw, required_columns  # noqa: E402
 from adaptleg.control.strut_allocation import make_actuation_map  # noqa: E402
 from adaptleg.errors import InvalidInputError  # noqa: E402
 from adaptleg.scenarios import get_scenario  # noqa: E402
 from adaptleg.scenarios.rates import timing_from_config  # noqa: E402
 from adaptleg.scenarios.urdf_simulations import UrdfSetup  # noqa: E402
+from adaptleg.simulation.composed_loops import simulate_urdf_composed  # noqa: E402
 from adaptleg.simulation.plant import Plant  # noqa: E402
 from adaptleg.simulation.trajectory import trajectory_from_config  # noqa: E402
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant  # noqa: E402
-from adaptleg.simulation.urdf_loop import simulate_urdf, simulate_urdf_composed  # noqa: E402
+from adaptleg.simulation.urdf_loop import simulate_urdf  # noqa: E402
 from urdf_helpers import generated_leg, urdf_leg  # noqa: E402
 
 DT = 1e-4
@@ -89,7 +94,7 @@ def test_the_fused_loop_is_the_composed_loop_to_the_bit(scenario):
                              "plant.viscous_n_m_s_per_rad=[0.1,0.2,0.3,0.1,0.1,0.1]",
                              "law.friction_columns=coulomb"])  # fmt: skip
     setup = UrdfSetup(config, "thor_6dof.urdf")
-    arguments = (scenario, config, setup.loop_leg, setup.gains, setup.theta0,
+    arguments = (scenario, config, setup.loop_leg, setup.gains, setup.state,
                  np.radians(config["initial.q_deg"]), trajectory_from_config(config),
                  timing_from_config(config))  # fmt: skip
     fused = simulate_urdf(*arguments)
@@ -100,3 +105,57 @@ def test_the_fused_loop_is_the_composed_loop_to_the_bit(scenario):
         assert np.array_equal(values, composed.signals[name]), name
     assert np.ptp(fused.signal("theta_1")) > 0  # it adapted
     assert np.ptp(fused.signal("force_ankle_1_n")) > 0 and np.ptp(fused.signal("length_knee_m")) > 0
+
+
+class UrdfPDGains(NamedTuple):
+    kp: np.ndarray  # [N·m/rad] per joint
+    kd: np.ndarray  # [N·m·s/rad]
+
+
+class UrdfPDState(NamedTuple):
+    torques: np.ndarray
+    desired: np.ndarray  # (n, 2): q_d, q̇_d of the last sample, the logged reference
+    fault_count: int
+
+
+@kernel
+def urdf_pd_step(gains, state, q, dq, qd, dqd, ddqd, dt, spare):
+    for j in range(q.size):
+        spare.torques[j] = gains.kp[j] * (qd[j] - q[j]) + gains.kd[j] * (dqd[j] - dq[j])
+        spare.desired[j, 0], spare.desired[j, 1] = qd[j], dqd[j]
+    new = UrdfPDState(spare.torques, spare.desired, 0)
+    return new.torques, new
+
+
+@kernel
+def urdf_pd_logged_into(gains, used, state, out):
+    n = state.torques.size
+    for j in range(n):
+        out[j], out[n + j], out[2 * n + j] = state.desired[j, 0], state.desired[j, 1], \
+            state.torques[j]
+
+
+def test_an_n_joint_law_of_ones_own_runs_fused_and_composed_to_the_bit():
+    """A joint PD law written here, registered for the URDF loops (``URDF_LAWS``)."""
+    URDF_LAWS.register(UrdfPDGains, JointLaw(urdf_pd_step, urdf_pd_logged_into,
+                                             lambda joints, state: required_columns(joints)))
+    try:
+        config = resolve_config(get_scenario("urdf-tracking").defaults, ["duration_s=0.05"])
+        setup = UrdfSetup(config, "thor_6dof.urdf")
+        n = len(setup.joints)
+        q0 = np.radians(config["initial.q_deg"])
+        gains = UrdfPDGains(np.full(n, 200.0), np.full(n, 20.0))
+        state = UrdfPDState(np.zeros(n), np.column_stack([q0, np.zeros(n)]), 0)
+        arguments = ("urdf-tracking", config, setup.loop_leg, gains, state, q0,
+                     trajectory_from_config(config), timing_from_config(config))  # fmt: skip
+        fused, composed = simulate_urdf(*arguments), simulate_urdf_composed(*arguments)
+    finally:
+        URDF_LAWS.unregister(UrdfPDGains)
+    assert fused.signals.keys() == composed.signals.keys() and fused.layout.theta == ()
+    for name, values in fused.signals.items():
+        assert np.array_equal(values, composed.signals[name]), name
+    joint = setup.joints[1]
+    expected = 200.0 * (fused.signal(f"qd_{joint}_rad") - fused.signal(f"q_{joint}_rad")) + 20.0 * (
+        fused.signal(f"dqr_{joint}_rad_per_s") - fused.signal(f"dq_{joint}_rad_per_s"))
+    np.testing.assert_allclose(fused.signal(f"torque_{joint}_n_m"), expected, atol=1e-9)
+    assert np.ptp(fused.signal(f"torque_{joint}_n_m")) > 0

@@ -54,7 +54,7 @@ def test_cli_compare_writes_table_and_figure(tmp_path, capsys):
     ("argv", "message"),
     [
         (["compare", "squat", "--samples", "2", "--controllers", "lqr"], "unknown controller"),
-        (["compare", "knee-sim", "--samples", "2"], "no controller= key"),
+        (["compare", "stand-pi-sine", "--samples", "2"], "no controller= key"),
         (["compare", "squat"], "--samples N is required"),
     ],
 )
@@ -69,7 +69,7 @@ def test_cli_compare_bad_input(tmp_path, capsys, argv, message):
 def test_scenario_without_controllers_in_python():
     """The library call refuses a scenario with no controller choice."""
     with pytest.raises(ConfigurationError, match="no controller"):
-        compare_controllers("knee-sim", 1)
+        compare_controllers("stand-pi-sine", 1)
 
 
 def test_cli_compare_refuses_a_fixed_controller(tmp_path, capsys):

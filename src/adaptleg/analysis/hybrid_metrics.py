@@ -97,7 +97,7 @@ def hybrid_metrics(
     metrics["current.limit_hit"] = Metric(bool(np.any(run.signal("current_limited") > 0)), "")
     rms = np.sqrt(np.mean(currents**2, axis=0))
     metrics["current.continuous_exceeded"] = Metric(bool(np.any(rms > continuous_current_a)), "")
-    metrics["theta_final"] = Metric([float(run.signal(f"theta_{i}")[-1]) for i in (1, 2, 3)], "")
+    metrics["theta_final"] = Metric([float(run.signal(name)[-1]) for name in run.layout.theta], "")
     e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
     metrics.update(_oscillation_metrics(run, e, settled))

@@ -82,6 +82,7 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
         comparison_rows,
         write_controller_comparison,
     )
+    from adaptleg.studies.sweep import draw_variants, sweep_distributions
 
     if args.samples is None:
         raise AdaptLegError(f"compare {args.name}: --samples N is required")
@@ -99,11 +100,16 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
             f"compare {args.name}: unknown controller {unknown[0]!r} "
             f"(allowed: {', '.join(scenario.controllers)})"
         )
+    vary = _parse_vary(args.vary)
+    # Every error before the progress bar (run_sweep makes the same checks).
+    draws = sweep_distributions(scenario.name, scenario.defaults, {**fixed, "controller": ""},
+                                vary)  # fmt: skip
+    draw_variants(scenario.defaults, draws, args.samples, args.seed or 0)
     total = args.samples * len(controllers or scenario.controllers)
     with tqdm(total=total, desc=f"compare {args.name}", unit="run", file=sys.stderr) as bar:
         sweeps = compare_controllers(
-            args.name, args.samples, args.seed or 0, controllers, _parse_vary(args.vary), fixed,
-            args.workers, progress=bar.update,
+            args.name, args.samples, args.seed or 0, controllers, vary, fixed, args.workers,
+            progress=bar.update,
         )  # fmt: skip
     print(comparison_markdown(comparison_rows(sweeps)))
     print(f"comparison: {write_controller_comparison(sweeps, out)}")

@@ -10,7 +10,8 @@ what each piece is for):
 * ``borrowed``: non-owning array views for the loops (no reference counting);
 * ``spare_state``, ``buffer_pair``, ``buffer_of``, ``store_into``: the double buffers of a state;
 * ``FlatLayout``, ``flatten``, ``unflatten``, ``flat_step``: gains and state as flat vectors, and
-  the compiled wrapper through which a controller object steps its law;
+  the compiled wrapper through which a controller object steps its law; ``flat_function``: a
+  law's other kernels run on those vectors;
 * ``compiled_function``, ``cache_directory``: generated code cached like a kernel; ``specialized``:
   a loop template compiled for one law (a compile-time plug-in);
 * ``NativeFunction``: a C function a loop takes as an argument;
@@ -21,7 +22,7 @@ from adaptleg.compiled.borrowed import borrowed
 from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state, store_into
 from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
-from adaptleg.compiled.flat_step import flat_step
+from adaptleg.compiled.flat_step import flat_function, flat_step
 from adaptleg.compiled.generated import cache_directory, compiled_function, specialized
 from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_entry, compiled_overload, kernel
 from adaptleg.compiled.native_function import NativeFunction
@@ -41,6 +42,7 @@ __all__ = [
     "compiled_entry",
     "compiled_function",
     "compiled_overload",
+    "flat_function",
     "flat_step",
     "flatten",
     "kernel",

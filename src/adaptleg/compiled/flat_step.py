@@ -51,6 +51,36 @@ def flat_step(
 _CALLS: dict[tuple, Callable[..., Any]] = {}
 
 
+def flat_function(function, layouts: tuple[FlatLayout, ...], example_arguments: tuple):
+    """``call(V1, …, Vk, *arguments)`` that runs ``function(value1, …, valuek, *arguments)``
+    with each value rebuilt from its flat vector by its layout, in compiled code (memoized): how
+    an object runs a law's other kernels (what it logs, its reference between samples) on the
+    vectors it holds, without building a NamedTuple in Python. ``function`` must not keep the
+    views it is given."""
+    argument_types = tuple(typeof(v) for v in example_arguments)
+    key = (function, layouts, argument_types)
+    if key not in _CALLS:
+        _CALLS[key] = _compiled_function_of(function, layouts, argument_types)
+    return _CALLS[key]
+
+
+def _compiled_function_of(function, layouts, argument_types):
+    namespace: dict[str, Any] = {"function": function, "borrowed": borrowed}
+    vectors = [f"V{i}" for i in range(len(layouts))]
+    names = [f"a{i}" for i in range(len(argument_types))]
+    lines = [f"def flat({', '.join(vectors + names)}):",
+             f"    {', '.join(vectors)}, = borrowed(({', '.join(vectors)},))"]  # fmt: skip
+    lines += [f"    v{i} = {_rebuilt(layout, f'V{i}', namespace)}"
+              for i, layout in enumerate(layouts)]  # fmt: skip
+    values = [f"v{i}" for i in range(len(layouts))]
+    lines.append(f"    return function({', '.join(values + names)})")
+    compiled: Any = compiled_function("\n".join(lines) + "\n", namespace, "flat")
+    vector = typeof(np.zeros(1))
+    signature = (*(vector,) * len(layouts), *argument_types)
+    compiled.compile(signature)
+    return compiled.overloads[signature].entry_point
+
+
 def _compiled(step, gains_layout, state_layout, input_types, shapes, array_output):
     namespace: dict[str, Any] = {"step": step, "borrowed": borrowed}
     names = [f"a{i}" for i in range(len(input_types))]

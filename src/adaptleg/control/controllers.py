@@ -14,31 +14,89 @@ is refused here too); underneath runs the same compiled step as the simulator's 
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import numpy as np
 
-from adaptleg.compiled import unflatten
+from adaptleg.compiled import flat_function
 from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_initial_state, ankle_pid_step
 from adaptleg.control.force_adppi import ADPPIParams, adppi_initial_state, adppi_step
 from adaptleg.control.force_mrac import MRACParams, mrac_initial_state, mrac_step
 from adaptleg.control.force_pi import ForcePIParams, force_pi_initial_state, force_pi_step
-from adaptleg.control.joint_laws import sagittal_law_of
-from adaptleg.control.knee_adaptive import (
-    KneeAdaptiveParams,
-    knee_adaptive_step,
-    knee_initial_state,
+from adaptleg.control.joint_laws import (
+    KNEE_JOINTS,
+    KNEE_LAWS,
+    SAGITTAL_JOINTS,
+    SAGITTAL_LAWS,
+    LawRegistry,
+    law_columns,
 )
+from adaptleg.control.knee_adaptive import KneeAdaptiveParams, knee_initial_state
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.control.sagittal_adaptive import (
-    SagittalAdaptiveParams,
-    sagittal_adaptive_step,
-    sagittal_initial_state,
-)
+from adaptleg.control.sagittal_adaptive import SagittalAdaptiveParams, sagittal_initial_state
 from adaptleg.control.stepped import SteppedAlgorithm
+from adaptleg.errors import InvalidInputError
 
 _JOINTS = np.zeros(2)
 
 
-class SagittalAdaptiveController(SteppedAlgorithm):
+class JointLawController(SteppedAlgorithm):
+    """Any registered joint-space law of one family (``control.joint_laws``) as an object.
+
+    Subclasses set ``LAWS`` (the family's registry), ``JOINTS``, ``INPUTS`` and
+    ``EXAMPLE_INPUTS``, and a ``step`` with the family's inputs.
+
+    Args:
+        gains: The law's gains; state: its initial state (what the family's presets make);
+            period_s: the controller's period [s].
+    """
+
+    LAWS: ClassVar[LawRegistry]
+    JOINTS: ClassVar[tuple[str, ...]]
+    EXAMPLE_INPUTS: ClassVar[tuple]
+
+    def __init__(self, gains, state, period_s: float) -> None:
+        self._start(gains, lambda: state, period_s)
+
+    def _start(self, gains, make_state, period_s: float) -> None:
+        try:
+            self.law = self.LAWS.of(gains)
+        except ValueError as error:
+            raise InvalidInputError(f"{type(self).__name__}: {error}") from None
+        self.STEP, self.GAINS = self.law.step, type(gains)
+        super().__init__(gains, make_state, period_s, self.EXAMPLE_INPUTS)
+        self.logged_columns = law_columns(self.law, self.JOINTS, self._initial)
+        self._logged = np.empty(len(self.logged_columns))
+        self._logged_into = flat_function(
+            self.law.logged_into, (self._gains_layout, self._layout, self._layout),
+            (self._logged,),
+        )  # fmt: skip
+
+    def _prepared(self, gains):
+        return gains_for_period(gains, self._period_s)  # a reference's transition, once
+
+    def logged(self) -> np.ndarray:
+        """The law's logged values (``logged_columns``) of the last sample: from the state it
+        used and the one it made (a new array)."""
+        # after a step the spare vector holds the state it started from, intact
+        self._logged_into(self._gains_vector, self._spare_vector, self._state_vector,
+                          self._logged)  # fmt: skip
+        return self._logged.copy()
+
+
+class SagittalLawController(JointLawController):
+    """A sagittal law (``SAGITTAL_LAWS``; the thesis's or one registered) as an object."""
+
+    LAWS, JOINTS = SAGITTAL_LAWS, SAGITTAL_JOINTS
+    INPUTS = ("q", "dq", "qd", "dqd", "ddqd")
+    EXAMPLE_INPUTS = (_JOINTS,) * 5
+
+    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
+        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
+        return self._advance((q, dq, qd, dqd, ddqd))
+
+
+class SagittalAdaptiveController(SagittalLawController):
     """The adaptive impedance controller (3.65), (3.67) of the 2-DOF leg (or a variant's gains).
 
     Args:
@@ -48,57 +106,43 @@ class SagittalAdaptiveController(SteppedAlgorithm):
         period_s: The controller's period [s].
     """
 
-    STEP = staticmethod(sagittal_adaptive_step)
-    GAINS = SagittalAdaptiveParams
-    INPUTS = ("q", "dq", "qd", "dqd", "ddqd")
-
     def __init__(self, gains, q0, theta0, period_s: float, dq0=(0.0, 0.0)) -> None:
+        _expect_gains(self, gains, SagittalAdaptiveParams)
+
         def make_state():
             size = gains.adaptation_gain.size
             return sagittal_initial_state(q0, theta0, dq0, theta_size=size)
 
-        super().__init__(gains, make_state, period_s, (_JOINTS,) * 5)
-
-    def _prepared(self, gains):
-        return gains_for_period(gains, self._period_s)  # the reference's transition, once
-
-    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
-        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
-        return self._advance((q, dq, qd, dqd, ddqd))
+        self._start(gains, make_state, period_s)
 
 
-class SagittalLawController(SteppedAlgorithm):
-    """Any registered sagittal law (``control.joint_laws``; the thesis's too) as an object.
+class KneeLawController(JointLawController):
+    """A knee law (``KNEE_LAWS``; the thesis's or one registered) as an object, φ = q1 + q2."""
 
-    Args:
-        gains: The law's gains; state: its initial state (what ``SAGITTAL_CONTROLLERS``'
-            presets make); period_s: the controller's period [s].
-    """
+    LAWS, JOINTS = KNEE_LAWS, KNEE_JOINTS
+    INPUTS = ("q1", "q2", "dq1", "dq2", "knee_velocity", "qd", "dqd", "ddqd")
+    EXAMPLE_INPUTS = (0.0, 0.0, 0.0, 0.0, _JOINTS, 0.0, 0.0, 0.0)
 
-    INPUTS = ("q", "dq", "qd", "dqd", "ddqd")
+    def _start(self, gains, make_state, period_s: float) -> None:
+        super()._start(gains, make_state, period_s)
+        self._reference_between = flat_function(
+            self.law.reference_between, (self._gains_layout, self._layout), (0.0,) * 4
+        )
 
-    def __init__(self, gains, state, period_s: float) -> None:
-        self.law = sagittal_law_of(gains)
-        self.STEP, self.GAINS = self.law.step, type(gains)
-        super().__init__(gains, lambda: state, period_s, (_JOINTS,) * 5)
+    def step(self, q1, q2, dq1, dq2, qd, dqd, ddqd, knee_velocity=_JOINTS) -> float:
+        """One sample: ankle and knee angles [rad] and rates [rad/s], the desired knee angle and
+        its derivatives, the knee's velocity v_K [m/s] (only a law that uses it) → F_A [N]."""
+        return self._advance((q1, q2, dq1, dq2, knee_velocity, qd, dqd, ddqd))
 
-    def _prepared(self, gains):
-        return gains_for_period(gains, self._period_s)
-
-    def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
-        """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → forces u [N] (2,)."""
-        return self._advance((q, dq, qd, dqd, ddqd))
-
-    def logged(self) -> np.ndarray:
-        """The law's logged values (``law.logged_columns``) of the last sample: from the state
-        it used and the one it made (a new array)."""
-        out = np.empty(len(self.law.logged_columns))
-        used = unflatten(self._spare_vector, self._layout)  # the swapped-out buffer: intact
-        self.law.logged_into(self._gains, used, self.state, out)
-        return out
+    def reference_between(self, qd: float, dqd: float, ddqd: float,
+                          elapsed_s: float) -> tuple[float, float]:  # fmt: skip
+        """(q_r, q̇_r) ``elapsed_s`` after the last sample, whose desired values were
+        ``qd``, ``dqd``, ``ddqd`` (``JointLaw.reference_between``)."""
+        return self._reference_between(self._gains_vector, self._spare_vector, qd, dqd, ddqd,
+                                       elapsed_s)  # fmt: skip
 
 
-class KneeAdaptiveController(SteppedAlgorithm):
+class KneeAdaptiveController(KneeLawController):
     """The knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2.
 
     Args:
@@ -106,23 +150,17 @@ class KneeAdaptiveController(SteppedAlgorithm):
         period_s: The controller's period [s]; dq0: q̇2(0) [rad/s].
     """
 
-    STEP = staticmethod(knee_adaptive_step)
-    GAINS = KneeAdaptiveParams
-    INPUTS = ("q1", "q2", "dq1", "dq2", "knee_velocity", "qd", "dqd", "ddqd")
-
     def __init__(self, gains, q0: float, theta0, period_s: float, dq0: float = 0.0) -> None:
-        def make_state():
-            return knee_initial_state(q0, theta0, dq0)
+        _expect_gains(self, gains, KneeAdaptiveParams)
+        self._start(gains, lambda: knee_initial_state(q0, theta0, dq0), period_s)
 
-        super().__init__(gains, make_state, period_s, (0.0, 0.0, 0.0, 0.0, _JOINTS, 0.0, 0.0, 0.0))
 
-    def _prepared(self, gains):
-        return gains_for_period(gains, self._period_s)  # the reference's transition, once
-
-    def step(self, q1, q2, dq1, dq2, qd, dqd, ddqd, knee_velocity=_JOINTS) -> float:
-        """One sample: ankle and knee angles [rad] and rates [rad/s], the desired knee angle and
-        its derivatives, the knee's velocity v_K [m/s] (only with the v_K × P term) → F_A [N]."""
-        return self._advance((q1, q2, dq1, dq2, knee_velocity, qd, dqd, ddqd))
+def _expect_gains(algorithm, gains, expected: type) -> None:
+    if type(gains) is not expected:
+        raise InvalidInputError(
+            f"{type(algorithm).__name__}: gains are a {type(gains).__name__}, expected a "
+            f"{expected.__name__} (make one with its make_*_params)"
+        )
 
 
 class ForcePIController(SteppedAlgorithm):

@@ -26,6 +26,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
+from adaptleg.control.joint_laws import URDF_LAWS, JointLaw, required_columns, theta_columns
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
@@ -218,3 +219,24 @@ def joint_space_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
                                   spare.velocity_reference, spare.errors, spare.adaptation_rate,
                                   spare.torques, faults)  # fmt: skip
     return new.torques, new
+
+
+@kernel
+def joint_space_logged_into(params, used, state, out):
+    """What the n-joint law logs (``joint_laws.JointLaw``): q_r and q̇_r of the sample (the
+    reference ``used`` tracked), τ (3.65), θ."""
+    n = state.torques.size
+    for j in range(n):
+        out[j] = used.reference[j, 0]
+        out[n + j] = used.reference[j, 1]
+        out[2 * n + j] = state.torques[j]
+    out[3 * n:] = state.theta
+
+
+def joint_space_logged_columns(joints, state) -> tuple[tuple[str, str], ...]:
+    """The reference, the torques, θ (as many as the law adapts)."""
+    return required_columns(joints) + theta_columns(state.theta.size)
+
+
+URDF_LAWS.register(JointSpaceAdaptiveParams, JointLaw(
+    joint_space_adaptive_step, joint_space_logged_into, joint_space_logged_columns))  # fmt: skip

@@ -1,6 +1,6 @@
-"""The n-joint adaptive impedance law (``joint_space_adaptive``) as an object, for composed loops
-and hosts: it owns its gains (prepared for its period), its state and the spare buffers, and its
-``step`` returns torques the caller owns.
+"""The n-joint laws (``control.joint_laws.URDF_LAWS``; the thesis's is ``joint_space_adaptive``)
+as objects, for composed loops and hosts: each owns its gains (prepared for its period), its
+state and the spare buffers, and its ``step`` returns torques the caller owns.
 
 Not a ``SteppedAlgorithm``: those flatten their gains to float vectors, and these gains carry the
 leg's generated regressor kernel. A step from Python goes through numba's dispatch (a few µs);
@@ -18,33 +18,34 @@ import numpy as np
 
 from adaptleg.compiled import spare_state
 from adaptleg.control import gain_checks
+from adaptleg.control.joint_laws import URDF_LAWS, law_columns
 from adaptleg.control.joint_space_adaptive import (
     JointSpaceAdaptiveParams,
-    joint_space_adaptive_step,
     joint_space_initial_state,
 )
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.errors import InvalidInputError
 
 
-class JointSpaceAdaptiveController:
-    """(3.65), (3.67) for n joints.
+class UrdfLawController:
+    """Any registered n-joint law (``control.joint_laws.URDF_LAWS``; the thesis's too).
 
     Args:
-        gains: ``make_joint_space_adaptive_params(...)``.
-        q0, dq0: Joint angles [rad] and rates [rad/s] at t = 0 (q_r(0) = q0).
-        theta0: θ(0), one per adapted column.
-        period_s: The controller's period [s].
+        gains: The law's gains; state: its initial state; period_s: the controller's period [s];
+        joints: the joints' names (n of them; the law's logged columns are named by them).
     """
 
-    def __init__(self, gains: JointSpaceAdaptiveParams, q0, theta0, period_s: float,
-                 dq0=None) -> None:  # fmt: skip
-        if not isinstance(gains, JointSpaceAdaptiveParams):
-            raise InvalidInputError("gains: expected make_joint_space_adaptive_params(...)")
+    def __init__(self, gains, state, period_s: float, joints) -> None:
+        try:
+            self.law = URDF_LAWS.of(gains)
+        except ValueError as error:
+            raise InvalidInputError(f"{type(self).__name__}: {error}") from None
         self.period_s = gain_checks.positive("period_s", period_s)
         self.gains = gains_for_period(gains, self.period_s)
-        self.n = gains.stiffness.size
-        self._initial = joint_space_initial_state(self.gains, q0, theta0, dq0)
+        self.joints = tuple(joints)
+        self.n = len(self.joints)
+        self._initial = spare_state(state)
+        self.logged_columns = law_columns(self.law, self.joints, self._initial)
         self.reset()
 
     def reset(self) -> None:
@@ -61,11 +62,18 @@ class JointSpaceAdaptiveController:
         """One field of the state after the last step (a number, or a new array)."""
         if name not in type(self._state)._fields:
             raise InvalidInputError(
-                f"JointSpaceAdaptiveController.read({name!r}): not a field of its state "
+                f"{type(self).__name__}.read({name!r}): not a field of its state "
                 f"(allowed: {', '.join(type(self._state)._fields)})"
             )
         value = getattr(self._state, name)
         return value.copy() if isinstance(value, np.ndarray) else value
+
+    def logged(self) -> np.ndarray:
+        """The law's logged values (``logged_columns``) of the last sample, from the state it
+        used and the one it made (a new array)."""
+        out = np.empty(len(self.logged_columns))
+        self.law.logged_into(self.gains, self._spare, self._state, out)
+        return out
 
     def step(self, q, dq, qd, dqd, ddqd) -> np.ndarray:
         """One sample: measured q [rad], q̇ [rad/s], desired q_d, q̇_d, q̈_d → τ [N·m] (n,)."""
@@ -77,7 +85,28 @@ class JointSpaceAdaptiveController:
                 raise InvalidInputError(f"{name}: expected shape ({self.n},), got {array.shape}")
             inputs.append(array)
         q, dq, qd, dqd, ddqd = inputs
-        torques, new = joint_space_adaptive_step(self.gains, self._state, q, dq, qd, dqd, ddqd,
-                                                 self.period_s, self._spare)  # fmt: skip
+        torques, new = self.law.step(self.gains, self._state, q, dq, qd, dqd, ddqd,
+                                     self.period_s, self._spare)  # fmt: skip
         self._state, self._spare = new, self._state
         return torques.copy()
+
+
+class JointSpaceAdaptiveController(UrdfLawController):
+    """(3.65), (3.67) for n joints.
+
+    Args:
+        gains: ``make_joint_space_adaptive_params(...)``.
+        q0, dq0: Joint angles [rad] and rates [rad/s] at t = 0 (q_r(0) = q0).
+        theta0: θ(0), one per adapted column.
+        period_s: The controller's period [s].
+        joints: The joints' names (default ``joint_1`` …).
+    """
+
+    def __init__(self, gains: JointSpaceAdaptiveParams, q0, theta0, period_s: float,
+                 dq0=None, joints=None) -> None:  # fmt: skip
+        if not isinstance(gains, JointSpaceAdaptiveParams):
+            raise InvalidInputError("gains: expected make_joint_space_adaptive_params(...)")
+        n = gains.stiffness.size
+        names = tuple(f"joint_{i + 1}" for i in range(n)) if joints is None else joints
+        super().__init__(gains, joint_space_initial_state(gains, q0, theta0, dq0), period_s,
+                         names)  # fmt: skip

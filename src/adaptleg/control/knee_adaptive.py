@@ -25,11 +25,13 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
+from adaptleg.control.joint_laws import KNEE_LAWS, JointLaw, required_columns, theta_columns
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
     ReferenceModelParams,
     make_reference_params,
+    reference_advance,
     reference_advance_joint,
     reference_input,
     velocity_reference,
@@ -188,3 +190,33 @@ def _held(state, spare):
         spare.adaptation_rate, state.error, state.velocity_error, state.desired_torque,
         state.force, next_fault_count(state.fault_count, False),
     )  # fmt: skip
+
+
+@kernel(inline="always")
+def knee_logged_into(params, used, state, out):
+    """What the thesis's knee law logs (``joint_laws.JointLaw``): q_r and q̇_r of the sample
+    (the reference ``used`` tracked), τ_d (5.23) and θ."""
+    out[0] = used.reference_position
+    out[1] = used.reference_velocity
+    out[2] = state.desired_torque
+    for i in range(KNEE_THETA_SIZE):
+        out[3 + i] = state.theta[i]
+
+
+@kernel(inline="always")
+def knee_reference_between(params, used, qd, dqd, ddqd, elapsed):
+    """(q_r, q̇_r) ``elapsed`` [s] after a sample from ``used``: its reference model (5.8) run on
+    with the input r (5.10) of that sample's desired values held."""
+    wn, zeta = params.reference.omega_n_rad_per_s[0], params.reference.zeta[0]
+    r = reference_input(wn, zeta, qd, dqd, ddqd)
+    return reference_advance(wn, zeta, used.reference_position, used.reference_velocity, r,
+                             elapsed)  # fmt: skip
+
+
+def knee_logged_columns(joints, state) -> tuple[tuple[str, str], ...]:
+    """The reference, τ_d, θ."""
+    return required_columns(joints) + theta_columns(KNEE_THETA_SIZE)
+
+
+KNEE_LAWS.register(KneeAdaptiveParams, JointLaw(
+    knee_adaptive_step, knee_logged_into, knee_logged_columns, knee_reference_between))  # fmt: skip

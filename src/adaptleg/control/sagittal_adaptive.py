@@ -25,7 +25,12 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
-from adaptleg.control.joint_laws import REQUIRED_COLUMNS, JointLaw, register_sagittal_law
+from adaptleg.control.joint_laws import (
+    SAGITTAL_LAWS,
+    JointLaw,
+    required_columns,
+    theta_columns,
+)
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
 from adaptleg.control.reference_model import (
@@ -293,8 +298,10 @@ def sagittal_logged_into(params, used, state, out):
     theta_into(params.law, state.theta, out[6:])
 
 
-register_sagittal_law(SagittalAdaptiveParams, JointLaw(
-    sagittal_adaptive_step, sagittal_logged_into,
-    REQUIRED_COLUMNS + tuple((f"theta_{i + 1}", "") for i in range(THETA_SIZE)),
-))  # fmt: skip
+def sagittal_logged_columns(joints, state) -> tuple[tuple[str, str], ...]:
+    """The reference, the torques, θ in the thesis's 10 parameters."""
+    return required_columns(joints) + theta_columns(THETA_SIZE)
 
+
+SAGITTAL_LAWS.register(SagittalAdaptiveParams, JointLaw(
+    sagittal_adaptive_step, sagittal_logged_into, sagittal_logged_columns))  # fmt: skip

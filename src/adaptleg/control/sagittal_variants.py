@@ -29,10 +29,11 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
+from adaptleg.control.joint_laws import ControllerSetup
 from adaptleg.control.sagittal_adaptive import (
     make_sagittal_adaptive_params,
     sagittal_initial_state,
@@ -73,14 +74,6 @@ class SagittalSetup(NamedTuple):
     diagonal_inertia: bool
     adaptation_gain: np.ndarray
     theta0: np.ndarray
-
-
-class ControllerSetup(NamedTuple):
-    """What a sagittal loop runs: a registered law's gains (``control.joint_laws``) and its
-    initial state."""
-
-    gains: Any
-    state: Any
 
 
 # name -> setup(config, nominal, plant, q0) -> ControllerSetup: what ``controller = NAME`` runs.

@@ -75,7 +75,7 @@ class SteppedAlgorithm:
         self._shapes = tuple(np.shape(v) if isinstance(v, np.ndarray) else None
                              for v in example_inputs)  # fmt: skip
         try:
-            gains_layout = FlatLayout.of(prepared, "gains")
+            self._gains_layout = gains_layout = FlatLayout.of(prepared, "gains")
             self._layout = FlatLayout.of(initial_state, "state")
         except TypeError as error:
             raise InvalidInputError(f"{type(self).__name__}: {error}") from None

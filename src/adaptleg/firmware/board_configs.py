@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+from adaptleg.control.knee_adaptive import KneeAdaptiveParams
+from adaptleg.errors import ConfigurationError
 from adaptleg.firmware import bindings as fw
 from adaptleg.scenarios.hybrid_setup import HybridSetup
 from adaptleg.simulation.sensors import counts_per_newton, zero_force_counts
@@ -16,8 +18,19 @@ from adaptleg.simulation.sensors import counts_per_newton, zero_force_counts
 
 def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
     """The board's configuration from the scenario's setup: the same numbers the Python
-    controllers run with, as float32."""
+    controllers run with, as float32.
+
+    Raises:
+        ConfigurationError: The setup's knee law is not the thesis's (5.22)–(5.28), the one the
+            board runs.
+    """
     c = setup.controllers
+    if not isinstance(c.knee, KneeAdaptiveParams):
+        raise ConfigurationError(
+            f"the knee board runs the thesis's knee law (controller = adaptive, pd, "
+            f"computed-torque or ideal); this setup's knee law has {type(c.knee).__name__} gains "
+            "(simulation only)"
+        )
     chain = c.load_cell
     fast = setup.timing.controller_period_s
     trajectory = setup.trajectory
@@ -33,7 +46,7 @@ def knee_board_config(setup: HybridSetup) -> fw.CKneeBoardConfig:
         counts_per_newton(chain), zero_force_counts(chain), motor.command_sign,
         motor.peak_current_a, float(trajectory.offset_rad[0]), float(trajectory.amplitude_rad[0]),
         float(trajectory.omega_rad_per_s[0]), float(trajectory.phase_rad[0]),
-        float(setup.x0[1]), fw.F3(*setup.theta0), setup.force_state.integral,
+        float(setup.x0[1]), fw.F3(*setup.states.knee.theta), setup.force_state.integral,
         setup.states.ankle_rate.k_r,
     )  # fmt: skip
 

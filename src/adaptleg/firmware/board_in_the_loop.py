@@ -128,7 +128,7 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
         signals.hip_x_m = hip_position_entries(x[0], x[1], p.leg)[0]
         signals.q_knee_measured_rad, signals.dq_knee_estimate_rad_per_s = board.q2, board.dq2
         signals.set_point_n = board.set_point_n
-        signals.theta = tuple(board.knee.theta)
+        signals.law_values = tuple(board.knee.theta)
         plant.actuation = signals.currents_a
 
     scheduler = Scheduler(plant, [Task(fast, board_tick)], hybrid_log(plant, signals, fast))

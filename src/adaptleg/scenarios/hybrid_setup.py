@@ -15,7 +15,7 @@ import numpy as np
 
 from adaptleg.control.ankle_pid import AnklePIDState, ankle_pid_initial_state, make_ankle_pid_params
 from adaptleg.control.force_pi import ForcePIState, force_pi_initial_state, make_force_pi_params
-from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
+from adaptleg.control.knee_adaptive import make_knee_adaptive_params
 from adaptleg.control.knee_gain_units import THETA3_READINGS, knee_gains_from_degree_units
 from adaptleg.control.knee_variants import knee_controller_setup
 from adaptleg.control.reference_model import gains_for_period
@@ -24,6 +24,7 @@ from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
 from adaptleg.estimation.filters import filter_initial_state, make_low_pass_params
 from adaptleg.models.actuator_geometry import actuator_length, moment_arm
 from adaptleg.models.ankle_3d import ankle_actuator_lengths
+from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
@@ -53,7 +54,6 @@ class HybridSetup(NamedTuple):
     plant: HybridPlant
     x0: np.ndarray  # (15,): q1, q2, q̇1, q̇2, roll, roll rate, nut offsets and rates, currents
     controllers: HybridControllers  # the knee's gains prepared for its period
-    theta0: np.ndarray  # (θ1, θ2, θ3)(0) of the knee law
     force_state: ForcePIState  # its integral holds the knee current of the equilibrium
     ankle_state: AnklePIDState  # its pitch integral holds the ankle currents
     states: HybridStates  # every loop's initial state, by name
@@ -108,7 +108,7 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
     timing = make_timing(config["duration_s"], config["plant_rate_hz"],
                          config["force_rate_hz"], config["force_rate_hz"])  # fmt: skip
     knee_steps = timing.controller_steps * _force_periods_per_knee_period(config)
-    controllers, theta0 = _controllers(config, leg, actuator)
+    controllers, knee_state = _controllers(config, leg, actuator, q0[1])
     knee_gains = gains_for_period(controllers.knee, timing.plant_dt_s * knee_steps)
     controllers = controllers._replace(knee=knee_gains)
     pi_state = force_pi_initial_state()._replace(
@@ -118,16 +118,16 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
     ankle_state = _ankle_holding_state(controllers.ankle, ankle_force / plant.force_per_amp)
     step = 2 * math.pi / 2**actuator.encoder_bits
     states = HybridStates(
-        knee=knee_initial_state(q0[1], theta0),
+        knee=knee_state,
         force=pi_state,
         ankle=ankle_state,
         ankle_rate=aivsde_initial_state(q0[0] / step, config["aivsde.k_r0"]),
         knee_rate=aivsde_initial_state(q0[1] / step, config["aivsde.k_r0"]),
         force_filter=filter_initial_state(),
     )
-    return HybridSetup(plant, x0, controllers, np.asarray(theta0, dtype=float), pi_state,
-                       ankle_state, states, float(knee_force), trajectory_from_config(config),
-                       timing, knee_steps, actuator, leg)  # fmt: skip
+    return HybridSetup(plant, x0, controllers, pi_state, ankle_state, states, float(knee_force),
+                       trajectory_from_config(config), timing, knee_steps, actuator,
+                       leg)  # fmt: skip
 
 
 def _force_periods_per_knee_period(config: dict) -> int:
@@ -143,30 +143,31 @@ def _theta_bound(theta_max: float) -> float:
     return theta_max if theta_max > 0.0 else math.inf
 
 
-def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridControllers, np.ndarray]:
-    """The gains of every loop and the sensor models, and the knee law's θ(0)."""
+def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float):
+    """The gains of every loop and the sensor models, and the knee law's initial state (the
+    knee's gains and state are those of the configuration's ``controller``)."""
     p = leg.parameters
-    gamma, theta0 = knee_controller_setup(
-        config["controller"], config["knee.adaptation_gain_per_deg"], config["initial.theta"],
-        p.thigh, p.gravity_m_per_s2,
-    )  # fmt: skip
     reading = config["knee.theta3_reading"]
     if reading not in THETA3_READINGS:
         raise ConfigurationError(f"knee.theta3_reading = {reading!r} (allowed: "
                                  f"{', '.join(THETA3_READINGS)})")  # fmt: skip
     gains = knee_gains_from_degree_units(
-        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"], gamma, reading
-    )
+        config["knee.stiffness_n_m_per_deg"], config["knee.damping_n_m_s_per_deg"],
+        config["knee.adaptation_gain_per_deg"], reading,
+    )  # fmt: skip
     slope = fit_squat_line(p.shin.length_m, p.thigh.length_m).slope
     chain = actuator.load_cell
+    thesis_knee = make_knee_adaptive_params(
+        p.knee_actuator, stiffness=gains.stiffness, damping=gains.damping,
+        adaptation_gain=gains.adaptation_gain,
+        omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
+        lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
+        theta_max=_theta_bound(config["knee.theta_max"]),
+    )  # fmt: skip
+    knee = knee_controller_setup(config["controller"], thesis_knee, config["initial.theta"],
+                                 q2_0, knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
     controllers = HybridControllers(
-        knee=make_knee_adaptive_params(
-            p.knee_actuator, stiffness=gains.stiffness, damping=gains.damping,
-            adaptation_gain=gains.adaptation_gain,
-            omega_n_rad_per_s=config["knee.omega_n_rad_per_s"], zeta=config["knee.zeta"],
-            lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
-            theta_max=_theta_bound(config["knee.theta_max"]),
-        ),
+        knee=knee.gains,
         force=make_force_pi_params(
             config["force.kp"], config["force.ki"], kp_slope=config["force.kp_slope"],
             kp_max=config["force.kp_max"], output_limits=None,  # the drive limits the current
@@ -184,7 +185,7 @@ def _controllers(config: dict, leg: SagittalLeg, actuator) -> tuple[HybridContro
         encoder_bits=actuator.encoder_bits,
         squat_slope=slope if config["squat"] else 0.0,
     )  # fmt: skip
-    return controllers, theta0
+    return controllers, knee.state
 
 
 # The lab effects the hybrid leg has a place for (all but the inverted leg's clamp).

@@ -12,7 +12,8 @@ import math
 
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
-from adaptleg.control.knee_adaptive import knee_initial_state, make_knee_adaptive_params
+from adaptleg.control.knee_adaptive import make_knee_adaptive_params
+from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.scenarios.engines import engine_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
@@ -34,6 +35,7 @@ BOUNDS = {"knee.max_abs_position_error": (0.2, "°"), "knee.max_abs_velocity_err
 DEFAULTS = {
     **RATE_DEFAULTS,
     "leg_file": "",  # empty: the built-in THOR leg; its [knee_model] is the plant
+    "controller": "adaptive",  # or a name of control.knee_variants.KNEE_CONTROLLERS
     "trajectory.amplitude_deg": 20.0,
     "trajectory.omega_rad_per_s": 0.5,
     "trajectory.phase_rad": math.pi / 2,  # a cosine
@@ -65,11 +67,12 @@ def run_knee_sim(config: dict):
         gravity_m_per_s2=gravity,
     )
     trajectory = trajectory_from_config(config)
-    knee_initial_state(config["initial.q_rad"], config["initial.theta"])  # checked before it runs
+    controller = knee_controller_setup(config["controller"], gains, config["initial.theta"],
+                                       config["initial.q_rad"], leg.knee_model, gravity)
     simulate = engine_from_config(config, simulate_knee, simulate_knee_composed)
     run = simulate(
-        NAME, config, leg.knee_model, leg.sagittal.knee_actuator, gravity, gains,
-        config["initial.theta"], config["initial.q_rad"], trajectory, timing_from_config(config),
+        NAME, config, leg.knee_model, leg.sagittal.knee_actuator, gravity, controller.gains,
+        controller.state, config["initial.q_rad"], trajectory, timing_from_config(config),
     )  # fmt: skip
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
     for key, (bound, unit) in BOUNDS.items():
@@ -90,5 +93,6 @@ register(
         defaults=DEFAULTS,
         runner=run_knee_sim,
         success=tuple((key, bound) for key, (bound, _) in BOUNDS.items()),
+        controller_choices=KNEE_CONTROLLERS,
     )
 )

@@ -43,10 +43,11 @@ from adaptleg.registry import Registry
 from adaptleg.scenarios.engines import engine_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
+from adaptleg.simulation.composed_loops import simulate_urdf_composed
 from adaptleg.simulation.run import Metric, Run
 from adaptleg.simulation.trajectory import trajectory_from_config
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant
-from adaptleg.simulation.urdf_loop import UrdfLoopLeg, simulate_urdf, simulate_urdf_composed
+from adaptleg.simulation.urdf_loop import UrdfLoopLeg, simulate_urdf
 
 # name -> (adapts, θ(0) as a fraction of θ*_CAD: None for the configured initial.theta_fraction)
 URDF_CONTROLLERS: Registry[tuple[bool, float | None]] = Registry("URDF leg controller")
@@ -213,7 +214,7 @@ class UrdfSetup:
         # E‖Y_j‖² over the stacked states (n rows each), for Γ_j = γ / E‖Y_j‖²
         energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
                          axis=(0, 1)) * self.leg.n  # fmt: skip
-        self.gains, self.theta0 = self._gains(config, energy[self.columns])
+        self.gains, self.state = self._gains(config, energy[self.columns])
 
     def _parameter_set(self, config, stacked: np.ndarray, cad: np.ndarray, true: np.ndarray):
         """(θ*_CAD, θ*_true, columns) of the configured set."""
@@ -240,8 +241,7 @@ class UrdfSetup:
             config["gains.lambda_p_per_s"],
             config["gains.theta_max"] if adaptive else math.inf, config["gains.theta_epsilon"],
         )  # fmt: skip
-        joint_space_initial_state(gains, np.radians(config["initial.q_deg"]), theta0)  # checked
-        return gains, theta0
+        return gains, joint_space_initial_state(gains, np.radians(config["initial.q_deg"]), theta0)
 
 
 def _metrics(run: Run, setup: UrdfSetup) -> dict:
@@ -280,7 +280,7 @@ def _runner(name: str, default_leg: str):
         setup = UrdfSetup(config, default_leg)
         trajectory = trajectory_from_config(config)
         simulate = engine_from_config(config, simulate_urdf, simulate_urdf_composed)
-        result = simulate(name, config, setup.loop_leg, setup.gains, setup.theta0,
+        result = simulate(name, config, setup.loop_leg, setup.gains, setup.state,
                           np.radians(config["initial.q_deg"]), trajectory,
                           timing_from_config(config))  # fmt: skip
         result.metrics.update(_metrics(result, setup))

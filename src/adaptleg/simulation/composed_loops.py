@@ -2,9 +2,10 @@
 scheduler and a declared log — the same runs as the fused compiled loops, written the way a user
 composes a loop of their own.
 
-``simulate_knee_composed``, ``simulate_sagittal_composed``, ``simulate_force_rig_composed`` and
-``simulate_hybrid_composed`` take the arguments of the fused loops' ``simulate_knee``,
-``simulate_sagittal``, ``simulate_force_rig`` and ``simulate_hybrid`` and return a ``Run`` with
+``simulate_knee_composed``, ``simulate_sagittal_composed``, ``simulate_force_rig_composed``,
+``simulate_hybrid_composed`` and ``simulate_urdf_composed`` take the arguments of the fused
+loops' ``simulate_knee``, ``simulate_sagittal``, ``simulate_force_rig``, ``simulate_hybrid`` and
+``simulate_urdf`` and return a ``Run`` with
 the same columns; ``engine = "composed"`` in a scenario's configuration runs them. The
 equivalence test (tests/simulation/test_composed_loops.py) requires their signals to equal the
 fused loops' to the bit, so neither can drift from the other. Joint sensors are perfect in
@@ -12,7 +13,7 @@ chapters 3 and 5.3, as in the fused loops; the force rigs read the load cell thr
 ``LoadCellADC`` and the software ``LowPassFilter``; the hardware loops of 5.4 add the
 ``Encoder`` and the AIVSDE.
 
-Each loop logs the fused loop's columns (its ``COLUMNS``, or ``columns_of(law)``) through one
+Each loop logs the fused loop's columns (its ``COLUMNS``, or ``columns_of(law, state)``) through one
 row function in their order (``Logger.of_rows``), from the plant and the few values its tasks
 hand on, kept in a small typed structure; controller objects are read in place (``read``).
 """
@@ -20,7 +21,6 @@ hand on, kept in a small typed structure; controller objects are read in place (
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -28,21 +28,24 @@ from adaptleg.compiled import compiled_entry, spare_state
 from adaptleg.control.controllers import (
     AnklePIDController,
     ForcePIController,
-    KneeAdaptiveController,
+    KneeLawController,
     SagittalLawController,
 )
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_sample, force_law_values
-from adaptleg.control.reference_model import reference_advance, reference_input
+from adaptleg.control.joint_laws import KNEE_JOINTS, SAGITTAL_JOINTS, theta_names
+from adaptleg.control.joint_space_controller import UrdfLawController
+from adaptleg.control.strut_allocation import actuation_from_torques, strut_lengths_into
 from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
 from adaptleg.simulation.force_rig import load_force
 from adaptleg.simulation.force_trajectory import desired_force
-from adaptleg.simulation.hybrid_loop import THETA_NAMES
+from adaptleg.simulation.hybrid_loop import REQUIRED_SIZE
+from adaptleg.simulation.hybrid_loop import columns_of as hybrid_columns_of
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
-from adaptleg.simulation.knee_loop import COLUMNS as KNEE_COLUMNS
+from adaptleg.simulation.knee_loop import columns_of as knee_columns_of
 from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.load_cell import LoadCellADC
@@ -50,19 +53,22 @@ from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
-from adaptleg.simulation.sagittal_loop import JOINTS, columns_of
+from adaptleg.simulation.sagittal_loop import columns_of as sagittal_columns_of
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.scheduler import Scheduler, Task
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at, desired_into
+from adaptleg.simulation.urdf_loop import UrdfLoopLeg, urdf_layout
+from adaptleg.simulation.urdf_loop import columns_of as urdf_columns_of
 
 
 def simulate_knee_composed(
-    scenario, config, model, geometry, gravity, gains, theta0, q0, trajectory, timing: Timing
+    scenario, config, model, geometry, gravity, gains, state, q0, trajectory, timing: Timing
 ) -> Run:
-    """knee-sim (5.3) from components: ``FixedShinKnee``, ``KneeAdaptiveController``."""
+    """knee-sim (5.3) from components: ``FixedShinKnee`` and a ``KneeLawController`` of the law
+    whose gains these are (the thesis's or a registered one)."""
     plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
-    knee = KneeAdaptiveController(gains, q0, theta0, timing.controller_period_s)
+    knee = KneeLawController(gains, state, timing.controller_period_s)
     desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # (without numba's dispatch)
     qd_rad = 0.0  # q_d of the last sample (the log's)
 
@@ -72,14 +78,13 @@ def simulate_knee_composed(
         qd_rad, dqd, ddqd = desired_of(trajectory, 0, t)
         plant.actuation = (knee.step(0.0, q, 0.0, dq, qd_rad, dqd, ddqd),)
 
-    def row() -> list[float]:  # knee_loop.COLUMNS: the reference this sample used, its output
+    def row() -> list[float]:  # knee_loop.columns_of: the loop's, then the law's
         q, dq = plant.state
-        return [q, dq, knee.read("reference_position", before=True),
-                knee.read("reference_velocity", before=True), qd_rad, plant.actuation[0],
-                knee.read("desired_torque"), *knee.read("theta")]  # fmt: skip
+        return [q, dq, qd_rad, plant.actuation[0], *knee.logged()]
 
-    log = Logger.of_rows(KNEE_COLUMNS, _log_period(timing), row)
-    layout = RunLayout(joints=("knee",), theta=tuple(f"theta_{i + 1}" for i in range(3)))
+    columns = knee_columns_of(knee.law, state)
+    log = Logger.of_rows(columns, _log_period(timing), row)
+    layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
     return _run(scenario, config, Scheduler(plant, [Task(knee.period_s, control)], log),
                 timing, layout)  # fmt: skip
 
@@ -92,38 +97,26 @@ def simulate_sagittal_composed(
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
     plant = Plant(SagittalLegPlant(plant_parameters, pushes), x0, timing.plant_dt_s, 2)
     controller = SagittalLawController(gains, state, timing.controller_period_s)
-    columns = columns_of(controller.law)
-    signals = _SagittalSignals(np.zeros(2), np.zeros(len(controller.law.logged_columns)))
+    desired = np.zeros(2)  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
+        nonlocal desired
         x = plant.state
         qd, dqd, ddqd = (np.empty(2) for _ in range(3))
         desired_into(trajectory, t, qd, dqd, ddqd)
         plant.actuation = controller.step(x[:2], x[2:], qd, dqd, ddqd)
-        signals.desired = qd
-
-    def before_the_log(t: float) -> None:  # the law's values of this sample, once a row
-        signals.logged = controller.logged()
+        desired = qd
 
     def row() -> np.ndarray:  # the fused loop's order (sagittal_loop.columns_of)
         x = plant.state
-        return np.concatenate([x[:2], x[2:], signals.desired, plant.actuation,
-                               hip_force_at(pushes, plant.time_s), signals.logged])  # fmt: skip
+        return np.concatenate([x, desired, plant.actuation, hip_force_at(pushes, plant.time_s),
+                               controller.logged()])  # fmt: skip
 
-    log_period = _log_period(timing)
-    log = Logger.of_rows(columns, log_period, row)
-    tasks = [Task(controller.period_s, control), Task(log_period, before_the_log)]
-    layout = RunLayout(joints=JOINTS, theta=controller.law.theta_names)
-    return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
-
-
-@dataclass(slots=True)
-class _SagittalSignals:
-    """What the sagittal log reads besides the plant: q_d and the law's values of the last
-    sample."""
-
-    desired: np.ndarray
-    logged: np.ndarray
+    columns = sagittal_columns_of(controller.law, state)
+    log = Logger.of_rows(columns, _log_period(timing), row)
+    layout = RunLayout(joints=SAGITTAL_JOINTS, theta=theta_names(columns))
+    return _run(scenario, config, Scheduler(plant, [Task(controller.period_s, control)], log),
+                timing, layout)  # fmt: skip
 
 
 def simulate_force_rig_composed(
@@ -166,7 +159,7 @@ def simulate_hybrid_composed(
     knee_steps: int, seed: int,
 ) -> Run:
     """5.4's loops of Fig. 5.9 from components: ``HybridPlant``; encoders and ``AIVSDEEstimator``
-    at 1 kHz; the ``KneeAdaptiveController`` at the knee's rate, its force the set point of the
+    at 1 kHz; the ``KneeLawController`` at the knee's rate, its force the set point of the
     ``ForcePIController`` on ``LoadCellADC`` counts through the ``LowPassFilter``; the
     ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee."""
     fast, slow = timing.controller_period_s, timing.plant_dt_s * knee_steps
@@ -175,10 +168,42 @@ def simulate_hybrid_composed(
                         LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1,
                                     seed))  # fmt: skip
     tasks = [Task(fast, loops.sense), Task(slow, loops.knee_sample), Task(fast, loops.act)]
-    layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES,
+    columns = hybrid_columns_of(loops.knee.law, states.knee)
+    layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
                        pushes=plant_parameters.pushes)  # fmt: skip
-    log = hybrid_log(plant, loops.signals, fast)
+    log = hybrid_log(plant, loops.signals, fast, columns)
     return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
+
+
+def simulate_urdf_composed(scenario: str, config: dict, leg: UrdfLoopLeg, gains, state, q0,
+                           trajectory, timing: Timing) -> Run:  # fmt: skip
+    """A URDF leg's run from components: ``UrdfLegPlant`` and a ``UrdfLawController`` of the
+    law whose gains these are (the thesis's n-joint law or a registered one)."""
+    n, m = len(leg.joints), len(leg.struts)
+    plant = Plant(leg.plant, np.concatenate([np.asarray(q0, float), np.zeros(n)]),
+                  timing.plant_dt_s, n)  # fmt: skip
+    controller = UrdfLawController(gains, state, timing.controller_period_s, leg.joints)
+    desired = np.zeros(n)  # q_d of the last sample (the log's)
+
+    def control(t: float) -> None:
+        nonlocal desired
+        x = plant.state
+        values = np.array([desired_at(trajectory, j, t) for j in range(n)])
+        desired = values[:, 0]
+        torques = controller.step(x[:n], x[n:], *values.T)
+        plant.actuation = actuation_from_torques(leg.actuation, x[:n], torques)
+
+    def row() -> np.ndarray:  # columns_of's order, the fused loop's
+        x = plant.state
+        lengths = np.zeros(m)
+        strut_lengths_into(leg.actuation, x[:n], lengths)
+        return np.concatenate([x[:n], x[n:], desired, plant.actuation, lengths,
+                               controller.logged()])  # fmt: skip
+
+    columns = urdf_columns_of(leg, controller.law, state)
+    log = Logger.of_rows(columns, timing.plant_dt_s * timing.log_steps, row)
+    return _run(scenario, config, Scheduler(plant, [Task(controller.period_s, control)], log),
+                timing, urdf_layout(leg, columns))  # fmt: skip
 
 
 class _Fig59Loops:
@@ -186,27 +211,21 @@ class _Fig59Loops:
 
     def __init__(self, plant, ctl, states, trajectory, fast: float, slow: float,
                  load_cell: LoadCellADC) -> None:  # fmt: skip
-        knee0 = states.knee
         self.plant, self.ctl, self.trajectory, self.load_cell = plant, ctl, trajectory, load_cell
         self.desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # without dispatch
-        self.knee = KneeAdaptiveController(
-            ctl.knee, knee0.reference_position, knee0.theta, slow, knee0.reference_velocity
-        )
+        self.knee = KneeLawController(ctl.knee, states.knee, slow)
         self.force = ForcePIController(ctl.force, fast, state=states.force)
         self.ankle = AnklePIDController(ctl.ankle, fast, state=states.ankle)
         self.estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
                            for s in (states.ankle_rate, states.knee_rate)]  # fmt: skip
         self.low_pass = LowPassFilter(ctl.force_filter, fast)
         self.encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders
-        self.omega_n = ctl.knee.reference.omega_n_rad_per_s[0]
-        self.zeta = ctl.knee.reference.zeta[0]
-        # the knee's reference at its last sample (q_r, q̇_r, t) and its input r (5.10)
-        self.held = (knee0.reference_position, knee0.reference_velocity, 0.0)
-        self.held_r = 0.0
+        # the knee's last sample: its desired q_d, q̇_d, q̈_d and time
+        self.held: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
         self.angles: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ankle, knee, roll [rad]
         self.rates: tuple[float, float] = (0.0, 0.0)  # the AIVSDE's ankle, knee rates [rad/s]
         self.desired: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the knee's q_d, q̇_d, q̈_d
-        self.signals = HybridSignals(theta=tuple(self.knee.read("theta")))
+        self.signals = HybridSignals()
 
     def sense(self, t: float) -> None:
         """1 kHz: the encoders, the AIVSDE (in counts), the knee's desired angle."""
@@ -221,19 +240,16 @@ class _Fig59Loops:
         self.signals.qd_knee_rad = self.desired[0]
 
     def knee_sample(self, t: float) -> None:
-        """The knee's rate: (5.22)-(5.28), its reference held from here on."""
-        knee = self.knee
-        self.held = (knee.read("reference_position"), knee.read("reference_velocity"), t)
-        self.held_r = reference_input(self.omega_n, self.zeta, *self.desired)
+        """The knee's rate: (5.22)-(5.28) (or the knee's law), its reference run on from here."""
         (q1, q2, _), (dq1, dq2), (qd, dqd, ddqd) = self.angles, self.rates, self.desired
-        self.signals.set_point_n = knee.step(q1, q2, dq1, dq2, qd, dqd, ddqd)
-        self.signals.theta = tuple(knee.read("theta"))
+        self.held = (qd, dqd, ddqd, t)
+        self.signals.set_point_n = self.knee.step(q1, q2, dq1, dq2, qd, dqd, ddqd)
+        self.signals.law_values = tuple(self.knee.logged()[REQUIRED_SIZE:])
 
     def act(self, t: float) -> None:
         """1 kHz: the knee's force loop, the ankle PID, the drives."""
         x, p, s, held = self.plant.state, self.plant.dynamics, self.signals, self.held
-        s.reference = reference_advance(self.omega_n, self.zeta, held[0], held[1], self.held_r,
-                                        t - held[2])  # fmt: skip
+        s.reference = self.knee.reference_between(held[0], held[1], held[2], t - held[3])
         s.force_knee_n = actuator_forces_and_torques(x, p)[0]
         measured = self.low_pass.step(self.load_cell.read(s.force_knee_n, t))
         u_knee = self.force.step(measured, self.load_cell.counts_of(s.set_point_n))

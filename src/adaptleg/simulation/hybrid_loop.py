@@ -5,28 +5,36 @@ pushes), integrated at 10 kHz with its RK4 step (``rk4.register_plant``, inlined
 
 Controllers, as on the hardware (5.4):
 * 100 Hz: the knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2, v_K × P neglected,
-  on encoder angles and AIVSDE velocities; its force F_A is the knee force loop's set point;
+  on encoder angles and AIVSDE velocities — or any registered knee law
+  (``control.joint_laws.KNEE_LAWS``); its force F_A is the knee force loop's set point;
 * 1 kHz: the knee's (gain-scheduled) PI force loop (5.41)–(5.42) on the filtered load-cell
   counts; the ankle PID (5.36) with the mixing (5.37), pitch to q_1,d and roll to 0; the AIVSDE
   (5.38)–(5.40) on each encoder's counts; squats set q_1,d = slope·q2 measured (5.47).
+
+``hybrid_loop`` is a template compiled for the knee's law (``loop_for(law)``, as
+``sagittal_loop``). Its log is the boards' telemetry (``COLUMNS``, the thesis's law's): the
+knee's reference between its samples is the law's ``reference_between``, and the law's own
+logged values (θ of the thesis's law) stand before the fault count.
 """
 
 from __future__ import annotations
 
 import time
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
 from adaptleg.control.ankle_pid import AnklePIDParams, AnklePIDState, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, ForcePIState, force_pi_step
-from adaptleg.control.knee_adaptive import (
-    KneeAdaptiveParams,
-    KneeAdaptiveState,
-    knee_adaptive_step,
+from adaptleg.control.joint_laws import (
+    KNEE_JOINTS,
+    KNEE_LAWS,
+    JointLaw,
+    law_columns,
+    required_columns,
+    theta_names,
 )
-from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.estimation.aivsde import AIVSDEParams, AIVSDEState, aivsde_step
 from adaptleg.estimation.filters import FilterState, LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries
@@ -42,7 +50,7 @@ from adaptleg.simulation.trajectory import desired_at
 class HybridControllers(NamedTuple):
     """Gains of every loop and the sensor models."""
 
-    knee: KneeAdaptiveParams
+    knee: Any  # a registered knee law's gains (the thesis's: KneeAdaptiveParams)
     force: ForcePIParams
     ankle: AnklePIDParams
     estimator: AIVSDEParams  # in encoder counts
@@ -55,7 +63,7 @@ class HybridControllers(NamedTuple):
 class HybridStates(NamedTuple):
     """The states every loop of Fig. 5.9 starts from."""
 
-    knee: KneeAdaptiveState
+    knee: Any  # the knee law's state (the thesis's: KneeAdaptiveState)
     force: ForcePIState
     ankle: AnklePIDState
     ankle_rate: AIVSDEState  # the AIVSDE of the ankle's encoder counts
@@ -63,8 +71,7 @@ class HybridStates(NamedTuple):
     force_filter: FilterState  # the load cell's software low-pass
 
 
-THETA_NAMES = ("theta_1", "theta_2", "theta_3")
-COLUMNS = (
+LOOP_COLUMNS = (
     ("q_ankle_rad", "rad"), ("q_knee_rad", "rad"), ("dq_ankle_rad_per_s", "rad/s"),
     ("dq_knee_rad_per_s", "rad/s"), ("q_roll_rad", "rad"), ("qm_knee_rad", "rad"),
     ("dq_knee_estimate_rad_per_s", "rad/s"), ("qr_knee_rad", "rad"),
@@ -72,11 +79,27 @@ COLUMNS = (
     ("force_knee_n", "N"),
     ("desired_force_knee_n", "N"), ("current_knee_a", "A"), ("current_ankle_1_a", "A"),
     ("current_ankle_2_a", "A"), ("current_limited", "-"), ("hip_x_m", "m"), ("hip_force_x_n", "N"),
-    ("theta_1", "N·m"), ("theta_2", "N·m"), ("theta_3", "kg·m²"), ("fault_count", "-"),
 )  # fmt: skip
+FAULT_COLUMN = ("fault_count", "-")
+REQUIRED_SIZE = len(required_columns(KNEE_JOINTS))
 
 
-@kernel
+def own_columns(law: JointLaw, state) -> tuple[tuple[str, str], ...]:
+    """What ``law`` logs beyond the reference and torque (``required_columns``)."""
+    return law_columns(law, KNEE_JOINTS, state)[len(required_columns(KNEE_JOINTS)):]
+
+
+def columns_of(law: JointLaw, state) -> tuple[tuple[str, str], ...]:
+    """The columns of a run with ``law`` at the knee: the loop's, the law's own, the faults."""
+    return LOOP_COLUMNS + own_columns(law, state) + (FAULT_COLUMN,)
+
+
+# The boards' telemetry: the loop with the thesis's law (θ in its units).
+THETA_NAMES = ("theta_1", "theta_2", "theta_3")
+COLUMNS = LOOP_COLUMNS + (("theta_1", "N·m"), ("theta_2", "N·m"), ("theta_3", "kg·m²"),
+                          FAULT_COLUMN)  # fmt: skip
+
+
 def hybrid_loop(
     plant,
     ctl,
@@ -89,9 +112,12 @@ def hybrid_loop(
     slow_steps,
     n_steps,
     noise_v,
+    logged,
     log,
 ):
-    """Run Fig. 5.9's loops; one row of ``COLUMNS`` per 1 kHz sample. Returns the rows written."""
+    """Run Fig. 5.9's loops; one row of ``columns_of(law)`` per 1 kHz sample; ``logged`` is
+    scratch for the law's logged values. Returns the rows written. A template: ``law_step``,
+    ``law_logged_into`` and ``law_reference_between`` are the law's (``loop_for``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, ctl, trajectory = borrowed((plant, ctl, trajectory))
     states, pairs = borrowed(states), borrowed(pairs)
@@ -107,10 +133,8 @@ def hybrid_loop(
     step_count = 2.0 * np.pi / 2.0**ctl.encoder_bits
     fast_period, slow_period = dt * fast_steps, dt * slow_steps
     desired_force = 0.0
-    wn, zeta = ctl.knee.reference.omega_n_rad_per_s[0], ctl.knee.reference.zeta[0]
-    knee_state = buffer_of(knee_pair, knee_newest)
-    held = (knee_state.reference_position, knee_state.reference_velocity, 0.0)
-    held_r = 0.0
+    held = (0.0, 0.0, 0.0, 0.0)  # the knee's last sample: its q_d, q̇_d, q̈_d and time
+    own = REQUIRED_SIZE  # the law's own logged values follow its required ones
     limited = False
     faults = 0
     row = 0
@@ -130,29 +154,22 @@ def hybrid_loop(
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
             if k == next_slow:
                 next_slow += slow_steps
-                # Logged reference between the knee's samples: its model run on from this one.
-                knee_state = buffer_of(knee_pair, knee_newest)
-                held = (knee_state.reference_position, knee_state.reference_velocity, t)
-                held_r = reference_input(wn, zeta, qd, dqd, ddqd)
-                desired_force, new_knee = knee_adaptive_step(
-                    ctl.knee,
-                    knee_state,
-                    q1,
-                    q2,
-                    dq1,
-                    dq2,
-                    zero2,
-                    qd,
-                    dqd,
-                    ddqd,
-                    slow_period,
-                    buffer_of(knee_pair, 1 - knee_newest),
-                )
+                held = (qd, dqd, ddqd, t)
+                desired_force, new_knee = law_step(  # noqa: F821  (bound by loop_for)
+                    ctl.knee, buffer_of(knee_pair, knee_newest), q1, q2, dq1, dq2, zero2, qd,
+                    dqd, ddqd, slow_period, buffer_of(knee_pair, 1 - knee_newest),
+                )  # fmt: skip
                 store_into(knee_pair, 1 - knee_newest, new_knee)
                 knee_newest = 1 - knee_newest
-            reference_position, reference_velocity = reference_advance(
-                wn, zeta, held[0], held[1], held_r, t - held[2]
-            )
+                law_logged_into(  # noqa: F821  (bound by loop_for)
+                    ctl.knee, buffer_of(knee_pair, 1 - knee_newest),
+                    buffer_of(knee_pair, knee_newest), logged,
+                )  # fmt: skip
+            # The logged reference between the knee's samples: the law's, from the last one.
+            reference_position, reference_velocity = law_reference_between(  # noqa: F821
+                ctl.knee, buffer_of(knee_pair, 1 - knee_newest), held[0], held[1], held[2],
+                t - held[3],
+            )  # fmt: skip
             knee_force = actuator_forces_and_torques(x, plant)[0]
             counts = adc_counts(knee_force, noise_v[row], t, ctl.load_cell)
             measured, filt = low_pass_step(ctl.force_filter, filt, counts, fast_period, filt)
@@ -177,8 +194,7 @@ def hybrid_loop(
             currents[1], hit1 = drive_current(ankle_currents[1], plant.ankle_motor)
             currents[2], hit2 = drive_current(ankle_currents[0], plant.ankle_motor)
             limited = hit0 or hit1 or hit2
-            knee_state = buffer_of(knee_pair, knee_newest)
-            faults = max(knee_state.fault_count, pi_state.fault_count,
+            faults = max(buffer_of(knee_pair, knee_newest).fault_count, pi_state.fault_count,
                          buffer_of(ankle_pair, ankle_newest).fault_count)  # fmt: skip
             hip_x, _ = hip_position_entries(x[0], x[1], plant.leg)
             hip_force_into(force, plant.pushes, t)
@@ -186,16 +202,29 @@ def hybrid_loop(
                 x[0], x[1], x[2], x[3], x[4], q2, dq2, reference_position, reference_velocity, qd,
                 q_desired_ankle[0], knee_force, desired_force,
                 currents[0], currents[1], currents[2],
-                1.0 if limited else 0.0, hip_x, force[0], knee_state.theta[0], knee_state.theta[1],
-                knee_state.theta[2], float(faults),
+                1.0 if limited else 0.0, hip_x, force[0],
             )  # fmt: skip
             log[row, 0] = t
             for j in range(len(values)):
                 log[row, 1 + j] = values[j]
+            for j in range(own, logged.size):
+                log[row, 1 + len(values) + j - own] = logged[j]
+            log[row, log.shape[1] - 1] = float(faults)
             row += 1
         if k < n_steps:
             hybrid_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
     return row
+
+
+_LOOPS: dict[JointLaw, object] = {}
+
+
+def loop_for(law: JointLaw):
+    """``hybrid_loop`` compiled for the knee's ``law`` (once per process; cached on disk)."""
+    if law not in _LOOPS:
+        _LOOPS[law] = specialized(hybrid_loop, law_step=law.step, law_logged_into=law.logged_into,
+                                  law_reference_between=law.reference_between)  # fmt: skip
+    return _LOOPS[law]
 
 
 def simulate_hybrid(
@@ -204,18 +233,24 @@ def simulate_hybrid(
     """Run Fig. 5.9's loops compiled and package them as a ``Run`` (metrics added by the caller).
 
     Args:
-        states: The loops' initial ``HybridStates``.
+        ctl: ``HybridControllers``; the knee's gains are a registered knee law's, prepared for
+            its period; states: the loops' initial ``HybridStates``.
         timing: Plant step and the 1 kHz loops' period; knee_steps: plant steps per knee sample.
     """
+    law = KNEE_LAWS.of(ctl.knee)
+    columns = columns_of(law, states.knee)
     rows = timing.n_steps // timing.controller_steps + 1
-    log = empty_log(rows, 1 + len(COLUMNS))
+    log = empty_log(rows, 1 + len(columns))
     noise = sensor_noise(rows, ctl.load_cell.noise_v_rms, seed)
     pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
+    logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
+    loop = loop_for(law)
     start = time.perf_counter()
-    written = hybrid_loop(
+    written = loop(
         plant, ctl, states, pairs, x0, trajectory, timing.plant_dt_s,
-        timing.controller_steps, knee_steps, timing.n_steps, noise, log,
+        timing.controller_steps, knee_steps, timing.n_steps, noise, logged, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
-    layout = RunLayout("hybrid", joints=("knee",), theta=THETA_NAMES, pushes=plant.pushes)
-    return run_from_log(scenario, config, log[:written], COLUMNS, kernel_s, layout)
+    layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
+                       pushes=plant.pushes)  # fmt: skip
+    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)

@@ -2,8 +2,8 @@
 
 The composed loop (``composed_loops.simulate_hybrid_composed``) and the boards' C code in the
 loop (``firmware.board_in_the_loop``) fill a ``HybridSignals`` at every 1 kHz sample;
-``hybrid_log`` reads it with the plant's state in the order of ``hybrid_loop.COLUMNS``, the
-fused loop's, so the three runs share their columns by construction.
+``hybrid_log`` reads it with the plant's state in the order of the fused loop's columns
+(``hybrid_loop.columns_of``), so the three runs share their columns by construction.
 """
 
 from __future__ import annotations
@@ -30,12 +30,14 @@ class HybridSignals:
     currents_a: tuple[float, float, float] = (0.0, 0.0, 0.0)  # knee, ankle 1, ankle 2
     limited: float = 0.0  # 1.0 when a drive limited its current
     hip_x_m: float = 0.0
-    theta: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the knee law's θ
+    law_values: tuple[float, ...] = (0.0, 0.0, 0.0)  # the knee law's own (θ of the thesis's)
     fault_count: float = 0.0  # the largest of the loops' consecutive faults
 
 
-def hybrid_log(plant: Plant, signals: HybridSignals, period_s: float) -> Logger:
-    """The log of ``COLUMNS`` every ``period_s``: the plant's state and time, and ``signals``."""
+def hybrid_log(plant: Plant, signals: HybridSignals, period_s: float,
+               columns=COLUMNS) -> Logger:  # fmt: skip
+    """The log of ``columns`` every ``period_s`` (``hybrid_loop.columns_of`` the knee's law;
+    the thesis's law's by default): the plant's state and time, and ``signals``."""
     pushes = plant.dynamics.pushes
 
     def row() -> list[float]:
@@ -43,6 +45,6 @@ def hybrid_log(plant: Plant, signals: HybridSignals, period_s: float) -> Logger:
         return [x[0], x[1], x[2], x[3], x[4], s.q_knee_measured_rad, s.dq_knee_estimate_rad_per_s,
                 s.reference[0], s.reference[1], s.qd_knee_rad, s.qd_ankle_rad, s.force_knee_n,
                 s.set_point_n, *s.currents_a, s.limited, s.hip_x_m,
-                hip_force_at(pushes, plant.time_s)[0], *s.theta, s.fault_count]  # fmt: skip
+                hip_force_at(pushes, plant.time_s)[0], *s.law_values, s.fault_count]  # fmt: skip
 
-    return Logger.of_rows(COLUMNS, period_s, row)
+    return Logger.of_rows(columns, period_s, row)

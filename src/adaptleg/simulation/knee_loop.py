@@ -1,10 +1,13 @@
-"""Closed loop of the knee model with the shin fixed (section 5.3): knee controller, RK4.
+"""Closed loop of the knee model with the shin fixed (section 5.3): a knee law, RK4.
 
 The plant is ``knee_plant.FixedShinKnee`` ((5.7) with v_K = 0 and q1 ≡ 0, so φ = q2),
-integrated with its RK4 step (``rk4.register_plant``, inlined); the knee controller
-(``knee_adaptive_step``) runs every
+integrated with its RK4 step (``rk4.register_plant``, inlined); the controller — any registered
+knee law (``control.joint_laws.KNEE_LAWS``; the thesis's is ``knee_adaptive_step``) — runs every
 ``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
 controller runs.
+
+``knee_loop`` is a template: ``loop_for(law)`` compiles it for a law's step and logged values
+(``adaptleg.compiled.specialized``), as ``sagittal_loop`` does.
 """
 
 from __future__ import annotations
@@ -13,30 +16,28 @@ import time
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
-from adaptleg.control.knee_adaptive import (
-    KNEE_THETA_SIZE,
-    knee_adaptive_step,
-    knee_initial_state,
-)
+from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
+from adaptleg.control.joint_laws import KNEE_JOINTS, KNEE_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
-COLUMNS = (
+# The loop's own columns; the law's (``JointLaw.logged_columns``) follow them.
+LOOP_COLUMNS = (
     ("q_knee_rad", "rad"),
     ("dq_knee_rad_per_s", "rad/s"),
-    ("qr_knee_rad", "rad"),
-    ("dqr_knee_rad_per_s", "rad/s"),
     ("qd_knee_rad", "rad"),
     ("force_knee_n", "N"),
-    ("torque_knee_n_m", "N·m"),
-) + tuple((f"theta_{i + 1}", "") for i in range(KNEE_THETA_SIZE))
+)
 
 
-@kernel
+def columns_of(law: JointLaw, state) -> tuple[tuple[str, str], ...]:
+    """The columns a run of ``law`` from ``state`` logs: the loop's, then the law's."""
+    return LOOP_COLUMNS + law_columns(law, KNEE_JOINTS, state)
+
+
 def knee_loop(
     plant,
     gains,
@@ -49,8 +50,9 @@ def knee_loop(
     n_steps,
     log,
 ):
-    """Run the fixed-shin knee loop, writing rows of ``COLUMNS`` into ``log``; ``buffers`` is
-    the law's initial state as an ``adaptleg.compiled.buffer_pair``."""
+    """Run the fixed-shin knee loop, writing rows of ``columns_of(law)`` into ``log``;
+    ``buffers`` is the law's initial state as an ``adaptleg.compiled.buffer_pair``. A template:
+    ``law_step`` and ``law_logged_into`` are the law's (``loop_for``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     buffers, gains = borrowed(buffers), borrowed(gains)
     newest = 0  # the buffer that holds the newest state; the step writes into the other
@@ -59,8 +61,6 @@ def knee_loop(
     qd = 0.0
     zero = np.zeros(2)
     period = dt * controller_steps
-    position = buffer_of(buffers, newest).reference_position
-    velocity = buffer_of(buffers, newest).reference_velocity
     row = 0
     # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
     next_control = 0
@@ -70,11 +70,9 @@ def knee_loop(
         if k == next_control:
             next_control += controller_steps
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
-            state = buffer_of(buffers, newest)
-            position, velocity = state.reference_position, state.reference_velocity
-            force, new = knee_adaptive_step(
-                gains, state, 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd, period,
-                buffer_of(buffers, 1 - newest),
+            force, new = law_step(  # noqa: F821  (bound by loop_for)
+                gains, buffer_of(buffers, newest), 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd,
+                period, buffer_of(buffers, 1 - newest),
             )  # fmt: skip
             store_into(buffers, 1 - newest, new)
             newest = 1 - newest
@@ -83,17 +81,26 @@ def knee_loop(
             log[row, 0] = t
             log[row, 1] = x[0]
             log[row, 2] = x[1]
-            log[row, 3] = position
-            log[row, 4] = velocity
-            log[row, 5] = qd
-            log[row, 6] = force
-            state = buffer_of(buffers, newest)
-            log[row, 7] = state.desired_torque
-            log[row, 8:] = state.theta
+            log[row, 3] = qd
+            log[row, 4] = force
+            # the state this sample used (intact until the next step) and the one it made
+            law_logged_into(  # noqa: F821  (bound by loop_for)
+                gains, buffer_of(buffers, 1 - newest), buffer_of(buffers, newest), log[row, 5:]
+            )
             row += 1
         if k < n_steps:
             fixed_shin_knee_step(plant, x, (force,), t, dt)
     return row, buffer_of(buffers, newest).fault_count
+
+
+_LOOPS: dict[JointLaw, object] = {}
+
+
+def loop_for(law: JointLaw):
+    """``knee_loop`` compiled for ``law`` (once per process; cached on disk)."""
+    if law not in _LOOPS:
+        _LOOPS[law] = specialized(knee_loop, law_step=law.step, law_logged_into=law.logged_into)
+    return _LOOPS[law]
 
 
 def simulate_knee(
@@ -103,7 +110,7 @@ def simulate_knee(
     geometry,
     gravity,
     gains,
-    theta0,
+    state,
     q0: float,
     trajectory,
     timing: Timing,
@@ -112,25 +119,21 @@ def simulate_knee(
 
     Args:
         model: ``KneeModelParameters`` of the true thigh; geometry: knee ``ActuatorGeometry``.
-        gains: ``KneeAdaptiveParams``; theta0: θ(0).
-        q0: φ(0) = q2(0) [rad]; φ̇(0) = 0 and q_r(0) = φ(0).
+        gains: A registered knee law's gains (``control.joint_laws.KNEE_LAWS``), prepared for
+            the controller's period here; state: its initial state.
+        q0: φ(0) = q2(0) [rad]; φ̇(0) = 0.
     """
-    state = knee_initial_state(q0, theta0)
+    law = KNEE_LAWS.of(gains)
     gains = gains_for_period(gains, timing.controller_period_s)
-    log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(COLUMNS))
+    columns = columns_of(law, state)
+    log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(columns))
+    loop = loop_for(law)
     start = time.perf_counter()
-    written, _ = knee_loop(
+    written, _ = loop(
         FixedShinKnee(model, geometry, gravity), gains, buffer_pair(state),
         np.array([q0, 0.0]), trajectory,
         timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
-    log = log[:written]
-    return run_from_log(
-        scenario,
-        config,
-        log,
-        COLUMNS,
-        kernel_s,
-        RunLayout(joints=("knee",), theta=tuple(f"theta_{i + 1}" for i in range(3))),
-    )
+    layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
+    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)

@@ -2,9 +2,9 @@
 
 The plant (``sagittal_plant.SagittalLegPlant``: (3.14)–(3.16) with the hip force (3.81)) is
 integrated with its RK4 step (``rk4.register_plant``, inlined); the controller — any registered
-sagittal law (``control.joint_laws``; the thesis's is ``sagittal_adaptive_step``) — runs every
-``controller_steps`` plant steps with its forces held in between (zero-order hold); in ideal mode
-it runs every step. Sensors are perfect here (the sensor models belong to the hardware
+sagittal law (``control.joint_laws.SAGITTAL_LAWS``; the thesis's is ``sagittal_adaptive_step``)
+— runs every ``controller_steps`` plant steps with its forces held in between (zero-order hold);
+in ideal mode it runs every step. Sensors are perfect here (the sensor models belong to the hardware
 scenarios) and sampled when the controller runs.
 
 ``sagittal_loop`` is a template: ``loop_for(law)`` compiles it for a law's step and logged
@@ -18,7 +18,13 @@ import time
 import numpy as np
 
 from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
-from adaptleg.control.joint_laws import SAGITTAL_JOINTS, JointLaw, sagittal_law_of
+from adaptleg.control.joint_laws import (
+    SAGITTAL_JOINTS,
+    SAGITTAL_LAWS,
+    JointLaw,
+    law_columns,
+    theta_names,
+)
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
@@ -36,9 +42,9 @@ LOOP_COLUMNS = (
 )  # fmt: skip
 
 
-def columns_of(law: JointLaw) -> tuple[tuple[str, str], ...]:
-    """The columns a run of ``law`` logs: the loop's, then the law's."""
-    return LOOP_COLUMNS + law.logged_columns
+def columns_of(law: JointLaw, state) -> tuple[tuple[str, str], ...]:
+    """The columns a run of ``law`` from ``state`` logs: the loop's, then the law's."""
+    return LOOP_COLUMNS + law_columns(law, JOINTS, state)
 
 
 def sagittal_loop(
@@ -130,9 +136,9 @@ def simulate_sagittal(
         gains: A registered sagittal law's gains (``control.joint_laws``), prepared for the
             controller's period here; state: its initial state; q0: q(0) [rad] (q̇(0) = 0).
     """
-    law = sagittal_law_of(gains)
+    law = SAGITTAL_LAWS.of(gains)
     gains = gains_for_period(gains, timing.controller_period_s)
-    columns = columns_of(law)
+    columns = columns_of(law, state)
     rows = timing.n_steps // timing.log_steps + 1
     log = empty_log(rows, 1 + len(columns))
     x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
@@ -143,5 +149,5 @@ def simulate_sagittal(
         timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
     )  # fmt: skip
     kernel_s = time.perf_counter() - start
-    layout = RunLayout(joints=JOINTS, theta=law.theta_names)
+    layout = RunLayout(joints=JOINTS, theta=theta_names(columns))
     return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
