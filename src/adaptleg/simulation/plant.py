@@ -51,7 +51,7 @@ class Plant:
         self._x = state
         self._actuation = (0.0,) * actuation_size
         self.steps = 0
-        self._rk4 = None  # the compiled RK4 for this plant's argument types (first advance)
+        self._rk4 = None  # the integrator for this plant's argument types (first advance)
 
     @property
     def state(self) -> np.ndarray:
@@ -79,11 +79,16 @@ class Plant:
 
     def advance(self, steps: int = 1) -> None:
         """Integrate ``steps`` RK4 steps with the actuation held."""
-        if self._own_integrator:
-            self.dynamics.integrate(self._x, self._actuation, self.steps, self.dt_s, steps)
-        else:
-            arguments = (self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
-            if self._rk4 is None:  # without numba's dispatch: these arguments keep their types
-                self._rk4 = compiled_entry(rk4_advance, *arguments)
-            self._rk4(*arguments)
+        if self._rk4 is None:
+            self._rk4 = self._integrator()
+        self._rk4(self.dynamics, self._x, self._actuation, self.steps, self.dt_s, steps)
         self.steps += steps
+
+    def _integrator(self):
+        """(dynamics, x, actuation, first step, dt, steps) → None, for these argument types."""
+        if self._own_integrator:
+            return lambda dynamics, x, actuation, first, dt, steps: dynamics.integrate(
+                x, actuation, first, dt, steps)
+        # without numba's dispatch: the arguments keep their types from here on
+        return compiled_entry(rk4_advance, self.dynamics, self._x, self._actuation, self.steps,
+                              self.dt_s, 1)  # fmt: skip

@@ -56,26 +56,29 @@ class Scheduler:
     def run(self, duration_s: float) -> np.ndarray:
         """Run for ``duration_s`` from the plant's current step; returns the log's table (the
         rows at every log period, both ends included)."""
-        plant, logger, log_steps = self.plant, self.logger, self._log_steps
-        n_steps = int(round(duration_s / plant.dt_s))
-        k, end = plant.steps, plant.steps + n_steps
-        tasks = [(task.run, steps) for task, steps in zip(self.tasks, self._task_steps,
-                                                          strict=True)]  # fmt: skip
-        periods = [*self._task_steps, *([log_steps] if logger is not None else [])]
+        plant, logger = self.plant, self.logger
+        k = plant.steps
+        end = k + int(round(duration_s / plant.dt_s))
+        runs = [task.run for task in self.tasks]
+        steps = [*self._task_steps, *([self._log_steps] if logger is not None else [])]
+        # the step at which each task (and the log, last) is next due: a multiple of its period
+        due = [k + (-k) % n for n in steps]
+        log_index = len(runs)
+        dt = plant.dt_s
         while True:
-            t = k * plant.dt_s
-            for run, steps in tasks:
-                if k % steps == 0:
+            t = k * dt
+            for i, run in enumerate(runs):
+                if due[i] == k:
                     run(t)
-            if logger is not None and k % log_steps == 0:
+                    due[i] += steps[i]
+            if logger is not None and due[log_index] == k:
                 logger.take(t)
+                due[log_index] += steps[log_index]
             if k == end:
                 break
             # Nothing runs before the next due step: the plant goes there in one call (the same
             # RK4 steps with the same held actuation as one call a step).
-            due = end
-            for steps in periods:
-                due = min(due, k - k % steps + steps)
-            plant.advance(due - k)
-            k = due
+            until = min(end, *due) if due else end
+            plant.advance(until - k)
+            k = until
         return logger.table() if logger is not None else np.empty((0, 1))
