@@ -4,7 +4,8 @@ The workflow, in the names this package hands out:
 
 * the leg: ``SagittalLeg`` (its dynamics, regressor and actuator geometry; ``moment_arm``);
 * controllers and estimators that own their state: ``SagittalAdaptiveController``,
-  ``KneeAdaptiveController``, ``ForcePIController``, ``ForceMRACController``,
+  ``KneeAdaptiveController`` (and ``SagittalLawController``, ``KneeLawController`` of any
+  registered law), ``ForcePIController``, ``ForceMRACController``,
   ``ForceADPPIController``, ``AnklePIDController``, ``AIVSDEEstimator``, ``LowPassFilter``;
 * plants and the loop around them: ``Plant`` (state, held actuation, RK4) over a registered
   plant (``FixedShinKnee``, ``SagittalLegPlant``, ``ForceRig``, ``HybridPlant``),
@@ -30,7 +31,9 @@ if TYPE_CHECKING:  # what type checkers and editors see of the names imported on
         ForceMRACController,
         ForcePIController,
         KneeAdaptiveController,
+        KneeLawController,
         SagittalAdaptiveController,
+        SagittalLawController,
     )
     from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
     from adaptleg.models.actuator_geometry import moment_arm_at as moment_arm
@@ -61,6 +64,8 @@ _LAZY = {
     "moment_arm": "adaptleg.models.actuator_geometry:moment_arm_at",
     "SagittalAdaptiveController": "adaptleg.control.controllers",
     "KneeAdaptiveController": "adaptleg.control.controllers",
+    "SagittalLawController": "adaptleg.control.controllers",
+    "KneeLawController": "adaptleg.control.controllers",
     "ForcePIController": "adaptleg.control.controllers",
     "ForceMRACController": "adaptleg.control.controllers",
     "ForceADPPIController": "adaptleg.control.controllers",
@@ -168,11 +173,13 @@ __all__ = [
     "ForcePIController",
     "InvalidInputError",
     "KneeAdaptiveController",
+    "KneeLawController",
     "LegDescription",
     "LowPassFilter",
     "ParameterFileError",
     "Run",
     "SagittalAdaptiveController",
+    "SagittalLawController",
     "SagittalLeg",
     "SagittalParameters",
     "hybrid_setup",

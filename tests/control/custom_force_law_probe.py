@@ -12,7 +12,7 @@ from adaptleg.compiled import kernel
 from adaptleg.control.force_laws import ForceLaw, register_force_law
 from adaptleg.estimation.filters import make_low_pass_params
 from adaptleg.scenarios.force_experiments import PRELOAD_N, build_force_rig
-from adaptleg.simulation.force_loop import simulate_force_rig
+from adaptleg.simulation.force_loop import ForceLoopSetup, simulate_force_rig
 from adaptleg.simulation.force_trajectory import force_trajectory
 from adaptleg.simulation.timing import make_timing
 
@@ -47,11 +47,10 @@ def main():
     actuator, rig, _ = build_force_rig(config, inverted=False, command_sign=-1.0)
     timing = make_timing(0.5, 10_000.0, 1000.0, 1000.0)
     x0 = [PRELOAD_N / rig.transmission.stiffness_n_per_m, 0.0, 0.0, 0.0, 0.0]
-    run = simulate_force_rig(
-        "p-test", config, rig, actuator.load_cell, make_low_pass_params(50.0), "P",
-        ProportionalGains(0.3), ProportionalState(0.0),
-        force_trajectory([0.0], [PRELOAD_N], 20.0, 5.0, 0.0), x0, timing, 1,
-    )  # fmt: skip
+    setup = ForceLoopSetup(rig, np.array(x0), actuator.load_cell, make_low_pass_params(50.0), "P",
+                           ProportionalGains(0.3), ProportionalState(0.0),
+                           force_trajectory([0.0], [PRELOAD_N], 20.0, 5.0, 0.0))  # fmt: skip
+    run = simulate_force_rig(setup, timing, 1)
     np.testing.assert_array_equal(run.signals["twice_a"], 2.0 * run.signals["output_a"])
     np.testing.assert_array_equal(run.signals["output_a"], run.signals["controller_output_a"])
     assert run.layout.force_controller == "P" and run.units["output_a"] == "A"

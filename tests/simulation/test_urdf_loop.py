@@ -26,7 +26,7 @@ from adaptleg.simulation.composed_loops import simulate_urdf_composed  # noqa: E
 from adaptleg.simulation.plant import Plant  # noqa: E402
 from adaptleg.simulation.trajectory import trajectory_from_config  # noqa: E402
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant  # noqa: E402
-from adaptleg.simulation.urdf_loop import simulate_urdf  # noqa: E402
+from adaptleg.simulation.urdf_loop import UrdfLoopSetup, simulate_urdf  # noqa: E402
 from urdf_helpers import generated_leg, urdf_leg  # noqa: E402
 
 DT = 1e-4
@@ -94,8 +94,8 @@ def test_the_fused_loop_is_the_composed_loop_to_the_bit(scenario):
                              "plant.viscous_n_m_s_per_rad=[0.1,0.2,0.3,0.1,0.1,0.1]",
                              "law.friction_columns=coulomb"])  # fmt: skip
     setup = UrdfSetup(config, "thor_6dof.urdf")
-    arguments = (scenario, config, setup.loop_leg, setup.gains, setup.state,
-                 np.radians(config["initial.q_deg"]), trajectory_from_config(config),
+    arguments = (UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
+                               np.radians(config["initial.q_deg"]), trajectory_from_config(config)),
                  timing_from_config(config))  # fmt: skip
     fused = simulate_urdf(*arguments)
     composed = simulate_urdf_composed(*arguments)
@@ -146,8 +146,8 @@ def test_an_n_joint_law_of_ones_own_runs_fused_and_composed_to_the_bit():
         q0 = np.radians(config["initial.q_deg"])
         gains = UrdfPDGains(np.full(n, 200.0), np.full(n, 20.0))
         state = UrdfPDState(np.zeros(n), np.column_stack([q0, np.zeros(n)]), 0)
-        arguments = ("urdf-tracking", config, setup.loop_leg, gains, state, q0,
-                     trajectory_from_config(config), timing_from_config(config))  # fmt: skip
+        arguments = (UrdfLoopSetup(setup.loop_leg, gains, state, q0,
+                                   trajectory_from_config(config)), timing_from_config(config))
         fused, composed = simulate_urdf(*arguments), simulate_urdf_composed(*arguments)
     finally:
         URDF_LAWS.unregister(UrdfPDGains)

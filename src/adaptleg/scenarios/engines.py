@@ -14,6 +14,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from adaptleg.errors import ConfigurationError
+from adaptleg.simulation.run import Run
 
 ENGINES = ("compiled", "composed")
 ENGINE_DEFAULTS = {"engine": "compiled"}
@@ -43,11 +44,21 @@ def _stop_before_simulating(*args: Any, **kwargs: Any) -> Any:
     raise ChecksPassedSignal
 
 
-def engine_from_config(config: dict, compiled: Callable[..., Any], composed: Callable[..., Any]):
-    """The simulate function the configuration's ``engine`` names."""
+def engine_from_config(
+    scenario: str, config: dict, compiled: Callable[..., Run], composed: Callable[..., Run]
+) -> Callable[..., Run]:
+    """``simulate(setup, timing, seed) -> Run`` of the engine the configuration names, its runs
+    labelled with the scenario's name and configuration."""
     engine = config["engine"]
     if engine not in ENGINES:
         raise ConfigurationError(f"engine = {engine!r} (allowed: {', '.join(ENGINES)})")
     if _checking.get():
         return _stop_before_simulating
-    return compiled if engine == "compiled" else composed
+    chosen = compiled if engine == "compiled" else composed
+
+    def simulate(setup, timing, seed: int = 0) -> Run:
+        run = chosen(setup, timing, seed)
+        run.scenario, run.config = scenario, config
+        return run
+
+    return simulate

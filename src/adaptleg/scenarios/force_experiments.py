@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from adaptleg.analysis.force_metrics import (
     adaptive_gain_bound_metrics,
     force_metrics,
@@ -46,7 +48,7 @@ from adaptleg.simulation.actuator_parameters import (
     screw_force_per_amp,
 )
 from adaptleg.simulation.composed_loops import simulate_force_rig_composed
-from adaptleg.simulation.force_loop import simulate_force_rig
+from adaptleg.simulation.force_loop import ForceLoopSetup, simulate_force_rig
 from adaptleg.simulation.force_rig import ForceRig
 from adaptleg.simulation.force_trajectory import force_trajectory
 from adaptleg.simulation.linear_actuator import stretch_holding
@@ -160,16 +162,16 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     start_force = PRELOAD_N if not inverted else 0.0
     # Start at rest holding the initial force: the nut offset carries it, the controller's
     # integral the current that holds it (so the loop starts in equilibrium, as the thesis's did).
-    x0 = [stretch_holding(start_force, rig.transmission, rig.knee_play_m), 0.0, q0, 0.0, 0.0,
-          0.0, 0.0]  # fmt: skip
+    x0 = np.array([stretch_holding(start_force, rig.transmission, rig.knee_play_m), 0.0, q0, 0.0,
+                   0.0, 0.0, 0.0])  # fmt: skip
     holding_current = start_force / rig.force_per_amp
     count0 = counts_per_newton(chain) * start_force + chain.adc_levels / 2
     state = law.holding_state(gains, count0, holding_current / rig.motor.command_sign)
-    simulate = engine_from_config(config, simulate_force_rig, simulate_force_rig_composed)
-    run = simulate(
-        name, config, rig, chain, make_low_pass_params(chain.filter_cutoff_hz), law_name, gains,
-        state, trajectory, x0, timing, config["seed"],
-    )  # fmt: skip
+    setup = ForceLoopSetup(rig, x0, chain,
+                           make_low_pass_params(chain.filter_cutoff_hz), law_name, gains, state,
+                           trajectory)  # fmt: skip
+    simulate = engine_from_config(name, config, simulate_force_rig, simulate_force_rig_composed)
+    run = simulate(setup, timing, config["seed"])
     run.metrics.update(
         force_metrics(run, config["metrics_start_s"], actuator.motor.continuous_current_a)
     )

@@ -118,9 +118,8 @@ SQUAT = {
 
 def _run_hybrid(name: str, config: dict) -> Run:
     setup = hybrid_setup_from_config(config)
-    simulate = engine_from_config(config, simulate_hybrid, simulate_hybrid_composed)
-    run = simulate(name, config, setup.plant, setup.controllers, setup.states, setup.x0,
-                   setup.trajectory, setup.timing, setup.knee_steps, config["seed"])  # fmt: skip
+    simulate = engine_from_config(name, config, simulate_hybrid, simulate_hybrid_composed)
+    run = simulate(setup.loop, setup.timing, config["seed"])
     add_hybrid_metrics(run, setup, name)
     return run
 

@@ -39,7 +39,7 @@ from adaptleg.simulation.actuator_parameters import (
     reflected_mass,
     screw_force_per_amp,
 )
-from adaptleg.simulation.hybrid_loop import HybridControllers, HybridStates
+from adaptleg.simulation.hybrid_loop import HybridControllers, HybridLoopSetup, HybridStates
 from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
 from adaptleg.simulation.linear_actuator import drive_current, stretch_holding
 from adaptleg.simulation.pushes import push_table
@@ -63,6 +63,12 @@ class HybridSetup(NamedTuple):
     knee_steps: int  # plant steps per knee-controller period
     actuator: ActuatorDescription
     leg: SagittalLeg
+
+    @property
+    def loop(self) -> HybridLoopSetup:
+        """What the fused and the composed loops run."""
+        return HybridLoopSetup(self.plant, self.x0, self.controllers, self.states,
+                               self.trajectory, self.knee_steps)  # fmt: skip
 
     @property
     def knee_period_s(self) -> float:

@@ -20,7 +20,8 @@ from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_knee_composed
-from adaptleg.simulation.knee_loop import simulate_knee
+from adaptleg.simulation.knee_loop import KneeLoopSetup, simulate_knee
+from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.trajectory import trajectory_from_config
 
 NAME = "knee-sim"
@@ -69,11 +70,10 @@ def run_knee_sim(config: dict):
     trajectory = trajectory_from_config(config)
     controller = knee_controller_setup(config["controller"], gains, config["initial.theta"],
                                        config["initial.q_rad"], leg.knee_model, gravity)
-    simulate = engine_from_config(config, simulate_knee, simulate_knee_composed)
-    run = simulate(
-        NAME, config, leg.knee_model, leg.sagittal.knee_actuator, gravity, controller.gains,
-        controller.state, config["initial.q_rad"], trajectory, timing_from_config(config),
-    )  # fmt: skip
+    setup = KneeLoopSetup(FixedShinKnee(leg.knee_model, leg.sagittal.knee_actuator, gravity),
+                          controller.gains, controller.state, config["initial.q_rad"], trajectory)
+    simulate = engine_from_config(NAME, config, simulate_knee, simulate_knee_composed)
+    run = simulate(setup, timing_from_config(config))
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
     for key, (bound, unit) in BOUNDS.items():
         metric = run.metrics[key]

@@ -39,7 +39,8 @@ from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.scenarios.start_checks import check_start
 from adaptleg.simulation.composed_loops import simulate_sagittal_composed
 from adaptleg.simulation.pushes import push_table
-from adaptleg.simulation.sagittal_loop import JOINTS, simulate_sagittal
+from adaptleg.simulation.sagittal_loop import JOINTS, SagittalLoopSetup, simulate_sagittal
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.trajectory import trajectory_from_config
 
 TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for j in JOINTS}
@@ -89,11 +90,10 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     q0 = np.radians(config["initial.q_deg"])
     gains, state = controller_setup(config["controller"], config, nominal.parameters,
                                     plant.parameters, q0)  # fmt: skip
-    simulate = engine_from_config(config, simulate_sagittal, simulate_sagittal_composed)
-    return simulate(
-        name, config, plant.parameters, gains, state, q0, trajectory_from_config(config), pushes,
-        timing_from_config(config),
-    )  # fmt: skip
+    setup = SagittalLoopSetup(SagittalLegPlant(plant.parameters, pushes), gains, state, q0,
+                              trajectory_from_config(config))  # fmt: skip
+    simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)
+    return simulate(setup, timing_from_config(config))
 
 
 def _runner(name: str, with_pushes: bool, thesis: dict):

@@ -47,7 +47,7 @@ from adaptleg.simulation.composed_loops import simulate_urdf_composed
 from adaptleg.simulation.run import Metric, Run
 from adaptleg.simulation.trajectory import trajectory_from_config
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant
-from adaptleg.simulation.urdf_loop import UrdfLoopLeg, simulate_urdf
+from adaptleg.simulation.urdf_loop import UrdfLoopLeg, UrdfLoopSetup, simulate_urdf
 
 # name -> (adapts, θ(0) as a fraction of θ*_CAD: None for the configured initial.theta_fraction)
 URDF_CONTROLLERS: Registry[tuple[bool, float | None]] = Registry("URDF leg controller")
@@ -279,10 +279,10 @@ def _runner(name: str, default_leg: str):
     def run(config: dict) -> Run:
         setup = UrdfSetup(config, default_leg)
         trajectory = trajectory_from_config(config)
-        simulate = engine_from_config(config, simulate_urdf, simulate_urdf_composed)
-        result = simulate(name, config, setup.loop_leg, setup.gains, setup.state,
-                          np.radians(config["initial.q_deg"]), trajectory,
-                          timing_from_config(config))  # fmt: skip
+        loop = UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
+                             np.radians(config["initial.q_deg"]), trajectory)
+        simulate = engine_from_config(name, config, simulate_urdf, simulate_urdf_composed)
+        result = simulate(loop, timing_from_config(config))
         result.metrics.update(_metrics(result, setup))
         return result
 

@@ -2,11 +2,13 @@
 scheduler and a declared log — the same runs as the fused compiled loops, written the way a user
 composes a loop of their own.
 
+Each family's run is ``simulate(setup, timing, seed) -> Run`` in both engines:
 ``simulate_knee_composed``, ``simulate_sagittal_composed``, ``simulate_force_rig_composed``,
-``simulate_hybrid_composed`` and ``simulate_urdf_composed`` take the arguments of the fused
-loops' ``simulate_knee``, ``simulate_sagittal``, ``simulate_force_rig``, ``simulate_hybrid`` and
-``simulate_urdf`` and return a ``Run`` with
-the same columns; ``engine = "composed"`` in a scenario's configuration runs them. The
+``simulate_hybrid_composed`` and ``simulate_urdf_composed`` take the setup of the fused loops'
+``simulate_knee``, ``simulate_sagittal``, ``simulate_force_rig``, ``simulate_hybrid`` and
+``simulate_urdf`` (``KneeLoopSetup``, ``SagittalLoopSetup``, ``ForceLoopSetup``,
+``HybridLoopSetup``, ``UrdfLoopSetup``) and return a ``Run`` with the same columns;
+``engine = "composed"`` in a scenario's configuration runs them. The
 equivalence test (tests/simulation/test_composed_loops.py) requires their signals to equal the
 fused loops' to the bit, so neither can drift from the other. Joint sensors are perfect in
 chapters 3 and 5.3, as in the fused loops; the force rigs read the load cell through
@@ -31,44 +33,43 @@ from adaptleg.control.controllers import (
     KneeLawController,
     SagittalLawController,
 )
-from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_sample, force_law_values
+from adaptleg.control.force_laws import force_law_sample, force_law_values
 from adaptleg.control.joint_laws import KNEE_JOINTS, SAGITTAL_JOINTS, theta_names
 from adaptleg.control.joint_space_controller import UrdfLawController
 from adaptleg.control.strut_allocation import actuation_from_torques, strut_lengths_into
 from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.encoder import Encoder
-from adaptleg.simulation.force_loop import COLUMNS as FORCE_COLUMNS
+from adaptleg.simulation.force_loop import ForceLoopSetup
 from adaptleg.simulation.force_rig import load_force
 from adaptleg.simulation.force_trajectory import desired_force
-from adaptleg.simulation.hybrid_loop import REQUIRED_SIZE
+from adaptleg.simulation.hybrid_loop import REQUIRED_SIZE, HybridLoopSetup
 from adaptleg.simulation.hybrid_loop import columns_of as hybrid_columns_of
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
+from adaptleg.simulation.knee_loop import KneeLoopSetup
 from adaptleg.simulation.knee_loop import columns_of as knee_columns_of
-from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.pushes import hip_force_at
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
+from adaptleg.simulation.sagittal_loop import SagittalLoopSetup
 from adaptleg.simulation.sagittal_loop import columns_of as sagittal_columns_of
-from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.scheduler import Scheduler, Task
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at, desired_into
-from adaptleg.simulation.urdf_loop import UrdfLoopLeg, urdf_layout
+from adaptleg.simulation.urdf_loop import UrdfLoopSetup, urdf_layout
 from adaptleg.simulation.urdf_loop import columns_of as urdf_columns_of
 
 
-def simulate_knee_composed(
-    scenario, config, model, geometry, gravity, gains, state, q0, trajectory, timing: Timing
-) -> Run:
+def simulate_knee_composed(setup: KneeLoopSetup, timing: Timing, seed: int = 0) -> Run:
     """knee-sim (5.3) from components: ``FixedShinKnee`` and a ``KneeLawController`` of the law
     whose gains these are (the thesis's or a registered one)."""
-    plant = Plant(FixedShinKnee(model, geometry, gravity), [q0, 0.0], timing.plant_dt_s, 1)
-    knee = KneeLawController(gains, state, timing.controller_period_s)
+    plant = Plant(setup.plant, [setup.q0_rad, 0.0], timing.plant_dt_s, 1)
+    knee = KneeLawController(setup.gains, setup.state, timing.controller_period_s)
+    trajectory = setup.trajectory
     desired_of = compiled_entry(desired_at, trajectory, 0, 0.0)  # (without numba's dispatch)
     qd_rad = 0.0  # q_d of the last sample (the log's)
 
@@ -82,21 +83,19 @@ def simulate_knee_composed(
         q, dq = plant.state
         return [q, dq, qd_rad, plant.actuation[0], *knee.logged()]
 
-    columns = knee_columns_of(knee.law, state)
-    log = Logger.of_rows(columns, _log_period(timing), row)
+    columns = knee_columns_of(knee.law, setup.state)
+    log = Logger.of_rows(columns, timing.log_period_s, row)
     layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
-    return _run(scenario, config, Scheduler(plant, [Task(knee.period_s, control)], log),
-                timing, layout)  # fmt: skip
+    return _run(Scheduler(plant, [Task(knee.period_s, control)], log), timing, layout)
 
 
-def simulate_sagittal_composed(
-    scenario, config, plant_parameters, gains, state, q0, trajectory, pushes, timing: Timing
-) -> Run:
+def simulate_sagittal_composed(setup: SagittalLoopSetup, timing: Timing, seed: int = 0) -> Run:
     """A chapter-3 run from components: ``SagittalLegPlant`` and a ``SagittalLawController`` of
     the law whose gains these are (the thesis's or a registered one)."""
-    x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
-    plant = Plant(SagittalLegPlant(plant_parameters, pushes), x0, timing.plant_dt_s, 2)
-    controller = SagittalLawController(gains, state, timing.controller_period_s)
+    x0 = np.concatenate([np.asarray(setup.q0_rad, float), np.zeros(2)])
+    plant = Plant(setup.plant, x0, timing.plant_dt_s, 2)
+    controller = SagittalLawController(setup.gains, setup.state, timing.controller_period_s)
+    trajectory, pushes = setup.trajectory, setup.plant.pushes
     desired = np.zeros(2)  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
@@ -112,24 +111,21 @@ def simulate_sagittal_composed(
         return np.concatenate([x, desired, plant.actuation, hip_force_at(pushes, plant.time_s),
                                controller.logged()])  # fmt: skip
 
-    columns = sagittal_columns_of(controller.law, state)
-    log = Logger.of_rows(columns, _log_period(timing), row)
+    columns = sagittal_columns_of(controller.law, setup.state)
+    log = Logger.of_rows(columns, timing.log_period_s, row)
     layout = RunLayout(joints=SAGITTAL_JOINTS, theta=theta_names(columns))
-    return _run(scenario, config, Scheduler(plant, [Task(controller.period_s, control)], log),
-                timing, layout)  # fmt: skip
+    return _run(Scheduler(plant, [Task(controller.period_s, control)], log), timing, layout)
 
 
-def simulate_force_rig_composed(
-    scenario, config, rig, chain, filter_params, law_name, gains, state, trajectory, x0,
-    timing: Timing, seed: int,
-) -> Run:
+def simulate_force_rig_composed(setup: ForceLoopSetup, timing: Timing, seed: int = 0) -> Run:
     """A chapter-4 run from components: ``ForceRig``, ``LoadCellADC``, ``LowPassFilter`` and the
-    force law's compiled step (``force_laws``), a row per controller sample."""
+    force law's compiled step (``force_laws``), a row per controller sample; ``seed`` draws the
+    load cell's noise."""
     period = timing.controller_period_s
-    plant = Plant(rig, x0, timing.plant_dt_s, 1)
-    load_cell = LoadCellADC(chain, timing.n_steps // timing.controller_steps + 1, seed)
-    low_pass = LowPassFilter(filter_params, period)
-    law = FORCE_CONTROLLERS.get(law_name)
+    rig, gains, trajectory, state = setup.rig, setup.gains, setup.trajectory, setup.state
+    plant = Plant(rig, setup.x0, timing.plant_dt_s, 1)
+    load_cell = LoadCellADC(setup.load_cell, timing.controller_rows, seed)
+    low_pass = LowPassFilter(setup.low_pass, period)
     spare = spare_state(state)
     row: list[float] = []  # force_loop.COLUMNS, then the law's logged values
 
@@ -148,41 +144,39 @@ def simulate_force_rig_composed(
                   *force_law_values(gains, state)]  # fmt: skip
         plant.actuation = (command,)
 
-    columns = FORCE_COLUMNS + tuple((n, u) for n, u, _ in law.logged_columns)
-    log = Logger.of_rows(columns, period, lambda: row)
-    layout = RunLayout("force", force_controller=law_name)
-    return _run(scenario, config, Scheduler(plant, [Task(period, control)], log), timing, layout)
+    log = Logger.of_rows(setup.columns, period, lambda: row)
+    layout = RunLayout("force", force_controller=setup.law_name)
+    return _run(Scheduler(plant, [Task(period, control)], log), timing, layout)
 
 
-def simulate_hybrid_composed(
-    scenario, config, plant_parameters, ctl, states, x0, trajectory, timing: Timing,
-    knee_steps: int, seed: int,
-) -> Run:
+def simulate_hybrid_composed(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Run:
     """5.4's loops of Fig. 5.9 from components: ``HybridPlant``; encoders and ``AIVSDEEstimator``
     at 1 kHz; the ``KneeLawController`` at the knee's rate, its force the set point of the
     ``ForcePIController`` on ``LoadCellADC`` counts through the ``LowPassFilter``; the
-    ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee."""
-    fast, slow = timing.controller_period_s, timing.plant_dt_s * knee_steps
-    plant = Plant(plant_parameters, x0, timing.plant_dt_s, 3)
-    loops = _Fig59Loops(plant, ctl, states, trajectory, fast, slow,
-                        LoadCellADC(ctl.load_cell, timing.n_steps // timing.controller_steps + 1,
-                                    seed))  # fmt: skip
+    ``AnklePIDController`` with the (5.37) mixing; the squat law (5.47) on the measured knee;
+    ``seed`` draws the load cell's noise."""
+    fast, slow = timing.controller_period_s, timing.plant_dt_s * setup.knee_steps
+    ctl, states = setup.controllers, setup.states
+    plant = Plant(setup.plant, setup.x0, timing.plant_dt_s, 3)
+    loops = _Fig59Loops(plant, ctl, states, setup.trajectory, fast, slow,
+                        LoadCellADC(ctl.load_cell, timing.controller_rows, seed))  # fmt: skip
     tasks = [Task(fast, loops.sense), Task(slow, loops.knee_sample), Task(fast, loops.act)]
     columns = hybrid_columns_of(loops.knee.law, states.knee)
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
-                       pushes=plant_parameters.pushes)  # fmt: skip
+                       pushes=setup.plant.pushes)  # fmt: skip
     log = hybrid_log(plant, loops.signals, fast, columns)
-    return _run(scenario, config, Scheduler(plant, tasks, log), timing, layout)
+    return _run(Scheduler(plant, tasks, log), timing, layout)
 
 
-def simulate_urdf_composed(scenario: str, config: dict, leg: UrdfLoopLeg, gains, state, q0,
-                           trajectory, timing: Timing) -> Run:  # fmt: skip
+def simulate_urdf_composed(setup: UrdfLoopSetup, timing: Timing, seed: int = 0) -> Run:
     """A URDF leg's run from components: ``UrdfLegPlant`` and a ``UrdfLawController`` of the
     law whose gains these are (the thesis's n-joint law or a registered one)."""
+    leg, trajectory = setup.leg, setup.trajectory
     n, m = len(leg.joints), len(leg.struts)
-    plant = Plant(leg.plant, np.concatenate([np.asarray(q0, float), np.zeros(n)]),
+    plant = Plant(leg.plant, np.concatenate([np.asarray(setup.q0_rad, float), np.zeros(n)]),
                   timing.plant_dt_s, n)  # fmt: skip
-    controller = UrdfLawController(gains, state, timing.controller_period_s, leg.joints)
+    controller = UrdfLawController(setup.gains, setup.state, timing.controller_period_s,
+                                   leg.joints)  # fmt: skip
     desired = np.zeros(n)  # q_d of the last sample (the log's)
 
     def control(t: float) -> None:
@@ -200,10 +194,10 @@ def simulate_urdf_composed(scenario: str, config: dict, leg: UrdfLoopLeg, gains,
         return np.concatenate([x[:n], x[n:], desired, plant.actuation, lengths,
                                controller.logged()])  # fmt: skip
 
-    columns = urdf_columns_of(leg, controller.law, state)
-    log = Logger.of_rows(columns, timing.plant_dt_s * timing.log_steps, row)
-    return _run(scenario, config, Scheduler(plant, [Task(controller.period_s, control)], log),
-                timing, urdf_layout(leg, columns))  # fmt: skip
+    columns = urdf_columns_of(leg, controller.law, setup.state)
+    log = Logger.of_rows(columns, timing.log_period_s, row)
+    return _run(Scheduler(plant, [Task(controller.period_s, control)], log), timing,
+                urdf_layout(leg, columns))  # fmt: skip
 
 
 class _Fig59Loops:
@@ -267,13 +261,11 @@ class _Fig59Loops:
         self.plant.actuation = s.currents_a
 
 
-def _log_period(timing: Timing) -> float:
-    return timing.plant_dt_s * timing.log_steps
-
-
-def _run(scenario, config, scheduler: Scheduler, timing: Timing, layout: RunLayout) -> Run:
+def _run(scheduler: Scheduler, timing: Timing, layout: RunLayout) -> Run:
+    """The scheduler's run over the timing's duration, timed, as a ``Run`` (no scenario yet:
+    ``scenarios.engines`` labels it)."""
     start = time.perf_counter()
-    table = scheduler.run(timing.n_steps * timing.plant_dt_s)
+    table = scheduler.run(timing.duration_s)
     elapsed = time.perf_counter() - start
     assert scheduler.logger is not None
-    return run_from_log(scenario, config, table, scheduler.logger.units, elapsed, layout)
+    return run_from_log("", {}, table, scheduler.logger.units, elapsed, layout)

@@ -10,17 +10,19 @@ measured and desired counts into a current command, held until the next sample.
 
 from __future__ import annotations
 
-import time
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from adaptleg.compiled import borrowed, buffer_of, buffer_pair, kernel, store_into
 from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, force_law_step
-from adaptleg.estimation.filters import low_pass_step
+from adaptleg.estimation.filters import filter_initial_state, low_pass_step
 from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step
 from adaptleg.simulation.force_trajectory import desired_force
 from adaptleg.simulation.linear_actuator import drive_current
-from adaptleg.simulation.sensors import adc_counts, counts_from_force
+from adaptleg.simulation.run import Run, RunLayout, fused_run
+from adaptleg.simulation.sensors import adc_counts, counts_from_force, sensor_noise
+from adaptleg.simulation.timing import Timing
 
 # What every run logs; each force law then declares its own logged values (``force_laws``).
 COLUMNS = (
@@ -99,43 +101,42 @@ def force_loop(
     return row
 
 
-def simulate_force_rig(
-    scenario: str,
-    config: dict,
-    rig: ForceRig,
-    chain,
-    filter_params,
-    law_name: str,
-    gains,
-    state,
-    trajectory,
-    x0,
-    timing,
-    seed: int,
-):
-    """Run a setup with the force law ``law_name`` and package it as a ``Run`` (metrics are added
-    by the caller); ``state`` is the law's state at the start."""
-    from adaptleg.estimation.filters import filter_initial_state
-    from adaptleg.simulation.run import RunLayout, empty_log, run_from_log
-    from adaptleg.simulation.sensors import sensor_noise
+class ForceLoopSetup(NamedTuple):
+    """What a chapter-4 run starts from.
 
-    columns = COLUMNS + tuple((n, u) for n, u, _ in FORCE_CONTROLLERS.get(law_name).logged_columns)
-    rows = timing.n_steps // timing.controller_steps + 1
-    log = empty_log(rows, 1 + len(columns))  # first: the noise has as many samples
-    noise = sensor_noise(rows, chain.noise_v_rms, seed)
-    start = time.perf_counter()
-    written = force_loop(
-        rig, chain, filter_params, filter_initial_state(), gains, buffer_pair(state),
-        trajectory, noise, np.asarray(x0, float), timing.plant_dt_s,
-        timing.controller_steps, timing.n_steps, log,
-    )  # fmt: skip
-    kernel_s = time.perf_counter() - start
-    log = log[:written]
-    return run_from_log(
-        scenario,
-        config,
-        log,
-        columns,
-        kernel_s,
-        RunLayout("force", force_controller=law_name),
-    )
+    Attributes:
+        rig: The stand or the inverted leg (``ForceRig``); x0: its initial state.
+        load_cell: The sensor chain (``LoadCellChain``); low_pass: the software filter's gains.
+        law_name: The force law's name (``FORCE_CONTROLLERS``); gains: its gains (the loop
+            finds the law by their class); state: its initial state.
+        trajectory: The desired force (``force_trajectory``).
+    """
+
+    rig: ForceRig
+    x0: np.ndarray
+    load_cell: Any
+    low_pass: Any
+    law_name: str
+    gains: Any
+    state: Any
+    trajectory: Any
+
+    @property
+    def columns(self) -> tuple[tuple[str, str], ...]:
+        """The log's columns: ``COLUMNS``, then the law's logged values."""
+        logged = FORCE_CONTROLLERS.get(self.law_name).logged_columns
+        return COLUMNS + tuple((name, unit) for name, unit, _ in logged)
+
+
+def simulate_force_rig(setup: ForceLoopSetup, timing: Timing, seed: int = 0) -> Run:
+    """The fused loop's run, a row per controller sample (metrics are the caller's); ``seed``
+    draws the load cell's noise."""
+
+    def arguments() -> tuple:
+        noise = sensor_noise(timing.controller_rows, setup.load_cell.noise_v_rms, seed)
+        return (setup.rig, setup.load_cell, setup.low_pass, filter_initial_state(), setup.gains,
+                buffer_pair(setup.state), setup.trajectory, noise, np.asarray(setup.x0, float),
+                timing.plant_dt_s, timing.controller_steps, timing.n_steps)  # fmt: skip
+
+    layout = RunLayout("force", force_controller=setup.law_name)
+    return fused_run(force_loop, arguments, setup.columns, timing.controller_rows, layout)

@@ -19,7 +19,6 @@ logged values (θ of the thesis's law) stand before the fault count.
 
 from __future__ import annotations
 
-import time
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -42,8 +41,9 @@ from adaptleg.simulation.actuator_parameters import LoadCellChain
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques, hybrid_step
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.pushes import hip_force_into
-from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading, sensor_noise
+from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
 
@@ -227,30 +227,40 @@ def loop_for(law: JointLaw):
     return _LOOPS[law]
 
 
-def simulate_hybrid(
-    scenario, config, plant, ctl, states, x0, trajectory, timing, knee_steps: int, seed: int
-) -> Run:
-    """Run Fig. 5.9's loops compiled and package them as a ``Run`` (metrics added by the caller).
+class HybridLoopSetup(NamedTuple):
+    """What a run of Fig. 5.9's loops starts from (``scenarios.hybrid_setup.HybridSetup.loop``).
 
-    Args:
-        ctl: ``HybridControllers``; the knee's gains are a registered knee law's, prepared for
-            its period; states: the loops' initial ``HybridStates``.
-        timing: Plant step and the 1 kHz loops' period; knee_steps: plant steps per knee sample.
+    Attributes:
+        plant: The hybrid leg (``HybridPlant``); x0: its initial state (15,).
+        controllers: Every loop's gains and the sensor models (``HybridControllers``; the
+            knee's prepared for its period); states: every loop's initial state.
+        trajectory: The knee's desired angle (``SineTrajectory``).
+        knee_steps: Plant steps per knee-controller period.
     """
+
+    plant: Any
+    x0: np.ndarray
+    controllers: HybridControllers
+    states: HybridStates
+    trajectory: Any
+    knee_steps: int
+
+
+def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Run:
+    """Fig. 5.9's loops compiled, a row per 1 kHz sample (metrics are the caller's); ``seed``
+    draws the load cell's noise. ``timing``: the plant step and the 1 kHz loops' period."""
+    ctl, states = setup.controllers, setup.states
     law = KNEE_LAWS.of(ctl.knee)
     columns = columns_of(law, states.knee)
-    rows = timing.n_steps // timing.controller_steps + 1
-    log = empty_log(rows, 1 + len(columns))
-    noise = sensor_noise(rows, ctl.load_cell.noise_v_rms, seed)
-    pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
-    logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
-    loop = loop_for(law)
-    start = time.perf_counter()
-    written = loop(
-        plant, ctl, states, pairs, x0, trajectory, timing.plant_dt_s,
-        timing.controller_steps, knee_steps, timing.n_steps, noise, logged, log,
-    )  # fmt: skip
-    kernel_s = time.perf_counter() - start
+
+    def arguments() -> tuple:
+        noise = sensor_noise(timing.controller_rows, ctl.load_cell.noise_v_rms, seed)
+        logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
+        pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
+        return (setup.plant, ctl, states, pairs, setup.x0, setup.trajectory, timing.plant_dt_s,
+                timing.controller_steps, setup.knee_steps, timing.n_steps, noise,
+                logged)  # fmt: skip
+
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
-                       pushes=plant.pushes)  # fmt: skip
-    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
+                       pushes=setup.plant.pushes)  # fmt: skip
+    return fused_run(loop_for(law), arguments, columns, timing.controller_rows, layout)

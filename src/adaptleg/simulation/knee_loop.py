@@ -12,7 +12,7 @@ controller runs.
 
 from __future__ import annotations
 
-import time
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, sto
 from adaptleg.control.joint_laws import KNEE_JOINTS, KNEE_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
-from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -90,7 +90,7 @@ def knee_loop(
             row += 1
         if k < n_steps:
             fixed_shin_knee_step(plant, x, (force,), t, dt)
-    return row, buffer_of(buffers, newest).fault_count
+    return row
 
 
 _LOOPS: dict[JointLaw, object] = {}
@@ -103,37 +103,34 @@ def loop_for(law: JointLaw):
     return _LOOPS[law]
 
 
-def simulate_knee(
-    scenario: str,
-    config: dict,
-    model,
-    geometry,
-    gravity,
-    gains,
-    state,
-    q0: float,
-    trajectory,
-    timing: Timing,
-) -> Run:
-    """Run the fixed-shin knee loop and package it as a ``Run`` (metrics added by the caller).
+class KneeLoopSetup(NamedTuple):
+    """What a knee-sim run starts from.
 
-    Args:
-        model: ``KneeModelParameters`` of the true thigh; geometry: knee ``ActuatorGeometry``.
-        gains: A registered knee law's gains (``control.joint_laws.KNEE_LAWS``), prepared for
-            the controller's period here; state: its initial state.
-        q0: φ(0) = q2(0) [rad]; φ̇(0) = 0.
+    Attributes:
+        plant: The fixed-shin knee (``FixedShinKnee``: the true thigh, the knee actuator, g).
+        gains: A registered knee law's gains (``control.joint_laws.KNEE_LAWS``; prepared for
+            the controller's period by the run); state: its initial state.
+        q0_rad: φ(0) = q2(0) [rad]; φ̇(0) = 0.
+        trajectory: The desired knee angle (``SineTrajectory``).
     """
-    law = KNEE_LAWS.of(gains)
-    gains = gains_for_period(gains, timing.controller_period_s)
-    columns = columns_of(law, state)
-    log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(columns))
-    loop = loop_for(law)
-    start = time.perf_counter()
-    written, _ = loop(
-        FixedShinKnee(model, geometry, gravity), gains, buffer_pair(state),
-        np.array([q0, 0.0]), trajectory,
-        timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
-    )  # fmt: skip
-    kernel_s = time.perf_counter() - start
+
+    plant: FixedShinKnee
+    gains: Any
+    state: Any
+    q0_rad: float
+    trajectory: Any
+
+
+def simulate_knee(setup: KneeLoopSetup, timing: Timing, seed: int = 0) -> Run:
+    """The fused loop's run (metrics are the caller's; the sensors are perfect, so ``seed`` is
+    not used)."""
+    law = KNEE_LAWS.of(setup.gains)
+    columns = columns_of(law, setup.state)
+
+    def arguments() -> tuple:  # *timing: dt, controller, log and all steps, the loop's order
+        return (setup.plant, gains_for_period(setup.gains, timing.controller_period_s),
+                buffer_pair(setup.state), np.array([setup.q0_rad, 0.0]), setup.trajectory,
+                *timing)  # fmt: skip
+
     layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
-    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
+    return fused_run(loop_for(law), arguments, columns, timing.log_rows, layout)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -169,6 +170,19 @@ def empty_log(samples: int, columns: int) -> np.ndarray:
         return np.empty((samples, columns))
     except MemoryError:
         raise ConfigurationError(message) from None
+
+
+def fused_run(loop, arguments: Callable[[], tuple], columns, rows: int, layout: RunLayout) -> Run:
+    """The ``Run`` of a fused loop, ``loop(*arguments(), log) -> rows written``, into a new log
+    of at most ``rows`` rows of ``columns``, timed (``kernel_s``). The arguments are made once the
+    log is allocated, so that a log too large for memory is refused before anything else is
+    made. The run carries no scenario yet (``scenarios.engines`` labels it)."""
+    log = empty_log(rows, 1 + len(columns))
+    made = arguments()
+    start = time.perf_counter()
+    written = loop(*made, log)
+    kernel_s = time.perf_counter() - start
+    return run_from_log("", {}, log[:written], columns, kernel_s, layout)
 
 
 def run_from_log(

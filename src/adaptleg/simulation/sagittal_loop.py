@@ -13,7 +13,7 @@ values (``adaptleg.compiled.specialized``), so each law runs in a loop of its ow
 
 from __future__ import annotations
 
-import time
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,7 +27,7 @@ from adaptleg.control.joint_laws import (
 )
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.pushes import hip_force_into
-from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant, sagittal_leg_step
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_into
@@ -104,7 +104,7 @@ def sagittal_loop(
             row += 1
         if k < n_steps:
             sagittal_leg_step(plant, x, (u[0], u[1]), t, dt)
-    return row, buffer_of(buffers, newest).fault_count
+    return row
 
 
 _LOOPS: dict[JointLaw, object] = {}
@@ -118,36 +118,34 @@ def loop_for(law: JointLaw):
     return _LOOPS[law]
 
 
-def simulate_sagittal(
-    scenario: str,
-    config: dict,
-    plant,
-    gains,
-    state,
-    q0,
-    trajectory,
-    pushes: np.ndarray,
-    timing: Timing,
-) -> Run:
-    """Run the sagittal closed loop and package it as a ``Run`` (metrics are added by the caller).
+class SagittalLoopSetup(NamedTuple):
+    """What a chapter-3 run starts from.
 
-    Args:
-        plant: ``SagittalParameters`` of the true leg (payload included).
-        gains: A registered sagittal law's gains (``control.joint_laws``), prepared for the
-            controller's period here; state: its initial state; q0: q(0) [rad] (q̇(0) = 0).
+    Attributes:
+        plant: The true leg and its pushes (``SagittalLegPlant``: payload included).
+        gains: A registered sagittal law's gains (``control.joint_laws.SAGITTAL_LAWS``;
+            prepared for the controller's period by the run); state: its initial state.
+        q0_rad: q(0) (ankle, knee) [rad]; q̇(0) = 0.
+        trajectory: The desired joint angles (``SineTrajectory``).
     """
-    law = SAGITTAL_LAWS.of(gains)
-    gains = gains_for_period(gains, timing.controller_period_s)
-    columns = columns_of(law, state)
-    rows = timing.n_steps // timing.log_steps + 1
-    log = empty_log(rows, 1 + len(columns))
-    x0 = np.concatenate([np.asarray(q0, float), np.zeros(2)])
-    loop = loop_for(law)
-    start = time.perf_counter()
-    written, _ = loop(
-        SagittalLegPlant(plant, pushes), gains, buffer_pair(state), x0, trajectory,
-        timing.plant_dt_s, timing.controller_steps, timing.log_steps, timing.n_steps, log,
-    )  # fmt: skip
-    kernel_s = time.perf_counter() - start
+
+    plant: SagittalLegPlant
+    gains: Any
+    state: Any
+    q0_rad: np.ndarray
+    trajectory: Any
+
+
+def simulate_sagittal(setup: SagittalLoopSetup, timing: Timing, seed: int = 0) -> Run:
+    """The fused loop's run (metrics are the caller's; the sensors are perfect, so ``seed`` is
+    not used)."""
+    law = SAGITTAL_LAWS.of(setup.gains)
+    columns = columns_of(law, setup.state)
+
+    def arguments() -> tuple:  # *timing: dt, controller, log and all steps, the loop's order
+        x0 = np.concatenate([np.asarray(setup.q0_rad, float), np.zeros(2)])
+        return (setup.plant, gains_for_period(setup.gains, timing.controller_period_s),
+                buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
+
     layout = RunLayout(joints=JOINTS, theta=theta_names(columns))
-    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
+    return fused_run(loop_for(law), arguments, columns, timing.log_rows, layout)

@@ -35,6 +35,26 @@ class Timing(NamedTuple):
         """Controller period [s]."""
         return self.plant_dt_s * self.controller_steps
 
+    @property
+    def log_period_s(self) -> float:
+        """Logging period [s]."""
+        return self.plant_dt_s * self.log_steps
+
+    @property
+    def duration_s(self) -> float:
+        """The run's duration [s]."""
+        return self.plant_dt_s * self.n_steps
+
+    @property
+    def log_rows(self) -> int:
+        """Rows of a log at every log period, both ends included."""
+        return self.n_steps // self.log_steps + 1
+
+    @property
+    def controller_rows(self) -> int:
+        """Rows of a log (or noise samples) at every controller period, both ends included."""
+        return self.n_steps // self.controller_steps + 1
+
 
 def whole_steps(ratio: float) -> int | None:
     """``ratio`` (a period over the plant step) as a whole number ≥ 1, or None when it is not

@@ -10,8 +10,7 @@ held in between), the log row when due, then one RK4 step. Sensors are perfect.
 
 from __future__ import annotations
 
-import time
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -23,7 +22,7 @@ from adaptleg.control.strut_allocation import (
     actuation_from_torques_into,
     strut_lengths_into,
 )
-from adaptleg.simulation.run import Run, RunLayout, empty_log, run_from_log
+from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_into
 from adaptleg.simulation.urdf_leg_plant import urdf_rk4_step
@@ -99,7 +98,7 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
             row += 1
         if k < n_steps:
             urdf_rk4_step(plant, x, u, dt)
-    return row, buffer_of(buffers, newest).fault_count
+    return row
 
 
 _LOOPS: dict[JointLaw, object] = {}
@@ -116,24 +115,34 @@ def urdf_layout(leg: UrdfLoopLeg, columns) -> RunLayout:
     return RunLayout(family="urdf", joints=leg.joints, theta=theta_names(columns))
 
 
-def simulate_urdf(scenario: str, config: dict, leg: UrdfLoopLeg, gains, state, q0, trajectory,
-                  timing: Timing) -> Run:  # fmt: skip
-    """The fused loop, packaged as a ``Run`` (metrics are the caller's).
+class UrdfLoopSetup(NamedTuple):
+    """What a URDF leg's run starts from.
 
-    Args:
-        gains: A registered n-joint law's gains (``URDF_LAWS``; prepared for the controller's
-            period here); state: its initial state; q0: q(0) [rad] (q̇(0) = 0).
+    Attributes:
+        leg: The leg's names, plant and the controller's actuation map (``UrdfLoopLeg``).
+        gains: A registered n-joint law's gains (``control.joint_laws.URDF_LAWS``; prepared for
+            the controller's period by the run); state: its initial state.
+        q0_rad: q(0) [rad], one per joint; q̇(0) = 0.
+        trajectory: The desired joint angles (``SineTrajectory``).
     """
-    law = URDF_LAWS.of(gains)
-    gains = gains_for_period(gains, timing.controller_period_s)
-    columns = columns_of(leg, law, state)
-    log = empty_log(timing.n_steps // timing.log_steps + 1, 1 + len(columns))
-    x0 = np.concatenate([np.asarray(q0, float), np.zeros(len(leg.joints))])
-    loop = loop_for(law)
-    start = time.perf_counter()
-    written, _ = loop(leg.plant, leg.actuation, gains, buffer_pair(state), x0, trajectory,
-                      timing.plant_dt_s, timing.controller_steps, timing.log_steps,
-                      timing.n_steps, log)  # fmt: skip
-    kernel_s = time.perf_counter() - start
-    layout = urdf_layout(leg, columns)
-    return run_from_log(scenario, config, log[:written], columns, kernel_s, layout)
+
+    leg: UrdfLoopLeg
+    gains: Any
+    state: Any
+    q0_rad: np.ndarray
+    trajectory: Any
+
+
+def simulate_urdf(setup: UrdfLoopSetup, timing: Timing, seed: int = 0) -> Run:
+    """The fused loop's run (metrics are the caller's; the sensors are perfect, so ``seed`` is
+    not used)."""
+    leg = setup.leg
+    law = URDF_LAWS.of(setup.gains)
+    columns = columns_of(leg, law, setup.state)
+
+    def arguments() -> tuple:  # *timing: dt, controller, log and all steps, the loop's order
+        x0 = np.concatenate([np.asarray(setup.q0_rad, float), np.zeros(len(leg.joints))])
+        return (leg.plant, leg.actuation, gains_for_period(setup.gains, timing.controller_period_s),
+                buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
+
+    return fused_run(loop_for(law), arguments, columns, timing.log_rows, urdf_layout(leg, columns))
