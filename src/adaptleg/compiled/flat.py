@@ -44,7 +44,8 @@ class Leaf:
     def read(self, vector: np.ndarray) -> Any:
         """The field's value in ``vector``: a Python scalar of its kind, or a new array."""
         if self.kind is None:
-            return vector[self.offset : self.offset + self.size].reshape(self.shape).copy()
+            values = vector[self.offset : self.offset + self.size].copy()
+            return values if len(self.shape) == 1 else values.reshape(self.shape)
         if self.kind is bool:
             return bool(vector[self.offset] != 0.0)
         return self.kind(vector[self.offset])
