@@ -178,8 +178,8 @@ def test_no_loop_hands_a_view_back(scenario, module, loop):
 
     get_scenario(scenario).run({"duration_s": 0.6})
     found = importlib.import_module(f"adaptleg.simulation.{module}")
-    # a template compiled per law (sagittal_loop.loop_for): every law's loop
-    kernels = list(found._LOOPS.values()) if hasattr(found, "loop_for") else [getattr(found, loop)]
+    # a template compiled per law (``LOOPS``, as sagittal_loop's): every law's loop
+    kernels = found.LOOPS.kernels() if hasattr(found, "LOOPS") else [getattr(found, loop)]
     assert kernels and all(kernel.nopython_signatures for kernel in kernels)
     for kernel in kernels:
         for signature in kernel.nopython_signatures:

@@ -42,10 +42,10 @@ def test_a_loop_reaches_the_modules_it_inlines_and_not_the_command_line():
     from adaptleg import SagittalLeg
     from adaptleg.control.joint_laws import KNEE_LAWS
     from adaptleg.control.knee_adaptive import make_knee_adaptive_params
-    from adaptleg.simulation.knee_loop import loop_for
+    from adaptleg.simulation.knee_loop import LOOPS
 
     gains = make_knee_adaptive_params(SagittalLeg.thor().parameters.knee_actuator)
-    loop = loop_for(KNEE_LAWS.of(gains))
+    loop = LOOPS.of(KNEE_LAWS.of(gains))
     files = reachable_files(Path(inspect.getfile(loop.py_func)))
     reached = {p.relative_to(PACKAGE).as_posix() for p in files if p.is_relative_to(PACKAGE)}
     # the template, the plant it integrates, the law it steps, a constant of the law
@@ -108,8 +108,8 @@ def test_numba_alone_would_have_run_the_old_constant(tmp_path):
 KNEE_LOOP = """
 import adaptleg
 run = adaptleg.run("knee-sim", duration_s=0.2)
-from adaptleg.simulation.knee_loop import _LOOPS
-[loop] = _LOOPS.values()
+from adaptleg.simulation.knee_loop import LOOPS
+[loop] = LOOPS.kernels()
 print(repr(float(run.signals["theta_1"][-1])), sum(loop.stats.cache_hits.values()))
 """
 

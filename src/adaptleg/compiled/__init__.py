@@ -13,7 +13,7 @@ what each piece is for):
   the compiled wrapper through which a controller object steps its law; ``flat_function``: a
   law's other kernels run on those vectors;
 * ``compiled_function``, ``cache_directory``: generated code cached like a kernel; ``specialized``:
-  a loop template compiled for one law (a compile-time plug-in);
+  a loop template compiled for one law (a compile-time plug-in), ``Specializations`` one per law;
 * ``NativeFunction``: a C function a loop takes as an argument;
 * ``compile_notice``: one line on stderr when the first compilation starts.
 """
@@ -23,13 +23,19 @@ from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state, store
 from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
 from adaptleg.compiled.flat_step import flat_function, flat_step
-from adaptleg.compiled.generated import cache_directory, compiled_function, specialized
+from adaptleg.compiled.generated import (
+    Specializations,
+    cache_directory,
+    compiled_function,
+    specialized,
+)
 from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_entry, compiled_overload, kernel
 from adaptleg.compiled.native_function import NativeFunction
 from adaptleg.compiled.notice import compile_notice
 
 __all__ = [
     "SUPPORTED_NUMBA",
+    "Specializations",
     "FlatLayout",
     "KernelCache",
     "Leaf",

@@ -124,6 +124,27 @@ def specialized(template, **bound):
     return getattr(module, template.__name__)
 
 
+class Specializations:
+    """A template's kernels, one per plug-in: ``of(law)`` is ``specialized(template, ...)`` with
+    each global name bound to the law's attribute of ``names`` (compiled once per process,
+    cached on disk)."""
+
+    def __init__(self, template, **names: str) -> None:
+        self.template, self.names = template, names
+        self._kernels: dict[Any, Any] = {}
+
+    def of(self, law):
+        """The template compiled for ``law``."""
+        if law not in self._kernels:
+            bound = {name: getattr(law, attribute) for name, attribute in self.names.items()}
+            self._kernels[law] = specialized(self.template, **bound)
+        return self._kernels[law]
+
+    def kernels(self) -> list:
+        """The kernels made so far."""
+        return list(self._kernels.values())
+
+
 def _in_memory(template, bound):
     namespace = {**template.__globals__, **bound}
     exec(textwrap.dedent(inspect.getsource(template)), namespace)  # noqa: S102

@@ -11,7 +11,7 @@ Controllers, as on the hardware (5.4):
   counts; the ankle PID (5.36) with the mixing (5.37), pitch to q_1,d and roll to 0; the AIVSDE
   (5.38)–(5.40) on each encoder's counts; squats set q_1,d = slope·q2 measured (5.47).
 
-``hybrid_loop`` is a template compiled for the knee's law (``loop_for(law)``, as
+``hybrid_loop`` is a template compiled for the knee's law (``LOOPS.of(law)``, as
 ``sagittal_loop``). Its log is the boards' telemetry (``COLUMNS``, the thesis's law's): the
 knee's reference between its samples is the law's ``reference_between``, and the law's own
 logged values (θ of the thesis's law) stand before the fault count.
@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
+from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.ankle_pid import AnklePIDParams, AnklePIDState, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, ForcePIState, force_pi_step
 from adaptleg.control.joint_laws import (
@@ -117,7 +117,7 @@ def hybrid_loop(
 ):
     """Run Fig. 5.9's loops; one row of ``columns_of(law)`` per 1 kHz sample; ``logged`` is
     scratch for the law's logged values. Returns the rows written. A template: ``law_step``,
-    ``law_logged_into`` and ``law_reference_between`` are the law's (``loop_for``)."""
+    ``law_logged_into`` and ``law_reference_between`` are the law's (``LOOPS``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, ctl, trajectory = borrowed((plant, ctl, trajectory))
     states, pairs = borrowed(states), borrowed(pairs)
@@ -155,13 +155,13 @@ def hybrid_loop(
             if k == next_slow:
                 next_slow += slow_steps
                 held = (qd, dqd, ddqd, t)
-                desired_force, new_knee = law_step(  # noqa: F821  (bound by loop_for)
+                desired_force, new_knee = law_step(  # noqa: F821  (bound by LOOPS)
                     ctl.knee, buffer_of(knee_pair, knee_newest), q1, q2, dq1, dq2, zero2, qd,
                     dqd, ddqd, slow_period, buffer_of(knee_pair, 1 - knee_newest),
                 )  # fmt: skip
                 store_into(knee_pair, 1 - knee_newest, new_knee)
                 knee_newest = 1 - knee_newest
-                law_logged_into(  # noqa: F821  (bound by loop_for)
+                law_logged_into(  # noqa: F821  (bound by LOOPS)
                     ctl.knee, buffer_of(knee_pair, 1 - knee_newest),
                     buffer_of(knee_pair, knee_newest), logged,
                 )  # fmt: skip
@@ -216,15 +216,9 @@ def hybrid_loop(
     return row
 
 
-_LOOPS: dict[JointLaw, object] = {}
-
-
-def loop_for(law: JointLaw):
-    """``hybrid_loop`` compiled for the knee's ``law`` (once per process; cached on disk)."""
-    if law not in _LOOPS:
-        _LOOPS[law] = specialized(hybrid_loop, law_step=law.step, law_logged_into=law.logged_into,
-                                  law_reference_between=law.reference_between)  # fmt: skip
-    return _LOOPS[law]
+# ``hybrid_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
+LOOPS = Specializations(hybrid_loop, law_step="step", law_logged_into="logged_into",
+                        law_reference_between="reference_between")  # fmt: skip
 
 
 class HybridLoopSetup(NamedTuple):
@@ -263,4 +257,4 @@ def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Ru
 
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
                        pushes=setup.plant.pushes)  # fmt: skip
-    return fused_run(loop_for(law), arguments, columns, timing.controller_rows, layout)
+    return fused_run(LOOPS.of(law), arguments, columns, timing.controller_rows, layout)

@@ -6,7 +6,7 @@ knee law (``control.joint_laws.KNEE_LAWS``; the thesis's is ``knee_adaptive_step
 ``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
 controller runs.
 
-``knee_loop`` is a template: ``loop_for(law)`` compiles it for a law's step and logged values
+``knee_loop`` is a template: ``LOOPS.of(law)`` compiles it for a law's step and logged values
 (``adaptleg.compiled.specialized``), as ``sagittal_loop`` does.
 """
 
@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
+from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import KNEE_JOINTS, KNEE_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
@@ -52,7 +52,7 @@ def knee_loop(
 ):
     """Run the fixed-shin knee loop, writing rows of ``columns_of(law)`` into ``log``;
     ``buffers`` is the law's initial state as an ``adaptleg.compiled.buffer_pair``. A template:
-    ``law_step`` and ``law_logged_into`` are the law's (``loop_for``)."""
+    ``law_step`` and ``law_logged_into`` are the law's (``LOOPS``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     buffers, gains = borrowed(buffers), borrowed(gains)
     newest = 0  # the buffer that holds the newest state; the step writes into the other
@@ -70,7 +70,7 @@ def knee_loop(
         if k == next_control:
             next_control += controller_steps
             qd, dqd, ddqd = desired_at(trajectory, 0, t)
-            force, new = law_step(  # noqa: F821  (bound by loop_for)
+            force, new = law_step(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, newest), 0.0, x[0], 0.0, x[1], zero, qd, dqd, ddqd,
                 period, buffer_of(buffers, 1 - newest),
             )  # fmt: skip
@@ -84,7 +84,7 @@ def knee_loop(
             log[row, 3] = qd
             log[row, 4] = force
             # the state this sample used (intact until the next step) and the one it made
-            law_logged_into(  # noqa: F821  (bound by loop_for)
+            law_logged_into(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, 1 - newest), buffer_of(buffers, newest), log[row, 5:]
             )
             row += 1
@@ -93,14 +93,8 @@ def knee_loop(
     return row
 
 
-_LOOPS: dict[JointLaw, object] = {}
-
-
-def loop_for(law: JointLaw):
-    """``knee_loop`` compiled for ``law`` (once per process; cached on disk)."""
-    if law not in _LOOPS:
-        _LOOPS[law] = specialized(knee_loop, law_step=law.step, law_logged_into=law.logged_into)
-    return _LOOPS[law]
+# ``knee_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
+LOOPS = Specializations(knee_loop, law_step="step", law_logged_into="logged_into")
 
 
 class KneeLoopSetup(NamedTuple):
@@ -133,4 +127,4 @@ def simulate_knee(setup: KneeLoopSetup, timing: Timing, seed: int = 0) -> Run:
                 *timing)  # fmt: skip
 
     layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
-    return fused_run(loop_for(law), arguments, columns, timing.log_rows, layout)
+    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, layout)

@@ -7,7 +7,7 @@ sagittal law (``control.joint_laws.SAGITTAL_LAWS``; the thesis's is ``sagittal_a
 in ideal mode it runs every step. Sensors are perfect here (the sensor models belong to the hardware
 scenarios) and sampled when the controller runs.
 
-``sagittal_loop`` is a template: ``loop_for(law)`` compiles it for a law's step and logged
+``sagittal_loop`` is a template: ``LOOPS.of(law)`` compiles it for a law's step and logged
 values (``adaptleg.compiled.specialized``), so each law runs in a loop of its own, inline.
 """
 
@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import borrowed, buffer_of, buffer_pair, specialized, store_into
+from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import (
     SAGITTAL_JOINTS,
     SAGITTAL_LAWS,
@@ -61,7 +61,7 @@ def sagittal_loop(
 ):
     """Run the closed loop for ``n_steps`` plant steps, writing rows of ``columns_of(law)`` into
     ``log``; ``buffers`` is the law's initial state as an ``adaptleg.compiled.buffer_pair``.
-    A template: ``law_step`` and ``law_logged_into`` are the law's (``loop_for``)."""
+    A template: ``law_step`` and ``law_logged_into`` are the law's (``LOOPS``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
     plant, gains, trajectory, buffers = borrowed((plant, gains, trajectory, buffers))
     newest = 0  # the buffer that holds the newest state; the step writes into the other
@@ -79,7 +79,7 @@ def sagittal_loop(
         if k == next_control:
             next_control += controller_steps
             desired_into(trajectory, t, qd, dqd, ddqd)
-            forces, new = law_step(  # noqa: F821  (bound by loop_for)
+            forces, new = law_step(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, newest), x[:2], x[2:], qd, dqd, ddqd, period,
                 buffer_of(buffers, 1 - newest),
             )  # fmt: skip
@@ -98,7 +98,7 @@ def sagittal_loop(
             log[row, 9] = force[0]
             log[row, 10] = force[1]
             # the state this sample used (intact until the next step) and the one it made
-            law_logged_into(  # noqa: F821  (bound by loop_for)
+            law_logged_into(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, 1 - newest), buffer_of(buffers, newest), log[row, 11:]
             )
             row += 1
@@ -107,15 +107,8 @@ def sagittal_loop(
     return row
 
 
-_LOOPS: dict[JointLaw, object] = {}
-
-
-def loop_for(law: JointLaw):
-    """``sagittal_loop`` compiled for ``law`` (once per process; cached on disk)."""
-    if law not in _LOOPS:
-        _LOOPS[law] = specialized(sagittal_loop, law_step=law.step,
-                                  law_logged_into=law.logged_into)  # fmt: skip
-    return _LOOPS[law]
+# ``sagittal_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
+LOOPS = Specializations(sagittal_loop, law_step="step", law_logged_into="logged_into")
 
 
 class SagittalLoopSetup(NamedTuple):
@@ -148,4 +141,4 @@ def simulate_sagittal(setup: SagittalLoopSetup, timing: Timing, seed: int = 0) -
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
     layout = RunLayout(joints=JOINTS, theta=theta_names(columns))
-    return fused_run(loop_for(law), arguments, columns, timing.log_rows, layout)
+    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, layout)

@@ -1,6 +1,6 @@
 """Closed loop of a URDF leg: an n-joint law (``control.joint_laws.URDF_LAWS``; the thesis's is
 the adaptive impedance law of ``joint_space_adaptive``) on ``UrdfLegPlant``, fused and compiled
-for the law (``loop_for``, as ``sagittal_loop``); ``composed_loops.simulate_urdf_composed`` is
+for the law (``LOOPS``, as ``sagittal_loop``); ``composed_loops.simulate_urdf_composed`` is
 the same loop from components, to the bit.
 
 Order per plant step k (t = k·dt), the compiled loops' order: the controller when due (its
@@ -14,7 +14,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import buffer_of, buffer_pair, specialized, store_into
+from adaptleg.compiled import Specializations, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.strut_allocation import (
@@ -56,7 +56,7 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
               log_steps, n_steps, log):  # fmt: skip
     """Run ``n_steps`` plant steps, writing rows of ``columns_of`` into ``log``; ``buffers``
     is the law's initial state as an ``adaptleg.compiled.buffer_pair``. A template:
-    ``law_step`` and ``law_logged_into`` are the law's (``loop_for``)."""
+    ``law_step`` and ``law_logged_into`` are the law's (``LOOPS``)."""
     newest = 0  # the buffer that holds the newest state; the step writes into the other
     n = x0.size // 2
     m = actuation.driven.size
@@ -73,7 +73,7 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
         if k == next_control:
             next_control += controller_steps
             desired_into(trajectory, t, qd, dqd, ddqd)
-            torques, new = law_step(  # noqa: F821  (bound by loop_for)
+            torques, new = law_step(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, newest), x[:n], x[n:], qd, dqd, ddqd, period,
                 buffer_of(buffers, 1 - newest),
             )  # fmt: skip
@@ -91,7 +91,7 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
                 log[row, 1 + 3 * n + j] = u[j]
             strut_lengths_into(actuation, x[:n], log[row, 1 + 4 * n: 1 + 4 * n + m])
             # the state this sample used (intact until the next step) and the one it made
-            law_logged_into(  # noqa: F821  (bound by loop_for)
+            law_logged_into(  # noqa: F821  (bound by LOOPS)
                 gains, buffer_of(buffers, 1 - newest), buffer_of(buffers, newest),
                 log[row, 1 + 4 * n + m:],
             )  # fmt: skip
@@ -101,14 +101,8 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
     return row
 
 
-_LOOPS: dict[JointLaw, object] = {}
-
-
-def loop_for(law: JointLaw):
-    """``urdf_loop`` compiled for ``law`` (once per process; cached on disk)."""
-    if law not in _LOOPS:
-        _LOOPS[law] = specialized(urdf_loop, law_step=law.step, law_logged_into=law.logged_into)
-    return _LOOPS[law]
+# ``urdf_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
+LOOPS = Specializations(urdf_loop, law_step="step", law_logged_into="logged_into")
 
 
 def urdf_layout(leg: UrdfLoopLeg, columns) -> RunLayout:
@@ -145,4 +139,4 @@ def simulate_urdf(setup: UrdfLoopSetup, timing: Timing, seed: int = 0) -> Run:
         return (leg.plant, leg.actuation, gains_for_period(setup.gains, timing.controller_period_s),
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
-    return fused_run(loop_for(law), arguments, columns, timing.log_rows, urdf_layout(leg, columns))
+    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, urdf_layout(leg, columns))
