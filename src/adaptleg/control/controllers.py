@@ -67,10 +67,7 @@ class JointLawController(SteppedAlgorithm):
         super().__init__(gains, make_state, period_s, self.EXAMPLE_INPUTS)
         self.logged_columns = law_columns(self.law, self.JOINTS, self._initial)
         self._logged = np.empty(len(self.logged_columns))
-        self._logged_into = flat_function(
-            self.law.logged_into, (self._gains_layout, self._layout, self._layout),
-            (self._logged,),
-        )  # fmt: skip
+        self._logged_into = None  # compiled when first asked for (most users never log)
 
     def _prepared(self, gains):
         return gains_for_period(gains, self._period_s)  # a reference's transition, once
@@ -78,6 +75,11 @@ class JointLawController(SteppedAlgorithm):
     def logged(self) -> np.ndarray:
         """The law's logged values (``logged_columns``) of the last sample: from the state it
         used and the one it made (a new array)."""
+        if self._logged_into is None:
+            self._logged_into = flat_function(
+                self.law.logged_into, (self._gains_layout, self._layout, self._layout),
+                (self._logged,),
+            )  # fmt: skip
         # after a step the spare vector holds the state it started from, intact
         self._logged_into(self._gains_vector, self._spare_vector, self._state_vector,
                           self._logged)  # fmt: skip
@@ -122,12 +124,7 @@ class KneeLawController(JointLawController):
     LAWS, JOINTS = KNEE_LAWS, KNEE_JOINTS
     INPUTS = ("q1", "q2", "dq1", "dq2", "knee_velocity", "qd", "dqd", "ddqd")
     EXAMPLE_INPUTS = (0.0, 0.0, 0.0, 0.0, _JOINTS, 0.0, 0.0, 0.0)
-
-    def _start(self, gains, make_state, period_s: float) -> None:
-        super()._start(gains, make_state, period_s)
-        self._reference_between = flat_function(
-            self.law.reference_between, (self._gains_layout, self._layout), (0.0,) * 4
-        )
+    _reference_between = None  # compiled when first asked for
 
     def step(self, q1, q2, dq1, dq2, qd, dqd, ddqd, knee_velocity=_JOINTS) -> float:
         """One sample: ankle and knee angles [rad] and rates [rad/s], the desired knee angle and
@@ -138,6 +135,10 @@ class KneeLawController(JointLawController):
                           elapsed_s: float) -> tuple[float, float]:  # fmt: skip
         """(q_r, q̇_r) ``elapsed_s`` after the last sample, whose desired values were
         ``qd``, ``dqd``, ``ddqd`` (``JointLaw.reference_between``)."""
+        if self._reference_between is None:  # compiled when first asked for
+            self._reference_between = flat_function(
+                self.law.reference_between, (self._gains_layout, self._layout), (0.0,) * 4
+            )
         return self._reference_between(self._gains_vector, self._spare_vector, qd, dqd, ddqd,
                                        elapsed_s)  # fmt: skip
 
