@@ -3,6 +3,8 @@
 #   make host      build/host/libadaptleg_fw.so and build/host/test_steps
 #   make test      run the C unit tests
 #   make target    build/target/{vectors,tick_cost}.elf (Cortex-M4F, TM4C123 memory map), sizes
+#   make sanitize  the C unit tests and the programs' fuzz streams under ASan and UBSan (gcc)
+#   make fuzz      the programs' link fuzzed by libFuzzer for FUZZ_SECONDS (clang)
 #   make clean
 
 CC ?= cc
@@ -26,7 +28,7 @@ LDFLAGS_TM4C = $(CPU) -T target/tm4c123.ld -nostartfiles --specs=nano.specs --sp
 	-Wl,--gc-sections
 TARGET = build/target
 
-.PHONY: host test target clean
+.PHONY: host test target sanitize fuzz clean
 
 host: $(HOST)/libadaptleg_fw.so $(HOST)/test_steps $(HOST)/vectors
 
@@ -79,6 +81,36 @@ $(HOST)/test_steps: tests/test_steps.c $(SOURCES) $(BOARDS) hal/al_hal_host.c $(
 
 test: host
 	./$(HOST)/test_steps
+
+# Undefined behaviour and memory errors stop the run (no recovery), in the unit tests and in
+# both programs fed pseudo-random link streams and failing sensors.
+SANITIZE = build/sanitize
+SANITIZERS = -fsanitize=undefined,address -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+CFLAGS_SANITIZE = $(WARNINGS) -O1 -Iinclude -Igenerated -Ihal -ffp-contract=off $(SANITIZERS)
+PROGRAMS = $(SOURCES) $(BOARDS) hal/al_hal_host.c
+
+sanitize: $(SANITIZE)/test_steps $(SANITIZE)/fuzz_link
+	./$(SANITIZE)/test_steps
+	./$(SANITIZE)/fuzz_link
+
+$(SANITIZE)/test_steps: tests/test_steps.c $(PROGRAMS) $(HEADERS)
+	mkdir -p $(SANITIZE)
+	$(CC) $(CFLAGS_SANITIZE) -o $@ tests/test_steps.c $(PROGRAMS) -lm
+
+$(SANITIZE)/fuzz_link: tests/fuzz_link.c $(PROGRAMS) $(HEADERS)
+	mkdir -p $(SANITIZE)
+	$(CC) $(CFLAGS_SANITIZE) -o $@ tests/fuzz_link.c $(PROGRAMS) -lm
+
+# Coverage-guided: libFuzzer explores the stream for FUZZ_SECONDS from a fixed seed.
+FUZZ_SECONDS ?= 60
+fuzz: $(SANITIZE)/fuzz_link_libfuzzer
+	./$(SANITIZE)/fuzz_link_libfuzzer -seed=1 -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+		-print_final_stats=1
+
+$(SANITIZE)/fuzz_link_libfuzzer: tests/fuzz_link.c $(PROGRAMS) $(HEADERS)
+	mkdir -p $(SANITIZE)
+	clang $(CFLAGS_SANITIZE) -fsanitize=fuzzer -DAL_LIBFUZZER -o $@ tests/fuzz_link.c \
+		$(PROGRAMS) -lm
 
 clean:
 	rm -rf build

@@ -19,13 +19,27 @@ static float drive(const al_ankle_board_config *c, float command, int *side) {
     return al_saturate(c->command_sign * command, -c->peak_current_a, c->peak_current_a, side);
 }
 
+/* A word as an angle, or NaN when no working encoder gives it: the PID's fault path. */
+static float angle(const al_ankle_board_config *c, int32_t counts) {
+    return (counts >= c->counts_min && counts <= c->counts_max)
+               ? (float)counts * c->rad_per_count
+               : NAN;
+}
+
 static void sense(al_ankle_board *b, const al_ankle_board_config *c, int32_t knee_counts) {
     b->pitch_counts = al_hal_ankle_encoder_counts();
     b->roll_counts = al_hal_roll_encoder_counts();
     b->knee_counts = knee_counts;
-    b->pitch = (float)b->pitch_counts * c->rad_per_count;
-    b->roll = (float)b->roll_counts * c->rad_per_count;
-    b->knee = (float)knee_counts * c->rad_per_count;
+    b->pitch = angle(c, b->pitch_counts);
+    b->roll = angle(c, b->roll_counts);
+    b->knee = angle(c, knee_counts);
+}
+
+void al_ankle_board_read(al_ankle_board *b, const al_ankle_board_config *c,
+                         int32_t knee_counts) {
+    sense(b, c, knee_counts);
+    b->current_a[0] = b->current_a[1] = 0.0f;
+    b->limited = 0u;
 }
 
 static void act(al_ankle_board *b, const al_ankle_board_config *c);

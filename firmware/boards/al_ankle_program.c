@@ -49,6 +49,9 @@ static uint8_t start(al_ankle_program *a, const al_frame *frame) {
     if (p->mode != AL_MODE_IDLE || !p->relayed) {
         return AL_STATUS_NOT_NOW; /* a run starts from idle, with the knee's angle known */
     }
+    if (al_safety_outside(&a->safety, a->board.pitch)) {
+        return AL_STATUS_NOT_NOW; /* and the pitch in its range (the last idle tick's reading) */
+    }
     p->fast_telemetry = m.fast_telemetry != 0u;
     al_ankle_board_init(&a->board, &a->config);
     al_safety_init(&p->safe, al_hal_ankle_encoder_counts(),
@@ -74,15 +77,23 @@ static void handle(al_ankle_program *a) {
     }
 }
 
+/* After every tick but a fault's: the checks (al_safety.h), as the knee board's — in every
+ * mode the encoders' words and the current at its limit; damping and running the pitch's
+ * range too; running the stuck encoder. A fault in any mode latches, the drives at zero
+ * current. */
 static void check(al_ankle_program *a) {
     al_program *p = &a->program;
     const al_ankle_board *b = &a->board;
     const al_safety_config *s = &a->safety;
-    if (al_safety_count(&p->safe.at_limit, b->limited != 0u, s)) {
+    const int encoder_bad = !isfinite(b->pitch) || !isfinite(b->roll) || !isfinite(b->knee);
+    if (al_safety_count(&p->safe.bad_encoder, encoder_bad, s)) {
+        al_program_trip(p, AL_FAULT_ENCODER, (float)b->pitch_counts, AL_MODE_FAULT);
+    } else if (al_safety_count(&p->safe.at_limit, b->limited != 0u, s)) {
         al_program_trip(p, AL_FAULT_CURRENT_LIMIT, b->current_a[0], AL_MODE_FAULT);
-    } else if (al_safety_outside(s, b->pitch)) {
+    } else if (p->mode != AL_MODE_IDLE && !encoder_bad && al_safety_outside(s, b->pitch)) {
         al_program_trip(p, AL_FAULT_JOINT_LIMIT, b->pitch, AL_MODE_FAULT);
-    } else if (al_safety_encoder_stuck(&p->safe, s, b->pitch_counts, b->desired_pitch)) {
+    } else if (p->mode == AL_MODE_RUNNING &&
+               al_safety_encoder_stuck(&p->safe, s, b->pitch_counts, b->desired_pitch)) {
         al_program_trip(p, AL_FAULT_ENCODER_STUCK, b->pitch, AL_MODE_FAULT);
     }
 }
@@ -115,12 +126,20 @@ void al_ankle_program_tick(al_ankle_program *a) {
     al_program *p = &a->program;
     handle(a);
     if (p->mode == AL_MODE_RUNNING) {
-        if (!al_program_watch(p, &a->safety)) {
-            al_ankle_board_tick(&a->board, &a->config, p->relayed_counts);
-            check(a);
-        }
+        (void)al_program_watch(p, &a->safety); /* a trip: the safe mode's work from this tick */
+    }
+    if (al_program_entered(p, AL_MODE_DAMPING)) {
+        a->board.damping = 0u; /* its first damping tick holds the angles it reads */
+    }
+    if (p->mode == AL_MODE_RUNNING) {
+        al_ankle_board_tick(&a->board, &a->config, p->relayed_counts);
     } else if (p->mode == AL_MODE_DAMPING) {
         al_ankle_board_damp(&a->board, &a->config, p->relayed_counts, a->safety.damping_gain);
+    } else {
+        al_ankle_board_read(&a->board, &a->config, p->relayed_counts);
+    }
+    if (p->mode != AL_MODE_FAULT) {
+        check(a);
     }
     if (p->mode == AL_MODE_IDLE || p->mode == AL_MODE_FAULT) {
         drives_off();

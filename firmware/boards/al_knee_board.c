@@ -39,6 +39,29 @@ static void sense(al_knee_board *b, const al_knee_board_config *c, int32_t ankle
     b->dq2 = al_aivsde_step(&c->estimator, &b->knee_rate, knee, c->fast_period_s) * c->rad_per_count;
 }
 
+void al_knee_board_read(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
+    b->ankle_counts = ankle_counts;
+    b->knee_counts = al_hal_knee_encoder_counts();
+    b->q1 = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max) * c->rad_per_count;
+    b->q2 = reading(b->knee_counts, c->knee_counts_min, c->knee_counts_max) * c->rad_per_count;
+    b->adc = al_hal_load_cell_adc();
+    b->current_a = 0.0f;
+    b->limited = 0u;
+}
+
+void al_knee_board_enter_damping(al_knee_board *b, const al_knee_board_config *c,
+                                 int32_t ankle_counts) {
+    const float ankle = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max);
+    const float knee = reading(al_hal_knee_encoder_counts(), c->knee_counts_min,
+                               c->knee_counts_max);
+    /* an unreadable angle starts its estimator at 0 counts: its fault path holds it there */
+    al_aivsde_init(&b->ankle_rate, isfinite(ankle) ? ankle : 0.0f, c->k_r0);
+    al_aivsde_init(&b->knee_rate, isfinite(knee) ? knee : 0.0f, c->k_r0);
+    al_low_pass_init(&b->filter); /* primed by its first good reading */
+    al_force_pi_init(&b->force, 0.0f);
+    b->set_point_n = 0.0f;
+}
+
 static void knee_law(al_knee_board *b, const al_knee_board_config *c, float t) {
     float s, co;
     al_sincosf(c->omega_rad_per_s * t + c->phase_rad, &s, &co);

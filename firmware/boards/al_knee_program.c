@@ -66,6 +66,9 @@ static uint8_t start(al_knee_program *k, const al_frame *frame) {
     if (p->mode != AL_MODE_IDLE || !p->relayed) {
         return AL_STATUS_NOT_NOW; /* a run starts from idle, with the ankle's angle known */
     }
+    if (al_safety_outside(&k->safety, k->board.q2)) {
+        return AL_STATUS_NOT_NOW; /* and the knee in its range (the last idle tick's reading) */
+    }
     p->fast_telemetry = m.fast_telemetry != 0u;
     al_knee_board_init(&k->board, &k->config, (float)p->relayed_counts,
                        (float)al_hal_knee_encoder_counts());
@@ -92,7 +95,11 @@ static void handle(al_knee_program *k) {
     }
 }
 
-/* After a running tick: the checks that stop a run (al_safety.h). */
+/* After every tick but a fault's: the checks (al_safety.h). Every mode checks its sensors —
+ * the encoders' words, the load cell's rails — and the current at its limit; damping and
+ * running, which drive the joint, its range too (an idle board's leg hangs where it falls, and
+ * start refuses a joint outside its range); running adds the stuck encoder, which needs a
+ * moving reference. A fault in any mode latches, the drive at zero current. */
 static void check(al_knee_program *k) {
     al_program *p = &k->program;
     const al_knee_board *b = &k->board;
@@ -106,9 +113,10 @@ static void check(al_knee_program *k) {
         al_program_trip(p, AL_FAULT_LOAD_CELL, (float)b->adc, AL_MODE_FAULT);
     } else if (al_safety_count(&p->safe.at_limit, b->limited != 0u, s)) {
         al_program_trip(p, AL_FAULT_CURRENT_LIMIT, b->current_a, AL_MODE_FAULT);
-    } else if (!encoder_bad && al_safety_outside(s, b->q2)) {
+    } else if (p->mode != AL_MODE_IDLE && !encoder_bad && al_safety_outside(s, b->q2)) {
         al_program_trip(p, AL_FAULT_JOINT_LIMIT, b->q2, AL_MODE_FAULT);
-    } else if (al_safety_encoder_stuck(&p->safe, s, b->knee_counts,
+    } else if (p->mode == AL_MODE_RUNNING &&
+               al_safety_encoder_stuck(&p->safe, s, b->knee_counts,
                                        b->knee.reference_position)) {
         al_program_trip(p, AL_FAULT_ENCODER_STUCK, b->q2, AL_MODE_FAULT);
     }
@@ -151,12 +159,20 @@ void al_knee_program_tick(al_knee_program *k) {
     al_program *p = &k->program;
     handle(k);
     if (p->mode == AL_MODE_RUNNING) {
-        if (!al_program_watch(p, &k->safety)) {
-            al_knee_board_tick(&k->board, &k->config, p->relayed_counts);
-            check(k);
-        }
+        (void)al_program_watch(p, &k->safety); /* a trip: the safe mode's work from this tick */
+    }
+    if (al_program_entered(p, AL_MODE_DAMPING)) {
+        al_knee_board_enter_damping(&k->board, &k->config, p->relayed_counts);
+    }
+    if (p->mode == AL_MODE_RUNNING) {
+        al_knee_board_tick(&k->board, &k->config, p->relayed_counts);
     } else if (p->mode == AL_MODE_DAMPING) {
         al_knee_board_damp(&k->board, &k->config, p->relayed_counts, k->safety.damping_gain);
+    } else {
+        al_knee_board_read(&k->board, &k->config, p->relayed_counts);
+    }
+    if (p->mode != AL_MODE_FAULT) {
+        check(k);
     }
     if (p->mode == AL_MODE_IDLE || p->mode == AL_MODE_FAULT) {
         al_hal_set_drive(0.0f, 1); /* the safe state: zero current */

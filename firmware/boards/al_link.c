@@ -21,10 +21,13 @@ int al_link_receive(al_link *link, al_frame *frame) {
     uint8_t byte;
     while (read_byte(link, &byte)) {
         if (al_frame_reader_feed(&link->reader, byte, frame)) {
-            if (link->host_frames > 0u && frame->sequence != link->expected_host_sequence) {
-                link->lost_frames += (uint16_t)(frame->sequence - link->expected_host_sequence);
+            /* frames skipped since the last new one; half the sequence space or more behind
+             * is an earlier frame sent again (the at-most-once commands are): no loss */
+            const uint16_t ahead = (uint16_t)(frame->sequence - link->expected_host_sequence);
+            if (link->host_frames == 0u || ahead < 0x8000u) {
+                link->lost_frames += link->host_frames > 0u ? ahead : 0u;
+                link->expected_host_sequence = (uint16_t)(frame->sequence + 1u);
             }
-            link->expected_host_sequence = (uint16_t)(frame->sequence + 1u);
             link->host_frames += 1u;
             return 1;
         }

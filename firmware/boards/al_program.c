@@ -7,6 +7,7 @@ void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
     memset(p, 0, sizeof *p);
     p->board = board;
     p->mode = AL_MODE_IDLE;
+    p->last_mode = AL_MODE_IDLE;
     p->config_crc = config_crc;
     al_link_init(&p->link, AL_LINK_HOST);
     al_link_init(&p->peer, AL_LINK_PEER);
@@ -140,6 +141,10 @@ int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint) {
     return 0;
 }
 
+int al_program_entered(const al_program *p, uint8_t mode) {
+    return p->mode == mode && p->last_mode != mode;
+}
+
 int al_program_watch(al_program *p, const al_safety_config *c) {
     p->safe.ticks_since_host += 1u;
     p->safe.ticks_since_relay += 1u;
@@ -190,4 +195,5 @@ void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint
 void al_program_flush(al_program *p) {
     al_link_flush(&p->link);
     al_link_flush(&p->peer);
+    p->last_mode = p->mode;
 }

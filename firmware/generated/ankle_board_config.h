@@ -21,7 +21,9 @@ static const al_ankle_board_config al_ankle_board_configuration = {
     .squat_slope = -0.489185452f,
     .command_sign = 1.0f,
     .peak_current_a = 12.0f,
-    .pitch_integral0 = 0.000171245309f
+    .pitch_integral0 = 0.000171245309f,
+    .counts_min = -16384,
+    .counts_max = 16383
 };
 
 static const al_safety_config al_ankle_safety_configuration = {

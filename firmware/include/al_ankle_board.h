@@ -15,6 +15,7 @@ typedef struct {
     float command_sign;    /* the drives' sign: current = sign * command */
     float peak_current_a;  /* the drives' limit; the duty is |current| / peak */
     float pitch_integral0; /* the start: the integral that holds the leg */
+    int32_t counts_min, counts_max; /* an encoder word outside these: no reading (NaN) */
 } al_ankle_board_config;
 
 typedef struct {
@@ -34,7 +35,11 @@ void al_ankle_board_init(al_ankle_board *board, const al_ankle_board_config *con
 /* One 1 ms tick; knee_counts: the knee's encoder word as last relayed (sec. 2.2.3). */
 void al_ankle_board_tick(al_ankle_board *board, const al_ankle_board_config *config,
                          int32_t knee_counts);
-/* One tick of damping mode: both actuators damp the ankle's motion, i = -damping dq. */
+/* Idle and fault: read the encoders into the board's fields for the checks, nothing driven. */
+void al_ankle_board_read(al_ankle_board *board, const al_ankle_board_config *config,
+                         int32_t knee_counts);
+/* One tick of damping mode: both actuators damp the ankle's motion, i = -damping dq; its first
+ * tick after ``damping`` was cleared holds the angles it reads and starts the PID from zero. */
 void al_ankle_board_damp(al_ankle_board *board, const al_ankle_board_config *config,
                          int32_t knee_counts, float damping_a_s_per_rad);
 

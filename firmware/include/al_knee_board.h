@@ -56,6 +56,14 @@ void al_knee_board_init(al_knee_board *board, const al_knee_board_config *config
  * ankle board) last relayed it (sec. 2.2.3). */
 void al_knee_board_tick(al_knee_board *board, const al_knee_board_config *config,
                         int32_t ankle_counts);
+/* Entering damping (from any mode): the estimators start from the measured angles, the filter
+ * from its next reading, the force loop from a zero integral and set point. */
+void al_knee_board_enter_damping(al_knee_board *board, const al_knee_board_config *config,
+                                 int32_t ankle_counts);
+/* Idle and fault: read the sensors into the board's fields (counts, q1, q2, adc) for the
+ * checks, nothing driven (current and the limit flag zero). */
+void al_knee_board_read(al_knee_board *board, const al_knee_board_config *config,
+                        int32_t ankle_counts);
 /* One tick of damping mode: the force loop holds the torque -damping dq2 (no knee law). */
 void al_knee_board_damp(al_knee_board *board, const al_knee_board_config *config,
                         int32_t ankle_counts, float damping_nm_s_per_rad);

@@ -14,6 +14,7 @@ typedef struct {
     uint8_t mode;      /* AL_MODE_* */
     uint8_t fault;     /* AL_FAULT_*: the last; latched while mode is fault or damping after it */
     uint8_t fast_telemetry;
+    uint8_t last_mode; /* the mode at the end of the last tick: a board enters a mode once */
     uint16_t config_crc;
     al_link link;
     al_link peer;           /* the other board, for the position relay board to board */
@@ -38,6 +39,8 @@ int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint);
 void al_program_ack(al_program *p, const al_frame *frame, uint8_t status);
 /* Enter a safe mode with a fault: reported once, latched. */
 void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);
+/* 1 in the first tick of mode ``mode`` (the board's program then prepares it). */
+int al_program_entered(const al_program *p, uint8_t mode);
 /* The watchdogs of a running board: 1 when one tripped (the program is then in its safe mode). */
 int al_program_watch(al_program *p, const al_safety_config *c);
 /* The board's joint angle to the host and to the other board. */

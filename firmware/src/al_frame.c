@@ -9,7 +9,8 @@ uint16_t al_crc16_update(uint16_t crc, const uint8_t *data, uint32_t length) {
     for (uint32_t i = 0u; i < length; ++i) {
         crc = (uint16_t)(crc ^ (uint16_t)(data[i] << 8));
         for (int bit = 0; bit < 8; ++bit) {
-            crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
+            const uint32_t shifted = (uint32_t)crc << 1;
+            crc = (uint16_t)((crc & 0x8000u) ? (shifted ^ 0x1021u) : shifted);
         }
     }
     return crc;

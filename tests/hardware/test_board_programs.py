@@ -121,7 +121,8 @@ def test_every_gain_sets_the_field_the_host_believes_it_sets(config, board):
     gains = [g for g in GAINS if g.board == board]
     assert {g.name for g in gains} <= set(GAIN_FIELDS)
     for k, gain in enumerate(gains):
-        value = 0.125 * (k + 3)
+        value = 0.125 * (k + 3)  # a range about the leg's angle: an idle board checks it
+        value = -value if gain.name.endswith("joint_min_rad") else value
         sequence = host.send(board, "set_gain", gain=gain.gain_id, value=value)
         set_gain_value(*structs, gain.name, value)
         assert gain_value(*structs, gain.name) == value
@@ -198,3 +199,21 @@ def test_stop_leaves_the_drives_at_zero_current(config):
         host.send(board, "stop")
     host.tick(1)
     assert host.leg.drives_safe
+
+
+def test_a_command_sent_again_is_answered_again_and_not_counted_as_lost(config):
+    """The at-most-once protocol: a host that missed an ack sends the same frame again; the
+    board acks it again without running it twice, and its link counts no lost frame (it
+    counted 65,535, the repeat's sequence number read as a jump back)."""
+    host = TickHost(EmulatedLeg(config))
+    host.tick(2)
+    sequence = host.sequence["knee"]
+    host.sequence["knee"] += 1
+    wire = codec.encode("set_gain", sequence, gain=1, value=500.0)
+    for _ in range(2):
+        host.leg.boards["knee"].receive(wire)
+        host.tick(1)
+    host.tick(10)
+    acks = host.acks("knee", sequence)
+    assert len(acks) == 2 and all(a["status"] == STATUS["ok"] for a in acks)
+    assert host.last("knee", "knee_slow")["lost_frames"] == 0

@@ -235,7 +235,8 @@ class CAnkleBoardConfig(ctypes.Structure):
     c_type = "al_ankle_board_config"
     _fields_ = [("pid", CAnklePIDParams), ("fast_period_s", c_float), ("rad_per_count", c_float),
                 ("squat_slope", c_float), ("command_sign", c_float), ("peak_current_a", c_float),
-                ("pitch_integral0", c_float)]  # fmt: skip
+                ("pitch_integral0", c_float), ("counts_min", ctypes.c_int32),
+                ("counts_max", ctypes.c_int32)]  # fmt: skip
 
 
 class CAnkleBoard(ctypes.Structure):

@@ -56,8 +56,9 @@ def ankle_board_config(setup: HybridSetup) -> fw.CAnkleBoardConfig:
     c = setup.controllers
     fast = setup.timing.controller_period_s
     motor = setup.plant.ankle_motor
+    half_turn = 2 ** (c.encoder_bits - 1)  # an absolute encoder's word, as a signed count
     return fw.CAnkleBoardConfig(
         fw.ankle_pid_params(c.ankle, fast), fast, 2.0 * math.pi / 2.0**c.encoder_bits,
         c.squat_slope, motor.command_sign, motor.peak_current_a,
-        float(setup.ankle_state.integral[0]),
+        float(setup.ankle_state.integral[0]), -half_turn, half_turn - 1,
     )  # fmt: skip
