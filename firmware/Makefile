@@ -37,7 +37,8 @@ $(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
 	$(CC) $(CFLAGS_HOST) -o $@ tests/vectors.c $(SOURCES) -lm
 
 IMAGES = $(TARGET)/knee_board.elf $(TARGET)/ankle_board.elf $(TARGET)/vectors.elf \
-	$(TARGET)/tick_cost.elf $(TARGET)/knee_board_tm4c123.elf $(TARGET)/ankle_board_tm4c123.elf
+	$(TARGET)/tick_cost.elf $(TARGET)/knee_board_tm4c123.elf $(TARGET)/ankle_board_tm4c123.elf \
+	$(TARGET)/knee_board_fault.elf
 
 target: $(IMAGES)
 	$(TARGET_SIZE) $(IMAGES)
@@ -48,6 +49,15 @@ $(TARGET)/%_board.elf: boards/al_%_board_main.c generated/%_board_config.h hal/a
 	mkdir -p $(TARGET)
 	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING -Igenerated $(LDFLAGS_TARGET) -o $@ $< \
 		hal/al_hal_qemu.c target/startup.c $(SOURCES) $(BOARDS) -lm
+
+# The knee board's program with a fault forced in its tick 10, while it drives: the fault
+# handler must leave the emulated PWM at zero.
+$(TARGET)/knee_board_fault.elf: boards/al_knee_board_main.c generated/knee_board_config.h \
+		hal/al_hal_qemu.c target/startup.c target/tm4c123.ld $(SOURCES) $(BOARDS) $(HEADERS) \
+		Makefile
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING -DAL_QEMU_FAULT_TICK=10u -Igenerated \
+		$(LDFLAGS_TARGET) -o $@ $< hal/al_hal_qemu.c target/startup.c $(SOURCES) $(BOARDS) -lm
 
 # The same programs with the TM4C123's HAL, for a real LaunchPad (built, not run here).
 $(TARGET)/%_board_tm4c123.elf: boards/al_%_board_main.c generated/%_board_config.h \

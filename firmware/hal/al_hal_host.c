@@ -14,6 +14,10 @@ void al_hal_set_drive(float duty, int forward) {
     al_hal_host.drive_forward = forward;
 }
 
+void al_hal_drives_off(void) {
+    al_hal_host.drive_duty = al_hal_host.ankle_duty[0] = al_hal_host.ankle_duty[1] = 0.0f;
+}
+
 int32_t al_hal_ankle_encoder_counts(void) { return al_hal_host.ankle_encoder_counts; }
 int32_t al_hal_roll_encoder_counts(void) { return al_hal_host.roll_encoder_counts; }
 

@@ -28,6 +28,11 @@ void al_hal_wait_for_tick(void) {
     while (!(SYST_CSR & SYST_COUNTFLAG)) {
     }
     ticks += 1u;
+#ifdef AL_QEMU_FAULT_TICK
+    if (ticks == AL_QEMU_FAULT_TICK) { /* a forced fault: an undefined instruction */
+        __asm volatile(".inst.w 0xf7f0a000"); /* udf.w: a usage fault, escalated to hard */
+    }
+#endif
 }
 
 int al_hal_running(void) { return ticks < AL_QEMU_TICKS; }
@@ -45,17 +50,39 @@ void al_hal_report(const char *name, float value) {
 /* The squat's start: the knee at -1.8 deg... the encoders' counts of a leg held still. */
 int32_t al_hal_knee_encoder_counts(void) { return -164; }
 uint32_t al_hal_load_cell_adc(void) { return 2070u; }
+/* The emulated PWM: the duties last commanded (a fault's report prints them). */
+static volatile float duties[3] = {0.0f, 0.0f, 0.0f};
+static volatile float duty_when_cut = 0.0f; /* the largest duty al_hal_drives_off found */
+
+static void command(int drive, float duty) {
+    duties[drive] = duty;
+}
+
 void al_hal_set_drive(float duty, int forward) {
-    (void)duty;
     (void)forward;
+    command(0, duty);
 }
 int32_t al_hal_ankle_encoder_counts(void) { return 0; }
 int32_t al_hal_roll_encoder_counts(void) { return 0; }
 void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2) {
-    (void)duty_1;
     (void)forward_1;
-    (void)duty_2;
     (void)forward_2;
+    command(1, duty_1);
+    command(2, duty_2);
+}
+
+void al_hal_drives_off(void) {
+    for (int i = 0; i < 3; ++i) {
+        duty_when_cut = duties[i] > duty_when_cut ? duties[i] : duty_when_cut;
+        duties[i] = 0.0f;
+    }
+}
+
+/* After a fault (target/startup.c): the tick, the duty the handler cut, the duty left. */
+void al_hal_qemu_fault_report(void);
+void al_hal_qemu_fault_report(void) {
+    printf("\n--- report ---\nfault tick: %u\nduty when cut: %.6g\nduty after: %.6g\n",
+           (unsigned)ticks, (double)duty_when_cut, (double)(duties[0] + duties[1] + duties[2]));
 }
 
 /* The scripted host: this tick's frames (hello at tick 1, start at tick 2, relays always). */

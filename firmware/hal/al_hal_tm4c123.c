@@ -15,6 +15,11 @@
  *             (1 kHz telemetry needs about 65 kB/s: docs/protocol.md)
  *   peer link UART1 (PB0 RX, PB1 TX) crossed to the other board's, 921600 8N1: the position
  *             relay board to board
+ *   watchdog  WDT0 on the system clock, fed every tick: 5 ms without a tick raises an NMI (the
+ *             fault handler: drives off, halt), 5 ms more resets the board
+ * Every busy-wait is bounded: an SSI word or an ADC conversion that does not come gives a
+ * reading no sensor gives (the programs' sensor checks then stop the run); a PLL that does not
+ * lock leaves the drives off and halts, for the watchdog to reset.
  */
 #include "al_hal.h"
 
@@ -28,6 +33,13 @@
 #define SYSCTL_RCGCUART REG(0x400FE618u)
 #define SYSCTL_RCGCSSI REG(0x400FE61Cu)
 #define SYSCTL_RCGCADC REG(0x400FE638u)
+#define SYSCTL_RCGCWD REG(0x400FE600u)
+/* Watchdog 0 */
+#define WDT0_LOAD REG(0x40000000u)
+#define WDT0_CTL REG(0x40000008u)
+#define WDT0_ICR REG(0x4000000Cu)
+#define WDT0_LOCK REG(0x40000C00u)
+#define AL_WDT_UNLOCK 0x1ACCE551u
 #define SYSCTL_RCGCPWM REG(0x400FE640u)
 
 /* GPIO ports (APB) and their registers' offsets */
@@ -88,6 +100,15 @@
 #define AL_CPU_HZ 80000000u
 #define AL_PWM_LOAD 1999u /* 80 MHz / 2 (PWM divider) / 20 kHz - 1 */
 #define AL_ENCODER_MASK 0x7FFFu
+/* Bounds of the busy-waits, in polls: an SSI word takes 16 us at 1 MHz and an ADC conversion
+ * about 1 us (at most a few hundred polls); the PLL locks within 0.5 ms (TM4C123 data sheet,
+ * T_READY); each bound is ten times that or more at 80 MHz. */
+#define AL_SSI_POLLS 20000u
+#define AL_ADC_POLLS 20000u
+#define AL_PLL_POLLS 4000000u
+#define AL_NO_ENCODER_WORD (-0x7FFFFFFF - 1) /* outside every encoder's range */
+#define AL_NO_ADC_READING 0xFFFFFFFFu        /* above every ADC's range */
+#define AL_WDT_LOAD (AL_CPU_HZ / 200u)       /* 5 ms */
 
 static void clock_80_mhz(void) {
     SYSCTL_RCC2 |= 1u << 31;                                 /* USERCC2 */
@@ -97,7 +118,13 @@ static void clock_80_mhz(void) {
     SYSCTL_RCC2 &= ~(1u << 13);                              /* PWRDN2: PLL on */
     SYSCTL_RCC2 |= 1u << 30;                                 /* DIV400 */
     SYSCTL_RCC2 = (SYSCTL_RCC2 & ~(0x7Fu << 22)) | (4u << 22); /* SYSDIV2 + LSB: 400 / 5 */
+    uint32_t polls = 0u;
     while (!(SYSCTL_RIS & (1u << 6))) {                      /* PLLLRIS: locked */
+        if (++polls > AL_PLL_POLLS) {
+            al_hal_drives_off(); /* no clock to run on: halt, the drives off */
+            for (;;) {
+            }
+        }
     }
     SYSCTL_RCC2 &= ~(1u << 11);                              /* BYPASS2 off: run on the PLL */
 }
@@ -184,6 +211,16 @@ static int uart_write(uint32_t uart, uint8_t byte) {
     return 1;
 }
 
+static void watchdog_init(void) {
+    SYSCTL_RCGCWD |= 1u << 0;
+    for (volatile int wait = 0; wait < 16; ++wait) { /* the clock's gate settles */
+    }
+    WDT0_LOCK = AL_WDT_UNLOCK;
+    WDT0_LOAD = AL_WDT_LOAD;
+    WDT0_CTL = (1u << 2) | (1u << 1) | 1u; /* INTTYPE: NMI; RESEN; INTEN (starts it) */
+    WDT0_LOCK = 0u;                        /* locked again */
+}
+
 void al_hal_init(void) {
     clock_80_mhz();
     pins_init();
@@ -196,11 +233,13 @@ void al_hal_init(void) {
     SYST_RVR = AL_CPU_HZ / 1000u - 1u;
     SYST_CVR = 0u;
     SYST_CSR = 5u; /* enabled, processor clock, polled */
+    watchdog_init();
 }
 
 void al_hal_wait_for_tick(void) {
     while (!(SYST_CSR & (1u << 16))) {
     }
+    WDT0_ICR = 0u; /* fed: the count starts again from its load */
 }
 
 int al_hal_running(void) { return 1; }
@@ -217,7 +256,11 @@ int al_hal_peer_write_byte(uint8_t byte) { return uart_write(UART1, byte); }
 
 static int32_t encoder_counts(uint32_t ssi) {
     SSI_DR(ssi) = 0u; /* the clock burst that shifts one word out of the encoder */
+    uint32_t polls = 0u;
     while (!(SSI_SR(ssi) & (1u << 2))) { /* RNE */
+        if (++polls > AL_SSI_POLLS) {
+            return AL_NO_ENCODER_WORD;
+        }
     }
     const int32_t word = (int32_t)(SSI_DR(ssi) & AL_ENCODER_MASK);
     return word >= 0x4000 ? word - 0x8000 : word; /* a signed count about the zero */
@@ -235,7 +278,11 @@ int32_t al_hal_roll_encoder_counts(void) { return encoder_counts(SSI1); }
 
 uint32_t al_hal_load_cell_adc(void) {
     ADC0_PSSI = 1u << 3;
+    uint32_t polls = 0u;
     while (!(ADC0_RIS & (1u << 3))) {
+        if (++polls > AL_ADC_POLLS) {
+            return AL_NO_ADC_READING;
+        }
     }
     const uint32_t counts = ADC0_SSFIFO3 & 0xFFFu;
     ADC0_ISC = 1u << 3;
@@ -245,6 +292,13 @@ uint32_t al_hal_load_cell_adc(void) {
 void al_hal_set_drive(float duty, int forward) {
     PWM0_0_CMPA = duty_compare(duty);
     GPIO_DATA(GPIO_A, 0x40u) = forward ? 0x40u : 0u;
+}
+
+void al_hal_drives_off(void) {
+    PWM0_ENABLE &= ~0x3u;                /* M0PWM0, M0PWM1 held low: zero duty */
+    PWM0_0_CMPA = AL_PWM_LOAD - 1u;
+    PWM0_0_CMPB = AL_PWM_LOAD - 1u;
+    GPIO_DATA(GPIO_A, 0xC0u) = 0u;       /* the direction pins low */
 }
 
 void al_hal_set_ankle_drives(float duty_1, int forward_1, float duty_2, int forward_2) {

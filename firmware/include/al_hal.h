@@ -16,6 +16,10 @@ void al_hal_init(void);
 void al_hal_wait_for_tick(void);
 /* 0 once the run is to end (a stop from the host; never on a board left running). */
 int al_hal_running(void);
+/* Every drive at zero current, safe to call from a fault handler (register writes only, no
+ * stack beyond its own frame): what a fault, the watchdog's warning or a failed start-up ends
+ * in. */
+void al_hal_drives_off(void);
 /* A named figure for the host (telemetry; the emulated board prints it). */
 void al_hal_report(const char *name, float value);
 /* The host link's byte stream (on the LaunchPad: UART0 through its USB bridge; assumed).

@@ -7,10 +7,13 @@ extern uint32_t _stack_top, _data_load, _data_start, _data_end, _bss_start, _bss
 extern int main(void);
 #ifdef AL_SEMIHOSTING
 extern void initialise_monitor_handles(void);
+void al_hal_qemu_fault_report(void) __attribute__((weak));
 #endif
 
 void al_reset_handler(void);
 void al_fault_handler(void);
+/* The HAL's (al_hal.h); weak: the images without a HAL (vectors, tick costs) have no drives. */
+extern void al_hal_drives_off(void) __attribute__((weak));
 
 /* With -nostartfiles newlib still calls these. */
 void _init(void) {}
@@ -50,11 +53,19 @@ void al_reset_handler(void) {
 #endif
 }
 
+/* NMI (the watchdog's first timeout), hard, memory, bus and usage faults: the drives off
+ * first, then halt until the watchdog's second timeout resets the board. */
 void al_fault_handler(void) {
+    if (al_hal_drives_off) {
+        al_hal_drives_off();
+    }
 #ifdef AL_SEMIHOSTING
+    if (al_hal_qemu_fault_report) {
+        al_hal_qemu_fault_report();
+    }
     exit(99); /* a hard fault ends the emulated run with a code the test sees */
 #else
-    for (;;) { /* the drives' enable lines fall with the core: wait for the watchdog or a reset */
+    for (;;) {
     }
 #endif
 }

@@ -116,3 +116,47 @@ def test_each_boards_tm4c123_image_builds_and_fits(board):
     _tools_or_skip()
     flash, ram = _sizes()[f"{board}_board_tm4c123.elf"]
     assert 0 < flash <= 16 * 1024 and 0 < ram <= 4 * 1024
+
+
+def test_a_fault_on_the_core_cuts_the_drive():
+    """The knee board's program on the emulated core, an undefined instruction forced into its
+    tick 10 while it drives: the fault handler leaves the emulated PWM at zero and ends the run
+    with its code."""
+    _tools_or_skip()
+    make("target")
+    run = subprocess.run(
+        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-kernel",
+         str(firmware_directory() / "build/target/knee_board_fault.elf")],
+        capture_output=True, timeout=120,
+    )  # fmt: skip
+    assert run.returncode == 99
+    _, _, report = run.stdout.partition(b"\n--- report ---\n")
+    lines = dict(line.split(": ") for line in report.decode().splitlines())
+    assert lines["fault tick"] == "10"
+    assert float(lines["duty when cut"]) > 0.0 and float(lines["duty after"]) == 0.0
+
+
+def _size_text(size_bytes: int) -> str:
+    """A size as the firmware README prints it: bytes below 1 KB, else KB to one decimal."""
+    return f"{size_bytes} B" if size_bytes < 1024 else f"{size_bytes / 1024:.1f} KB"
+
+
+README_IMAGES = {  # the README's row: the image
+    "knee board, TM4C123 HAL": "knee_board_tm4c123.elf",
+    "ankle board, TM4C123 HAL": "ankle_board_tm4c123.elf",
+    "knee board, emulated board's HAL": "knee_board.elf",
+    "ankle board, emulated board's HAL": "ankle_board.elf",
+}
+
+
+def test_the_readmes_image_sizes_are_the_images():
+    """Each row of the firmware README's size table is ``arm-none-eabi-size`` of its image."""
+    _tools_or_skip()
+    sizes = _sizes()
+    text = (firmware_directory() / "README.md").read_text("utf-8")
+    for row, image in README_IMAGES.items():
+        flash, ram = sizes[image]
+        line = next(line for line in text.splitlines() if line.startswith(f"| {row} |"))
+        cells = [cell.strip() for cell in line.strip("|").split("|")]
+        assert cells[1].split(" of ")[0] == _size_text(flash), (row, _size_text(flash))
+        assert cells[2].split(" of ")[0] == _size_text(ram), (row, _size_text(ram))
