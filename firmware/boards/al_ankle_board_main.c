@@ -10,7 +10,7 @@ int main(void) {
     al_ankle_program_init(&program, &al_ankle_board_configuration,
                           &al_ankle_safety_configuration);
     while (al_hal_running()) {
-        al_hal_wait_for_tick();
+        al_ankle_program_timing(&program, al_hal_wait_for_tick());
         al_ankle_program_tick(&program);
     }
     al_hal_report("program ticks", (float)program.program.ticks);

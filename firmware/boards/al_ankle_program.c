@@ -122,6 +122,10 @@ static void telemetry(al_ankle_program *a) {
     }
 }
 
+void al_ankle_program_timing(al_ankle_program *a, int late) {
+    al_program_timing(&a->program, late);
+}
+
 void al_ankle_program_tick(al_ankle_program *a) {
     al_program *p = &a->program;
     handle(a);

@@ -155,6 +155,10 @@ static void telemetry(al_knee_program *k) {
     }
 }
 
+void al_knee_program_timing(al_knee_program *k, int late) {
+    al_program_timing(&k->program, late);
+}
+
 void al_knee_program_tick(al_knee_program *k) {
     al_program *p = &k->program;
     handle(k);

@@ -141,6 +141,13 @@ int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint) {
     return 0;
 }
 
+void al_program_timing(al_program *p, int late) {
+    p->late_ticks = late ? p->late_ticks + 1u : 0u;
+    if (p->late_ticks >= AL_LATE_TICKS && p->mode != AL_MODE_FAULT) {
+        al_program_trip(p, AL_FAULT_TICK_OVERRUN, (float)p->late_ticks, AL_MODE_FAULT);
+    }
+}
+
 int al_program_entered(const al_program *p, uint8_t mode) {
     return p->mode == mode && p->last_mode != mode;
 }

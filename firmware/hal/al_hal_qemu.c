@@ -24,8 +24,10 @@ void al_hal_init(void) {
     SYST_CSR = 5u; /* enabled, processor clock, polled */
 }
 
-void al_hal_wait_for_tick(void) {
-    while (!(SYST_CSR & SYST_COUNTFLAG)) {
+int al_hal_wait_for_tick(void) {
+    /* COUNTFLAG clears when read: set at the first read, the tick came before the wait */
+    const int late = (SYST_CSR & SYST_COUNTFLAG) != 0u;
+    while (!late && !(SYST_CSR & SYST_COUNTFLAG)) {
     }
     ticks += 1u;
 #ifdef AL_QEMU_FAULT_TICK
@@ -33,6 +35,7 @@ void al_hal_wait_for_tick(void) {
         __asm volatile(".inst.w 0xf7f0a000"); /* udf.w: a usage fault, escalated to hard */
     }
 #endif
+    return late;
 }
 
 int al_hal_running(void) { return ticks < AL_QEMU_TICKS; }

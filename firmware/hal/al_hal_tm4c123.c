@@ -236,10 +236,13 @@ void al_hal_init(void) {
     watchdog_init();
 }
 
-void al_hal_wait_for_tick(void) {
-    while (!(SYST_CSR & (1u << 16))) {
+int al_hal_wait_for_tick(void) {
+    /* COUNTFLAG clears when read: set at the first read, the tick came before the wait */
+    const int late = (SYST_CSR & (1u << 16)) != 0u;
+    while (!late && !(SYST_CSR & (1u << 16))) {
     }
     WDT0_ICR = 0u; /* fed: the count starts again from its load */
+    return late;
 }
 
 int al_hal_running(void) { return 1; }

@@ -17,6 +17,8 @@ typedef struct {
 void al_ankle_program_init(al_ankle_program *a, const al_ankle_board_config *config,
                            const al_safety_config *safety);
 void al_ankle_program_tick(al_ankle_program *a);
+/* Before a tick: 1 when it began late (al_hal_wait_for_tick; al_program_timing). */
+void al_ankle_program_timing(al_ankle_program *a, int late);
 uint16_t al_ankle_program_config_crc(const al_ankle_program *a);
 
 /* The program's mode (AL_MODE_*), as its telemetry reports it: for an emulator's stand,

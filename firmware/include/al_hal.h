@@ -12,8 +12,9 @@
 /* --- both boards --- */
 /* Clocks, pins and peripherals set up; the 1 ms tick started. */
 void al_hal_init(void);
-/* Returns at the next 1 ms tick (the tick source of the boards' loops). */
-void al_hal_wait_for_tick(void);
+/* Returns at the next 1 ms tick (the tick source of the boards' loops): 1 when that tick had
+ * come already (the last tick's work outran its period), 0 when it was waited for. */
+int al_hal_wait_for_tick(void);
 /* 0 once the run is to end (a stop from the host; never on a board left running). */
 int al_hal_running(void);
 /* Every drive at zero current, safe to call from a fault handler (register writes only, no

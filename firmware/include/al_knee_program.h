@@ -18,6 +18,8 @@ void al_knee_program_init(al_knee_program *k, const al_knee_board_config *config
                           const al_safety_config *safety);
 /* One 1 ms tick: the link, the mode's work, the checks, the telemetry. */
 void al_knee_program_tick(al_knee_program *k);
+/* Before a tick: 1 when it began late (al_hal_wait_for_tick; al_program_timing). */
+void al_knee_program_timing(al_knee_program *k, int late);
 /* CRC-16 of the configuration and safety structs (hello_reply's config_crc). */
 uint16_t al_knee_program_config_crc(const al_knee_program *k);
 

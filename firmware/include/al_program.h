@@ -9,6 +9,10 @@
 #include "al_messages.h"
 #include "al_safety.h"
 
+/* A tick late now and then (a burst of frames) is made up by the next; this many in a row mean
+ * the program's work does not fit its period. */
+#define AL_LATE_TICKS 3u
+
 typedef struct {
     uint8_t board;     /* AL_BOARD_* */
     uint8_t mode;      /* AL_MODE_* */
@@ -23,6 +27,7 @@ typedef struct {
     uint32_t relayed_tick;  /* the other board's tick of that reading */
     uint32_t relayed;       /* 1 once a relay has arrived this run */
     uint32_t ticks;         /* since power-up */
+    uint32_t late_ticks;    /* consecutive ticks that began after their period had come */
     /* The last acked command: a host that missed its ack sends the same frame again, and gets
      * the same ack without the command running twice (at most once, however often sent). */
     uint16_t acked_sequence;
@@ -39,6 +44,9 @@ int al_program_next(al_program *p, al_frame *frame, uint8_t relayed_joint);
 void al_program_ack(al_program *p, const al_frame *frame, uint8_t status);
 /* Enter a safe mode with a fault: reported once, latched. */
 void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode);
+/* Before a tick: whether it began late (al_hal_wait_for_tick). AL_LATE_TICKS in a row and the
+ * program cannot keep its rate: fault tick_overrun, drives off. */
+void al_program_timing(al_program *p, int late);
 /* 1 in the first tick of mode ``mode`` (the board's program then prepares it). */
 int al_program_entered(const al_program *p, uint8_t mode);
 /* The watchdogs of a running board: 1 when one tripped (the program is then in its safe mode). */

@@ -66,12 +66,18 @@ def _sizes() -> dict[str, tuple[int, int]]:
     return sizes
 
 
+# The emulated core's time from its instruction count, not the host's clock: a program's tick
+# then takes the same time however loaded the machine (its overrun check reads the SysTick).
+# 16 ns per instruction: 62,500 in a 1 ms tick, fewer than the 80,000 cycles of the real core.
+VIRTUAL_TIME = ("-icount", "shift=4")
+
+
 def _run_program(board: str) -> tuple[dict[str, str], list]:
     """The board's program on the emulated core with the QEMU HAL's scripted host: its report,
     and the frames it sent, decoded by the Python codec."""
     run = subprocess.run(
-        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-kernel",
-         str(firmware_directory() / f"build/target/{board}_board.elf")],
+        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", *VIRTUAL_TIME,
+         "-kernel", str(firmware_directory() / f"build/target/{board}_board.elf")],
         capture_output=True, timeout=120, check=True,
     )  # fmt: skip
     frames, _, report = run.stdout.partition(b"\n--- report ---\n")
@@ -125,8 +131,8 @@ def test_a_fault_on_the_core_cuts_the_drive():
     _tools_or_skip()
     make("target")
     run = subprocess.run(
-        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-kernel",
-         str(firmware_directory() / "build/target/knee_board_fault.elf")],
+        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", *VIRTUAL_TIME,
+         "-kernel", str(firmware_directory() / "build/target/knee_board_fault.elf")],
         capture_output=True, timeout=120,
     )  # fmt: skip
     assert run.returncode == 99
@@ -158,5 +164,7 @@ def test_the_readmes_image_sizes_are_the_images():
         flash, ram = sizes[image]
         line = next(line for line in text.splitlines() if line.startswith(f"| {row} |"))
         cells = [cell.strip() for cell in line.strip("|").split("|")]
-        assert cells[1].split(" of ")[0] == _size_text(flash), (row, _size_text(flash))
-        assert cells[2].split(" of ")[0] == _size_text(ram), (row, _size_text(ram))
+        stale = f"firmware/README.md's sizes are stale: {row} is {_size_text(flash)} flash, " \
+                f"{_size_text(ram)} RAM"
+        assert cells[1].split(" of ")[0] == _size_text(flash), stale
+        assert cells[2].split(" of ")[0] == _size_text(ram), stale

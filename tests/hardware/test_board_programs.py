@@ -217,3 +217,24 @@ def test_a_command_sent_again_is_answered_again_and_not_counted_as_lost(config):
     acks = host.acks("knee", sequence)
     assert len(acks) == 2 and all(a["status"] == STATUS["ok"] for a in acks)
     assert host.last("knee", "knee_slow")["lost_frames"] == 0
+
+
+def test_ticks_that_outrun_their_period_three_times_in_a_row_stop_the_run(config):
+    """A late tick now and then is absorbed; three in a row: fault tick_overrun, zero current
+    (a tick that overran its period used to pass unnoticed)."""
+    host = started(config)
+    host.tick(100)
+    knee = host.leg.boards["knee"]
+
+    def tick(late: bool) -> None:  # the knee board alone, its bytes read as the host's are
+        host.leg._sense()
+        knee.tick(late=late)
+        host.said["knee"] += host.readers["knee"].feed(knee.sent())
+
+    for late in (True, True, False, True, True, False):  # never three in a row
+        tick(late)
+    assert knee.mode == MODES["running"]
+    for _ in range(3):
+        tick(True)
+    assert knee.mode == MODES["fault"] and host.leg.pins.drive_duty == 0.0
+    assert host.last("knee", "fault")["fault"] == FAULTS["tick_overrun"]

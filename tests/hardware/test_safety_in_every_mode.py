@@ -4,12 +4,12 @@ board's drives at zero current within the safety layer's 20 ticks, latched; damp
 from power-up drives no burst of current."""
 
 import pytest
+from test_board_programs import TickHost
 
 from adaptleg.firmware.safety_config import knee_safety_config
 from adaptleg.hardware.emulated_leg import EmulatedLeg
 from adaptleg.link.messages import FAULTS, MODES
 from adaptleg.scenarios import get_scenario
-from test_board_programs import TickHost
 
 OUT_OF_RANGE = 1 << 20  # no 14-bit absolute encoder gives this word
 
@@ -87,12 +87,11 @@ def test_a_failed_sensor_in_any_mode_stops_the_drives_within_20_ticks(config, fa
     fault_ticks = knee_safety_config(host.leg.setup).fault_ticks
     assert fault_ticks == 20
     host.leg.failing = True
-    for tick in range(1, fault_ticks + 1):
+    ticks = 0  # since the sensor failed
+    while program.mode != MODES["fault"] and ticks < fault_ticks:
         host.tick(1)
-        if program.mode == MODES["fault"]:
-            break
+        ticks += 1
     assert program.mode == MODES["fault"], f"{failure} in {entry}: still {program.mode}"
-    assert tick <= fault_ticks
     reported = [m.values for m in host.said[board] if m.name == "fault"]
     assert reported[-1]["fault"] == FAULTS[fault] and reported[-1]["mode"] == MODES["fault"]
     for _ in range(30):  # latched: zero current from the trip on, whatever the sensor says

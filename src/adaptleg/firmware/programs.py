@@ -28,6 +28,9 @@ def _declare(library: ctypes.CDLL) -> ctypes.CDLL:
         tick.argtypes = [ctypes.c_void_p]
         tick.restype = None
         getattr(library, f"al_{board}_program_bytes").restype = c_uint32
+        timing = getattr(library, f"al_{board}_program_timing")
+        timing.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        timing.restype = None
         mode = getattr(library, f"al_{board}_program_mode")
         mode.argtypes = [ctypes.c_void_p]
         mode.restype = c_uint8
@@ -54,6 +57,7 @@ class BoardProgram:
         self._init = getattr(self._lib, f"al_{board}_program_init")
         self._tick = getattr(self._lib, f"al_{board}_program_tick")
         self._mode = getattr(self._lib, f"al_{board}_program_mode")
+        self._timing = getattr(self._lib, f"al_{board}_program_timing")
         self._out = (c_uint8 * 4096)()
         self.boot()
 
@@ -76,9 +80,11 @@ class BoardProgram:
         buffer = (c_uint8 * len(data)).from_buffer_copy(data)
         return self._lib.al_hal_host_push(self.link, buffer, len(data))
 
-    def tick(self) -> None:
-        """One 1 ms tick of the program (the pins set before, read after)."""
+    def tick(self, late: bool = False) -> None:
+        """One 1 ms tick of the program (the pins set before, read after); ``late``: the tick
+        began after its period had come, as a board's HAL reports an overrun."""
         self._lib.al_hal_host_select(self.link)
+        self._timing(self._memory, int(late))
         self._tick(self._memory)
 
     @property

@@ -60,6 +60,7 @@ FAULTS = {
     "joint_limit": 5,  # a joint outside its range
     "encoder_stuck": 6,  # the reference moved, the encoder's reading did not
     "relay_lost": 7,  # no relayed position from the other board for the timeout while running
+    "tick_overrun": 8,  # the program's tick outran its 1 ms period N times in a row
 }
 
 # The status of an ack.
