@@ -40,6 +40,16 @@ static float *gain(void *board, uint16_t id) {
     }
 }
 
+/* What one gain must keep with the others: a joint range that is one (min < max). */
+static int allowed(const void *board, uint16_t id, float value) {
+    const al_ankle_program *a = board;
+    switch (id) {
+    case AL_GAIN_ANKLE_SAFETY_JOINT_MIN_RAD: return value < a->safety.joint_max_rad;
+    case AL_GAIN_ANKLE_SAFETY_JOINT_MAX_RAD: return value > a->safety.joint_min_rad;
+    default: return 1;
+    }
+}
+
 static uint8_t start(al_ankle_program *a, const al_frame *frame) {
     al_msg_start m;
     if (!al_msg_start_unpack(frame->payload, frame->length, &m)) {
@@ -68,7 +78,7 @@ static void handle(al_ankle_program *a) {
         if (frame.type == AL_MSG_START) {
             status = start(a, &frame);
         } else if (frame.type == AL_MSG_SET_GAIN && p->mode == AL_MODE_IDLE) {
-            status = al_program_set_gain(&frame, gain, a);
+            status = al_program_set_gain(&frame, gain, allowed, a);
         } else if (frame.type == AL_MSG_SET_TRAJECTORY) {
             status = AL_STATUS_UNKNOWN_TYPE; /* the ankle follows the knee (5.47) */
         }

@@ -42,6 +42,18 @@ static float *gain(void *board, uint16_t id) {
     }
 }
 
+/* What one gain must keep with the others: k_p within its schedule's bound (4.2), a joint
+ * range that is one (min < max). */
+static int allowed(const void *board, uint16_t id, float value) {
+    const al_knee_program *k = board;
+    switch (id) {
+    case AL_GAIN_FORCE_KP: return value <= k->config.force.kp_max;
+    case AL_GAIN_KNEE_SAFETY_JOINT_MIN_RAD: return value < k->safety.joint_max_rad;
+    case AL_GAIN_KNEE_SAFETY_JOINT_MAX_RAD: return value > k->safety.joint_min_rad;
+    default: return 1;
+    }
+}
+
 static uint8_t set_trajectory(al_knee_program *k, const al_frame *frame) {
     al_msg_set_trajectory m;
     if (!al_msg_set_trajectory_unpack(frame->payload, frame->length, &m)) {
@@ -86,7 +98,7 @@ static void handle(al_knee_program *k) {
         if (frame.type == AL_MSG_START) {
             status = start(k, &frame);
         } else if (idle && frame.type == AL_MSG_SET_GAIN) {
-            status = al_program_set_gain(&frame, gain, k);
+            status = al_program_set_gain(&frame, gain, allowed, k);
         } else if (idle && frame.type == AL_MSG_SET_TRAJECTORY) {
             status = set_trajectory(k, &frame);
         }

@@ -177,14 +177,27 @@ uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
     return al_crc16_update(crc, (const uint8_t *)safety, (uint32_t)sizeof *safety);
 }
 
+/* The declared range of a gain (al_messages.h, from the message table); 0: no such gain. */
+static const al_gain_range *range_of(uint16_t gain) {
+    for (uint32_t i = 0u; i < AL_GAIN_COUNT; ++i) {
+        if (al_gain_ranges[i].gain == gain) {
+            return &al_gain_ranges[i];
+        }
+    }
+    return 0;
+}
+
 uint8_t al_program_set_gain(const al_frame *frame, float *(*gain)(void *board, uint16_t id),
+                            int (*allowed)(const void *board, uint16_t id, float value),
                             void *board) {
     al_msg_set_gain m;
     if (!al_msg_set_gain_unpack(frame->payload, frame->length, &m)) {
         return AL_STATUS_BAD_LENGTH;
     }
     float *field = gain(board, m.gain);
-    if (field == 0 || !isfinite(m.value)) {
+    const al_gain_range *range = range_of(m.gain);
+    if (field == 0 || range == 0 || !isfinite(m.value) || !(m.value >= range->minimum) ||
+        !(m.value <= range->maximum) || !allowed(board, m.gain, m.value)) {
         return AL_STATUS_BAD_VALUE;
     }
     *field = m.value;

@@ -3,6 +3,8 @@
 #ifndef AL_MESSAGES_H
 #define AL_MESSAGES_H
 
+#include <math.h>
+
 #include "al_frame.h"
 
 #define AL_FIRMWARE_VERSION 1u
@@ -51,6 +53,33 @@
 #define AL_GAIN_ANKLE_SAFETY_DAMPING_A_S_PER_RAD 48u /* [A·s/rad] */
 #define AL_GAIN_ANKLE_SAFETY_JOINT_MIN_RAD 49u /* [rad] */
 #define AL_GAIN_ANKLE_SAFETY_JOINT_MAX_RAD 50u /* [rad] */
+
+/* What set_gain accepts of each gain (adaptleg.link.messages.GAINS). */
+typedef struct {
+    uint16_t gain;
+    float minimum, maximum;
+} al_gain_range;
+static const al_gain_range al_gain_ranges[] = {
+    {1u, 0.0f, INFINITY},
+    {2u, 0.0f, INFINITY},
+    {3u, 0.0f, INFINITY},
+    {4u, 0.0f, INFINITY},
+    {5u, 0.0f, INFINITY},
+    {6u, 0.0f, INFINITY},
+    {7u, 0.0f, INFINITY},
+    {8u, 0.0f, INFINITY},
+    {16u, 0.0f, INFINITY},
+    {17u, -3.1415927410125732f, 3.1415927410125732f},
+    {18u, -3.1415927410125732f, 3.1415927410125732f},
+    {32u, 0.0f, INFINITY},
+    {33u, 0.0f, INFINITY},
+    {34u, 0.0f, INFINITY},
+    {35u, -1.0f, 1.0f},
+    {48u, 0.0f, INFINITY},
+    {49u, -3.1415927410125732f, 3.1415927410125732f},
+    {50u, -3.1415927410125732f, 3.1415927410125732f},
+};
+#define AL_GAIN_COUNT 18u
 
 /* hello (host -> board): who are you: the board answers hello_reply */
 #define AL_MSG_HELLO 0x01u

@@ -58,8 +58,11 @@ void al_program_flush(al_program *p);
 /* CRC-16 of a board's configuration and safety structs, as one byte string (hello_reply). */
 uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
                                const al_safety_config *safety);
-/* set_gain: write the finite value into the field gain(board, id) names (0: no such gain). */
+/* set_gain: write the value into the field gain(board, id) names (0: no such gain) when it is
+ * finite, within the gain's declared range (al_gain_ranges) and allowed(board, id, value) by
+ * the board's relations between its gains; else bad_value and nothing written. */
 uint8_t al_program_set_gain(const al_frame *frame, float *(*gain)(void *board, uint16_t id),
+                            int (*allowed)(const void *board, uint16_t id, float value),
                             void *board);
 
 #endif

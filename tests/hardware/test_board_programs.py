@@ -123,6 +123,8 @@ def test_every_gain_sets_the_field_the_host_believes_it_sets(config, board):
     for k, gain in enumerate(gains):
         value = 0.125 * (k + 3)  # a range about the leg's angle: an idle board checks it
         value = -value if gain.name.endswith("joint_min_rad") else value
+        if gain.name == "force.kp":  # within its schedule's bound, as the board requires
+            value = min(value, 0.5 * structs[0].force.kp_max)
         sequence = host.send(board, "set_gain", gain=gain.gain_id, value=value)
         set_gain_value(*structs, gain.name, value)
         assert gain_value(*structs, gain.name) == value
@@ -238,3 +240,38 @@ def test_ticks_that_outrun_their_period_three_times_in_a_row_stop_the_run(config
         tick(True)
     assert knee.mode == MODES["fault"] and host.leg.pins.drive_duty == 0.0
     assert host.last("knee", "fault")["fault"] == FAULTS["tick_overrun"]
+
+
+@pytest.mark.parametrize(("board", "gain", "value"), [
+    ("knee", "knee.stiffness", -1.0),  # a negative gain inverts its loop
+    ("knee", "knee.adaptation_gain_2", -0.5),
+    ("knee", "force.kp", 1e6),  # above the schedule's bound k_p,max of the squat's PI
+    ("knee", "knee_safety.joint_min_rad", 1.5),  # at or above the joint's maximum
+    ("knee", "knee_safety.joint_max_rad", 4.0),  # beyond a turn
+    ("ankle", "ankle.squat_slope", 2.0),
+    ("ankle", "ankle_safety.joint_max_rad", -3.0),  # below the minimum
+])  # fmt: skip
+def test_a_gain_outside_what_the_board_accepts_is_refused_and_not_written(config, board, gain,
+                                                                          value):
+    host = TickHost(EmulatedLeg(config))
+    host.tick(2)
+    host.send(board, "hello")
+    host.tick(1)
+    crc = host.last(board, "hello_reply")["config_crc"]
+    spec = next(g for g in GAINS if g.name == gain)
+    sequence = host.send(board, "set_gain", gain=spec.gain_id, value=value)
+    host.send(board, "hello")
+    host.tick(1)
+    assert host.acks(board, sequence)[0]["status"] == STATUS["bad_value"]
+    assert host.last(board, "hello_reply")["config_crc"] == crc  # nothing written
+
+
+def test_the_host_refuses_a_setting_the_boards_would_refuse(config):
+    from adaptleg.errors import ConfigurationError
+
+    setup = hybrid_setup_from_config(config)
+    knee, safety = knee_board_config(setup), knee_safety_config(setup)
+    knee.knee.stiffness = -5.0
+    with pytest.raises(ConfigurationError, match=r"knee.stiffness = -5: outside what the knee "
+                                                 r"board accepts \(allowed: 0 to inf"):
+        board_settings("knee", knee, safety)

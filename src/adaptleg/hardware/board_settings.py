@@ -9,6 +9,9 @@ every gain on the boards' programs and checks their configuration CRC against th
 
 from __future__ import annotations
 
+import math
+
+from adaptleg.errors import ConfigurationError
 from adaptleg.link.messages import GAINS
 
 # gain name → (struct: "config" or "safety", attribute path, index or None)
@@ -62,9 +65,32 @@ def set_gain_value(config, safety, gain: str, value: float) -> None:
 
 def board_settings(board: str, config, safety) -> list[tuple[str, dict]]:
     """The messages that bring ``board`` to ``config`` and ``safety`` as far as they can:
-    (message, fields) for every gain of the board, and the knee's trajectory."""
-    messages = [("set_gain", {"gain": g.gain_id, "value": gain_value(config, safety, g.name)})
-                for g in GAINS if g.board == board]  # fmt: skip
+    (message, fields) for every gain of the board, and the knee's trajectory. A joint's range
+    is set as minimum −π, maximum, minimum: each bound is then accepted whatever range the board
+    had (it refuses a minimum at or above its maximum).
+
+    Raises:
+        ConfigurationError: A gain outside the range the boards accept (``GAINS``).
+    """
+    messages = []
+    for g in GAINS:
+        if g.board != board:
+            continue
+        value = gain_value(config, safety, g.name)
+        if not g.minimum <= value <= g.maximum:
+            raise ConfigurationError(f"{g.name} = {value:g}: outside what the {board} board "
+                                     f"accepts (allowed: {g.minimum:g} to {g.maximum:g} {g.unit})")
+        if g.name == "force.kp" and value > config.force.kp_max:
+            raise ConfigurationError(f"force.kp = {value:g}: above its schedule's bound "
+                                     f"kp_max = {config.force.kp_max:g} (the knee board "
+                                     "refuses it)")  # fmt: skip
+        if g.name.endswith("joint_min_rad"):  # widened now, set once the maximum is
+            messages.append(("set_gain", {"gain": g.gain_id, "value": -math.pi}))
+            minimum = ("set_gain", {"gain": g.gain_id, "value": value})
+            continue
+        messages.append(("set_gain", {"gain": g.gain_id, "value": value}))
+        if g.name.endswith("joint_max_rad"):
+            messages.append(minimum)
     if board == "knee":
         messages.append(("set_trajectory", {f: float(getattr(config, f))
                                             for f in TRAJECTORY_FIELDS}))  # fmt: skip

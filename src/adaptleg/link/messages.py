@@ -8,6 +8,7 @@ little-endian, without padding, in the order listed.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 # struct's codes, their C types and sizes.
@@ -161,11 +162,21 @@ BY_CODE = {m.code: m for m in MESSAGES}
 
 
 class Gain(NamedTuple):
+    """A gain ``set_gain`` sets: the board refuses (``bad_value``) a value outside
+    [minimum, maximum]."""
+
     name: str
     gain_id: int
     board: str
     unit: str
+    minimum: float = 0.0  # gains: K, Γ, λ_p, k_p, k_i, k_d ≥ 0 (a negative one inverts its loop)
+    maximum: float = math.inf
 
+
+# A joint's bounds lie within a turn about its zero: the absolute encoder's range (±π).
+_JOINT = {"minimum": -math.pi, "maximum": math.pi}
+# The squat law q_1,d = slope·q2 (5.47) keeps the hip over the ankle: |slope| < 1 for any leg.
+_SLOPE = {"minimum": -1.0, "maximum": 1.0}
 
 # What set_gain can set: id → the board's configuration field it writes (the name says which).
 GAINS: tuple[Gain, ...] = (
@@ -174,11 +185,12 @@ GAINS: tuple[Gain, ...] = (
     Gain("knee.adaptation_gain_2", 5, "knee", "-"), Gain("knee.adaptation_gain_3", 6, "knee", "-"),
     Gain("force.kp", 7, "knee", "-"), Gain("force.ki", 8, "knee", "1/s"),
     Gain("knee_safety.damping_nm_s_per_rad", 16, "knee", "N·m·s/rad"),
-    Gain("knee_safety.joint_min_rad", 17, "knee", "rad"),
-    Gain("knee_safety.joint_max_rad", 18, "knee", "rad"),
+    Gain("knee_safety.joint_min_rad", 17, "knee", "rad", **_JOINT),
+    Gain("knee_safety.joint_max_rad", 18, "knee", "rad", **_JOINT),
     Gain("ankle.kp_pitch", 32, "ankle", "A/rad"), Gain("ankle.ki_pitch", 33, "ankle", "A/(rad·s)"),
-    Gain("ankle.kd_pitch", 34, "ankle", "A·s/rad"), Gain("ankle.squat_slope", 35, "ankle", "-"),
+    Gain("ankle.kd_pitch", 34, "ankle", "A·s/rad"),
+    Gain("ankle.squat_slope", 35, "ankle", "-", **_SLOPE),
     Gain("ankle_safety.damping_a_s_per_rad", 48, "ankle", "A·s/rad"),
-    Gain("ankle_safety.joint_min_rad", 49, "ankle", "rad"),
-    Gain("ankle_safety.joint_max_rad", 50, "ankle", "rad"),
+    Gain("ankle_safety.joint_min_rad", 49, "ankle", "rad", **_JOINT),
+    Gain("ankle_safety.joint_max_rad", 50, "ankle", "rad", **_JOINT),
 )  # fmt: skip

@@ -4,6 +4,7 @@ document cannot drift from the codecs: ``python -m adaptleg.link.protocol_tables
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from adaptleg.link.messages import FAULTS, GAINS, MESSAGES, MODES, STATUS
@@ -25,10 +26,24 @@ def messages_section() -> str:
     return "\n".join(lines)
 
 
+def _bound(value: float) -> str:
+    """A range's end as the document prints it (π for a joint's)."""
+    if abs(value) == math.inf:
+        return "∞" if value > 0 else "−∞"
+    if abs(value) == math.pi:
+        return "π" if value > 0 else "−π"
+    return f"{value:g}".replace("-", "−")
+
+
 def gains_section() -> str:
     """The "Gains" section: what ``set_gain`` can set."""
-    lines = ["## Gains (`set_gain`)", "", "| id | gain | board | unit |", "|---|---|---|---|"]
-    lines += [f"| {g.gain_id} | `{g.name}` | {g.board} | {g.unit} |" for g in GAINS]
+    lines = ["## Gains (`set_gain`)", "",
+             "A value outside its range, or one that breaks a relation (the knee's `force.kp` "
+             "above its schedule's bound k_p,max; a joint minimum at or above its maximum), is "
+             "refused with `bad_value` and not written.", "",
+             "| id | gain | board | unit | accepted |", "|---|---|---|---|---|"]  # fmt: skip
+    lines += [f"| {g.gain_id} | `{g.name}` | {g.board} | {g.unit} | "
+              f"{_bound(g.minimum)} to {_bound(g.maximum)} |" for g in GAINS]  # fmt: skip
     return "\n".join([*lines, ""])
 
 
