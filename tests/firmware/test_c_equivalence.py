@@ -365,3 +365,19 @@ def test_ankle_pid_holds_on_the_same_faults(lib, squat, value, where):
          fw.F2(*qd), dt)  # fmt: skip
     assert c_state.fault_count == new.fault_count == 1
     assert list(c_state.currents) == [f32(c) for c in currents] == [f32(c) for c in state.currents]
+
+
+def test_aivsde_holds_when_a_finite_reading_overflows_its_arithmetic(lib, squat):
+    """A reading near each twin's largest float (float64 in Python, float32 on the board):
+    σ overflows, and the step holds its estimate and state and counts a fault, as it does for
+    a non-finite reading (the estimate was ±inf before)."""
+    gains = squat.controllers.estimator
+    assert gains.k2 > 1.0  # so that k2·r overflows at r near the largest float
+    state = AIVSDEState(10.0, 1.0, 2.0, 3.0, 0)
+    estimate, new = aivsde_step(gains, state, 1.5e308, 1e-3, state)
+    assert estimate == 3.0 and new == state._replace(fault_count=1)
+    c_state = fw.CAIVSDEState(1, 10.0, 1.0, 2.0, 3.0, 0)
+    c_est = lib.al_aivsde_step(ctypes.byref(fw.aivsde_params(gains)), ctypes.byref(c_state),
+                               3.0e38, f32(1e-3))  # fmt: skip
+    assert c_est == 3.0 and c_state.fault_count == 1
+    assert (c_state.x0, c_state.integral, c_state.k_r) == (10.0, 1.0, 2.0)

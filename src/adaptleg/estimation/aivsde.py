@@ -68,13 +68,21 @@ def aivsde_step(params, state, r, dt, spare):
     """One sample of (5.38)–(5.40): returns (estimate of ṙ, new state); ``spare`` is not
     written (the state holds no arrays)."""
     if not (math.isfinite(r) and valid_period(dt)):
-        return state.estimate, AIVSDEState(
-            state.x0, state.integral, state.k_r, state.estimate,
-            next_fault_count(state.fault_count, False),
-        )  # fmt: skip
+        return state.estimate, _held(state)
     error = r - state.x0
     sigma = params.k2 * error + params.k1 * state.integral  # (5.39)
     sign = 1.0 if sigma > 0.0 else (-1.0 if sigma < 0.0 else 0.0)
     x1 = state.k_r * sign + params.kb * sigma - params.k1 / params.k2 * state.x0  # (5.38)
     k_r = state.k_r + (params.alpha_r * dt if abs(sigma) >= params.mu else 0.0)  # (5.40)
-    return x1, AIVSDEState(state.x0 + x1 * dt, state.integral + error * dt, k_r, x1, 0)
+    x0, integral = state.x0 + x1 * dt, state.integral + error * dt
+    # A finite input can still overflow (a reading of 1e38): a fault too, everything held.
+    if not math.isfinite(x1 + x0 + integral):
+        return state.estimate, _held(state)
+    return x1, AIVSDEState(x0, integral, k_r, x1, 0)
+
+
+@kernel(inline="always")
+def _held(state):
+    """The state of a fault: everything held, one more fault."""
+    return AIVSDEState(state.x0, state.integral, state.k_r, state.estimate,
+                       next_fault_count(state.fault_count, False))  # fmt: skip
