@@ -28,22 +28,28 @@ static float reading(int32_t counts, int32_t low, int32_t high) {
     return (counts >= low && counts <= high) ? (float)counts : NAN;
 }
 
-static void sense(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
+/* The joints' words into the board (counts, q1, q2); the counts as numbers for the estimators
+ * (NaN where no working encoder gives them). */
+static void angles(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts,
+                   float *ankle, float *knee) {
     b->ankle_counts = ankle_counts;
     b->knee_counts = al_hal_knee_encoder_counts();
-    const float ankle = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max);
-    const float knee = reading(b->knee_counts, c->knee_counts_min, c->knee_counts_max);
-    b->q1 = ankle * c->rad_per_count;
-    b->q2 = knee * c->rad_per_count;
+    *ankle = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max);
+    *knee = reading(b->knee_counts, c->knee_counts_min, c->knee_counts_max);
+    b->q1 = *ankle * c->rad_per_count;
+    b->q2 = *knee * c->rad_per_count;
+}
+
+static void sense(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
+    float ankle, knee;
+    angles(b, c, ankle_counts, &ankle, &knee);
     b->dq1 = al_aivsde_step(&c->estimator, &b->ankle_rate, ankle, c->fast_period_s) * c->rad_per_count;
     b->dq2 = al_aivsde_step(&c->estimator, &b->knee_rate, knee, c->fast_period_s) * c->rad_per_count;
 }
 
 void al_knee_board_read(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
-    b->ankle_counts = ankle_counts;
-    b->knee_counts = al_hal_knee_encoder_counts();
-    b->q1 = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max) * c->rad_per_count;
-    b->q2 = reading(b->knee_counts, c->knee_counts_min, c->knee_counts_max) * c->rad_per_count;
+    float ankle, knee;
+    angles(b, c, ankle_counts, &ankle, &knee);
     b->adc = al_hal_load_cell_adc();
     b->current_a = 0.0f;
     b->limited = 0u;
@@ -51,9 +57,8 @@ void al_knee_board_read(al_knee_board *b, const al_knee_board_config *c, int32_t
 
 void al_knee_board_enter_damping(al_knee_board *b, const al_knee_board_config *c,
                                  int32_t ankle_counts) {
-    const float ankle = reading(ankle_counts, c->ankle_counts_min, c->ankle_counts_max);
-    const float knee = reading(al_hal_knee_encoder_counts(), c->knee_counts_min,
-                               c->knee_counts_max);
+    float ankle, knee;
+    angles(b, c, ankle_counts, &ankle, &knee);
     /* an unreadable angle starts its estimator at 0 counts: its fault path holds it there */
     al_aivsde_init(&b->ankle_rate, isfinite(ankle) ? ankle : 0.0f, c->k_r0);
     al_aivsde_init(&b->knee_rate, isfinite(knee) ? knee : 0.0f, c->k_r0);

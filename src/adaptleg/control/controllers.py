@@ -14,7 +14,7 @@ is refused here too); underneath runs the same compiled step as the simulator's 
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -54,11 +54,15 @@ class JointLawController(SteppedAlgorithm):
     LAWS: ClassVar[LawRegistry]
     JOINTS: ClassVar[tuple[str, ...]]
     EXAMPLE_INPUTS: ClassVar[tuple]
+    GAINS: Any = None  # any registered law's; an object of one law sets its gains' class
+    _logged_into = None  # compiled when first asked for (most users never log)
 
     def __init__(self, gains, state, period_s: float) -> None:
         self._start(gains, lambda: state, period_s)
 
     def _start(self, gains, make_state, period_s: float) -> None:
+        if self.GAINS is not None:
+            self._check_gains_class(gains)
         try:
             self.law = self.LAWS.of(gains)
         except ValueError as error:
@@ -67,7 +71,6 @@ class JointLawController(SteppedAlgorithm):
         super().__init__(gains, make_state, period_s, self.EXAMPLE_INPUTS)
         self.logged_columns = law_columns(self.law, self.JOINTS, self._initial)
         self._logged = np.empty(len(self.logged_columns))
-        self._logged_into = None  # compiled when first asked for (most users never log)
 
     def _prepared(self, gains):
         return gains_for_period(gains, self._period_s)  # a reference's transition, once
@@ -108,9 +111,9 @@ class SagittalAdaptiveController(SagittalLawController):
         period_s: The controller's period [s].
     """
 
-    def __init__(self, gains, q0, theta0, period_s: float, dq0=(0.0, 0.0)) -> None:
-        _expect_gains(self, gains, SagittalAdaptiveParams)
+    GAINS = SagittalAdaptiveParams
 
+    def __init__(self, gains, q0, theta0, period_s: float, dq0=(0.0, 0.0)) -> None:
         def make_state():
             size = gains.adaptation_gain.size
             return sagittal_initial_state(q0, theta0, dq0, theta_size=size)
@@ -151,17 +154,10 @@ class KneeAdaptiveController(KneeLawController):
         period_s: The controller's period [s]; dq0: q̇2(0) [rad/s].
     """
 
+    GAINS = KneeAdaptiveParams
+
     def __init__(self, gains, q0: float, theta0, period_s: float, dq0: float = 0.0) -> None:
-        _expect_gains(self, gains, KneeAdaptiveParams)
         self._start(gains, lambda: knee_initial_state(q0, theta0, dq0), period_s)
-
-
-def _expect_gains(algorithm, gains, expected: type) -> None:
-    if type(gains) is not expected:
-        raise InvalidInputError(
-            f"{type(algorithm).__name__}: gains are a {type(gains).__name__}, expected a "
-            f"{expected.__name__} (make one with its make_*_params)"
-        )
 
 
 class ForcePIController(SteppedAlgorithm):

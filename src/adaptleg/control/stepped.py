@@ -61,11 +61,7 @@ class SteppedAlgorithm:
     def __init__(self, gains, make_state: Callable[[], Any], period_s: float,
                  example_inputs: tuple) -> None:  # fmt: skip
         """``make_state()`` builds the initial state (called once the gains are checked)."""
-        if type(gains) is not self.GAINS:
-            raise InvalidInputError(
-                f"{type(self).__name__}: gains are a {type(gains).__name__}, expected a "
-                f"{self.GAINS.__name__} (make one with its make_*_params)"
-            )
+        self._check_gains_class(gains)
         _check_finite_gains(gains, "gains")
         self._period_s = gain_checks.positive("period_s", period_s)
         # The object's own copy (a caller's later edit can't reach it), prepared for the period.
@@ -87,6 +83,14 @@ class SteppedAlgorithm:
         self.reset()
         self._call = flat_step(self.STEP, gains_layout, self._layout, example_inputs,
                                array_output)  # fmt: skip
+
+    def _check_gains_class(self, gains) -> None:
+        """One line when ``gains`` are not of the class the step takes (``GAINS``)."""
+        if type(gains) is not self.GAINS:
+            raise InvalidInputError(
+                f"{type(self).__name__}: gains are a {type(gains).__name__}, expected a "
+                f"{self.GAINS.__name__} (make one with its make_*_params)"
+            )
 
     def _probe(self, gains, example_inputs: tuple):
         """The output of one step on copies of the initial state (to know its kind)."""
