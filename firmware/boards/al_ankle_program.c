@@ -124,10 +124,16 @@ static void telemetry(al_ankle_program *a) {
         al_link_send(&p->link, AL_MSG_ANKLE_FAST, payload, al_msg_ankle_fast_pack(&m, payload));
     }
     if (tenth) {
+        al_uart_errors host, peer;
+        al_hal_link_errors(0, &host);
+        al_hal_link_errors(1, &peer);
         const al_msg_ankle_slow m = {sample, b->pid.integral[0], b->pid.integral[1],
                                      (uint16_t)b->pid.fault_count,
                                      (uint16_t)p->link.reader.crc_errors,
-                                     (uint16_t)p->link.lost_frames, p->mode, p->fault};
+                                     (uint16_t)p->link.lost_frames,
+                                     (uint16_t)host.overruns, (uint16_t)host.framing, (uint16_t)host.parity,
+                                     (uint16_t)peer.overruns, (uint16_t)peer.framing, (uint16_t)peer.parity,
+                                     p->mode, p->fault};
         al_link_send(&p->link, AL_MSG_ANKLE_SLOW, payload, al_msg_ankle_slow_pack(&m, payload));
     }
 }

@@ -148,13 +148,19 @@ static void telemetry(al_knee_program *k) {
     /* The knee law's sample before the tick's fast record, so that a host has that tick's θ
      * when it makes the tick's row. */
     if (tenth) {
+        al_uart_errors host, peer;
+        al_hal_link_errors(0, &host);
+        al_hal_link_errors(1, &peer);
         const al_knee_state *s = &b->knee;
         const al_msg_knee_slow m = {sample, s->reference_position, s->reference_velocity,
                                     s->theta[0], s->theta[1], s->theta[2], s->error,
                                     s->desired_torque, (uint16_t)s->fault_count,
                                     (uint16_t)b->force.fault_count,
                                     (uint16_t)p->link.reader.crc_errors,
-                                    (uint16_t)p->link.lost_frames, p->mode, p->fault};
+                                    (uint16_t)p->link.lost_frames,
+                                    (uint16_t)host.overruns, (uint16_t)host.framing, (uint16_t)host.parity,
+                                    (uint16_t)peer.overruns, (uint16_t)peer.framing, (uint16_t)peer.parity,
+                                    p->mode, p->fault};
         al_link_send(&p->link, AL_MSG_KNEE_SLOW, payload, al_msg_knee_slow_pack(&m, payload));
     }
     if (moving && (p->fast_telemetry || tenth)) {

@@ -42,6 +42,8 @@ static uint32_t queued(const al_link *link) {
 int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t length) {
     uint8_t wire[AL_MAX_WIRE_BYTES];
     const uint32_t n = al_frame_encode(type, link->next_sequence, payload, length, wire);
+    /* A frame dropped still takes its number: the host sees the gap in the sequence. */
+    link->next_sequence = (uint16_t)(link->next_sequence + 1u);
     if (n == 0u || queued(link) + n >= AL_LINK_TX_BYTES) {
         link->tx_dropped += 1u;
         return 0;
@@ -50,7 +52,6 @@ int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t l
         link->tx[link->tx_head] = wire[i];
         link->tx_head = (link->tx_head + 1u) % AL_LINK_TX_BYTES;
     }
-    link->next_sequence = (uint16_t)(link->next_sequence + 1u);
     return 1;
 }
 

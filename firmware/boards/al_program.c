@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "al_hal.h"
+
 void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
     memset(p, 0, sizeof *p);
     p->board = board;
@@ -11,7 +13,8 @@ void al_program_init(al_program *p, uint8_t board, uint16_t config_crc) {
     p->config_crc = config_crc;
     al_link_init(&p->link, AL_LINK_HOST);
     al_link_init(&p->peer, AL_LINK_PEER);
-    const al_msg_boot boot = {board, AL_FIRMWARE_VERSION};
+    p->restart = al_hal_restart_cause();
+    const al_msg_boot boot = {board, (uint16_t)AL_FIRMWARE_VERSION, p->restart};
     uint8_t payload[AL_MSG_BOOT_BYTES];
     al_link_send(&p->link, AL_MSG_BOOT, payload, al_msg_boot_pack(&boot, payload));
 }
@@ -36,7 +39,7 @@ void al_program_trip(al_program *p, uint8_t fault, float value, uint8_t mode) {
 static void hello(al_program *p) {
     const al_msg_hello_reply reply = {p->board, (uint8_t)AL_PROTOCOL_VERSION,
                                       (uint16_t)AL_FIRMWARE_VERSION, p->config_crc, p->mode,
-                                      p->fault};
+                                      p->fault, p->restart};
     uint8_t payload[AL_MSG_HELLO_REPLY_BYTES];
     al_link_send(&p->link, AL_MSG_HELLO_REPLY, payload, al_msg_hello_reply_pack(&reply, payload));
 }

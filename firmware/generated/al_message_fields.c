@@ -61,7 +61,8 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         values[3] = (double)m.config_crc;
         values[4] = (double)m.mode;
         values[5] = (double)m.fault;
-        return 6;
+        values[6] = (double)m.restart;
+        return 7;
     }
     case AL_MSG_ACK: {
         al_msg_ack m;
@@ -80,7 +81,8 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         }
         values[0] = (double)m.board;
         values[1] = (double)m.firmware;
-        return 2;
+        values[2] = (double)m.restart;
+        return 3;
     }
     case AL_MSG_POSITION: {
         al_msg_position m;
@@ -138,9 +140,15 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         values[9] = (double)m.force_faults;
         values[10] = (double)m.crc_errors;
         values[11] = (double)m.lost_frames;
-        values[12] = (double)m.mode;
-        values[13] = (double)m.fault;
-        return 14;
+        values[12] = (double)m.uart_overruns;
+        values[13] = (double)m.uart_framing_errors;
+        values[14] = (double)m.uart_parity_errors;
+        values[15] = (double)m.peer_uart_overruns;
+        values[16] = (double)m.peer_uart_framing_errors;
+        values[17] = (double)m.peer_uart_parity_errors;
+        values[18] = (double)m.mode;
+        values[19] = (double)m.fault;
+        return 20;
     }
     case AL_MSG_ANKLE_FAST: {
         al_msg_ankle_fast m;
@@ -168,9 +176,15 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         values[3] = (double)m.pid_faults;
         values[4] = (double)m.crc_errors;
         values[5] = (double)m.lost_frames;
-        values[6] = (double)m.mode;
-        values[7] = (double)m.fault;
-        return 8;
+        values[6] = (double)m.uart_overruns;
+        values[7] = (double)m.uart_framing_errors;
+        values[8] = (double)m.uart_parity_errors;
+        values[9] = (double)m.peer_uart_overruns;
+        values[10] = (double)m.peer_uart_framing_errors;
+        values[11] = (double)m.peer_uart_parity_errors;
+        values[12] = (double)m.mode;
+        values[13] = (double)m.fault;
+        return 14;
     }
     default:
         return -1;
@@ -218,6 +232,7 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         m.config_crc = (uint16_t)values[3];
         m.mode = (uint8_t)values[4];
         m.fault = (uint8_t)values[5];
+        m.restart = (uint8_t)values[6];
         return al_msg_hello_reply_pack(&m, out);
     }
     case AL_MSG_ACK: {
@@ -231,6 +246,7 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         al_msg_boot m;
         m.board = (uint8_t)values[0];
         m.firmware = (uint16_t)values[1];
+        m.restart = (uint8_t)values[2];
         return al_msg_boot_pack(&m, out);
     }
     case AL_MSG_POSITION: {
@@ -277,8 +293,14 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         m.force_faults = (uint16_t)values[9];
         m.crc_errors = (uint16_t)values[10];
         m.lost_frames = (uint16_t)values[11];
-        m.mode = (uint8_t)values[12];
-        m.fault = (uint8_t)values[13];
+        m.uart_overruns = (uint16_t)values[12];
+        m.uart_framing_errors = (uint16_t)values[13];
+        m.uart_parity_errors = (uint16_t)values[14];
+        m.peer_uart_overruns = (uint16_t)values[15];
+        m.peer_uart_framing_errors = (uint16_t)values[16];
+        m.peer_uart_parity_errors = (uint16_t)values[17];
+        m.mode = (uint8_t)values[18];
+        m.fault = (uint8_t)values[19];
         return al_msg_knee_slow_pack(&m, out);
     }
     case AL_MSG_ANKLE_FAST: {
@@ -301,8 +323,14 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         m.pid_faults = (uint16_t)values[3];
         m.crc_errors = (uint16_t)values[4];
         m.lost_frames = (uint16_t)values[5];
-        m.mode = (uint8_t)values[6];
-        m.fault = (uint8_t)values[7];
+        m.uart_overruns = (uint16_t)values[6];
+        m.uart_framing_errors = (uint16_t)values[7];
+        m.uart_parity_errors = (uint16_t)values[8];
+        m.peer_uart_overruns = (uint16_t)values[9];
+        m.peer_uart_framing_errors = (uint16_t)values[10];
+        m.peer_uart_parity_errors = (uint16_t)values[11];
+        m.mode = (uint8_t)values[12];
+        m.fault = (uint8_t)values[13];
         return al_msg_ankle_slow_pack(&m, out);
     }
     default:

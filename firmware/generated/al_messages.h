@@ -35,6 +35,9 @@
 #define AL_STATUS_BAD_LENGTH 2u
 #define AL_STATUS_NOT_NOW 3u
 #define AL_STATUS_BAD_VALUE 4u
+#define AL_RESTART_POWER_UP 0u
+#define AL_RESTART_WATCHDOG 1u
+#define AL_RESTART_RESET 2u
 #define AL_GAIN_KNEE_STIFFNESS 1u /* [N·m/rad] */
 #define AL_GAIN_KNEE_DAMPING 2u /* [N·m·s/rad] */
 #define AL_GAIN_KNEE_LAMBDA_P 3u /* [1/s] */
@@ -217,7 +220,7 @@ static inline int al_msg_relay_unpack(const uint8_t *in, uint32_t length, al_msg
 
 /* hello_reply (board -> host): the answer to hello */
 #define AL_MSG_HELLO_REPLY 0x81u
-#define AL_MSG_HELLO_REPLY_BYTES 8u
+#define AL_MSG_HELLO_REPLY_BYTES 9u
 typedef struct {
     uint8_t board; /* [-] BOARDS */
     uint8_t protocol; /* [-] PROTOCOL_VERSION */
@@ -225,6 +228,7 @@ typedef struct {
     uint16_t config_crc; /* [-] CRC-16 of the board's configuration struct */
     uint8_t mode; /* [-] MODES */
     uint8_t fault; /* [-] FAULTS: the last */
+    uint8_t restart; /* [-] RESTARTS: why it last started */
 } al_msg_hello_reply;
 static inline uint32_t al_msg_hello_reply_pack(const al_msg_hello_reply *m, uint8_t *out) {
     uint8_t *p = out;
@@ -234,6 +238,7 @@ static inline uint32_t al_msg_hello_reply_pack(const al_msg_hello_reply *m, uint
     al_put_u16(&p, m->config_crc);
     al_put_u8(&p, m->mode);
     al_put_u8(&p, m->fault);
+    al_put_u8(&p, m->restart);
     return (uint32_t)(p - out);
 }
 static inline int al_msg_hello_reply_unpack(const uint8_t *in, uint32_t length, al_msg_hello_reply *m) {
@@ -247,6 +252,7 @@ static inline int al_msg_hello_reply_unpack(const uint8_t *in, uint32_t length, 
     m->config_crc = al_get_u16(&p);
     m->mode = al_get_u8(&p);
     m->fault = al_get_u8(&p);
+    m->restart = al_get_u8(&p);
     return 1;
 }
 
@@ -278,15 +284,17 @@ static inline int al_msg_ack_unpack(const uint8_t *in, uint32_t length, al_msg_a
 
 /* boot (board -> host): sent once after power-up or reset: a reset mid-run is seen */
 #define AL_MSG_BOOT 0x83u
-#define AL_MSG_BOOT_BYTES 3u
+#define AL_MSG_BOOT_BYTES 4u
 typedef struct {
     uint8_t board; /* [-] BOARDS */
     uint16_t firmware; /* [-] */
+    uint8_t restart; /* [-] RESTARTS: why it started */
 } al_msg_boot;
 static inline uint32_t al_msg_boot_pack(const al_msg_boot *m, uint8_t *out) {
     uint8_t *p = out;
     al_put_u8(&p, m->board);
     al_put_u16(&p, m->firmware);
+    al_put_u8(&p, m->restart);
     return (uint32_t)(p - out);
 }
 static inline int al_msg_boot_unpack(const uint8_t *in, uint32_t length, al_msg_boot *m) {
@@ -296,6 +304,7 @@ static inline int al_msg_boot_unpack(const uint8_t *in, uint32_t length, al_msg_
     const uint8_t *p = in;
     m->board = al_get_u8(&p);
     m->firmware = al_get_u16(&p);
+    m->restart = al_get_u8(&p);
     return 1;
 }
 
@@ -406,7 +415,7 @@ static inline int al_msg_knee_fast_unpack(const uint8_t *in, uint32_t length, al
 
 /* knee_slow (board -> host): the knee law's 100 Hz signals, before that tick's knee_fast */
 #define AL_MSG_KNEE_SLOW 0x92u
-#define AL_MSG_KNEE_SLOW_BYTES 42u
+#define AL_MSG_KNEE_SLOW_BYTES 54u
 typedef struct {
     uint32_t tick; /* [ticks] */
     float reference_rad; /* [rad] q_r of the next sample (the law advanced it) */
@@ -420,6 +429,12 @@ typedef struct {
     uint16_t force_faults; /* [-] the force loop's */
     uint16_t crc_errors; /* [-] frames dropped for a failed CRC (wraps) */
     uint16_t lost_frames; /* [-] host frames missed: gaps in their sequence numbers (wraps) */
+    uint16_t uart_overruns; /* [-] receptions the host link's UART lost: its FIFO or ring full (wraps) */
+    uint16_t uart_framing_errors; /* [-] bytes the host link's UART dropped: no stop bit, a break (wraps) */
+    uint16_t uart_parity_errors; /* [-] bytes the host link's UART dropped: parity failed (wraps) */
+    uint16_t peer_uart_overruns; /* [-] receptions the peer link's UART lost: its FIFO or ring full (wraps) */
+    uint16_t peer_uart_framing_errors; /* [-] bytes the peer link's UART dropped: no stop bit, a break (wraps) */
+    uint16_t peer_uart_parity_errors; /* [-] bytes the peer link's UART dropped: parity failed (wraps) */
     uint8_t mode; /* [-] MODES */
     uint8_t fault; /* [-] FAULTS: the last */
 } al_msg_knee_slow;
@@ -437,6 +452,12 @@ static inline uint32_t al_msg_knee_slow_pack(const al_msg_knee_slow *m, uint8_t 
     al_put_u16(&p, m->force_faults);
     al_put_u16(&p, m->crc_errors);
     al_put_u16(&p, m->lost_frames);
+    al_put_u16(&p, m->uart_overruns);
+    al_put_u16(&p, m->uart_framing_errors);
+    al_put_u16(&p, m->uart_parity_errors);
+    al_put_u16(&p, m->peer_uart_overruns);
+    al_put_u16(&p, m->peer_uart_framing_errors);
+    al_put_u16(&p, m->peer_uart_parity_errors);
     al_put_u8(&p, m->mode);
     al_put_u8(&p, m->fault);
     return (uint32_t)(p - out);
@@ -458,6 +479,12 @@ static inline int al_msg_knee_slow_unpack(const uint8_t *in, uint32_t length, al
     m->force_faults = al_get_u16(&p);
     m->crc_errors = al_get_u16(&p);
     m->lost_frames = al_get_u16(&p);
+    m->uart_overruns = al_get_u16(&p);
+    m->uart_framing_errors = al_get_u16(&p);
+    m->uart_parity_errors = al_get_u16(&p);
+    m->peer_uart_overruns = al_get_u16(&p);
+    m->peer_uart_framing_errors = al_get_u16(&p);
+    m->peer_uart_parity_errors = al_get_u16(&p);
     m->mode = al_get_u8(&p);
     m->fault = al_get_u8(&p);
     return 1;
@@ -506,7 +533,7 @@ static inline int al_msg_ankle_fast_unpack(const uint8_t *in, uint32_t length, a
 
 /* ankle_slow (board -> host): the ankle board's 100 Hz signals */
 #define AL_MSG_ANKLE_SLOW 0x94u
-#define AL_MSG_ANKLE_SLOW_BYTES 20u
+#define AL_MSG_ANKLE_SLOW_BYTES 32u
 typedef struct {
     uint32_t tick; /* [ticks] */
     float integral_pitch; /* [rad·s] */
@@ -514,6 +541,12 @@ typedef struct {
     uint16_t pid_faults; /* [-] */
     uint16_t crc_errors; /* [-] frames dropped for a failed CRC (wraps) */
     uint16_t lost_frames; /* [-] host frames missed: gaps in their sequence numbers (wraps) */
+    uint16_t uart_overruns; /* [-] receptions the host link's UART lost: its FIFO or ring full (wraps) */
+    uint16_t uart_framing_errors; /* [-] bytes the host link's UART dropped: no stop bit, a break (wraps) */
+    uint16_t uart_parity_errors; /* [-] bytes the host link's UART dropped: parity failed (wraps) */
+    uint16_t peer_uart_overruns; /* [-] receptions the peer link's UART lost: its FIFO or ring full (wraps) */
+    uint16_t peer_uart_framing_errors; /* [-] bytes the peer link's UART dropped: no stop bit, a break (wraps) */
+    uint16_t peer_uart_parity_errors; /* [-] bytes the peer link's UART dropped: parity failed (wraps) */
     uint8_t mode; /* [-] MODES */
     uint8_t fault; /* [-] FAULTS: the last */
 } al_msg_ankle_slow;
@@ -525,6 +558,12 @@ static inline uint32_t al_msg_ankle_slow_pack(const al_msg_ankle_slow *m, uint8_
     al_put_u16(&p, m->pid_faults);
     al_put_u16(&p, m->crc_errors);
     al_put_u16(&p, m->lost_frames);
+    al_put_u16(&p, m->uart_overruns);
+    al_put_u16(&p, m->uart_framing_errors);
+    al_put_u16(&p, m->uart_parity_errors);
+    al_put_u16(&p, m->peer_uart_overruns);
+    al_put_u16(&p, m->peer_uart_framing_errors);
+    al_put_u16(&p, m->peer_uart_parity_errors);
     al_put_u8(&p, m->mode);
     al_put_u8(&p, m->fault);
     return (uint32_t)(p - out);
@@ -540,6 +579,12 @@ static inline int al_msg_ankle_slow_unpack(const uint8_t *in, uint32_t length, a
     m->pid_faults = al_get_u16(&p);
     m->crc_errors = al_get_u16(&p);
     m->lost_frames = al_get_u16(&p);
+    m->uart_overruns = al_get_u16(&p);
+    m->uart_framing_errors = al_get_u16(&p);
+    m->uart_parity_errors = al_get_u16(&p);
+    m->peer_uart_overruns = al_get_u16(&p);
+    m->peer_uart_framing_errors = al_get_u16(&p);
+    m->peer_uart_parity_errors = al_get_u16(&p);
     m->mode = al_get_u8(&p);
     m->fault = al_get_u8(&p);
     return 1;

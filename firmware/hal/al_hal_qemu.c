@@ -38,6 +38,8 @@ int al_hal_wait_for_tick(void) {
     return late;
 }
 
+uint8_t al_hal_restart_cause(void) { return (uint8_t)AL_RESTART_POWER_UP; }
+
 int al_hal_running(void) { return ticks < AL_QEMU_TICKS; }
 
 static int reported = 0;
@@ -139,4 +141,10 @@ int al_hal_peer_read_byte(uint8_t *byte) {
 int al_hal_peer_write_byte(uint8_t byte) {
     (void)byte;
     return 1;
+}
+
+/* No UART behind the emulated links: nothing to count. */
+void al_hal_link_errors(int peer, al_uart_errors *errors) {
+    (void)peer;
+    errors->overruns = errors->framing = errors->parity = 0u;
 }

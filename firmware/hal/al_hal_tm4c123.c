@@ -11,8 +11,9 @@
  *   load cell ADC0, AIN0 (PE3), sample sequencer 3, one conversion per tick
  *   drives    20 kHz PWM: M0PWM0 (PB6) for the knee's or ankle actuator 1, M0PWM1 (PB7) for
  *             ankle actuator 2; direction pins PA6 and PA7
- *   host link UART0 (PA0 RX, PA1 TX) through the LaunchPad's USB bridge, 921600 8N1, FIFOs on
- *             (1 kHz telemetry needs about 65 kB/s: docs/protocol.md)
+ *   host link UART0 (PA0 RX, PA1 TX) through the LaunchPad's USB bridge, 921600 8N1, FIFOs on;
+ *             interrupt-driven rings (al_uart.h) keep the wire busy between ticks (1 kHz
+ *             telemetry needs about 65 kB/s of the 92 kB/s: docs/protocol.md)
  *   peer link UART1 (PB0 RX, PB1 TX) crossed to the other board's, 921600 8N1: the position
  *             relay board to board
  *   watchdog  WDT0 on the system clock, fed every tick: 5 ms without a tick raises an NMI (the
@@ -22,11 +23,15 @@
  * lock leaves the drives off and halts, for the watchdog to reset.
  */
 #include "al_hal.h"
+#include "al_messages.h"
 
 #define REG(address) (*(volatile uint32_t *)(address))
 
 /* System control */
 #define SYSCTL_RIS REG(0x400FE050u)
+#define SYSCTL_RESC REG(0x400FE05Cu)
+#define RESC_POR (1u << 1)
+#define RESC_WDT0 (1u << 3)
 #define SYSCTL_RCC REG(0x400FE060u)
 #define SYSCTL_RCC2 REG(0x400FE070u)
 #define SYSCTL_RCGCGPIO REG(0x400FE608u)
@@ -96,6 +101,15 @@
 #define UART_FBRD(uart) REG((uart) + 0x028u)
 #define UART_LCRH(uart) REG((uart) + 0x02Cu)
 #define UART_CTL(uart) REG((uart) + 0x030u)
+#define UART_IFLS(uart) REG((uart) + 0x034u)
+#define UART_IM(uart) REG((uart) + 0x038u)
+#define UART_ICR(uart) REG((uart) + 0x044u)
+#define UART_FR_RXFE (1u << 4)
+#define UART_FR_TXFF (1u << 5)
+#define UART_INTERRUPTS ((1u << 4) | (1u << 5) | (1u << 6)) /* RX, TX, receive timeout */
+/* NVIC: UART0 is interrupt 5, UART1 interrupt 6 */
+#define NVIC_EN0 REG(0xE000E100u)
+#define NVIC_UART_INTERRUPTS ((1u << 5) | (1u << 6))
 
 #define AL_CPU_HZ 80000000u
 #define AL_PWM_LOAD 1999u /* 80 MHz / 2 (PWM divider) / 20 kHz - 1 */
@@ -192,23 +206,52 @@ static void uart_init(uint32_t uart) {
     UART_IBRD(uart) = 5u;                       /* 80e6 / (16 * 921600) = 5.425 */
     UART_FBRD(uart) = 27u;                      /* round(0.425 * 64): 0.03 % fast */
     UART_LCRH(uart) = (0x3u << 5) | (1u << 4);  /* 8 bits, FIFOs */
+    UART_IFLS(uart) = 0x12u;                    /* interrupts at half full / half empty */
+    UART_IM(uart) = UART_INTERRUPTS;
     UART_CTL(uart) = (1u << 9) | (1u << 8) | 1u; /* RXE, TXE, UARTEN */
 }
 
-static int uart_read(uint32_t uart, uint8_t *byte) {
-    if (UART_FR(uart) & (1u << 4)) { /* RXFE */
-        return 0;
-    }
-    *byte = (uint8_t)(UART_DR(uart) & 0xFFu);
-    return 1;
+/* The links' software sides: rings the UARTs' interrupt serves (al_uart.h). */
+static al_uart host_uart, peer_uart;
+
+static uint32_t interrupts_off(void) {
+    uint32_t primask;
+    __asm volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask) : : "memory");
+    return primask;
 }
 
-static int uart_write(uint32_t uart, uint8_t byte) {
-    if (UART_FR(uart) & (1u << 5)) { /* TXFF */
-        return 0;
+static void interrupts_restore(uint32_t primask) {
+    __asm volatile("msr primask, %0" : : "r"(primask) : "memory");
+}
+
+/* The receive FIFO into the ring (each word with its error flags), the transmit FIFO filled
+ * from the ring; then the interrupt's causes cleared. */
+static void uart_serve(uint32_t uart, al_uart *u) {
+    while (!(UART_FR(uart) & UART_FR_RXFE)) {
+        al_uart_received(u, UART_DR(uart));
     }
-    UART_DR(uart) = byte;
-    return 1;
+    uint8_t byte;
+    while (!(UART_FR(uart) & UART_FR_TXFF) && al_uart_get(&u->tx, &byte)) {
+        UART_DR(uart) = byte;
+    }
+    UART_ICR(uart) = UART_INTERRUPTS;
+}
+
+/* The interrupts (vectors in target/startup.c): a FIFO at its half level, or bytes left in the
+ * receive FIFO for 32 bit periods. */
+void al_hal_uart0_interrupt(void);
+void al_hal_uart1_interrupt(void);
+void al_hal_uart0_interrupt(void) { uart_serve(UART0, &host_uart); }
+void al_hal_uart1_interrupt(void) { uart_serve(UART1, &peer_uart); }
+
+static int uart_write(uint32_t uart, al_uart *u, uint8_t byte) {
+    const int taken = al_uart_put(&u->tx, byte);
+    /* The kick: an idle transmitter has no interrupt to come, so the program fills the FIFO;
+     * with the interrupt masked, for the interrupt takes from the same ring. */
+    const uint32_t primask = interrupts_off();
+    uart_serve(uart, u);
+    interrupts_restore(primask);
+    return taken;
 }
 
 static void watchdog_init(void) {
@@ -221,7 +264,21 @@ static void watchdog_init(void) {
     WDT0_LOCK = 0u;                        /* locked again */
 }
 
+static uint8_t restart_cause = 0u;
+
+/* The reset cause register, then cleared: the next reset's cause is its own. */
+static void read_restart_cause(void) {
+    const uint32_t resc = SYSCTL_RESC;
+    restart_cause = (uint8_t)((resc & RESC_WDT0)  ? AL_RESTART_WATCHDOG
+                              : (resc & RESC_POR) ? AL_RESTART_POWER_UP
+                                                  : AL_RESTART_RESET);
+    SYSCTL_RESC = 0u;
+}
+
+uint8_t al_hal_restart_cause(void) { return restart_cause; }
+
 void al_hal_init(void) {
+    read_restart_cause();
     clock_80_mhz();
     pins_init();
     ssi_init(SSI0);
@@ -230,6 +287,7 @@ void al_hal_init(void) {
     pwm_init();
     uart_init(UART0);
     uart_init(UART1);
+    NVIC_EN0 = NVIC_UART_INTERRUPTS;
     SYST_RVR = AL_CPU_HZ / 1000u - 1u;
     SYST_CVR = 0u;
     SYST_CSR = 5u; /* enabled, processor clock, polled */
@@ -252,10 +310,14 @@ void al_hal_report(const char *name, float value) {
     (void)value;
 }
 
-int al_hal_read_byte(uint8_t *byte) { return uart_read(UART0, byte); }
-int al_hal_write_byte(uint8_t byte) { return uart_write(UART0, byte); }
-int al_hal_peer_read_byte(uint8_t *byte) { return uart_read(UART1, byte); }
-int al_hal_peer_write_byte(uint8_t byte) { return uart_write(UART1, byte); }
+int al_hal_read_byte(uint8_t *byte) { return al_uart_get(&host_uart.rx, byte); }
+int al_hal_write_byte(uint8_t byte) { return uart_write(UART0, &host_uart, byte); }
+int al_hal_peer_read_byte(uint8_t *byte) { return al_uart_get(&peer_uart.rx, byte); }
+int al_hal_peer_write_byte(uint8_t byte) { return uart_write(UART1, &peer_uart, byte); }
+
+void al_hal_link_errors(int peer, al_uart_errors *errors) {
+    *errors = peer ? peer_uart.errors : host_uart.errors;
+}
 
 static int32_t encoder_counts(uint32_t ssi) {
     SSI_DR(ssi) = 0u; /* the clock burst that shifts one word out of the encoder */

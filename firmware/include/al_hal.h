@@ -9,12 +9,17 @@
 
 #include <stdint.h>
 
+#include "al_uart.h"
+
 /* --- both boards --- */
 /* Clocks, pins and peripherals set up; the 1 ms tick started. */
 void al_hal_init(void);
 /* Returns at the next 1 ms tick (the tick source of the boards' loops): 1 when that tick had
  * come already (the last tick's work outran its period), 0 when it was waited for. */
 int al_hal_wait_for_tick(void);
+/* Why the board started (AL_RESTART_*: power-up, its watchdog, a reset), as read at
+ * al_hal_init. */
+uint8_t al_hal_restart_cause(void);
 /* 0 once the run is to end (a stop from the host; never on a board left running). */
 int al_hal_running(void);
 /* Every drive at zero current, safe to call from a fault handler (register writes only, no
@@ -25,13 +30,18 @@ void al_hal_drives_off(void);
 void al_hal_report(const char *name, float value);
 /* The host link's byte stream (on the LaunchPad: UART0 through its USB bridge; assumed).
  * Neither blocks: read gives 1 and the byte when one has arrived, 0 otherwise; write gives 1
- * when the byte was taken, 0 when the transmit buffer is full (the caller tries next tick). */
+ * when the byte was taken, 0 when the transmit buffer is full (the caller tries next tick).
+ * Behind them a HAL keeps the wire busy between calls (on the TM4C123: rings its UART's
+ * interrupt serves, al_uart.h), so a link carries its baud rate. */
 int al_hal_read_byte(uint8_t *byte);
 int al_hal_write_byte(uint8_t byte);
 /* The wire between the two boards (on the LaunchPads: UART1, PB0 RX and PB1 TX, crossed;
  * assumed), for the position relay board to board; the same contract as the host link's. */
 int al_hal_peer_read_byte(uint8_t *byte);
 int al_hal_peer_write_byte(uint8_t byte);
+/* The errors the host link's (peer 0) or the peer link's (1) UART has counted since power-up
+ * (al_uart.h); zeros where the link has no UART. */
+void al_hal_link_errors(int peer, al_uart_errors *errors);
 
 /* --- the knee board --- */
 /* The joint's absolute encoder (the Gurley A19's 15-bit SSI word) [counts]. */

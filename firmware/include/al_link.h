@@ -27,7 +27,8 @@ typedef struct {
 void al_link_init(al_link *link, uint32_t channel);
 /* The next frame from the host whose CRC passed, from the bytes the HAL has (1), or 0. */
 int al_link_receive(al_link *link, al_frame *frame);
-/* Queue a frame of the board's; 0 when the queue has no room for all of it (dropped, counted). */
+/* Queue a frame of the board's; 0 when the queue has no room for all of it (dropped, counted,
+ * its sequence number spent: the host sees the gap). */
 int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t length);
 /* Hand the queued bytes to the HAL until it takes no more. */
 void al_link_flush(al_link *link);

@@ -19,6 +19,7 @@ typedef struct {
     uint8_t fault;     /* AL_FAULT_*: the last; latched while mode is fault or damping after it */
     uint8_t fast_telemetry;
     uint8_t last_mode; /* the mode at the end of the last tick: a board enters a mode once */
+    uint8_t restart;   /* AL_RESTART_*: why the board started (boot, hello_reply) */
     uint16_t config_crc;
     al_link link;
     al_link peer;           /* the other board, for the position relay board to board */

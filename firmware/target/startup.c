@@ -19,10 +19,17 @@ extern void al_hal_drives_off(void) __attribute__((weak));
 void _init(void) {}
 void _fini(void) {}
 
-/* The initial stack pointer, then the 15 exception handlers (reset first). */
+/* The TM4C123's UART0 and UART1 interrupts, the HAL's where it has them (al_hal_tm4c123.c);
+ * elsewhere never enabled, and an interrupt that should not come is a fault. */
+void al_hal_uart0_interrupt(void) __attribute__((weak, alias("al_fault_handler")));
+void al_hal_uart1_interrupt(void) __attribute__((weak, alias("al_fault_handler")));
+
+/* The initial stack pointer, the 15 exception handlers (reset first), then the interrupts up
+ * to the last one used (UART1, interrupt 6). */
 typedef struct {
     uint32_t *stack_top;
     void (*handlers[15])(void);
+    void (*interrupts[7])(void);
 } al_vector_table;
 
 __attribute__((section(".vectors"), used)) static const al_vector_table vectors = {
@@ -30,6 +37,8 @@ __attribute__((section(".vectors"), used)) static const al_vector_table vectors 
     {al_reset_handler, al_fault_handler, al_fault_handler, al_fault_handler, al_fault_handler,
      al_fault_handler, 0, 0, 0, 0, al_fault_handler, al_fault_handler, 0, al_fault_handler,
      al_fault_handler},
+    {al_fault_handler, al_fault_handler, al_fault_handler, al_fault_handler, al_fault_handler,
+     al_hal_uart0_interrupt, al_hal_uart1_interrupt},
 };
 
 void al_reset_handler(void) {

@@ -50,6 +50,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     memset(&al_hal_host, 0, sizeof al_hal_host);
+    /* the links' wire: ideal, or the modelled UART with its interrupt or polled */
+    const uint32_t wire = (uint32_t)(size % 3u);
+    for (uint32_t l = 0u; l < 4u; ++l) {
+        al_hal_host_link_reset(l, wire ? 921600u : 0u, wire == 1u);
+    }
     al_hal_host_select(0u);
     al_knee_program_init(&knee, &al_knee_board_configuration, &al_knee_safety_configuration);
     al_hal_host_select(1u);
@@ -64,6 +69,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         (void)al_hal_host_push(link, data + at, (uint32_t)take);
         at += take;
         sensors(control);
+        for (uint32_t l = 0u; l < 4u; ++l) {
+            al_hal_host_elapse(l, 1000u);
+        }
         al_hal_host_select(0u);
         al_knee_program_tick(&knee);
         al_hal_host_select(1u);

@@ -148,18 +148,96 @@ static void test_host_link_bytes_pass_in_order_and_never_block(void) {
     CHECK(al_hal_host_pull(0u, back, 600u) == 511u && back[0] == 0u && back[510] == (uint8_t)510);
 }
 
+static void test_uart_counts_its_errors_and_keeps_only_good_bytes(void) {
+    static al_uart uart; /* zeroed: as after power-up */
+    al_uart_received(&uart, 0x41u);
+    al_uart_received(&uart, 0x42u | AL_UART_FRAMING_ERROR);
+    al_uart_received(&uart, 0x43u | AL_UART_PARITY_ERROR);
+    al_uart_received(&uart, 0x00u | AL_UART_BREAK_ERROR | AL_UART_FRAMING_ERROR);
+    al_uart_received(&uart, 0x44u | AL_UART_OVERRUN_ERROR); /* lost before it; itself good */
+    CHECK(uart.errors.framing == 2u && uart.errors.parity == 1u && uart.errors.overruns == 1u);
+    uint8_t byte = 0u;
+    CHECK(al_uart_get(&uart.rx, &byte) == 1 && byte == 0x41u);
+    CHECK(al_uart_get(&uart.rx, &byte) == 1 && byte == 0x44u);
+    CHECK(al_uart_get(&uart.rx, &byte) == 0);
+    for (uint32_t i = 0u; i < AL_UART_RING_BYTES; ++i) { /* one more than the ring holds */
+        al_uart_received(&uart, i & 0xFFu);
+    }
+    CHECK(uart.errors.overruns == 2u); /* the byte with no room */
+}
+
+static void test_modelled_uart_carries_its_baud_rate_and_overruns_when_polled(void) {
+    /* 921,600 baud 8N1: 92.16 bytes a millisecond each way. 200 bytes from the host to a
+     * board that reads after 1 ms and 3 ms: with the interrupt all arrive; polled, the 16-byte
+     * FIFO keeps 16 each time and the rest is lost. */
+    uint8_t bytes[200], byte = 0u;
+    for (uint32_t i = 0u; i < 200u; ++i) {
+        bytes[i] = (uint8_t)i;
+    }
+    for (int interrupts = 1; interrupts >= 0; --interrupts) {
+        al_hal_host_link_reset(0u, 921600u, interrupts);
+        al_hal_host_select(0u);
+        CHECK(al_hal_host_push(0u, bytes, 200u) == 200u);
+        al_hal_host_elapse(0u, 1000u);
+        uint32_t read = 0u;
+        while (al_hal_read_byte(&byte)) {
+            CHECK(byte == (uint8_t)read);
+            ++read;
+        }
+        al_hal_host_elapse(0u, 2000u);
+        uint32_t later = 0u;
+        while (al_hal_read_byte(&byte)) {
+            ++later;
+        }
+        al_uart_errors errors;
+        al_hal_link_errors(0, &errors);
+        if (interrupts) { /* 92 in the first ms, bar the last 4 the receive timeout holds back */
+            CHECK(read >= 80u && read <= 92u && read + later == 200u && errors.overruns == 0u);
+        } else {
+            /* two losses; the data register flags one with the next byte received, so the
+             * second is counted when a byte comes after it */
+            CHECK(read == 16u && later == 16u && errors.overruns == 1u);
+        }
+        /* the other way: 300 bytes written at once leave at the baud rate, in order */
+        uint32_t written = 0u;
+        for (uint32_t i = 0u; i < 300u; ++i) {
+            written += (uint32_t)al_hal_write_byte((uint8_t)i);
+        }
+        CHECK(written == 300u);
+        uint8_t out[400];
+        al_hal_host_elapse(0u, 1000u);
+        const uint32_t first_ms = al_hal_host_pull(0u, out, 400u);
+        al_hal_host_elapse(0u, 3000u);
+        const uint32_t rest = al_hal_host_pull(0u, out + first_ms, 400u - first_ms);
+        if (interrupts) {
+            CHECK(first_ms == 92u && first_ms + rest == 300u && out[299] == (uint8_t)299);
+        } else { /* polled: the FIFO the write filled, and nothing after */
+            CHECK(first_ms == 16u && rest == 0u);
+        }
+        al_hal_host_link_reset(0u, 0u, 1);
+    }
+}
+
 int main(void) {
-    test_host_link_bytes_pass_in_order_and_never_block();
-    test_generated_knee_board_holds_still_at_its_start();
-    test_knee_fault_holds_everything();
-    test_projection_keeps_theta_in_the_bound();
-    test_pi_saturates_without_winding_up();
-    test_low_pass_primes_and_converges();
-    test_aivsde_estimates_a_ramp_rate();
+    void (*const tests[])(void) = {
+        test_host_link_bytes_pass_in_order_and_never_block,
+        test_uart_counts_its_errors_and_keeps_only_good_bytes,
+        test_modelled_uart_carries_its_baud_rate_and_overruns_when_polled,
+        test_generated_knee_board_holds_still_at_its_start,
+        test_knee_fault_holds_everything,
+        test_projection_keeps_theta_in_the_bound,
+        test_pi_saturates_without_winding_up,
+        test_low_pass_primes_and_converges,
+        test_aivsde_estimates_a_ramp_rate,
+    };
+    const int count = (int)(sizeof tests / sizeof tests[0]);
+    for (int i = 0; i < count; ++i) {
+        tests[i]();
+    }
     if (failures) {
-        fprintf(stderr, "%d failed\n", failures);
+        fprintf(stderr, "%d checks failed\n", failures);
         return 1;
     }
-    printf("7 passed, 0 failed\n");
+    printf("%d tests passed\n", count);
     return 0;
 }

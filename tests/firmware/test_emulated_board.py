@@ -118,10 +118,43 @@ def test_each_boards_program_runs_its_ticks_on_the_emulated_core(board):
 @pytest.mark.parametrize("board", ["knee", "ankle"])
 def test_each_boards_tm4c123_image_builds_and_fits(board):
     """The real board's image (its register-level HAL; built, not run here) links without
-    semihosting and fits the TM4C123 with room to spare."""
+    semihosting and fits the TM4C123 with room to spare: an eighth of its 256 KB flash, a
+    quarter of its 32 KB RAM (the UARTs' rings are 2 KB of it)."""
     _tools_or_skip()
     flash, ram = _sizes()[f"{board}_board_tm4c123.elf"]
-    assert 0 < flash <= 16 * 1024 and 0 < ram <= 4 * 1024
+    assert 0 < flash <= 32 * 1024 and 0 < ram <= 8 * 1024
+
+
+def _symbols(image: str) -> dict[str, int]:
+    listing = subprocess.run(["arm-none-eabi-nm", str(firmware_directory() / image)],
+                             capture_output=True, text=True, check=True).stdout  # fmt: skip
+    return {parts[2]: int(parts[0], 16) for parts in map(str.split, listing.splitlines())
+            if len(parts) == 3}  # fmt: skip
+
+
+def _vectors(image: str, count: int) -> list[int]:
+    """The first ``count`` words of an image's vector table (its .vectors section)."""
+    dump = subprocess.run(["arm-none-eabi-objdump", "-s", "-j", ".vectors",
+                           str(firmware_directory() / image)],
+                          capture_output=True, text=True, check=True).stdout  # fmt: skip
+    words = [w for line in dump.splitlines()[4:] for w in line.split()[1:5] if len(w) == 8]
+    return [int.from_bytes(bytes.fromhex(w), "little") for w in words[:count]]
+
+
+def test_the_uarts_interrupts_reach_the_tm4c123_hals_handlers():
+    """Vectors 21 and 22 (UART0 and UART1, interrupts 5 and 6 of the TM4C123) are the HAL's
+    handlers on the real board's image, and the fault handler (drives off) on the emulated
+    board's, which has no UART interrupt to take."""
+    _tools_or_skip()
+    make("target")
+    real = _symbols("build/target/knee_board_tm4c123.elf")
+    vectors = _vectors("build/target/knee_board_tm4c123.elf", 23)
+    assert vectors[21] & ~1 == real["al_hal_uart0_interrupt"] & ~1
+    assert vectors[22] & ~1 == real["al_hal_uart1_interrupt"] & ~1
+    assert vectors[2] & ~1 == real["al_fault_handler"] & ~1  # NMI: the watchdog's warning
+    emulated = _symbols("build/target/knee_board.elf")
+    assert {v & ~1 for v in _vectors("build/target/knee_board.elf", 23)[21:23]} == {
+        emulated["al_fault_handler"] & ~1}
 
 
 def test_a_fault_on_the_core_cuts_the_drive():

@@ -14,7 +14,7 @@ from adaptleg.hardware.board_settings import (
 from adaptleg.hardware.emulated_leg import EmulatedLeg, InjectedFaults
 from adaptleg.hardware.host import _config_crc
 from adaptleg.link import codec, frame
-from adaptleg.link.messages import BY_NAME, FAULTS, GAINS, MODES, STATUS
+from adaptleg.link.messages import BY_NAME, FAULTS, GAINS, MODES, RESTARTS, STATUS
 from adaptleg.link.stream import FrameReader
 from adaptleg.scenarios import get_scenario
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
@@ -275,3 +275,20 @@ def test_the_host_refuses_a_setting_the_boards_would_refuse(config):
     with pytest.raises(ConfigurationError, match=r"knee.stiffness = -5: outside what the knee "
                                                  r"board accepts \(allowed: 0 to inf"):
         board_settings("knee", knee, safety)
+
+
+def test_a_board_says_why_it_started(config):
+    """boot and hello_reply carry the cause of the board's last start: power-up, then its
+    watchdog after the knee board is restarted by it."""
+    host = TickHost(EmulatedLeg(config))
+    host.tick(1)
+    host.send("knee", "hello")
+    host.tick(1)
+    assert host.last("knee", "boot")["restart"] == RESTARTS["power_up"]
+    assert host.last("knee", "hello_reply")["restart"] == RESTARTS["power_up"]
+    host.leg.boards["knee"].boot("watchdog")
+    host.send("knee", "hello")
+    host.tick(2)
+    assert host.last("knee", "boot")["restart"] == RESTARTS["watchdog"]
+    assert host.last("knee", "hello_reply")["restart"] == RESTARTS["watchdog"]
+    assert host.last("ankle", "boot")["restart"] == RESTARTS["power_up"]

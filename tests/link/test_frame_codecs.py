@@ -83,7 +83,7 @@ def _random_values(message, rng):
 def test_every_message_packed_in_python_unpacks_in_c_and_back(lib):
     """Field by field, on 200 random values of each message: Python's layout is C's."""
     rng = random.Random(2)
-    values_out = (ctypes.c_double * 16)()
+    values_out = (ctypes.c_double * max(len(m.fields) for m in MESSAGES))()
     payload_out = (ctypes.c_uint8 * frame.MAX_PAYLOAD_BYTES)()
     for message in MESSAGES:
         if not message.fields:

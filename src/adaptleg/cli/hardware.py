@@ -105,8 +105,8 @@ def command_hardware_run(args: argparse.Namespace) -> int:
         finally:
             knee.close()
             ankle.close()
-        for fault in result.faults:
-            print(fault_line(fault), file=sys.stderr)
+        for line in [*host.notices, *map(fault_line, result.faults)]:
+            print(line, file=sys.stderr)
         print(metrics_table(result.run))
         path = result.run.save(out, plots=not args.no_plots)
     print(f"run directory: {path}")

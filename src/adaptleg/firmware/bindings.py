@@ -178,7 +178,8 @@ class CHostPins(ctypes.Structure):
     _fields_ = [("knee_encoder_counts", ctypes.c_int32), ("load_cell_adc", c_uint32),
                 ("drive_duty", c_float), ("drive_forward", ctypes.c_int32),
                 ("ankle_encoder_counts", ctypes.c_int32), ("roll_encoder_counts", ctypes.c_int32),
-                ("ankle_duty", F2), ("ankle_forward", ctypes.c_int32 * 2)]  # fmt: skip
+                ("ankle_duty", F2), ("ankle_forward", ctypes.c_int32 * 2),
+                ("restart_cause", c_uint32)]  # fmt: skip
 
 
 def knee_board(library: ctypes.CDLL):

@@ -82,7 +82,8 @@ def messages_header() -> str:
         '#error "al_frame.h and adaptleg.link.frame disagree on the protocol version"', "#endif",
         "", *_defines("BOARD", table.BOARDS), *_defines("JOINT", table.JOINTS),
         *_defines("MODE", table.MODES), *_defines("FAULT", table.FAULTS),
-        *_defines("STATUS", table.STATUS), *gains, "", *ranges,
+        *_defines("STATUS", table.STATUS), *_defines("RESTART", table.RESTARTS), *gains, "",
+        *ranges,
     ]  # fmt: skip
     for m in table.MESSAGES:
         lines += _message_code(m)

@@ -7,7 +7,8 @@ into currents, and the plant advanced by 1 ms. Until the run starts the leg rest
 at the scenario's start (``held``; a leg with its drives off would fall); the stand lets it go
 in the tick the knee board's run starts, so that the board's tick k sees the leg at k ms, and the
 leg's time, the pushes' and the injected faults' clock start then. Faults a lab meets
-can be injected: a stuck encoder, a saturated load cell, a board reset.
+can be injected: a stuck encoder, a saturated load cell, a board reset. The boards' links are
+ideal wires, or (``link_model``) the TM4C123's UARTs (``firmware.programs.LinkModel``).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import Any, NamedTuple
 
 from adaptleg.firmware import bindings as fw
 from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
-from adaptleg.firmware.programs import BoardProgram
+from adaptleg.firmware.programs import IDEAL_LINK, BoardProgram, LinkModel
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.link.messages import MODES
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
@@ -41,15 +42,15 @@ class EmulatedLeg:
     """The simulated leg with its two boards' programs; ``tick`` advances 1 ms."""
 
     def __init__(self, config: dict[str, Any], faults: InjectedFaults = NO_FAULTS,
-                 wired: bool = False) -> None:
+                 wired: bool = False, link_model: LinkModel = IDEAL_LINK) -> None:
         self.setup = setup = hybrid_setup_from_config(config)
         library = fw.library()
         _, _, self.pins = fw.knee_board(library)
         self.boards = {
             "knee": BoardProgram(library, "knee", knee_board_config(setup),
-                                 knee_safety_config(setup)),
+                                 knee_safety_config(setup), link_model),
             "ankle": BoardProgram(library, "ankle", ankle_board_config(setup),
-                                  ankle_safety_config(setup)),
+                                  ankle_safety_config(setup), link_model),
         }  # fmt: skip
         self.faults = faults
         self.wired = wired  # a wire between the boards carries each one's angle to the other
@@ -106,7 +107,7 @@ class EmulatedLeg:
         reset_at = self.faults.knee_board_reset_at_s
         if reset_at is not None and not self._was_reset and self.time_s >= reset_at:
             self._was_reset = True
-            self.boards["knee"].boot()
+            self.boards["knee"].boot("reset")
         self.ticks_total += 1
         if self.held:
             self._load_cell.readings = 0

@@ -20,6 +20,7 @@ import numpy as np
 
 from adaptleg.control.reference_model import reference_advance, reference_input
 from adaptleg.firmware.board_configs import knee_board_config
+from adaptleg.link.messages import LINK_COUNTS
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.scenarios.registry import draw_figures
 from adaptleg.simulation.hybrid_loop import COLUMNS, THETA_NAMES
@@ -167,12 +168,16 @@ class HardwareLog:
         return run
 
     def _link_metrics(self) -> dict[str, Metric]:
-        """What the link lost: the knee ticks without a row, and each board's count of the
-        host's frames that failed their CRC or never came (its last slow telemetry)."""
+        """What the link lost: the knee ticks without a row, and each board's counts of its
+        links (its last slow telemetry): the host's frames that failed their CRC or never
+        came, the receptions its UARTs lost or dropped."""
         period = self.setup.timing.controller_period_s
         ticks = round(self.rows[-1][0] / period) + 1 if self.rows else 0
         metrics = {"link.missing_samples": Metric(ticks - len(self.rows), "samples")}
         for board, slow in (("knee", self._slow), ("ankle", self._ankle_slow)):
-            for key in ("crc_errors", "lost_frames"):
-                metrics[f"link.{board}_{key}"] = Metric(int(slow[key]) if slow else 0, "frames")
+            for field in LINK_COUNTS:
+                unit = ("overruns" if "overruns" in field.name
+                        else "bytes" if "uart" in field.name else "frames")  # fmt: skip
+                value = int(slow[field.name]) if slow else 0
+                metrics[f"link.{board}_{field.name}"] = Metric(value, unit)
         return metrics

@@ -25,6 +25,8 @@ from adaptleg.link.messages import (
     FAULTS,
     FIRMWARE_VERSION,
     MODE_NAMES,
+    RESTART_NAMES,
+    RESTARTS,
     STATUS,
     STATUS_NAMES,
 )
@@ -71,6 +73,7 @@ class Host:
         self._last_tick = {"knee": -1, "ankle": -1}
         self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
         self._knee_positions = 0
+        self.notices: list[str] = []  # lines for the user that are not faults
 
     # --- messages in ---
     def _pump(self) -> None:
@@ -96,8 +99,8 @@ class Host:
             self._pending[(board, HELLO)] = values
         elif name == "boot":  # a board that restarts mid-run has lost its run
             if self._last_tick[board] >= 0:
-                self.log.faults.append({"board": board, "fault": -1, "tick": 0, "value": 0.0,
-                                        "mode": 0})  # fmt: skip
+                self.log.faults.append({"board": board, "fault": -1, "tick": 0,
+                                        "value": float(values["restart"]), "mode": 0})
         else:
             if name.endswith("_fast"):
                 self._last_tick[board] = values["tick"]
@@ -143,6 +146,10 @@ class Host:
                 raise HostError(
                     f"the {board} board speaks protocol {reply['protocol']}, firmware "
                     f"{reply['firmware']}; this host: {PROTOCOL_VERSION}, {FIRMWARE_VERSION}")
+            if reply["restart"] == RESTARTS["watchdog"]:
+                self.notices.append(f"adaptleg: the {board} board last started after its "
+                                    "watchdog reset it (a tick stalled 10 ms): its last run "
+                                    "ended so")  # fmt: skip
             if reply["fault"] != FAULTS["none"]:
                 self._request(board, "clear_fault")
             if reply["config_crc"] != expected[board]:
@@ -249,8 +256,9 @@ class Host:
 
 def fault_line(fault: dict) -> str:
     """One line for a board's fault."""
-    if fault["fault"] == -1:
-        return f"adaptleg: the {fault['board']} board restarted during the run"
+    if fault["fault"] == -1:  # a boot mid-run; its value the cause
+        cause = RESTART_NAMES.get(int(fault["value"]), "?").replace("_", " ")
+        return f"adaptleg: the {fault['board']} board restarted during the run ({cause})"
     name = FAULT_NAMES.get(fault["fault"], str(fault["fault"]))
     mode = MODE_NAMES.get(fault["mode"], "?")
     mode = "zero current" if mode == "fault" else mode  # what the drives do

@@ -64,6 +64,13 @@ FAULTS = {
     "tick_overrun": 8,  # the program's tick outran its 1 ms period N times in a row
 }
 
+# Why a board last started (boot, hello_reply): the TM4C123's reset cause register (RESC).
+RESTARTS = {
+    "power_up": 0,  # power-on (or nothing else recorded)
+    "watchdog": 1,  # its watchdog: a tick stalled for 10 ms (firmware/README.md)
+    "reset": 2,  # the reset pin, a brown-out, or software
+}
+
 # The status of an ack.
 STATUS = {
     "ok": 0,
@@ -74,9 +81,14 @@ STATUS = {
 }
 
 _STATE = (_f("mode", "B", "-", "MODES"), _f("fault", "B", "-", "FAULTS: the last"))
-_LINK = (
+LINK_COUNTS = (  # what each board's slow telemetry says of its links
     _f("crc_errors", "H", "-", "frames dropped for a failed CRC (wraps)"),
     _f("lost_frames", "H", "-", "host frames missed: gaps in their sequence numbers (wraps)"),
+    *(_f(f"{link}uart_{kind}", "H", "-", f"{what} (wraps)")
+      for link, whose in (("", "the host link's"), ("peer_", "the peer link's"))
+      for kind, what in (("overruns", f"receptions {whose} UART lost: its FIFO or ring full"),
+                         ("framing_errors", f"bytes {whose} UART dropped: no stop bit, a break"),
+                         ("parity_errors", f"bytes {whose} UART dropped: parity failed"))),
 )
 
 MESSAGES: tuple[Message, ...] = (
@@ -104,13 +116,15 @@ MESSAGES: tuple[Message, ...] = (
     Message("hello_reply", 0x81, "board",
             (_f("board", "B", "-", "BOARDS"), _f("protocol", "B", "-", "PROTOCOL_VERSION"),
              _f("firmware", "H", "-", "FIRMWARE_VERSION"),
-             _f("config_crc", "H", "-", "CRC-16 of the board's configuration struct"), *_STATE),
+             _f("config_crc", "H", "-", "CRC-16 of the board's configuration struct"), *_STATE,
+             _f("restart", "B", "-", "RESTARTS: why it last started")),
             "the answer to hello"),  # fmt: skip
     Message("ack", 0x82, "board",
             (_f("type", "B", "-", "the message acked"), _f("sequence", "H", "-", "its sequence"),
              _f("status", "B", "-", "STATUS")),
             "the answer to every host message but relay and heartbeat"),  # fmt: skip
-    Message("boot", 0x83, "board", (_f("board", "B", "-", "BOARDS"), _f("firmware", "H")),
+    Message("boot", 0x83, "board", (_f("board", "B", "-", "BOARDS"), _f("firmware", "H"),
+                                    _f("restart", "B", "-", "RESTARTS: why it started")),
             "sent once after power-up or reset: a reset mid-run is seen"),  # fmt: skip
     Message("position", 0x89, "board",
             (_f("joint", "B", "-", "JOINTS"), _f("counts", "i", "counts"),
@@ -139,7 +153,7 @@ MESSAGES: tuple[Message, ...] = (
              _f("theta_2", "f", "N·m"), _f("theta_3", "f", "kg·m²"),
              _f("error_rad", "f", "rad", "e (5.13)"), _f("torque_nm", "f", "N·m", "tau_d (5.23)"),
              _f("knee_faults", "H", "-", "the knee law's consecutive faults"),
-             _f("force_faults", "H", "-", "the force loop's"), *_LINK, *_STATE),
+             _f("force_faults", "H", "-", "the force loop's"), *LINK_COUNTS, *_STATE),
             "the knee law's 100 Hz signals, before that tick's knee_fast"),  # fmt: skip
     Message("ankle_fast", 0x93, "board",
             (_f("tick", "I", "ticks"), _f("pitch_counts", "i", "counts"),
@@ -149,7 +163,7 @@ MESSAGES: tuple[Message, ...] = (
             "the ankle board's 1 kHz signals"),  # fmt: skip
     Message("ankle_slow", 0x94, "board",
             (_f("tick", "I", "ticks"), _f("integral_pitch", "f", "rad·s"),
-             _f("integral_roll", "f", "rad·s"), _f("pid_faults", "H", "-"), *_LINK, *_STATE),
+             _f("integral_roll", "f", "rad·s"), _f("pid_faults", "H", "-"), *LINK_COUNTS, *_STATE),
             "the ankle board's 100 Hz signals"),  # fmt: skip
 )
 
@@ -158,6 +172,7 @@ BY_NAME = {m.name: m for m in MESSAGES}
 MODE_NAMES = {code: name for name, code in MODES.items()}
 FAULT_NAMES = {code: name for name, code in FAULTS.items()}
 STATUS_NAMES = {code: name for name, code in STATUS.items()}
+RESTART_NAMES = {code: name for name, code in RESTARTS.items()}
 BY_CODE = {m.code: m for m in MESSAGES}
 
 
