@@ -38,7 +38,7 @@ $(HOST)/vectors: tests/vectors.c $(SOURCES) $(HEADERS)
 
 IMAGES = $(TARGET)/knee_board.elf $(TARGET)/ankle_board.elf $(TARGET)/vectors.elf \
 	$(TARGET)/tick_cost.elf $(TARGET)/knee_board_tm4c123.elf $(TARGET)/ankle_board_tm4c123.elf \
-	$(TARGET)/knee_board_fault.elf
+	$(TARGET)/knee_board_fault.elf $(TARGET)/program_cost.elf
 
 target: $(IMAGES)
 	$(TARGET_SIZE) $(IMAGES)
@@ -57,6 +57,14 @@ $(TARGET)/knee_board_fault.elf: boards/al_knee_board_main.c generated/knee_board
 		Makefile
 	mkdir -p $(TARGET)
 	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING -DAL_QEMU_FAULT_TICK=10u -Igenerated \
+		$(LDFLAGS_TARGET) -o $@ $< hal/al_hal_qemu.c target/startup.c $(SOURCES) $(BOARDS) -lm
+
+# The knee board's whole program tick in its worst case, measured (target/program_cost.c).
+$(TARGET)/program_cost.elf: target/program_cost.c generated/knee_board_config.h \
+		hal/al_hal_qemu.c target/startup.c target/tm4c123.ld $(SOURCES) $(BOARDS) $(HEADERS) \
+		Makefile
+	mkdir -p $(TARGET)
+	$(TARGET_CC) $(CFLAGS_TARGET) -DAL_SEMIHOSTING -DAL_QEMU_TICK_COST -Igenerated \
 		$(LDFLAGS_TARGET) -o $@ $< hal/al_hal_qemu.c target/startup.c $(SOURCES) $(BOARDS) -lm
 
 # The same programs with the TM4C123's HAL, for a real LaunchPad (built, not run here).

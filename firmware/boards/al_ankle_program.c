@@ -165,6 +165,6 @@ void al_ankle_program_tick(al_ankle_program *a) {
         drives_off();
     }
     telemetry(a);
-    al_program_flush(p);
+    al_program_end_tick(p);
     p->ticks += 1u;
 }

@@ -200,6 +200,6 @@ void al_knee_program_tick(al_knee_program *k) {
         al_hal_set_drive(0.0f, 1); /* the safe state: zero current */
     }
     telemetry(k);
-    al_program_flush(p);
+    al_program_end_tick(p);
     p->ticks += 1u;
 }

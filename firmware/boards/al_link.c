@@ -1,4 +1,4 @@
-/* The board's end of the host link; static memory only, never blocks. */
+/* The board's end of a link; static memory only, never blocks. */
 #include "al_link.h"
 
 #include "al_hal.h"
@@ -13,8 +13,9 @@ static int read_byte(const al_link *link, uint8_t *byte) {
     return link->channel == AL_LINK_PEER ? al_hal_peer_read_byte(byte) : al_hal_read_byte(byte);
 }
 
-static int write_byte(const al_link *link, uint8_t byte) {
-    return link->channel == AL_LINK_PEER ? al_hal_peer_write_byte(byte) : al_hal_write_byte(byte);
+static int write_frame(const al_link *link, const uint8_t *wire, uint32_t count) {
+    return link->channel == AL_LINK_PEER ? al_hal_peer_write(wire, count)
+                                         : al_hal_write(wire, count);
 }
 
 int al_link_receive(al_link *link, al_frame *frame) {
@@ -35,28 +36,14 @@ int al_link_receive(al_link *link, al_frame *frame) {
     return 0;
 }
 
-static uint32_t queued(const al_link *link) {
-    return (link->tx_head + AL_LINK_TX_BYTES - link->tx_tail) % AL_LINK_TX_BYTES;
-}
-
 int al_link_send(al_link *link, uint8_t type, const uint8_t *payload, uint32_t length) {
     uint8_t wire[AL_MAX_WIRE_BYTES];
     const uint32_t n = al_frame_encode(type, link->next_sequence, payload, length, wire);
     /* A frame dropped still takes its number: the host sees the gap in the sequence. */
     link->next_sequence = (uint16_t)(link->next_sequence + 1u);
-    if (n == 0u || queued(link) + n >= AL_LINK_TX_BYTES) {
+    if (n == 0u || !write_frame(link, wire, n)) {
         link->tx_dropped += 1u;
         return 0;
     }
-    for (uint32_t i = 0u; i < n; ++i) {
-        link->tx[link->tx_head] = wire[i];
-        link->tx_head = (link->tx_head + 1u) % AL_LINK_TX_BYTES;
-    }
     return 1;
-}
-
-void al_link_flush(al_link *link) {
-    while (link->tx_tail != link->tx_head && write_byte(link, link->tx[link->tx_tail])) {
-        link->tx_tail = (link->tx_tail + 1u) % AL_LINK_TX_BYTES;
-    }
 }

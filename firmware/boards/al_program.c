@@ -215,8 +215,4 @@ void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint
     al_link_send(&p->peer, AL_MSG_POSITION, payload, n);
 }
 
-void al_program_flush(al_program *p) {
-    al_link_flush(&p->link);
-    al_link_flush(&p->peer);
-    p->last_mode = p->mode;
-}
+void al_program_end_tick(al_program *p) { p->last_mode = p->mode; }

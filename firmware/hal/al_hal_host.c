@@ -157,15 +157,17 @@ int al_hal_read_byte(uint8_t *byte) {
     return al_uart_get(&l->uart.rx, byte);
 }
 
-static int write_byte(al_host_link *l, uint8_t byte) {
-    const int taken = al_uart_put(&l->uart.tx, byte);
+static int write_bytes(al_host_link *l, const uint8_t *bytes, uint32_t count) {
+    const int taken = al_uart_put_all(&l->uart.tx, bytes, count);
     if (l->baud != 0u) {
         serve(l); /* the kick: the transmit FIFO filled at once, as the TM4C123 HAL does */
     }
     return taken;
 }
 
-int al_hal_write_byte(uint8_t byte) { return write_byte(program_link(0u), byte); }
+int al_hal_write(const uint8_t *bytes, uint32_t count) {
+    return write_bytes(program_link(0u), bytes, count);
+}
 
 int al_hal_peer_read_byte(uint8_t *byte) {
     al_host_link *l = program_link(AL_HOST_PEER_LINK);
@@ -175,8 +177,8 @@ int al_hal_peer_read_byte(uint8_t *byte) {
     return al_uart_get(&l->uart.rx, byte);
 }
 
-int al_hal_peer_write_byte(uint8_t byte) {
-    return write_byte(program_link(AL_HOST_PEER_LINK), byte);
+int al_hal_peer_write(const uint8_t *bytes, uint32_t count) {
+    return write_bytes(program_link(AL_HOST_PEER_LINK), bytes, count);
 }
 
 void al_hal_link_errors(int peer, al_uart_errors *errors) {

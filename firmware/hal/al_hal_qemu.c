@@ -10,6 +10,11 @@
 #include "al_messages.h"
 
 #define AL_QEMU_CPU_HZ 25000000u
+#ifdef AL_QEMU_TICK_COST
+#define AL_QEMU_FAST_TELEMETRY 1u /* the worst case: a fast record every tick */
+#else
+#define AL_QEMU_FAST_TELEMETRY 0u
+#endif
 #define AL_QEMU_TICKS 1000u
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
@@ -17,6 +22,7 @@
 #define SYST_COUNTFLAG (1u << 16)
 
 static uint32_t ticks = 0u;
+static void script(void); /* the scripted host (below) */
 
 void al_hal_init(void) {
     SYST_RVR = AL_QEMU_CPU_HZ / 1000u - 1u;
@@ -30,6 +36,7 @@ int al_hal_wait_for_tick(void) {
     while (!late && !(SYST_CSR & SYST_COUNTFLAG)) {
     }
     ticks += 1u;
+    script(); /* the host's frames of this tick, before the board's work (not its cost) */
 #ifdef AL_QEMU_FAULT_TICK
     if (ticks == AL_QEMU_FAULT_TICK) { /* a forced fault: an undefined instruction */
         __asm volatile(".inst.w 0xf7f0a000"); /* udf.w: a usage fault, escalated to hard */
@@ -92,7 +99,7 @@ void al_hal_qemu_fault_report(void) {
 
 /* The scripted host: this tick's frames (hello at tick 1, start at tick 2, relays always). */
 static uint8_t inbox[4u * AL_MAX_WIRE_BYTES];
-static uint32_t inbox_used = 0u, inbox_read = 0u, inbox_tick = 0xFFFFFFFFu;
+static uint32_t inbox_used = 0u, inbox_read = 0u;
 static uint16_t host_sequence = 0u;
 
 static void host_says(uint8_t type, const uint8_t *payload, uint32_t length) {
@@ -101,7 +108,6 @@ static void host_says(uint8_t type, const uint8_t *payload, uint32_t length) {
 
 static void script(void) {
     inbox_used = inbox_read = 0u;
-    inbox_tick = ticks;
     uint8_t payload[AL_MAX_PAYLOAD_BYTES] = {0};
     if (ticks == 1u) {
         host_says((uint8_t)AL_MSG_HELLO, payload, 0u);
@@ -111,15 +117,12 @@ static void script(void) {
     const al_msg_relay ankle = {(uint8_t)AL_JOINT_ANKLE_PITCH, 0, ticks};
     host_says((uint8_t)AL_MSG_RELAY, payload, al_msg_relay_pack(&ankle, payload));
     if (ticks == 2u) {
-        const al_msg_start start = {0u};
+        const al_msg_start start = {AL_QEMU_FAST_TELEMETRY};
         host_says((uint8_t)AL_MSG_START, payload, al_msg_start_pack(&start, payload));
     }
 }
 
 int al_hal_read_byte(uint8_t *byte) {
-    if (inbox_tick != ticks) {
-        script();
-    }
     if (inbox_read == inbox_used) {
         return 0;
     }
@@ -127,9 +130,31 @@ int al_hal_read_byte(uint8_t *byte) {
     return 1;
 }
 
-int al_hal_write_byte(uint8_t byte) {
-    return putchar(byte) != EOF;
+#ifdef AL_QEMU_TICK_COST
+/* The cost build (target/program_cost.c): the bytes into a ring as on the TM4C123, taken by
+ * al_hal_qemu_serve as its UART's interrupt takes them. */
+static al_uart link_uart;
+static volatile uint8_t taken;
+
+int al_hal_write(const uint8_t *bytes, uint32_t count) {
+    return al_uart_put_all(&link_uart.tx, bytes, count);
 }
+
+void al_hal_qemu_serve(void);
+void al_hal_qemu_serve(void) {
+    uint8_t byte;
+    while (al_uart_get(&link_uart.tx, &byte)) {
+        taken = byte;
+    }
+}
+#else
+int al_hal_write(const uint8_t *bytes, uint32_t count) {
+    for (uint32_t i = 0u; i < count; ++i) {
+        (void)putchar(bytes[i]);
+    }
+    return 1;
+}
+#endif
 
 /* One board alone on the emulated machine: no wire to another, so nothing arrives and what is
  * sent is taken (and goes nowhere), as on an unconnected UART. */
@@ -138,9 +163,14 @@ int al_hal_peer_read_byte(uint8_t *byte) {
     return 0;
 }
 
-int al_hal_peer_write_byte(uint8_t byte) {
-    (void)byte;
+int al_hal_peer_write(const uint8_t *bytes, uint32_t count) {
+#ifdef AL_QEMU_TICK_COST
+    return al_hal_write(bytes, count); /* the same ring's cost */
+#else
+    (void)bytes;
+    (void)count;
     return 1;
+#endif
 }
 
 /* No UART behind the emulated links: nothing to count. */

@@ -244,8 +244,8 @@ void al_hal_uart1_interrupt(void);
 void al_hal_uart0_interrupt(void) { uart_serve(UART0, &host_uart); }
 void al_hal_uart1_interrupt(void) { uart_serve(UART1, &peer_uart); }
 
-static int uart_write(uint32_t uart, al_uart *u, uint8_t byte) {
-    const int taken = al_uart_put(&u->tx, byte);
+static int uart_write(uint32_t uart, al_uart *u, const uint8_t *bytes, uint32_t count) {
+    const int taken = al_uart_put_all(&u->tx, bytes, count);
     /* The kick: an idle transmitter has no interrupt to come, so the program fills the FIFO;
      * with the interrupt masked, for the interrupt takes from the same ring. */
     const uint32_t primask = interrupts_off();
@@ -311,9 +311,13 @@ void al_hal_report(const char *name, float value) {
 }
 
 int al_hal_read_byte(uint8_t *byte) { return al_uart_get(&host_uart.rx, byte); }
-int al_hal_write_byte(uint8_t byte) { return uart_write(UART0, &host_uart, byte); }
+int al_hal_write(const uint8_t *bytes, uint32_t count) {
+    return uart_write(UART0, &host_uart, bytes, count);
+}
 int al_hal_peer_read_byte(uint8_t *byte) { return al_uart_get(&peer_uart.rx, byte); }
-int al_hal_peer_write_byte(uint8_t byte) { return uart_write(UART1, &peer_uart, byte); }
+int al_hal_peer_write(const uint8_t *bytes, uint32_t count) {
+    return uart_write(UART1, &peer_uart, bytes, count);
+}
 
 void al_hal_link_errors(int peer, al_uart_errors *errors) {
     *errors = peer ? peer_uart.errors : host_uart.errors;

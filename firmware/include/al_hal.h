@@ -30,15 +30,16 @@ void al_hal_drives_off(void);
 void al_hal_report(const char *name, float value);
 /* The host link's byte stream (on the LaunchPad: UART0 through its USB bridge; assumed).
  * Neither blocks: read gives 1 and the byte when one has arrived, 0 otherwise; write gives 1
- * when the byte was taken, 0 when the transmit buffer is full (the caller tries next tick).
+ * when all count bytes were taken, 0 when the transmit buffer has no room for all of them (then
+ * none is: a frame goes whole or not at all).
  * Behind them a HAL keeps the wire busy between calls (on the TM4C123: rings its UART's
  * interrupt serves, al_uart.h), so a link carries its baud rate. */
 int al_hal_read_byte(uint8_t *byte);
-int al_hal_write_byte(uint8_t byte);
+int al_hal_write(const uint8_t *bytes, uint32_t count);
 /* The wire between the two boards (on the LaunchPads: UART1, PB0 RX and PB1 TX, crossed;
  * assumed), for the position relay board to board; the same contract as the host link's. */
 int al_hal_peer_read_byte(uint8_t *byte);
-int al_hal_peer_write_byte(uint8_t byte);
+int al_hal_peer_write(const uint8_t *bytes, uint32_t count);
 /* The errors the host link's (peer 0) or the peer link's (1) UART has counted since power-up
  * (al_uart.h); zeros where the link has no UART. */
 void al_hal_link_errors(int peer, al_uart_errors *errors);

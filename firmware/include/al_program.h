@@ -54,8 +54,8 @@ int al_program_entered(const al_program *p, uint8_t mode);
 int al_program_watch(al_program *p, const al_safety_config *c);
 /* The board's joint angle to the host and to the other board. */
 void al_program_send_position(al_program *p, uint8_t joint, int32_t counts, uint32_t tick);
-/* Hand both links' queued bytes to the HAL (the end of a tick). */
-void al_program_flush(al_program *p);
+/* The end of a tick: the mode it ends in is the one a next tick's entry compares with. */
+void al_program_end_tick(al_program *p);
 /* CRC-16 of a board's configuration and safety structs, as one byte string (hello_reply). */
 uint16_t al_program_config_crc(const void *config, uint32_t config_bytes,
                                const al_safety_config *safety);

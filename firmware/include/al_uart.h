@@ -41,6 +41,8 @@ typedef struct {
 
 /* 1 when the byte was put, 0 when the ring is full. */
 int al_uart_put(al_uart_ring *ring, uint8_t byte);
+/* 1 when all count bytes were put, 0 (and none put) when the ring has no room for them all. */
+int al_uart_put_all(al_uart_ring *ring, const uint8_t *bytes, uint32_t count);
 /* 1 and the oldest byte, or 0 when the ring is empty. */
 int al_uart_get(al_uart_ring *ring, uint8_t *byte);
 /* The interrupt's side of one received data word: a byte without error into the receive ring

@@ -1,17 +1,15 @@
 /* COBS framing and CRC-16 of the host link (docs/protocol.md); static memory only. */
 #include "al_frame.h"
 
+#include "al_crc16_table.h"
+
 uint16_t al_crc16(const uint8_t *data, uint32_t length) {
     return al_crc16_update(0xFFFFu, data, length);
 }
 
 uint16_t al_crc16_update(uint16_t crc, const uint8_t *data, uint32_t length) {
-    for (uint32_t i = 0u; i < length; ++i) {
-        crc = (uint16_t)(crc ^ (uint16_t)(data[i] << 8));
-        for (int bit = 0; bit < 8; ++bit) {
-            const uint32_t shifted = (uint32_t)crc << 1;
-            crc = (uint16_t)((crc & 0x8000u) ? (shifted ^ 0x1021u) : shifted);
-        }
+    for (uint32_t i = 0u; i < length; ++i) { /* a byte at a time, by table */
+        crc = (uint16_t)(((uint32_t)crc << 8) ^ al_crc16_table[((uint32_t)crc >> 8) ^ data[i]]);
     }
     return crc;
 }

@@ -13,6 +13,19 @@ int al_uart_put(al_uart_ring *ring, uint8_t byte) {
     return 1;
 }
 
+int al_uart_put_all(al_uart_ring *ring, const uint8_t *bytes, uint32_t count) {
+    const uint32_t head = ring->head;
+    const uint32_t room = (ring->tail + AL_UART_RING_BYTES - head - 1u) & AL_UART_RING_MASK;
+    if (count > room) {
+        return 0;
+    }
+    for (uint32_t i = 0u; i < count; ++i) {
+        ring->bytes[(head + i) & AL_UART_RING_MASK] = bytes[i];
+    }
+    ring->head = (head + count) & AL_UART_RING_MASK; /* after the bytes: seen whole */
+    return 1;
+}
+
 int al_uart_get(al_uart_ring *ring, uint8_t *byte) {
     const uint32_t tail = ring->tail;
     if (tail == ring->head) {

@@ -139,13 +139,17 @@ static void test_host_link_bytes_pass_in_order_and_never_block(void) {
         CHECK(al_hal_read_byte(&byte) == 1 && byte == sent[i]);
     }
     CHECK(al_hal_read_byte(&byte) == 0); /* nothing more: returns at once */
-    int taken = 0;
-    for (int i = 0; i < 600; ++i) {
-        taken += al_hal_write_byte((uint8_t)i);
+    uint8_t frame[100];
+    for (uint32_t i = 0u; i < 100u; ++i) {
+        frame[i] = (uint8_t)i;
     }
-    CHECK(taken == 511); /* the ring holds 511; the rest is refused, not blocked on */
+    int taken = 0;
+    for (int i = 0; i < 6; ++i) {
+        taken += al_hal_write(frame, 100u);
+    }
+    CHECK(taken == 5); /* the ring holds 511: the sixth frame is refused whole, not blocked on */
     uint8_t back[600];
-    CHECK(al_hal_host_pull(0u, back, 600u) == 511u && back[0] == 0u && back[510] == (uint8_t)510);
+    CHECK(al_hal_host_pull(0u, back, 600u) == 500u && back[0] == 0u && back[499] == 99u);
 }
 
 static void test_uart_counts_its_errors_and_keeps_only_good_bytes(void) {
@@ -199,11 +203,11 @@ static void test_modelled_uart_carries_its_baud_rate_and_overruns_when_polled(vo
             CHECK(read == 16u && later == 16u && errors.overruns == 1u);
         }
         /* the other way: 300 bytes written at once leave at the baud rate, in order */
-        uint32_t written = 0u;
+        uint8_t frame[300];
         for (uint32_t i = 0u; i < 300u; ++i) {
-            written += (uint32_t)al_hal_write_byte((uint8_t)i);
+            frame[i] = (uint8_t)i;
         }
-        CHECK(written == 300u);
+        CHECK(al_hal_write(frame, 300u) == 1);
         uint8_t out[400];
         al_hal_host_elapse(0u, 1000u);
         const uint32_t first_ms = al_hal_host_pull(0u, out, 400u);

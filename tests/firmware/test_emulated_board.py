@@ -54,6 +54,38 @@ def test_the_knee_boards_worst_tick_is_within_a_tenth_of_its_period():
     assert abs(figures["calibration, 4000 nops and a call"] - 4004) <= 40
     worst = figures["instructions per 100 Hz tick (with the 1 kHz one)"]
     assert 0 < figures["instructions per 1 kHz tick"] < worst <= 8_000 - 10 * 14
+    assert _readme_cell("1 kHz: load-cell filter") == f"{figures['instructions per 1 kHz tick']:,}"
+    assert _readme_cell("100 Hz: the 1 kHz tick") == f"{worst:,}"
+
+
+def _readme_cell(row: str, column: int = 1) -> str:
+    """A cell of the firmware README's table row that starts with ``row``."""
+    text = (firmware_directory() / "README.md").read_text("utf-8")
+    line = next(line for line in text.splitlines() if line.startswith(f"| {row}"))
+    return [cell.strip() for cell in line.strip("|").split("|")][column]
+
+
+def test_the_whole_program_tick_in_its_worst_case_fits_15_percent_of_the_period():
+    """The knee board's whole tick (target/program_cost.c: projection active, v_K on, 1 kHz
+    telemetry, both relays, the bytes through the UART's ring) under -icount: every running
+    tick within 15 % of the 80,000-cycle period, the start within a quarter; the README's
+    table is these figures."""
+    _tools_or_skip()
+    make("target")
+    run = subprocess.run(
+        ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-semihosting", "-icount",
+         "shift=4", "-kernel", str(firmware_directory() / "build/target/program_cost.elf")],
+        capture_output=True, text=True, timeout=300, check=True,
+    )  # fmt: skip
+    figures = {line.split(":")[0]: int(line.split(":")[1]) for line in run.stdout.splitlines()}
+    assert figures["mode"] == MODES["running"] and figures["running ticks"] >= 990
+    period = 80_000
+    assert 0 < figures["mean tick"] < figures["worst tick"] <= 0.15 * period
+    assert figures["first tick"] <= 0.25 * period
+    for row, key in (("running, mean", "mean tick"), ("running, worst", "worst tick"),
+                     ("the start", "first tick")):
+        assert _readme_cell(row) == f"{figures[key]:,}", row
+        assert _readme_cell(row, 2) == f"{figures[key] / period:.0%}".replace("%", " %"), row
 
 
 def _sizes() -> dict[str, tuple[int, int]]:

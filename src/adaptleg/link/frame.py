@@ -30,14 +30,14 @@ def _crc_table() -> tuple[int, ...]:
     return tuple(table)
 
 
-_CRC_TABLE = _crc_table()
+CRC_TABLE = _crc_table()  # byte by byte; firmware/generated/al_crc16_table.h is this table
 
 
 def crc16(data: bytes) -> int:
     """CRC-16/CCITT-FALSE of ``data`` (check value: ``crc16(b"123456789") == 0x29B1``)."""
     crc = 0xFFFF
     for byte in data:
-        crc = ((crc << 8) & 0xFFFF) ^ _CRC_TABLE[(crc >> 8) ^ byte]
+        crc = ((crc << 8) & 0xFFFF) ^ CRC_TABLE[(crc >> 8) ^ byte]
     return crc
 
 
