@@ -67,9 +67,20 @@ void al_knee_board_enter_damping(al_knee_board *b, const al_knee_board_config *c
     b->set_point_n = 0.0f;
 }
 
-static void knee_law(al_knee_board *b, const al_knee_board_config *c, float t) {
+/* The trajectory's phase omega t + phi at the board's tick, in [0, 2 pi): the time in double
+ * (exact to the tick for any run a uint32 count of ticks holds, 49 days) and wrapped before it
+ * is rounded to float, so the reference is as exact in a run's tenth hour as in its first (in
+ * float, (float)ticks * period stops counting single ticks after 4.6 h). */
+static float trajectory_phase(const al_knee_board_config *c, uint32_t ticks) {
+    const double t = (double)ticks * (double)c->fast_period_s;
+    const double two_pi = 6.283185307179586;
+    const double phase = fmod((double)c->omega_rad_per_s * t + (double)c->phase_rad, two_pi);
+    return (float)(phase < 0.0 ? phase + two_pi : phase);
+}
+
+static void knee_law(al_knee_board *b, const al_knee_board_config *c) {
     float s, co;
-    al_sincosf(c->omega_rad_per_s * t + c->phase_rad, &s, &co);
+    al_sincosf(trajectory_phase(c, b->ticks), &s, &co);
     const float a = c->amplitude_rad, w = c->omega_rad_per_s;
     static const float no_velocity[2] = {0.0f, 0.0f};
     b->set_point_n = al_knee_step(&c->knee, &b->knee, b->q1, b->q2, b->dq1, b->dq2, no_velocity,
@@ -90,15 +101,15 @@ static void act(al_knee_board *b, const al_knee_board_config *c) {
     int side = 0;
     b->current_a = al_saturate(c->command_sign * command, -c->peak_current_a, c->peak_current_a,
                                &side);
-    b->limited = side != 0;
+    /* at the limit, cut or not: with the PI's anti-windup its command stops at the limit */
+    b->limited = side != 0 || fabsf(b->current_a) >= c->peak_current_a;
     al_hal_set_drive(fabsf(b->current_a) / c->peak_current_a, b->current_a >= 0.0f);
 }
 
 void al_knee_board_tick(al_knee_board *b, const al_knee_board_config *c, int32_t ankle_counts) {
-    const float t = (float)b->ticks * c->fast_period_s;
     sense(b, c, ankle_counts);
     if (b->ticks % c->ticks_per_knee_period == 0u) {
-        knee_law(b, c, t);
+        knee_law(b, c);
     }
     act(b, c);
     b->ticks += 1u;

@@ -32,8 +32,8 @@ static const al_knee_board_config al_knee_board_configuration = {
         .ki = 0.0799999982f,
         .kp_slope = 0.00100000005f,
         .kp_max = 0.100000001f,
-        .output_min = -INFINITY,
-        .output_max = INFINITY
+        .output_min = -12.0f,
+        .output_max = 12.0f
     },
     .filter = {
         .cutoff_hz = 50.0f,

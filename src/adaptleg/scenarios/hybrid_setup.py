@@ -176,7 +176,9 @@ def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float):
         knee=knee.gains,
         force=make_force_pi_params(
             config["force.kp"], config["force.ki"], kp_slope=config["force.kp_slope"],
-            kp_max=config["force.kp_max"], output_limits=None,  # the drive limits the current
+            kp_max=config["force.kp_max"],
+            # the drive's own limit, so the integral stops at it (anti-windup, on the board too)
+            output_limits=(-actuator.motor.peak_current_a, actuator.motor.peak_current_a),
         ),
         ankle=make_ankle_pid_params(
             config["ankle.kp"], config["ankle.ki"], config["ankle.kd"],

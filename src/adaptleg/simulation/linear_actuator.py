@@ -26,12 +26,13 @@ from adaptleg.compiled import kernel
 
 @kernel
 def drive_current(command_a, motor):
-    """(current command after the sign and the peak limit [A], True when the limit cut it)."""
+    """(current command after the sign and the peak limit [A], True at the limit: cut by it, or
+    a command that stopped there, as an anti-windup PI's does)."""
     current = motor.command_sign * command_a
     limit = motor.peak_current_a
-    if current > limit:
+    if current >= limit:
         return limit, True
-    if current < -limit:
+    if current <= -limit:
         return -limit, True
     if motor.command_step_a > 0.0:  # the PWM duty's resolution (a lab effect)
         current = math.floor(current / motor.command_step_a + 0.5) * motor.command_step_a
