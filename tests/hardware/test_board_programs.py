@@ -292,3 +292,33 @@ def test_a_board_says_why_it_started(config):
     assert host.last("knee", "boot")["restart"] == RESTARTS["watchdog"]
     assert host.last("knee", "hello_reply")["restart"] == RESTARTS["watchdog"]
     assert host.last("ankle", "boot")["restart"] == RESTARTS["power_up"]
+
+
+class _ProgramStream:
+    """A board's link as a host's byte stream, in-process: each read is a tick of the leg."""
+
+    def __init__(self, leg: EmulatedLeg, board: str) -> None:
+        self.leg, self.board, self.pending = leg, board, b""
+
+    def write(self, data: bytes) -> int:
+        return self.leg.boards[self.board].receive(data)
+
+    def read(self, size: int = 1) -> bytes:
+        if self.board == "knee":
+            self.leg.tick()
+        self.pending += self.leg.boards[self.board].sent()
+        data, self.pending = self.pending[:size], self.pending[size:]
+        return data
+
+
+def test_the_host_tells_of_a_board_its_watchdog_restarted(config):
+    """Hello says the knee board last started after its watchdog reset it: the host's connect
+    gives the user a line that says so (and none for a board that powered up)."""
+    from adaptleg.hardware.host import Host
+
+    leg = EmulatedLeg(config)
+    leg.boards["knee"].boot("watchdog")
+    host = Host(_ProgramStream(leg, "knee"), _ProgramStream(leg, "ankle"), "squat", config)
+    host.connect()
+    assert len(host.notices) == 1 and "knee board" in host.notices[0]
+    assert "watchdog" in host.notices[0]

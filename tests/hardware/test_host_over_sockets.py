@@ -120,7 +120,7 @@ def test_a_knee_board_reset_mid_run_is_reported_and_stops_the_other_board():
     result, report = run_host(inject=("knee_board_reset_at_s=1.0",))
     assert result.ended == "fault"
     assert [f["board"] for f in result.faults] == ["knee"]
-    assert "restarted" in fault_line(result.faults[0])
+    assert "restarted during the run (reset)" in fault_line(result.faults[0])
     assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
     assert_log_complete_up_to(result, 0.95)
 
