@@ -82,7 +82,9 @@ static void handle(al_ankle_program *a) {
         } else if (frame.type == AL_MSG_SET_TRAJECTORY) {
             status = AL_STATUS_UNKNOWN_TYPE; /* the ankle follows the knee (5.47) */
         }
-        p->config_crc = al_ankle_program_config_crc(a);
+        if (status == AL_STATUS_OK && frame.type != AL_MSG_START) { /* the configuration changed */
+            p->config_crc = al_ankle_program_config_crc(a);
+        }
         al_program_ack(p, &frame, status);
     }
 }

@@ -102,7 +102,9 @@ static void handle(al_knee_program *k) {
         } else if (idle && frame.type == AL_MSG_SET_TRAJECTORY) {
             status = set_trajectory(k, &frame);
         }
-        p->config_crc = al_knee_program_config_crc(k);
+        if (status == AL_STATUS_OK && frame.type != AL_MSG_START) { /* the configuration changed */
+            p->config_crc = al_knee_program_config_crc(k);
+        }
         al_program_ack(p, &frame, status);
     }
 }

@@ -85,7 +85,7 @@ def test_the_whole_program_tick_in_its_worst_case_fits_15_percent_of_the_period(
     for row, key in (("running, mean", "mean tick"), ("running, worst", "worst tick"),
                      ("the start", "first tick")):
         assert _readme_cell(row) == f"{figures[key]:,}", row
-        assert _readme_cell(row, 2) == f"{figures[key] / period:.0%}".replace("%", " %"), row
+        assert _readme_cell(row, 2) == f"{figures[key] / period:.1%}".replace("%", " %"), row
 
 
 def _sizes() -> dict[str, tuple[int, int]]:
