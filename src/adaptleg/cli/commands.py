@@ -57,7 +57,14 @@ def _command_model(args: argparse.Namespace) -> int:
     leg = SagittalLeg.thor() if args.leg is None else SagittalLeg.from_file(args.leg)
     if args.payload_kg:
         leg = leg.with_payload(args.payload_kg)
+    mjcf = None
+    if args.mjcf is not None:  # first: a refused path prints nothing else
+        from adaptleg.models.mjcf_leg import write_mjcf
+
+        mjcf = write_mjcf(leg.parameters, Path(args.mjcf), payload_kg=leg.payload_kg)
     print(format_model_report(summarize_model(leg)))
+    if mjcf is not None:
+        print(f"\nMuJoCo model (MJCF): {mjcf}  (view: python -m mujoco.viewer --mjcf {mjcf})")
     return 0
 
 
@@ -95,6 +102,15 @@ def _emit_c(leg, struts, directory: Path, float32: bool) -> None:
         raise
     names = ", ".join(f.name for f in files)
     print(f"  generated C ({'float' if float32 else 'double'}): {directory}/ ({names})")
+
+
+def _command_render(args: argparse.Namespace) -> int:
+    from adaptleg.analysis.leg_video import render_run
+
+    out = args.out or str(Path(args.run_dir) / ("frame.png" if args.frame is not None
+                                                else "leg.gif"))  # fmt: skip
+    print(f"wrote {render_run(args.run_dir, out, args.frame, args.camera)}")
+    return 0
 
 
 def _command_list(args: argparse.Namespace) -> int:
@@ -286,7 +302,18 @@ def build_parser() -> argparse.ArgumentParser:
                        help="write the leg's generated C (regressor, M and h, struts) to DIR")
     model.add_argument("--float32", action="store_true",
                        help="with --emit-c: in float, for a board's single-precision FPU")
+    model.add_argument("--mjcf", metavar="FILE",
+                       help="write the leg as a MuJoCo model to FILE (needs adaptleg[mujoco])")
     model.set_defaults(handler=_command_model)
+
+    render = commands.add_parser(
+        "render", help="a run's leg moving, through MuJoCo's renderer (needs adaptleg[mujoco])")
+    render.add_argument("run_dir", metavar="RUN_DIR", help="a run directory (simulated, hardware)")
+    render.add_argument("--out", metavar="FILE",
+                        help="FILE.gif (default RUN_DIR/leg.gif), or FILE.png with --frame")
+    render.add_argument("--frame", type=float, metavar="T", help="one frame, at T seconds (PNG)")
+    render.add_argument("--camera", default="side", metavar="NAME", help="the model's camera")
+    render.set_defaults(handler=_command_render)
 
     listing = commands.add_parser("list", help="list the scenarios and their thesis figures")
     listing.set_defaults(handler=_command_list)

@@ -1,0 +1,120 @@
+"""Pictures of a run: its joint angles replayed through MuJoCo's offscreen renderer.
+
+Any run directory with the sagittal joints' signals (``q_ankle_rad``, ``q_knee_rad``: a
+simulated run's or a hardware run's) is posed frame by frame on the leg's MuJoCo model
+(``models.mjcf_leg``, the leg and payload of the run's configuration): the links, the struts
+between their pivots, the payload at the hip. Written as a GIF (imageio), or one frame as a
+PNG. Rendering needs an OpenGL: offscreen, Debian's OSMesa (``libosmesa6``,
+``MUJOCO_GL=osmesa``, which ``models.mjcf_leg`` sets where there is no display).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from adaptleg.config import flatten, tomllib
+from adaptleg.errors import AdaptLegError
+from adaptleg.models.payload import KG_PER_LB
+
+FRAMES_PER_S = 25
+SIZE_PX = (320, 240)  # width, height
+JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad")
+FORMATS = (".gif", ".png")
+
+
+def read_joint_motion(directory: Path) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(time [s], joint angles (n, 2) [rad], configuration) of a run directory."""
+    import pyarrow.parquet as pq
+
+    try:
+        table = pq.read_table(directory / "signals.parquet")
+        config = flatten(tomllib.loads((directory / "config.toml").read_text(encoding="utf-8")))
+    except (OSError, ValueError) as error:
+        raise AdaptLegError(f"{directory}: not a run directory ({error})") from None
+    missing = [name for name in ("time_s", *JOINT_SIGNALS) if name not in table.column_names]
+    if missing:
+        raise AdaptLegError(f"{directory}: its signals have no {', '.join(missing)} (a run of "
+                            "the sagittal leg has them)")  # fmt: skip
+    q = np.column_stack([table.column(name).to_numpy() for name in JOINT_SIGNALS])
+    return table.column("time_s").to_numpy(), q, config
+
+
+def _leg_of(config: dict):
+    """The run's leg and payload [kg] (its configuration's ``leg_file`` and payload)."""
+    from adaptleg.models.sagittal_leg import SagittalLeg
+
+    payload_kg = float(config.get("payload_kg", 0.0)) + float(config.get("payload_lb", 0.0)) \
+        * KG_PER_LB
+    leg_file = config.get("leg_file", "")
+    leg = SagittalLeg.from_file(leg_file) if leg_file else SagittalLeg.thor()
+    return leg.with_payload(payload_kg), payload_kg
+
+
+def render_run(directory: str | Path, out: str | Path, frame_s: float | None = None,
+               camera: str = "side") -> Path:
+    """The run at ``directory`` as a GIF at ``out`` (or, with ``frame_s``, the frame at
+    that time as a PNG); written whole or not at all. Returns ``out``."""
+    directory, out = Path(directory), Path(out)
+    if out.suffix not in FORMATS:
+        raise AdaptLegError(f"--out {out}: allowed {', '.join(FORMATS)}")
+    if (out.suffix == ".png") != (frame_s is not None):
+        raise AdaptLegError(f"--out {out}: a PNG is one frame (--frame T), a video is not")
+    if out.exists() or not out.parent.is_dir():
+        raise AdaptLegError(f"--out {out}: exists, or its directory does not")
+    time_s, q, config = read_joint_motion(directory)
+    if frame_s is not None and not time_s[0] <= frame_s <= time_s[-1]:
+        raise AdaptLegError(f"--frame {frame_s:g}: the run is {time_s[0]:g} to {time_s[-1]:g} s")
+    times = np.array([frame_s]) if frame_s is not None else \
+        np.arange(time_s[0], time_s[-1] + 1e-9, 1.0 / FRAMES_PER_S)
+    poses = np.column_stack([np.interp(times, time_s, q[:, k]) for k in range(2)])
+    frames = render_poses(*_leg_of(config), poses, camera)
+    _write(frames, out)
+    return out
+
+
+def render_poses(leg, payload_kg: float, poses: np.ndarray, camera: str = "side") -> np.ndarray:
+    """Frames (n, height, width, 3) uint8 of the leg at each pose (n, 2) [rad]."""
+    from adaptleg.models.mjcf_leg import import_mujoco, sagittal_model
+
+    mujoco = import_mujoco()
+    model = sagittal_model(leg.parameters, payload_kg)
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0:
+        raise AdaptLegError(f"--camera {camera}: the model has camera 'side'")
+    data = mujoco.MjData(model)
+    width, height = SIZE_PX
+    try:
+        renderer = mujoco.Renderer(model, height, width)
+    except Exception as error:  # no OpenGL: name what to install
+        raise AdaptLegError(f"MuJoCo cannot render here ({error}): install an offscreen OpenGL "
+                            "(Debian: apt-get install libosmesa6) and set MUJOCO_GL=osmesa") \
+            from None
+    try:
+        frames = np.empty((len(poses), height, width, 3), dtype=np.uint8)
+        for k, pose in enumerate(poses):
+            data.qpos[:] = pose
+            mujoco.mj_forward(model, data)
+            renderer.update_scene(data, camera=camera)
+            frames[k] = renderer.render()
+    finally:
+        renderer.close()
+    return frames
+
+
+def _write(frames: np.ndarray, out: Path) -> None:
+    try:
+        import imageio.v3 as iio
+    except ImportError:
+        raise AdaptLegError("writing pictures needs imageio: pip install 'adaptleg[mujoco]'") \
+            from None
+    partial = out.with_name(f".{out.stem}.partial{out.suffix}")
+    try:
+        if out.suffix == ".png":
+            iio.imwrite(partial, frames[0])
+        else:
+            iio.imwrite(partial, frames, duration=1000 / FRAMES_PER_S, loop=0)
+        partial.rename(out)
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise

@@ -1,0 +1,157 @@
+"""The sagittal leg as a MuJoCo model (MJCF), for a second, independent physics and for pictures.
+
+Built with ``mujoco.MjSpec`` from the same ``SagittalParameters`` the compiled kernels use, but
+computed by MuJoCo's own algorithms: its mass matrix, bias forces and integrator know nothing
+of (3.9)–(3.28). Each ball-screw actuator is a spatial tendon between its two pivots, sites on
+the links of Fig. 3.2 (r_A on the link that turns with the joint, r_B on the one that holds it,
+both about the joint), with a force actuator on the tendon: MuJoCo computes the moment arm
+itself, as the derivative of the tendon's length, and a test compares it with (3.8).
+
+Frames: adaptleg's sagittal plane is x (forward) and y (up), its joint angles turn x toward y.
+MuJoCo's viewers have z up, so the model puts adaptleg's y on MuJoCo's z: a point (x, y) is
+(x, 0, y), and every hinge turns about −y (which turns x toward z). Gravity is −z. The foot is
+fixed to the world at the ankle, as on the thesis's stand. A link's inertia about the hinge is
+its J; MuJoCo needs a 3-D inertia, and the other two axes (which no hinge turns about) take J
+too. The payload is in the thigh's inertial parameters (``payload``), and drawn at the hip by a
+geometry without mass.
+
+Needs the ``mujoco`` extra (``pip install adaptleg[mujoco]``); bounded to 4.0.1 and later
+below 5: 4.0.0's sparse Cholesky factorization was unsound, and the actuator-moment layout read
+here (sparse since MuJoCo 3) is 4.x's.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from adaptleg.errors import AdaptLegError
+from adaptleg.models.parameters import ActuatorGeometry, LinkParameters, SagittalParameters
+
+STEP_S = 1e-4  # the plant's step of adaptleg's own simulations (10 kHz)
+JOINTS = ("ankle_pitch", "knee_pitch")
+STRUTS = ("ankle_strut", "knee_strut")  # the ankle's two actuators seen as one in the plane
+HINGE_AXIS = (0.0, -1.0, 0.0)
+LINK_RADIUS_M = 0.02  # how thick the links are drawn (no contact: drawing only)
+PAYLOAD_RADIUS_M = 0.05
+
+
+def import_mujoco() -> Any:
+    """The ``mujoco`` module, or a one-line error that names the install. Without a display
+    its renderer is to use OSMesa (``MUJOCO_GL``, read once, when MuJoCo is first imported)."""
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        os.environ.setdefault("MUJOCO_GL", "osmesa")
+    try:
+        import mujoco
+    except ImportError as error:
+        raise AdaptLegError("MuJoCo is not installed: pip install 'adaptleg[mujoco]' "
+                            f"({error})") from None  # fmt: skip
+    return mujoco
+
+
+def point(x_m: float, y_m: float) -> list[float]:
+    """adaptleg's sagittal point (x, y) in the model's frame (y up becomes z up)."""
+    return [x_m, 0.0, y_m]
+
+
+def _inertial(body, link: LinkParameters) -> None:
+    body.explicitinertial = True
+    body.mass = link.mass_kg
+    body.ipos = point(link.com_x_m, link.com_y_m)
+    body.inertia = [link.inertia_kg_m2] * 3
+
+
+def _drawn_link(body, length_m: float, rgba: list[float]) -> None:
+    """A capsule along the link (+y of its frame): drawn, without mass or contact."""
+    mujoco = import_mujoco()
+    body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[*point(0, 0), *point(0, length_m)],
+                  size=[LINK_RADIUS_M, 0, 0], contype=0, conaffinity=0, rgba=rgba,
+                  mass=0.0)  # fmt: skip
+
+
+def _strut(spec, name: str, turning, holding, geometry: ActuatorGeometry,
+           joint_at: tuple[float, float]) -> None:
+    """The actuator ``name``: sites r_A on ``turning`` (at the joint, its frame's origin) and r_B
+    on ``holding`` (``joint_at`` in its frame), a tendon between them, a force actuator on it
+    (its control the actuator's force [N], positive extending, as adaptleg's f_A)."""
+    mujoco = import_mujoco()
+    turning.add_site(name=f"{name}_a", pos=point(geometry.x1_m, geometry.y1_m))
+    holding.add_site(name=f"{name}_b", pos=point(joint_at[0] + geometry.x2_m,
+                                                 joint_at[1] + geometry.y2_m))  # fmt: skip
+    tendon = spec.add_tendon(name=name, width=0.005, rgba=[0.9, 0.5, 0.1, 1.0])
+    tendon.wrap_site(f"{name}_a")
+    tendon.wrap_site(f"{name}_b")
+    spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_TENDON,
+                      gainprm=[1.0] + [0.0] * 9, ctrllimited=False)  # fmt: skip
+
+
+def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal leg",
+                  payload_kg: float = 0.0):
+    """The leg as an ``mujoco.MjSpec``: shin on the ankle's hinge, thigh on the knee's, both
+    struts, gravity; the integrator RK4 at adaptleg's 0.1 ms step."""
+    mujoco = import_mujoco()
+    spec = mujoco.MjSpec()
+    spec.modelname = name
+    spec.option.timestep = STEP_S
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.gravity = [0.0, 0.0, -parameters.gravity_m_per_s2]
+    world = spec.worldbody
+    world.add_light(pos=[0.0, -2.0, 2.0], dir=[0.0, 1.0, -1.0])
+    world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], contype=0,
+                   conaffinity=0, rgba=[0.85, 0.85, 0.85, 1.0])  # fmt: skip
+    world.add_camera(name="side", pos=[0.2, -2.2, 0.45], xyaxes=[1, 0, 0, 0, 0, 1])
+    shin_length = parameters.shin.length_m
+    shin = world.add_body(name="shin", pos=point(0.0, 0.0))
+    _inertial(shin, parameters.shin)
+    shin.add_joint(name=JOINTS[0], type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(HINGE_AXIS))
+    _drawn_link(shin, shin_length, [0.3, 0.5, 0.8, 1.0])
+    thigh = shin.add_body(name="thigh", pos=point(0.0, shin_length))
+    _inertial(thigh, parameters.thigh)
+    thigh.add_joint(name=JOINTS[1], type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(HINGE_AXIS))
+    _drawn_link(thigh, parameters.thigh.length_m, [0.3, 0.7, 0.5, 1.0])
+    if payload_kg > 0.0:  # drawn at the hip; its mass is in the thigh's parameters
+        radius = PAYLOAD_RADIUS_M * max(0.5, min(2.0, (payload_kg / 20.0) ** (1.0 / 3.0)))
+        thigh.add_geom(name="payload", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                       pos=point(0.0, parameters.thigh.length_m), size=[radius, 0, 0],
+                       contype=0, conaffinity=0, rgba=[0.5, 0.5, 0.5, 1.0],
+                       mass=0.0)  # fmt: skip
+    _strut(spec, STRUTS[0], shin, world, parameters.ankle_actuator, (0.0, 0.0))
+    _strut(spec, STRUTS[1], thigh, shin, parameters.knee_actuator, (0.0, shin_length))
+    return spec
+
+
+def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
+    """The compiled ``mujoco.MjModel`` of ``sagittal_spec``."""
+    return sagittal_spec(parameters, payload_kg=payload_kg).compile()
+
+
+def actuator_moments(model, data) -> Any:
+    """The actuators' moment arms (n_actuators × n_joints) [m] at ``data``'s configuration,
+    from MuJoCo's sparse ``actuator_moment`` (run ``mj_forward`` first)."""
+    import numpy as np
+
+    mujoco = import_mujoco()
+    dense = np.zeros((model.nu, model.nv))
+    mujoco.mju_sparse2dense(dense, data.actuator_moment, data.moment_rownnz, data.moment_rowadr,
+                            data.moment_colind)  # fmt: skip
+    return dense
+
+
+def write_mjcf(parameters: SagittalParameters, path: Path, payload_kg: float = 0.0) -> Path:
+    """The model's MJCF at ``path`` (a new file, whole or not at all; it opens in MuJoCo's
+    viewer: ``python -m mujoco.viewer --mjcf PATH``)."""
+    if path.exists():
+        raise AdaptLegError(f"--mjcf {path}: exists (name a new file)")
+    if not path.parent.is_dir():
+        raise AdaptLegError(f"--mjcf {path}: its directory does not exist")
+    text = sagittal_spec(parameters, payload_kg=payload_kg).to_xml()
+    partial = path.with_name(f".{path.name}.partial")
+    try:
+        partial.write_text(text, encoding="utf-8")
+        partial.rename(path)
+    except BaseException:
+        partial.unlink(missing_ok=True)
+        raise
+    return path
+

@@ -1,0 +1,72 @@
+"""``adaptleg render``: a run's joint angles through MuJoCo's offscreen renderer (OSMesa)."""
+
+import importlib.util
+import os
+
+import numpy as np
+import pytest
+
+import adaptleg
+from adaptleg.cli import main
+
+
+def _imageio():
+    if os.environ.get("CI"):
+        import imageio.v3 as iio  # CI installs the dev extra and OSMesa (.ci/run)
+
+        return iio
+    if importlib.util.find_spec("mujoco") is None:
+        pytest.skip("needs adaptleg[mujoco]")
+    return pytest.importorskip("imageio.v3")
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    run = adaptleg.run("sagittal-tracking", duration_s=0.5)
+    return run.save(tmp_path_factory.mktemp("runs") / "tracking", plots=False)
+
+
+def test_a_run_renders_as_a_gif_of_the_leg_moving(run_dir, capsys):
+    from adaptleg.analysis.leg_video import FRAMES_PER_S, SIZE_PX
+
+    iio = _imageio()
+    out = run_dir / "leg.gif"
+    assert main(["render", str(run_dir)]) == 0
+    assert str(out) in capsys.readouterr().out
+    frames = iio.imread(out)
+    width, height = SIZE_PX
+    assert frames.shape[0] == round(0.5 * FRAMES_PER_S) + 1  # 0 to 0.5 s at 25 frames a second
+    assert frames.shape[1:3] == (height, width)
+    moved = np.abs(frames[-1].astype(int) - frames[0].astype(int)).sum(axis=-1) > 30
+    assert 20 < moved.sum() < 0.5 * width * height  # the leg's pixels moved, not the scene
+
+
+def test_one_frame_as_a_png(run_dir):
+    iio = _imageio()
+    out = run_dir / "at_0.25.png"
+    assert main(["render", str(run_dir), "--frame", "0.25", "--out", str(out)]) == 0
+    image = iio.imread(out)
+    assert image.shape[:2] == (240, 320) and image.std() > 10  # a picture, not a blank
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--out", "x.mp3"], "allowed .gif, .png"),
+    (["--out", "x.png"], "a PNG is one frame"),
+    (["--frame", "9", "--out", "late.png"], "the run is 0 to"),
+    (["--camera", "top", "--out", "top.gif"], "--camera top"),
+    (["--out", "there.gif"], "exists"),
+])  # fmt: skip
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(run_dir, capsys, argv, says):
+    _imageio()
+    (run_dir / "there.gif").touch(exist_ok=True)  # a file there already
+    before = sorted(p.name for p in run_dir.iterdir())
+    argv = [str(run_dir / a) if a.endswith((".mp3", ".png", ".gif")) else a for a in argv]
+    assert main(["render", str(run_dir), *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0]
+    assert sorted(p.name for p in run_dir.iterdir()) == before
+
+
+def test_a_directory_that_is_no_run_exits_2(tmp_path, capsys):
+    assert main(["render", str(tmp_path)]) == 2
+    assert "not a run directory" in capsys.readouterr().err

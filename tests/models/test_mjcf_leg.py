@@ -1,0 +1,153 @@
+"""The sagittal leg in MuJoCo (``models.mjcf_leg``) against the thesis's equations, which MuJoCo
+does not know: its mass matrix and bias forces against (3.18)–(3.28), its tendons' moment arms
+against (3.8), a passive swing against the hand-derived model integrated finely, its energy."""
+
+import importlib.util
+import os
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from adaptleg.models.actuator_geometry import length_and_moment_arm
+from adaptleg.models.sagittal_leg import SagittalLeg
+
+
+def _mujoco():
+    from adaptleg.models.mjcf_leg import import_mujoco  # chooses the renderer's OpenGL first
+
+    if not os.environ.get("CI") and importlib.util.find_spec("mujoco") is None:
+        pytest.skip("needs adaptleg[mujoco]")  # CI installs the dev extra, which has it
+    return import_mujoco()
+
+
+@pytest.fixture(scope="module", params=[0.0, 9.07, 31.75])  # no payload, 20 lb, 70 lb
+def leg_and_model(request):
+    from adaptleg.models.mjcf_leg import sagittal_model
+
+    _mujoco()
+    leg = SagittalLeg.thor(payload_kg=request.param)
+    return leg, sagittal_model(leg.parameters, request.param)
+
+
+def _states(leg, n: int, seed: int = 1):
+    rng = np.random.default_rng(seed)
+    r = leg.joint_range
+    q = np.column_stack([rng.uniform(r.ankle_min_rad, r.ankle_max_rad, n),
+                         rng.uniform(r.knee_min_rad, r.knee_max_rad, n)])  # fmt: skip
+    return q, rng.uniform(-3.0, 3.0, (n, 2))
+
+
+def test_mass_matrix_and_bias_forces_are_the_thesis_equations(leg_and_model):
+    mujoco = _mujoco()
+    leg, model = leg_and_model
+    data = mujoco.MjData(model)
+    for q, dq in zip(*_states(leg, 50), strict=True):
+        data.qpos[:], data.qvel[:] = q, dq
+        mujoco.mj_forward(model, data)
+        mass = np.zeros((2, 2))
+        mujoco.mj_fullM(model, data, mass)
+        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=1e-12, atol=1e-12)
+        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)  # C(q, dq)·dq + G(q)
+        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=1e-11, atol=1e-11)
+
+
+def test_the_struts_moment_arms_and_lengths_are_3_8_over_the_joint_range(leg_and_model):
+    """MuJoCo's moment arm of each tendon actuator (∂ length / ∂q, its own computation)."""
+    from adaptleg.models.mjcf_leg import actuator_moments
+
+    mujoco = _mujoco()
+    leg, model = leg_and_model
+    data = mujoco.MjData(model)
+    r, p = leg.joint_range, leg.parameters
+    for q1, q2 in zip(np.linspace(r.ankle_min_rad, r.ankle_max_rad, 41),
+                      np.linspace(r.knee_min_rad, r.knee_max_rad, 41), strict=True):  # fmt: skip
+        data.qpos[:] = q1, q2
+        mujoco.mj_forward(model, data)
+        (ankle_length, ankle_arm), (knee_length, knee_arm) = (
+            length_and_moment_arm(q1, p.ankle_actuator), length_and_moment_arm(q2, p.knee_actuator))
+        np.testing.assert_allclose(actuator_moments(model, data),
+                                   [[ankle_arm, 0.0], [0.0, knee_arm]], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(data.ten_length, [ankle_length, knee_length], rtol=0,
+                                   atol=1e-12)  # fmt: skip
+
+
+def test_an_actuator_force_gives_the_thesis_joint_torque(leg_and_model):
+    """ctrl = u [N] on the struts: MuJoCo's actuator torque is B(q)·u (3.13)."""
+    mujoco = _mujoco()
+    leg, model = leg_and_model
+    data = mujoco.MjData(model)
+    for q, dq in zip(*_states(leg, 20, seed=2), strict=True):
+        data.qpos[:], data.qvel[:], data.ctrl[:] = q, dq, (400.0, -900.0)
+        mujoco.mj_forward(model, data)
+        np.testing.assert_allclose(data.qfrc_actuator, leg.input_matrix(q) @ [400.0, -900.0],
+                                   rtol=1e-12, atol=1e-9)  # fmt: skip
+
+
+def test_a_passive_swing_follows_the_hand_derived_model_to_a_microradian(leg_and_model):
+    """2 s of the leg swinging under gravity alone: MuJoCo (RK4 at 0.1 ms) and (3.9) integrated
+    by scipy's DOP853 at a 1e-12 tolerance agree within 1e-9 rad; and MuJoCo's own energy stays
+    within 1e-6 of its start. The leg hangs from the ankle (turned half a turn), so that it
+    swings: upright it falls, and a fall grows any difference, down to rounding's, e-fold
+    every quarter second (6e-6 rad after 2 s with 70 lb at the hip)."""
+    mujoco = _mujoco()
+    leg, model = leg_and_model
+    model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    data = mujoco.MjData(model)
+    q0 = np.array([np.pi - 0.4, 0.6])
+    data.qpos[:] = q0
+    steps = round(2.0 / model.opt.timestep)
+    mujoco.mj_forward(model, data)
+    energy0 = data.energy.sum()
+    trajectory, drift = np.empty((steps, 2)), 0.0
+    for k in range(steps):
+        mujoco.mj_step(model, data)
+        trajectory[k] = data.qpos
+        drift = max(drift, abs(data.energy.sum() - energy0))
+    zero = np.zeros(2)
+
+    def field(_t, x):
+        return np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)])
+
+    times = model.opt.timestep * np.arange(1, steps + 1)
+    reference = solve_ivp(field, (0.0, times[-1]), np.concatenate([q0, zero]), method="DOP853",
+                          t_eval=times, rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
+    assert np.max(np.abs(trajectory - reference)) < 1e-9  # measured: at most 6e-11 rad
+    assert np.ptp(trajectory[:, 1]) > 0.5  # it swung
+    assert drift < 1e-6 * max(1.0, abs(energy0))
+
+
+def test_the_written_mjcf_is_the_same_model_and_is_written_whole(tmp_path):
+    from adaptleg.models.mjcf_leg import sagittal_model, write_mjcf
+
+    mujoco = _mujoco()
+    leg = SagittalLeg.thor(payload_kg=9.07)
+    path = write_mjcf(leg.parameters, tmp_path / "leg.xml", payload_kg=9.07)
+    loaded, built = mujoco.MjModel.from_xml_path(str(path)), sagittal_model(leg.parameters, 9.07)
+    masses = []
+    for model in (loaded, built):
+        data = mujoco.MjData(model)
+        data.qpos[:] = 0.2, -0.7
+        mujoco.mj_forward(model, data)
+        masses.append(np.zeros((2, 2)))
+        mujoco.mj_fullM(model, data, masses[-1])
+    np.testing.assert_allclose(masses[0], masses[1], rtol=1e-7)  # MJCF prints 9 digits
+    assert [loaded.actuator(i).name for i in range(loaded.nu)] == ["ankle_strut", "knee_strut"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["leg.xml"]  # no partial file left
+
+
+def test_adaptleg_model_writes_the_mjcf_and_refuses_a_path_in_one_line(tmp_path, capsys):
+    from adaptleg.cli import main
+
+    mujoco = _mujoco()
+    path = tmp_path / "thor_20lb.xml"
+    assert main(["model", "--payload-kg", "9.07", "--mjcf", str(path)]) == 0
+    assert f"MuJoCo model (MJCF): {path}" in capsys.readouterr().out
+    model = mujoco.MjModel.from_xml_path(str(path))
+    assert (model.nq, model.nu, model.ntendon) == (2, 2, 2) and model.geom("payload")
+    for refused in (path, tmp_path / "no_such_directory" / "leg.xml"):
+        assert main(["model", "--mjcf", str(refused)]) == 2
+        captured = capsys.readouterr()
+        assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+        assert str(refused) in captured.err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["thor_20lb.xml"]
