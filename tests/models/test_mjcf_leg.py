@@ -66,7 +66,7 @@ def test_the_struts_moment_arms_and_lengths_are_3_8_over_the_joint_range(leg_and
         mujoco.mj_forward(model, data)
         (ankle_length, ankle_arm), (knee_length, knee_arm) = (
             length_and_moment_arm(q1, p.ankle_actuator), length_and_moment_arm(q2, p.knee_actuator))
-        np.testing.assert_allclose(actuator_moments(model, data),
+        np.testing.assert_allclose(actuator_moments(model, data)[:2],
                                    [[ankle_arm, 0.0], [0.0, knee_arm]], rtol=0, atol=1e-9)
         np.testing.assert_allclose(data.ten_length, [ankle_length, knee_length], rtol=0,
                                    atol=1e-12)  # fmt: skip
@@ -78,9 +78,24 @@ def test_an_actuator_force_gives_the_thesis_joint_torque(leg_and_model):
     leg, model = leg_and_model
     data = mujoco.MjData(model)
     for q, dq in zip(*_states(leg, 20, seed=2), strict=True):
-        data.qpos[:], data.qvel[:], data.ctrl[:] = q, dq, (400.0, -900.0)
+        data.qpos[:], data.qvel[:], data.ctrl[:] = q, dq, (400.0, -900.0, 0.0, 0.0)
         mujoco.mj_forward(model, data)
         np.testing.assert_allclose(data.qfrc_actuator, leg.input_matrix(q) @ [400.0, -900.0],
+                                   rtol=1e-12, atol=1e-9)  # fmt: skip
+
+
+def test_a_push_at_the_hip_gives_the_hip_jacobians_torque(leg_and_model):
+    """ctrl = F [N] on the push actuators: MuJoCo's torque is J_H(q)ᵀ·F (3.81)."""
+    from adaptleg.models import sagittal_dynamics as dyn
+
+    mujoco = _mujoco()
+    leg, model = leg_and_model
+    data = mujoco.MjData(model)
+    for q, _ in zip(*_states(leg, 20, seed=3), strict=True):
+        data.qpos[:], data.ctrl[:] = q, (0.0, 0.0, 100.0, -60.0)
+        mujoco.mj_forward(model, data)
+        np.testing.assert_allclose(data.qfrc_actuator,
+                                   dyn.hip_jacobian(q, leg.parameters).T @ [100.0, -60.0],
                                    rtol=1e-12, atol=1e-9)  # fmt: skip
 
 
@@ -132,7 +147,8 @@ def test_the_written_mjcf_is_the_same_model_and_is_written_whole(tmp_path):
         masses.append(np.zeros((2, 2)))
         mujoco.mj_fullM(model, data, masses[-1])
     np.testing.assert_allclose(masses[0], masses[1], rtol=1e-7)  # MJCF prints 9 digits
-    assert [loaded.actuator(i).name for i in range(loaded.nu)] == ["ankle_strut", "knee_strut"]
+    assert [loaded.actuator(i).name for i in range(loaded.nu)] == [
+        "ankle_strut", "knee_strut", "hip_push_x", "hip_push_y"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["leg.xml"]  # no partial file left
 
 
@@ -144,7 +160,7 @@ def test_adaptleg_model_writes_the_mjcf_and_refuses_a_path_in_one_line(tmp_path,
     assert main(["model", "--payload-kg", "9.07", "--mjcf", str(path)]) == 0
     assert f"MuJoCo model (MJCF): {path}" in capsys.readouterr().out
     model = mujoco.MjModel.from_xml_path(str(path))
-    assert (model.nq, model.nu, model.ntendon) == (2, 2, 2) and model.geom("payload")
+    assert (model.nq, model.nu, model.ntendon) == (2, 4, 2) and model.geom("payload")
     for refused in (path, tmp_path / "no_such_directory" / "leg.xml"):
         assert main(["model", "--mjcf", str(refused)]) == 2
         captured = capsys.readouterr()

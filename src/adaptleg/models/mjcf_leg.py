@@ -5,7 +5,8 @@ computed by MuJoCo's own algorithms: its mass matrix, bias forces and integrator
 of (3.9)–(3.28). Each ball-screw actuator is a spatial tendon between its two pivots, sites on
 the links of Fig. 3.2 (r_A on the link that turns with the joint, r_B on the one that holds it,
 both about the joint), with a force actuator on the tendon: MuJoCo computes the moment arm
-itself, as the derivative of the tendon's length, and a test compares it with (3.8).
+itself, as the derivative of the tendon's length, and a test compares it with (3.8). The pushes
+of (3.81) are two more actuators, forces at the hip along the world's axes.
 
 Frames: adaptleg's sagittal plane is x (forward) and y (up), its joint angles turn x toward y.
 MuJoCo's viewers have z up, so the model puts adaptleg's y on MuJoCo's z: a point (x, y) is
@@ -32,6 +33,10 @@ from adaptleg.models.parameters import ActuatorGeometry, LinkParameters, Sagitta
 STEP_S = 1e-4  # the plant's step of adaptleg's own simulations (10 kHz)
 JOINTS = ("ankle_pitch", "knee_pitch")
 STRUTS = ("ankle_strut", "knee_strut")  # the ankle's two actuators seen as one in the plane
+# Forces on the hip along the world's x and adaptleg's y (the pushes of (3.81)): site actuators
+# at the hip in the frame of a site at the world's origin, so MuJoCo maps them through its own
+# hip Jacobian. Controls 2 and 3, after the struts'.
+PUSHES = ("hip_push_x", "hip_push_y")
 HINGE_AXIS = (0.0, -1.0, 0.0)
 LINK_RADIUS_M = 0.02  # how thick the links are drawn (no contact: drawing only)
 PAYLOAD_RADIUS_M = 0.05
@@ -118,6 +123,12 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
                        mass=0.0)  # fmt: skip
     _strut(spec, STRUTS[0], shin, world, parameters.ankle_actuator, (0.0, 0.0))
     _strut(spec, STRUTS[1], thigh, shin, parameters.knee_actuator, (0.0, shin_length))
+    thigh.add_site(name="hip", pos=point(0.0, parameters.thigh.length_m))
+    world.add_site(name="origin", pos=point(0.0, 0.0))
+    for name, gear in zip(PUSHES, ([1.0, 0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0, 0]), strict=True):
+        spec.add_actuator(name=name, target="hip", refsite="origin", gear=gear,
+                          trntype=mujoco.mjtTrn.mjTRN_SITE, gainprm=[1.0] + [0.0] * 9,
+                          ctrllimited=False)  # fmt: skip
     return spec
 
 

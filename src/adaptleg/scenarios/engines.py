@@ -18,6 +18,21 @@ from adaptleg.simulation.run import Run
 
 ENGINES = ("compiled", "composed")
 ENGINE_DEFAULTS = {"engine": "compiled"}
+# Whose physics moves the leg: adaptleg's own plant equations, or MuJoCo's (``mujoco_plant``;
+# the compiled engine only, the mujoco extra).
+PHYSICS = ("adaptleg", "mujoco")
+PHYSICS_DEFAULTS = {"physics": "adaptleg"}
+
+
+def physics_from_config(config: dict) -> str:
+    """The configuration's ``physics``, checked: ``"adaptleg"`` or ``"mujoco"``."""
+    physics = config["physics"]
+    if physics not in PHYSICS:
+        raise ConfigurationError(f"physics = {physics!r} (allowed: {', '.join(PHYSICS)})")
+    if physics == "mujoco" and config["engine"] != "compiled":
+        raise ConfigurationError("physics = mujoco runs on engine = compiled (the composed "
+                                 "loop's plant is adaptleg's)")  # fmt: skip
+    return physics
 
 
 class ChecksPassedSignal(Exception):  # noqa: N818 (a signal, not an error)

@@ -19,6 +19,7 @@ Chosen here because the thesis does not state them (docs/design.md E8):
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,7 +33,7 @@ from adaptleg.analysis.tracking_metrics import (
 from adaptleg.control.sagittal_variants import SAGITTAL_CONTROLLERS, controller_setup
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.sagittal_leg import SagittalLeg
-from adaptleg.scenarios.engines import engine_from_config
+from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS, plant_description
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
@@ -41,6 +42,9 @@ from adaptleg.simulation.composed_loops import simulate_sagittal_composed
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sagittal_loop import JOINTS, SagittalLoopSetup, simulate_sagittal
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
+
+if TYPE_CHECKING:
+    from adaptleg.simulation.mujoco_plant import MujocoLegPlant
 from adaptleg.simulation.trajectory import trajectory_from_config
 
 TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for j in JOINTS}
@@ -50,6 +54,7 @@ TRACKING_SUCCESS = tuple((f"{j}.max_abs_position_error", 1.0) for j in JOINTS)
 
 COMMON = {
     **RATE_DEFAULTS,
+    **PHYSICS_DEFAULTS,
     **PLANT_VARIATION_DEFAULTS,
     "controller": "adaptive",  # or a name of control.sagittal_variants.SAGITTAL_CONTROLLERS
     "leg_file": "",  # empty: the built-in THOR leg
@@ -90,10 +95,16 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     q0 = np.radians(config["initial.q_deg"])
     gains, state = controller_setup(config["controller"], config, nominal.parameters,
                                     plant.parameters, q0)  # fmt: skip
-    setup = SagittalLoopSetup(SagittalLegPlant(plant.parameters, pushes), gains, state, q0,
-                              trajectory_from_config(config))  # fmt: skip
+    timing = timing_from_config(config)
+    leg_plant: SagittalLegPlant | MujocoLegPlant = SagittalLegPlant(plant.parameters, pushes)
+    if physics_from_config(config) == "mujoco":
+        from adaptleg.simulation.mujoco_plant import MujocoLeg
+
+        mujoco_leg = MujocoLeg(plant.parameters, pushes, q0, plant.payload_kg, timing.plant_dt_s)
+        leg_plant = mujoco_leg.plant  # its MuJoCo objects live in mujoco_leg until the end
+    setup = SagittalLoopSetup(leg_plant, gains, state, q0, trajectory_from_config(config))
     simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)
-    return simulate(setup, timing_from_config(config))
+    return simulate(setup, timing)
 
 
 def _runner(name: str, with_pushes: bool, thesis: dict):

@@ -1,14 +1,16 @@
 """Closed loop of the sagittal 2-DOF leg (chapter 3): a joint-space law, pushes, RK4.
 
 The plant (``sagittal_plant.SagittalLegPlant``: (3.14)–(3.16) with the hip force (3.81)) is
-integrated with its RK4 step (``rk4.register_plant``, inlined); the controller — any registered
+integrated with its RK4 step (``rk4.register_plant``, inlined), or is MuJoCo's leg stepped by
+MuJoCo (``mujoco_plant``); the controller — any registered
 sagittal law (``control.joint_laws.SAGITTAL_LAWS``; the thesis's is ``sagittal_adaptive_step``)
 — runs every ``controller_steps`` plant steps with its forces held in between (zero-order hold);
 in ideal mode it runs every step. Sensors are perfect here (the sensor models belong to the hardware
 scenarios) and sampled when the controller runs.
 
-``sagittal_loop`` is a template: ``LOOPS.of(law)`` compiles it for a law's step and logged
-values (``adaptleg.compiled.specialized``), so each law runs in a loop of its own, inline.
+``sagittal_loop`` is a template: ``loop_of(law, plant)`` compiles it for a law's step and logged
+values and the plant's step (``adaptleg.compiled.specialized``), so each runs in a loop of its
+own, inline.
 """
 
 from __future__ import annotations
@@ -103,26 +105,46 @@ def sagittal_loop(
             )
             row += 1
         if k < n_steps:
-            sagittal_leg_step(plant, x, (u[0], u[1]), t, dt)
+            plant_step(plant, x, (u[0], u[1]), t, dt)  # noqa: F821  (bound by LOOPS)
     return row
 
 
-# ``sagittal_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
-LOOPS = Specializations(sagittal_loop, law_step="step", law_logged_into="logged_into")
+class LoopKind(NamedTuple):
+    """What a sagittal loop is compiled for: the law's step and logged values, the plant's
+    step (adaptleg's RK4 of (3.14), or MuJoCo's: ``simulation.mujoco_plant``)."""
+
+    step: Any
+    logged_into: Any
+    plant_step: Any
+
+
+# ``sagittal_loop`` compiled for each law and plant it runs: ``LOOPS.of(LoopKind(...))``.
+LOOPS = Specializations(sagittal_loop, law_step="step", law_logged_into="logged_into",
+                        plant_step="plant_step")  # fmt: skip
+
+
+def loop_of(law: JointLaw, plant) -> Any:
+    """The loop compiled for ``law`` on ``plant`` (a ``SagittalLegPlant`` or MuJoCo's)."""
+    if isinstance(plant, SagittalLegPlant):
+        return LOOPS.of(LoopKind(law.step, law.logged_into, sagittal_leg_step))
+    from adaptleg.simulation.mujoco_plant import mujoco_leg_step
+
+    return LOOPS.of(LoopKind(law.step, law.logged_into, mujoco_leg_step))
 
 
 class SagittalLoopSetup(NamedTuple):
     """What a chapter-3 run starts from.
 
     Attributes:
-        plant: The true leg and its pushes (``SagittalLegPlant``: payload included).
+        plant: The true leg and its pushes (``SagittalLegPlant``: payload included), or the
+            same on MuJoCo's physics (``mujoco_plant.MujocoLegPlant``).
         gains: A registered sagittal law's gains (``control.joint_laws.SAGITTAL_LAWS``;
             prepared for the controller's period by the run); state: its initial state.
         q0_rad: q(0) (ankle, knee) [rad]; q̇(0) = 0.
         trajectory: The desired joint angles (``SineTrajectory``).
     """
 
-    plant: SagittalLegPlant
+    plant: Any  # SagittalLegPlant | mujoco_plant.MujocoLegPlant (an extra: not imported here)
     gains: Any
     state: Any
     q0_rad: np.ndarray
@@ -141,4 +163,4 @@ def simulate_sagittal(setup: SagittalLoopSetup, timing: Timing, seed: int = 0) -
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
     layout = RunLayout(joints=JOINTS, theta=theta_names(columns))
-    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, layout)
+    return fused_run(loop_of(law, setup.plant), arguments, columns, timing.log_rows, layout)

@@ -1,0 +1,85 @@
+"""The sagittal leg on MuJoCo's physics: a plant for the same compiled loops, the same laws.
+
+``mujoco_leg_step`` takes the place of the RK4 step of ``sagittal_plant`` in the sagittal loop:
+it writes the actuator forces and the pushes' hip force into the model's controls and calls
+MuJoCo's ``mj_step`` (its RK4 at the model's 0.1 ms, ``models.mjcf_leg``) through its C library,
+inside the compiled loop: no Python between steps. The state x = [q1, q2, q̇1, q̇2] is read back
+from MuJoCo's own after each step, so the controller sees MuJoCo's leg, not adaptleg's equations.
+
+MuJoCo's data lives in memory its Python objects own: ``MujocoLegPlant`` carries their addresses
+and views of the arrays the loop touches, and ``mujoco_leg_plant`` keeps the objects alive with
+it (``MujocoLeg``). Importing this module loads MuJoCo's library (the ``mujoco`` extra).
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+from typing import NamedTuple
+
+import numpy as np
+
+from adaptleg.compiled import kernel
+from adaptleg.errors import ConfigurationError
+from adaptleg.models.mjcf_leg import import_mujoco, sagittal_model
+from adaptleg.models.parameters import SagittalParameters
+from adaptleg.simulation.pushes import hip_force_at
+
+
+def _mj_step_function():
+    """MuJoCo's ``mj_step(const mjModel*, mjData*)`` as a function the compiled loop calls by
+    its symbol (its library loaded into the process once: the loop's cache stays valid)."""
+    import llvmlite.binding
+    from numba import types
+
+    mujoco = import_mujoco()
+    libraries = glob.glob(os.path.join(os.path.dirname(mujoco.__file__), "libmujoco.so*"))
+    if not libraries:
+        raise ConfigurationError("physics = mujoco: the mujoco package has no libmujoco.so")
+    llvmlite.binding.load_library_permanently(libraries[0])
+    # The pointers as integers (their addresses): the same registers on every 64-bit ABI.
+    return types.ExternalFunction("mj_step", types.void(types.intp, types.intp))
+
+
+class MujocoLegPlant(NamedTuple):
+    """What the compiled step reads: MuJoCo's model and data (addresses), views of the data's
+    qpos, qvel and ctrl, and the pushes (rows of start, duration, F_x, F_y)."""
+
+    model: int
+    data: int
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    pushes: np.ndarray
+
+
+class MujocoLeg:
+    """A MuJoCo leg and its data, alive as long as this object; ``plant`` for the loop."""
+
+    def __init__(self, leg: SagittalParameters, pushes: np.ndarray, q0_rad, payload_kg: float,
+                 dt_s: float) -> None:
+        mujoco = import_mujoco()
+        self.model = sagittal_model(leg, payload_kg)
+        if abs(self.model.opt.timestep - dt_s) > 1e-15:
+            raise ConfigurationError(f"physics = mujoco: its step is {self.model.opt.timestep:g} s,"
+                                     f" the run's plant step {dt_s:g} s (plant_rate_hz = 10000)")
+        self.data = mujoco.MjData(self.model)
+        self.data.qpos[:] = np.asarray(q0_rad, float)
+        mujoco.mj_forward(self.model, self.data)
+        self.plant = MujocoLegPlant(self.model._address, self.data._address, self.data.qpos,
+                                    self.data.qvel, self.data.ctrl,
+                                    np.asarray(pushes, float))  # fmt: skip
+
+
+# Bound when this module is imported, which a run does only on physics = mujoco (an extra).
+mj_step = _mj_step_function()
+
+
+@kernel(inline="always")
+def mujoco_leg_step(plant, x, u, t, dt):
+    """One step of MuJoCo's leg with actuator forces u [N] and the pushes' hip force at t: the
+    new state into x. (dt is the model's own step, checked when the plant was made.)"""
+    fx, fy = hip_force_at(plant.pushes, t)
+    plant.ctrl[0], plant.ctrl[1], plant.ctrl[2], plant.ctrl[3] = u[0], u[1], fx, fy
+    mj_step(plant.model, plant.data)
+    x[0], x[1], x[2], x[3] = plant.qpos[0], plant.qpos[1], plant.qvel[0], plant.qvel[1]

@@ -1,0 +1,71 @@
+"""The scenarios on two physics: adaptleg's own plant equations and MuJoCo's, side by side.
+
+Every figure adaptleg reports comes from its own plant, derived from the same thesis as the
+controllers; the same runs on MuJoCo (``physics = "mujoco"``: ``simulation.mujoco_plant``, the
+leg built from the same parameters but moved by MuJoCo's algorithms) check that plant. Each row:
+a scenario's thesis metric on both plants and their relative difference.
+``python -m adaptleg.studies.plant_cross_check`` prints the table the README shows (a test
+checks that the README's is this one).
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import NamedTuple
+
+from adaptleg.scenarios.registry import get_scenario
+
+PLANTS = ("adaptleg", "mujoco")
+
+
+class Check(NamedTuple):
+    """A scenario's metric that the thesis reports."""
+
+    scenario: str
+    metric: str
+    label: str
+    unit: str
+
+
+CHECKS = (
+    Check("sagittal-tracking", "ankle.max_abs_position_error", r"max \|e\| ankle", "°"),
+    Check("sagittal-tracking", "knee.max_abs_position_error", r"max \|e\| knee", "°"),
+    Check("sagittal-regulation-push", "ankle.peak_push_deflection", "worst push, ankle", "°"),
+    Check("sagittal-regulation-push", "knee.peak_push_deflection", "worst push, knee", "°"),
+    Check("sagittal-tracking-push", "ankle.peak_push_deflection", "worst push, ankle", "°"),
+    Check("sagittal-tracking-push", "knee.peak_push_deflection", "worst push, knee", "°"),
+)
+
+
+def _worst(value) -> float:
+    """A metric's value, or the worst of a per-push list."""
+    return float(max(value)) if isinstance(value, (list, tuple)) else float(value)
+
+
+def cross_check(overrides: tuple[str, ...] = ()) -> list[tuple[Check, float, float]]:
+    """(check, adaptleg's value, MuJoCo's) for every check, each scenario run once per plant."""
+    metrics: dict[tuple[str, str], dict] = {}
+    for scenario in dict.fromkeys(c.scenario for c in CHECKS):
+        for plant in PLANTS:
+            definition = get_scenario(scenario)
+            run = definition.run(definition.check([*overrides, f"physics={plant}"]))
+            metrics[(scenario, plant)] = {k: m.value for k, m in run.metrics.items()}
+    return [(c, _worst(metrics[(c.scenario, "adaptleg")][c.metric]),
+             _worst(metrics[(c.scenario, "mujoco")][c.metric])) for c in CHECKS]  # fmt: skip
+
+
+def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
+    """The README's table: values to three significant digits, the relative difference to one
+    (below 1e-6: the two agree to the rounding of their RK4s)."""
+    lines = ["| scenario | metric | adaptleg's plant | MuJoCo | difference |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    for check, ours, theirs in rows:
+        difference = abs(theirs - ours) / max(abs(ours), 1e-300)
+        shown = "< 1e-6" if difference < 1e-6 else f"{difference:.0e}"
+        lines.append(f"| `{check.scenario}` | {check.label} | {ours:.3g}{check.unit} | "
+                     f"{theirs:.3g}{check.unit} | {shown} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.stdout.write(markdown_table(cross_check()) + "\n")

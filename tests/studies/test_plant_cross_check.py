@@ -1,0 +1,68 @@
+"""The chapter-3 scenarios on adaptleg's plant and on MuJoCo's (``physics = "mujoco"``): the same
+controllers in the same compiled loop, two physics; the README's table is the study's."""
+
+import importlib.util
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import adaptleg
+
+README = Path(__file__).resolve().parents[2] / "README.md"
+
+
+@pytest.fixture(autouse=True)
+def _needs_mujoco():
+    if not os.environ.get("CI") and importlib.util.find_spec("mujoco") is None:
+        pytest.skip("needs adaptleg[mujoco]")
+
+
+def _both(scenario: str, duration_s: float) -> tuple[dict, dict, np.ndarray]:
+    runs = {plant: adaptleg.run(scenario, duration_s=duration_s, physics=plant)
+            for plant in ("adaptleg", "mujoco")}  # fmt: skip
+    return runs["adaptleg"].signals, runs["mujoco"].signals, runs["adaptleg"].time_s
+
+
+JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s")
+
+
+def test_the_same_run_on_mujoco_follows_adaptlegs_plant():
+    """3 s of tracking: every joint signal within 1e-9 of the other plant's, and the law's
+    force too: the two physics agree to their RK4s' rounding."""
+    ours, theirs, _ = _both("sagittal-tracking", 3.0)
+    for name in JOINT_SIGNALS:
+        np.testing.assert_allclose(theirs[name], ours[name], rtol=0, atol=1e-9, err_msg=name)
+    np.testing.assert_allclose(theirs["force_knee_n"], ours["force_knee_n"], rtol=1e-9,
+                               atol=1e-6)  # fmt: skip
+    assert np.ptp(ours["q_knee_rad"]) > 0.05  # it moved
+
+
+def test_a_push_is_where_the_plants_part_and_only_by_how_they_hold_it():
+    """The regulation's push at 2 s: identical before it; from the step it starts in, apart by
+    the way each plant holds a force (MuJoCo's controls through the step, adaptleg's RK4 at
+    each stage: half a step of 100 N at each end), by at most 1e-4 rad (0.006°, of a 27°
+    deflection) through the push and the recovery."""
+    ours, theirs, time_s = _both("sagittal-regulation-push", 3.0)
+    start = np.searchsorted(time_s, 2.0) - 1  # the sample before the push's step
+    for name in JOINT_SIGNALS[:2]:
+        assert np.max(np.abs(theirs[name][:start] - ours[name][:start])) < 1e-12, name
+        assert 1e-9 < np.max(np.abs(theirs[name] - ours[name])) < 1e-4, name
+    assert np.ptp(ours["q_knee_rad"]) > 0.1  # it was pushed
+
+
+def test_plant_mujoco_is_refused_on_the_composed_engine_and_a_bad_plant_named():
+    from adaptleg.errors import ConfigurationError
+
+    with pytest.raises(ConfigurationError, match="engine = compiled"):
+        adaptleg.run("sagittal-tracking", duration_s=0.1, physics="mujoco", engine="composed")
+    with pytest.raises(ConfigurationError, match="allowed: adaptleg, mujoco"):
+        adaptleg.run("sagittal-tracking", duration_s=0.1, physics="bullet")
+
+
+@pytest.mark.slow
+def test_the_readmes_cross_check_table_is_the_studys():
+    from adaptleg.studies.plant_cross_check import cross_check, markdown_table
+
+    assert markdown_table(cross_check()) in README.read_text("utf-8")
