@@ -101,6 +101,10 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
     spec.option.timestep = STEP_S
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
     spec.option.gravity = [0.0, 0.0, -parameters.gravity_m_per_s2]
+    # No contact, no joint limit, no equality: MuJoCo's constraint stages have nothing to do
+    # (skipped: an eighth of its step)
+    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+                                   | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
     world = spec.worldbody
     world.add_light(pos=[0.0, -2.0, 2.0], dir=[0.0, 1.0, -1.0])
     world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], contype=0,

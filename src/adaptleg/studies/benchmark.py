@@ -301,6 +301,7 @@ def run_benchmarks(
     done(_median_kernel("squat", {"payload_lb": 70.0, **duration}, repeats))
     done(*step_cases(repeats))
     done(*composed_cases(cases[0], cases[2], duration))
+    done(*mujoco_cases(cases[1], duration, repeats))
     naive = naive_knee_sim(0.2 if quick else 2.0, repeats)
     naive["ratio_to_ours"] = cases[0]["realtime_factor"] / naive["realtime_factor"]
     done(naive)
@@ -330,6 +331,21 @@ def composed_cases(fused_knee: dict, fused_squat: dict, duration: dict) -> list[
         composed["ratio_to_fused"] = composed["kernel_s"] / fused["kernel_s"]
         cases.append(composed)
     return cases
+
+
+def mujoco_cases(fused_sagittal: dict, duration: dict, repeats: int) -> list[dict]:
+    """sagittal-tracking (ideal: the law every 0.1 ms step) on MuJoCo's physics, mj_step called
+    from the compiled loop, with its ratio to the fused loop on adaptleg's plant; none without
+    the mujoco extra."""
+    import importlib.util
+
+    if importlib.util.find_spec("mujoco") is None:
+        return []
+    case = _median_kernel("sagittal-tracking",
+                          {"ideal": True, **duration, "physics": "mujoco"}, repeats)  # fmt: skip
+    case["case"] = "sagittal-tracking, MuJoCo's physics"
+    case["ratio_to_fused"] = case["kernel_s"] / fused_sagittal["kernel_s"]
+    return [case]
 
 
 def urdf_cases(calls: int, repeats: int, duration: dict) -> list[dict]:
