@@ -167,3 +167,23 @@ def test_adaptleg_model_writes_the_mjcf_and_refuses_a_path_in_one_line(tmp_path,
         assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
         assert str(refused) in captured.err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["thor_20lb.xml"]
+
+
+def test_the_fixed_shin_knee_moves_as_5_7():
+    """5.3's knee on MuJoCo (its J about the knee made a centroidal inertia): the acceleration
+    of (5.7) with v_K = 0 for any angle and strut force."""
+    from adaptleg.models.knee_model import fixed_knee_angular_acceleration
+    from adaptleg.models.mjcf_leg import fixed_shin_knee_spec
+    from adaptleg.models.parameter_file import load_leg_description
+
+    mujoco = _mujoco()
+    leg = load_leg_description()
+    geometry, g = leg.sagittal.knee_actuator, leg.sagittal.gravity_m_per_s2
+    model = fixed_shin_knee_spec(leg.knee_model, geometry, g, leg.sagittal.shin.length_m).compile()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(4)
+    for phi, force in zip(rng.uniform(-1.5, 0.5, 30), rng.uniform(-800, 800, 30), strict=True):
+        data.qpos[:], data.ctrl[:] = phi, force
+        mujoco.mj_forward(model, data)
+        expected = fixed_knee_angular_acceleration(phi, phi, force, leg.knee_model, geometry, g)
+        assert data.qacc[0] == pytest.approx(expected, rel=1e-12, abs=1e-12)

@@ -11,6 +11,7 @@ import pytest
 import adaptleg
 
 README = Path(__file__).resolve().parents[2] / "README.md"
+JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s")
 
 
 @pytest.fixture(autouse=True)
@@ -25,14 +26,15 @@ def _both(scenario: str, duration_s: float) -> tuple[dict, dict, np.ndarray]:
     return runs["adaptleg"].signals, runs["mujoco"].signals, runs["adaptleg"].time_s
 
 
-JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s")
-
-
-def test_the_same_run_on_mujoco_follows_adaptlegs_plant():
+@pytest.mark.parametrize("scenario, signals", [
+    ("sagittal-tracking", JOINT_SIGNALS),
+    ("knee-sim", ("q_knee_rad", "dq_knee_rad_per_s")),
+])  # fmt: skip
+def test_the_same_run_on_mujoco_follows_adaptlegs_plant(scenario, signals):
     """3 s of tracking: every joint signal within 1e-9 of the other plant's, and the law's
     force too: the two physics agree to their RK4s' rounding."""
-    ours, theirs, _ = _both("sagittal-tracking", 3.0)
-    for name in JOINT_SIGNALS:
+    ours, theirs, _ = _both(scenario, 3.0)
+    for name in signals:
         np.testing.assert_allclose(theirs[name], ours[name], rtol=0, atol=1e-9, err_msg=name)
     np.testing.assert_allclose(theirs["force_knee_n"], ours["force_knee_n"], rtol=1e-9,
                                atol=1e-6)  # fmt: skip

@@ -24,6 +24,7 @@ from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
 from adaptleg.compiled.flat_step import flat_function, flat_step
 from adaptleg.compiled.generated import (
+    ByName,
     Specializations,
     cache_directory,
     compiled_function,
@@ -35,6 +36,7 @@ from adaptleg.compiled.notice import compile_notice
 
 __all__ = [
     "SUPPORTED_NUMBA",
+    "ByName",
     "Specializations",
     "FlatLayout",
     "KernelCache",

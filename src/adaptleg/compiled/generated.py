@@ -24,7 +24,7 @@ import sys
 import tempfile
 import textwrap
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from adaptleg.compiled.kernel import kernel
 
@@ -38,8 +38,21 @@ def cache_directory() -> Path:
     return Path.home() / ".cache" / "adaptleg"
 
 
+class ByName(NamedTuple):
+    """A compiled function named by the module attribute that holds it, for one whose own name
+    does not lead back to it (a step generated at run time, such as ``rk4.register_plant``'s)."""
+
+    module: str
+    name: str
+
+    def resolve(self) -> Any:
+        return getattr(importlib.import_module(self.module), self.name)
+
+
 def _import_line(alias: str, value: Any) -> str | None:
     """``alias = literal`` or ``from module import name as alias``; None if not importable."""
+    if isinstance(value, ByName):
+        return f"from {value.module} import {value.name} as {alias}"
     if isinstance(value, tuple) and all(isinstance(v, int) for v in value):
         return f"{alias} = {value!r}"
     target = getattr(value, "py_func", value)  # a numba dispatcher: its Python function
@@ -146,7 +159,8 @@ class Specializations:
 
 
 def _in_memory(template, bound):
-    namespace = {**template.__globals__, **bound}
+    resolved = {k: v.resolve() if isinstance(v, ByName) else v for k, v in bound.items()}
+    namespace = {**template.__globals__, **resolved}
     exec(textwrap.dedent(inspect.getsource(template)), namespace)  # noqa: S102
     return kernel(namespace[template.__name__], cache=False)
 

@@ -28,7 +28,12 @@ from pathlib import Path
 from typing import Any
 
 from adaptleg.errors import AdaptLegError
-from adaptleg.models.parameters import ActuatorGeometry, LinkParameters, SagittalParameters
+from adaptleg.models.parameters import (
+    ActuatorGeometry,
+    KneeModelParameters,
+    LinkParameters,
+    SagittalParameters,
+)
 
 STEP_S = 1e-4  # the plant's step of adaptleg's own simulations (10 kHz)
 JOINTS = ("ankle_pitch", "knee_pitch")
@@ -91,16 +96,15 @@ def _strut(spec, name: str, turning, holding, geometry: ActuatorGeometry,
                       gainprm=[1.0] + [0.0] * 9, ctrllimited=False)  # fmt: skip
 
 
-def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal leg",
-                  payload_kg: float = 0.0):
-    """The leg as an ``mujoco.MjSpec``: shin on the ankle's hinge, thigh on the knee's, both
-    struts, gravity; the integrator RK4 at adaptleg's 0.1 ms step."""
+def _new_spec(name: str, gravity_m_per_s2: float):
+    """An empty model: RK4 at adaptleg's 0.1 ms step, gravity along −z, a light, a floor to draw
+    and the side camera."""
     mujoco = import_mujoco()
     spec = mujoco.MjSpec()
     spec.modelname = name
     spec.option.timestep = STEP_S
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
-    spec.option.gravity = [0.0, 0.0, -parameters.gravity_m_per_s2]
+    spec.option.gravity = [0.0, 0.0, -gravity_m_per_s2]
     # No contact, no joint limit, no equality: MuJoCo's constraint stages have nothing to do
     # (skipped: an eighth of its step)
     spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
@@ -110,6 +114,16 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
     world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], contype=0,
                    conaffinity=0, rgba=[0.85, 0.85, 0.85, 1.0])  # fmt: skip
     world.add_camera(name="side", pos=[0.2, -2.2, 0.45], xyaxes=[1, 0, 0, 0, 0, 1])
+    return spec
+
+
+def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal leg",
+                  payload_kg: float = 0.0):
+    """The leg as an ``mujoco.MjSpec``: shin on the ankle's hinge, thigh on the knee's, both
+    struts, the pushes' actuators, gravity."""
+    mujoco = import_mujoco()
+    spec = _new_spec(name, parameters.gravity_m_per_s2)
+    world = spec.worldbody
     shin_length = parameters.shin.length_m
     shin = world.add_body(name="shin", pos=point(0.0, 0.0))
     _inertial(shin, parameters.shin)
@@ -133,6 +147,27 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
         spec.add_actuator(name=name, target="hip", refsite="origin", gear=gear,
                           trntype=mujoco.mjtTrn.mjTRN_SITE, gainprm=[1.0] + [0.0] * 9,
                           ctrllimited=False)  # fmt: skip
+    return spec
+
+
+def fixed_shin_knee_spec(model: KneeModelParameters, geometry: ActuatorGeometry,
+                         gravity_m_per_s2: float, shin_length_m: float):
+    """5.3's knee as an ``mujoco.MjSpec``: the shin fixed upright, the thigh (the knee model: J
+    about the knee axis, its mass and centre of mass) on the knee's hinge, the knee strut."""
+    mujoco = import_mujoco()
+    spec = _new_spec("adaptleg fixed-shin knee", gravity_m_per_s2)
+    shin = spec.worldbody.add_body(name="shin", pos=point(0.0, 0.0))
+    _drawn_link(shin, shin_length_m, [0.3, 0.5, 0.8, 1.0])
+    thigh = shin.add_body(name="thigh", pos=point(0.0, shin_length_m))
+    centroidal = model.inertia_kg_m2 - model.mass_kg * (model.com_x_m**2 + model.com_y_m**2)
+    if centroidal <= 0.0:
+        raise AdaptLegError(f"the knee model's J = {model.inertia_kg_m2:g} kg·m² is below its "
+                            "mass's own about the knee: no rigid body has it")  # fmt: skip
+    _inertial(thigh, LinkParameters(0.0, model.com_x_m, model.com_y_m, model.mass_kg,
+                                    centroidal))  # fmt: skip
+    thigh.add_joint(name=JOINTS[1], type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(HINGE_AXIS))
+    _drawn_link(thigh, 2.0 * model.com_y_m, [0.3, 0.7, 0.5, 1.0])
+    _strut(spec, STRUTS[1], thigh, shin, geometry, (0.0, shin_length_m))
     return spec
 
 

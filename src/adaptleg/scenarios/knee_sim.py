@@ -9,13 +9,14 @@ q_d = 20°·cos(0.5·t) for 20 s; the plant is (5.7) with v_K = 0 and the 5.3 va
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
 from adaptleg.models.parameter_file import load_leg_description
-from adaptleg.scenarios.engines import engine_from_config
+from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.scenarios.start_checks import check_start
@@ -35,6 +36,7 @@ BOUNDS = {"knee.max_abs_position_error": (0.2, "°"), "knee.max_abs_velocity_err
 
 DEFAULTS = {
     **RATE_DEFAULTS,
+    **PHYSICS_DEFAULTS,
     "leg_file": "",  # empty: the built-in THOR leg; its [knee_model] is the plant
     "controller": "adaptive",  # or a name of control.knee_variants.KNEE_CONTROLLERS
     "trajectory.amplitude_deg": 20.0,
@@ -70,10 +72,18 @@ def run_knee_sim(config: dict):
     trajectory = trajectory_from_config(config)
     controller = knee_controller_setup(config["controller"], gains, config["initial.theta"],
                                        config["initial.q_rad"], leg.knee_model, gravity)
-    setup = KneeLoopSetup(FixedShinKnee(leg.knee_model, leg.sagittal.knee_actuator, gravity),
-                          controller.gains, controller.state, config["initial.q_rad"], trajectory)
+    timing = timing_from_config(config)
+    plant: Any = FixedShinKnee(leg.knee_model, leg.sagittal.knee_actuator, gravity)
+    if physics_from_config(config) == "mujoco":
+        from adaptleg.simulation.mujoco_plant import fixed_shin_knee_mujoco
+
+        mujoco_knee = fixed_shin_knee_mujoco(plant, leg.sagittal.shin.length_m,
+                                             config["initial.q_rad"], timing.plant_dt_s)
+        plant = mujoco_knee.plant  # its MuJoCo objects live in mujoco_knee until the end
+    setup = KneeLoopSetup(plant, controller.gains, controller.state, config["initial.q_rad"],
+                          trajectory)  # fmt: skip
     simulate = engine_from_config(NAME, config, simulate_knee, simulate_knee_composed)
-    run = simulate(setup, timing_from_config(config))
+    run = simulate(setup, timing)
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
     for key, (bound, unit) in BOUNDS.items():
         metric = run.metrics[key]

@@ -98,9 +98,10 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     timing = timing_from_config(config)
     leg_plant: SagittalLegPlant | MujocoLegPlant = SagittalLegPlant(plant.parameters, pushes)
     if physics_from_config(config) == "mujoco":
-        from adaptleg.simulation.mujoco_plant import MujocoLeg
+        from adaptleg.simulation.mujoco_plant import sagittal_mujoco_leg
 
-        mujoco_leg = MujocoLeg(plant.parameters, pushes, q0, plant.payload_kg, timing.plant_dt_s)
+        mujoco_leg = sagittal_mujoco_leg(plant.parameters, pushes, q0, plant.payload_kg,
+                                         timing.plant_dt_s)  # fmt: skip
         leg_plant = mujoco_leg.plant  # its MuJoCo objects live in mujoco_leg until the end
     setup = SagittalLoopSetup(leg_plant, gains, state, q0, trajectory_from_config(config))
     simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)

@@ -6,7 +6,8 @@ knee law (``control.joint_laws.KNEE_LAWS``; the thesis's is ``knee_adaptive_step
 ``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
 controller runs.
 
-``knee_loop`` is a template: ``LOOPS.of(law)`` compiles it for a law's step and logged values
+``knee_loop`` is a template: ``loop_of(law, plant)`` compiles it for a law's step, its logged
+values and the plant's step (adaptleg's RK4 or MuJoCo's ``mj_step``)
 (``adaptleg.compiled.specialized``), as ``sagittal_loop`` does.
 """
 
@@ -16,10 +17,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, Specializations, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import KNEE_JOINTS, KNEE_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
-from adaptleg.simulation.knee_plant import FixedShinKnee, fixed_shin_knee_step
+from adaptleg.simulation.knee_plant import FixedShinKnee
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
@@ -89,26 +90,51 @@ def knee_loop(
             )
             row += 1
         if k < n_steps:
-            fixed_shin_knee_step(plant, x, (force,), t, dt)
+            plant_step(plant, x, (force,), t, dt)  # noqa: F821  (bound by LOOPS)
     return row
 
 
-# ``knee_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
-LOOPS = Specializations(knee_loop, law_step="step", law_logged_into="logged_into")
+class LoopKind(NamedTuple):
+    """What a knee loop is compiled for: the law's step and logged values, the plant's step
+    (adaptleg's RK4 of (5.7), or MuJoCo's: ``simulation.mujoco_plant``)."""
+
+    step: Any
+    logged_into: Any
+    plant_step: ByName  # the plant's step, by the module attribute that holds it
+
+
+# ``knee_loop`` compiled for each law and plant it runs: ``loop_of(law, plant)``.
+LOOPS = Specializations(knee_loop, law_step="step", law_logged_into="logged_into",
+                        plant_step="plant_step")  # fmt: skip
+
+
+# Each plant's step, by the module attribute that holds it (numba inlines it into the loop).
+PLANT_STEPS = {
+    "adaptleg": ByName("adaptleg.simulation.knee_plant", "fixed_shin_knee_step"),
+    "mujoco": ByName("adaptleg.simulation.mujoco_plant", "mujoco_knee_step"),
+}
+
+
+def loop_of(law: JointLaw, plant) -> Any:
+    """The loop compiled for ``law`` on ``plant`` (a ``FixedShinKnee`` or MuJoCo's)."""
+    native = isinstance(plant, FixedShinKnee)
+    step = PLANT_STEPS["adaptleg" if native else "mujoco"]
+    return LOOPS.of(LoopKind(law.step, law.logged_into, step))
 
 
 class KneeLoopSetup(NamedTuple):
     """What a knee-sim run starts from.
 
     Attributes:
-        plant: The fixed-shin knee (``FixedShinKnee``: the true thigh, the knee actuator, g).
+        plant: The fixed-shin knee (``FixedShinKnee``: the true thigh, the knee actuator, g),
+            or the same on MuJoCo's physics (``mujoco_plant.MujocoLegPlant``).
         gains: A registered knee law's gains (``control.joint_laws.KNEE_LAWS``; prepared for
             the controller's period by the run); state: its initial state.
         q0_rad: φ(0) = q2(0) [rad]; φ̇(0) = 0.
         trajectory: The desired knee angle (``SineTrajectory``).
     """
 
-    plant: FixedShinKnee
+    plant: Any  # FixedShinKnee | mujoco_plant.MujocoLegPlant (an extra: not imported here)
     gains: Any
     state: Any
     q0_rad: float
@@ -127,4 +153,4 @@ def simulate_knee(setup: KneeLoopSetup, timing: Timing, seed: int = 0) -> Run:
                 *timing)  # fmt: skip
 
     layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
-    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, layout)
+    return fused_run(loop_of(law, setup.plant), arguments, columns, timing.log_rows, layout)

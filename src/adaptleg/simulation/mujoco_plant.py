@@ -21,7 +21,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.errors import ConfigurationError
-from adaptleg.models.mjcf_leg import import_mujoco, sagittal_model
+from adaptleg.models.mjcf_leg import fixed_shin_knee_spec, import_mujoco, sagittal_model
 from adaptleg.models.parameters import SagittalParameters
 from adaptleg.simulation.pushes import hip_force_at
 
@@ -54,25 +54,45 @@ class MujocoLegPlant(NamedTuple):
 
 
 class MujocoLeg:
-    """A MuJoCo leg and its data, alive as long as this object; ``plant`` for the loop."""
+    """A MuJoCo model and its data from q(0) at rest, alive as long as this object; ``plant``
+    for the loop (``pushes``: the hip's, for the sagittal leg's push actuators)."""
 
-    def __init__(self, leg: SagittalParameters, pushes: np.ndarray, q0_rad, payload_kg: float,
-                 dt_s: float) -> None:
+    def __init__(self, model, q0_rad, dt_s: float, pushes: np.ndarray | None = None) -> None:
         mujoco = import_mujoco()
-        self.model = sagittal_model(leg, payload_kg)
-        if abs(self.model.opt.timestep - dt_s) > 1e-15:
-            raise ConfigurationError(f"physics = mujoco: its step is {self.model.opt.timestep:g} s,"
-                                     f" the run's plant step {dt_s:g} s (plant_rate_hz = 10000)")
-        self.data = mujoco.MjData(self.model)
-        self.data.qpos[:] = np.asarray(q0_rad, float)
+        if abs(model.opt.timestep - dt_s) > 1e-15:
+            raise ConfigurationError(f"physics = mujoco: its step is {model.opt.timestep:g} s, "
+                                     f"the run's plant step {dt_s:g} s (plant_rate_hz = 10000)")
+        self.model, self.data = model, mujoco.MjData(model)
+        self.data.qpos[:] = np.atleast_1d(np.asarray(q0_rad, float))
         mujoco.mj_forward(self.model, self.data)
+        pushes = np.zeros((0, 4)) if pushes is None else np.asarray(pushes, float)
         self.plant = MujocoLegPlant(self.model._address, self.data._address, self.data.qpos,
-                                    self.data.qvel, self.data.ctrl,
-                                    np.asarray(pushes, float))  # fmt: skip
+                                    self.data.qvel, self.data.ctrl, pushes)  # fmt: skip
+
+
+def sagittal_mujoco_leg(leg: SagittalParameters, pushes: np.ndarray, q0_rad, payload_kg: float,
+                        dt_s: float) -> MujocoLeg:
+    """The sagittal leg (``models.mjcf_leg.sagittal_model``) with its pushes, from q(0)."""
+    return MujocoLeg(sagittal_model(leg, payload_kg), q0_rad, dt_s, pushes)
+
+
+def fixed_shin_knee_mujoco(plant, shin_length_m: float, q0_rad: float, dt_s: float) -> MujocoLeg:
+    """5.3's fixed-shin knee (``knee_plant.FixedShinKnee``'s parameters) on MuJoCo, from φ(0)."""
+    spec = fixed_shin_knee_spec(plant.model, plant.geometry, plant.gravity_m_per_s2,
+                                shin_length_m)  # fmt: skip
+    return MujocoLeg(spec.compile(), q0_rad, dt_s)
 
 
 # Bound when this module is imported, which a run does only on physics = mujoco (an extra).
 mj_step = _mj_step_function()
+
+
+@kernel(inline="always")
+def mujoco_knee_step(plant, x, u, t, dt):
+    """One step of MuJoCo's fixed-shin knee with the strut's force u[0] [N]: x = [φ, φ̇]."""
+    plant.ctrl[0] = u[0]
+    mj_step(plant.model, plant.data)
+    x[0], x[1] = plant.qpos[0], plant.qvel[0]
 
 
 @kernel(inline="always")

@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, Specializations, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import (
     SAGITTAL_JOINTS,
     SAGITTAL_LAWS,
@@ -30,7 +30,7 @@ from adaptleg.control.joint_laws import (
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, fused_run
-from adaptleg.simulation.sagittal_plant import SagittalLegPlant, sagittal_leg_step
+from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_into
 
@@ -115,7 +115,7 @@ class LoopKind(NamedTuple):
 
     step: Any
     logged_into: Any
-    plant_step: Any
+    plant_step: ByName  # the plant's step, by the module attribute that holds it
 
 
 # ``sagittal_loop`` compiled for each law and plant it runs: ``LOOPS.of(LoopKind(...))``.
@@ -123,13 +123,18 @@ LOOPS = Specializations(sagittal_loop, law_step="step", law_logged_into="logged_
                         plant_step="plant_step")  # fmt: skip
 
 
+# Each plant's step, by the module attribute that holds it (numba inlines it into the loop).
+PLANT_STEPS = {
+    "adaptleg": ByName("adaptleg.simulation.sagittal_plant", "sagittal_leg_step"),
+    "mujoco": ByName("adaptleg.simulation.mujoco_plant", "mujoco_leg_step"),
+}
+
+
 def loop_of(law: JointLaw, plant) -> Any:
     """The loop compiled for ``law`` on ``plant`` (a ``SagittalLegPlant`` or MuJoCo's)."""
-    if isinstance(plant, SagittalLegPlant):
-        return LOOPS.of(LoopKind(law.step, law.logged_into, sagittal_leg_step))
-    from adaptleg.simulation.mujoco_plant import mujoco_leg_step
-
-    return LOOPS.of(LoopKind(law.step, law.logged_into, mujoco_leg_step))
+    native = isinstance(plant, SagittalLegPlant)
+    step = PLANT_STEPS["adaptleg" if native else "mujoco"]
+    return LOOPS.of(LoopKind(law.step, law.logged_into, step))
 
 
 class SagittalLoopSetup(NamedTuple):

@@ -28,6 +28,8 @@ class Check(NamedTuple):
 
 
 CHECKS = (
+    Check("knee-sim", "knee.max_abs_position_error", r"max \|e\| knee", "°"),
+    Check("knee-sim", "knee.max_abs_velocity_error", r"max \|ė\| knee", "°/s"),
     Check("sagittal-tracking", "ankle.max_abs_position_error", r"max \|e\| ankle", "°"),
     Check("sagittal-tracking", "knee.max_abs_position_error", r"max \|e\| knee", "°"),
     Check("sagittal-regulation-push", "ankle.peak_push_deflection", "worst push, ankle", "°"),
