@@ -4,6 +4,7 @@ against (3.8), a passive swing against the hand-derived model integrated finely,
 
 import importlib.util
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -133,11 +134,11 @@ def test_a_passive_swing_follows_the_hand_derived_model_to_a_microradian(leg_and
 
 
 def test_the_written_mjcf_is_the_same_model_and_is_written_whole(tmp_path):
-    from adaptleg.models.mjcf_leg import sagittal_model, write_mjcf
+    from adaptleg.models.mjcf_leg import sagittal_model, sagittal_spec, write_mjcf
 
     mujoco = _mujoco()
     leg = SagittalLeg.thor(payload_kg=9.07)
-    path = write_mjcf(leg.parameters, tmp_path / "leg.xml", payload_kg=9.07)
+    path = write_mjcf(sagittal_spec(leg.parameters, payload_kg=9.07), tmp_path / "leg.xml")
     loaded, built = mujoco.MjModel.from_xml_path(str(path)), sagittal_model(leg.parameters, 9.07)
     masses = []
     for model in (loaded, built):
@@ -187,3 +188,105 @@ def test_the_fixed_shin_knee_moves_as_5_7():
         mujoco.mj_forward(model, data)
         expected = fixed_knee_angular_acceleration(phi, phi, force, leg.knee_model, geometry, g)
         assert data.qacc[0] == pytest.approx(expected, rel=1e-12, abs=1e-12)
+
+
+LEGS = Path(__file__).resolve().parents[2] / "src" / "adaptleg" / "data" / "legs"
+
+
+@pytest.mark.parametrize("name", ["thor_sagittal", "thor_6dof"])
+def test_a_urdf_legs_struts_have_the_sidecars_moment_arms_and_its_mass_matrix(name):
+    """MuJoCo reading the URDF itself against Pinocchio's model of it (two codes, one file):
+    the mass matrix and bias forces, and each strut's length and ∂L/∂q (the sidecar's, through
+    Pinocchio's frame Jacobians) to 1e-9 over random joint angles."""
+    pytest.importorskip("pinocchio")
+    from adaptleg.models.mjcf_leg import actuator_moments, urdf_spec
+    from adaptleg.models.strut_actuators import StrutKinematics, load_struts
+    from adaptleg.models.urdf_leg import UrdfLeg
+
+    mujoco = _mujoco()
+    struts = load_struts(LEGS / f"{name}_actuators.toml")
+    leg = UrdfLeg.from_urdf(LEGS / f"{name}.urdf")
+    kinematics = StrutKinematics(leg, struts)
+    model = urdf_spec(LEGS / f"{name}.urdf", struts).compile()
+    assert [model.joint(i).name for i in range(model.njnt)] == list(leg.joint_names)
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q, dq = rng.uniform(-0.6, 0.6, leg.n), rng.uniform(-2, 2, leg.n)
+        data.qpos[:], data.qvel[:] = q, dq
+        mujoco.mj_forward(model, data)
+        mass = np.zeros((leg.n, leg.n))
+        mujoco.mj_fullM(model, data, mass)
+        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=1e-10, atol=1e-12)
+        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)
+        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=1e-10,
+                                   atol=1e-10)  # fmt: skip
+        lengths, arms = kinematics.lengths_and_moment_arms(q)
+        np.testing.assert_allclose(data.ten_length, lengths, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(actuator_moments(model, data), arms, rtol=0, atol=1e-9)
+
+
+def test_the_2_dof_urdf_leg_on_mujoco_follows_the_hand_derived_model():
+    """THOR's sagittal URDF, read by MuJoCo, swinging under gravity alone for 2 s, against
+    (3.9) integrated by DOP853 (the hand-derived model of the TOML leg): within 1e-6 rad."""
+    from adaptleg.models.mjcf_leg import urdf_spec
+
+    mujoco = _mujoco()
+    model = urdf_spec(LEGS / "thor_sagittal.urdf").compile()
+    data = mujoco.MjData(model)
+    leg = SagittalLeg.thor()
+    q0 = np.array([np.pi - 0.4, 0.6])  # hanging from the ankle: it swings (why: above)
+    data.qpos[:] = q0
+    steps = round(2.0 / model.opt.timestep)
+    trajectory = np.empty((steps, 2))
+    for k in range(steps):
+        mujoco.mj_step(model, data)
+        trajectory[k] = data.qpos
+    zero = np.zeros(2)
+    times = model.opt.timestep * np.arange(1, steps + 1)
+    reference = solve_ivp(
+        lambda _t, x: np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)]),
+        (0.0, times[-1]), np.concatenate([q0, zero]), method="DOP853", t_eval=times,
+        rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
+    assert np.max(np.abs(trajectory - reference)) < 1e-6
+    assert np.ptp(trajectory[:, 1]) > 0.5
+
+
+def test_talos_left_leg_read_by_mujoco_is_pinocchios():
+    """Talos's URDF (example-robot-data), the left leg's six joints free and the rest welded:
+    MuJoCo's mass matrix and bias forces against Pinocchio's reduced model."""
+    pytest.importorskip("pinocchio")
+    from test_urdf_legs import TALOS_LEFT_LEG, talos_left_leg
+
+    from adaptleg.models.mjcf_leg import urdf_spec
+    from adaptleg.models.urdf_leg import example_robot_data_urdf
+
+    mujoco = _mujoco()
+    leg = talos_left_leg()
+    model = urdf_spec(example_robot_data_urdf("talos_data/robots/talos_reduced.urdf"),
+                      joints=TALOS_LEFT_LEG).compile()  # fmt: skip
+    assert [model.joint(i).name for i in range(model.njnt)] == list(leg.joint_names)
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(6)
+    for _ in range(10):
+        q, dq = rng.uniform(-0.5, 0.5, leg.n), rng.uniform(-2, 2, leg.n)
+        data.qpos[:], data.qvel[:] = q, dq
+        mujoco.mj_forward(model, data)
+        mass = np.zeros((leg.n, leg.n))
+        mujoco.mj_fullM(model, data, mass)
+        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=1e-9, atol=1e-10)
+        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)
+        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=1e-9, atol=1e-9)
+
+
+def test_adaptleg_model_writes_a_urdf_legs_mjcf_with_its_struts(tmp_path, capsys):
+    pytest.importorskip("pinocchio")
+    from adaptleg.cli import main
+
+    mujoco = _mujoco()
+    path = tmp_path / "thor_6dof.xml"
+    assert main(["model", "--urdf", str(LEGS / "thor_6dof.urdf"), "--actuators",
+                 str(LEGS / "thor_6dof_actuators.toml"), "--mjcf", str(path)]) == 0  # fmt: skip
+    assert f"MuJoCo model (MJCF): {path}" in capsys.readouterr().out
+    model = mujoco.MjModel.from_xml_path(str(path))
+    assert model.ntendon == model.nu > 0 and model.nq == 6

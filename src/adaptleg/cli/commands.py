@@ -59,9 +59,10 @@ def _command_model(args: argparse.Namespace) -> int:
         leg = leg.with_payload(args.payload_kg)
     mjcf = None
     if args.mjcf is not None:  # first: a refused path prints nothing else
-        from adaptleg.models.mjcf_leg import write_mjcf
+        from adaptleg.models.mjcf_leg import sagittal_spec, write_mjcf
 
-        mjcf = write_mjcf(leg.parameters, Path(args.mjcf), payload_kg=leg.payload_kg)
+        mjcf = write_mjcf(sagittal_spec(leg.parameters, payload_kg=leg.payload_kg),
+                          Path(args.mjcf))  # fmt: skip
     print(format_model_report(summarize_model(leg)))
     if mjcf is not None:
         print(f"\nMuJoCo model (MJCF): {mjcf}  (view: python -m mujoco.viewer --mjcf {mjcf})")
@@ -76,7 +77,15 @@ def _model_from_urdf(args: argparse.Namespace) -> int:
     joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
     leg = UrdfLeg.from_urdf(args.urdf, joints)
     struts = StrutKinematics(leg, load_struts(args.actuators)) if args.actuators else None
+    mjcf = None
+    if args.mjcf is not None:  # first: a refused path prints nothing else
+        from adaptleg.models.mjcf_leg import urdf_spec, write_mjcf
+
+        spec = urdf_spec(args.urdf, struts.struts if struts else (), joints)
+        mjcf = write_mjcf(spec, Path(args.mjcf))
     print(urdf_report(leg, struts))
+    if mjcf is not None:
+        print(f"\nMuJoCo model (MJCF): {mjcf}  (view: python -m mujoco.viewer --mjcf {mjcf})")
     if args.emit_c is not None:
         _emit_c(leg, struts.struts if struts else (), Path(args.emit_c), args.float32)
     return 0

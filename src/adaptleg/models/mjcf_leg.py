@@ -24,6 +24,7 @@ here (sparse since MuJoCo 3) is 4.x's.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -171,6 +172,47 @@ def fixed_shin_knee_spec(model: KneeModelParameters, geometry: ActuatorGeometry,
     return spec
 
 
+def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
+    """A URDF leg as an ``mujoco.MjSpec`` (MuJoCo's own URDF reader: its links, joints and
+    inertias, without their visual and collision shapes, whose meshes it would need), its root
+    fixed to the world, RK4 at adaptleg's step, the joints' limits off (as in adaptleg's model
+    of it); only ``joints`` free (default: all), the others welded at zero, as ``UrdfLeg``
+    locks them; each strut of its sidecar (``strut_actuators.Strut``) a tendon between its
+    pivots with a force actuator, as the sagittal leg's."""
+    mujoco = import_mujoco()
+    try:
+        text = Path(urdf).read_text(encoding="utf-8")
+        text = re.sub(r"<(visual|collision)\b.*?</\1>", "", text, flags=re.S)
+        spec = mujoco.MjSpec.from_string(text)
+    except Exception as error:  # MuJoCo's reader raises its own error types
+        raise AdaptLegError(f"{urdf}: MuJoCo cannot read it ({error})") from None
+    if joints is not None:
+        names = [joint.name for joint in spec.joints]
+        unknown = [j for j in joints if j not in names]
+        if unknown:
+            raise AdaptLegError(f"{urdf}: no joint {', '.join(map(repr, unknown))}")
+        for joint in [j for j in spec.joints if j.name not in joints]:
+            spec.delete(joint)
+    spec.option.timestep = STEP_S
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+                                   | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
+    bodies = {body.name: body for body in spec.bodies}
+    for strut in struts:
+        for end, link, at in (("a", strut.link_a, strut.point_a_m),
+                              ("b", strut.link_b, strut.point_b_m)):  # fmt: skip
+            if link not in bodies:
+                raise AdaptLegError(f"actuator {strut.name}: no link {link!r} in {urdf}")
+            bodies[link].add_site(name=f"{strut.name}_{end}", pos=[float(v) for v in at])
+        tendon = spec.add_tendon(name=strut.name, width=0.005, rgba=[0.9, 0.5, 0.1, 1.0])
+        tendon.wrap_site(f"{strut.name}_a")
+        tendon.wrap_site(f"{strut.name}_b")
+        spec.add_actuator(name=strut.name, target=strut.name,
+                          trntype=mujoco.mjtTrn.mjTRN_TENDON, gainprm=[1.0] + [0.0] * 9,
+                          ctrllimited=False)  # fmt: skip
+    return spec
+
+
 def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
     """The compiled ``mujoco.MjModel`` of ``sagittal_spec``."""
     return sagittal_spec(parameters, payload_kg=payload_kg).compile()
@@ -188,14 +230,14 @@ def actuator_moments(model, data) -> Any:
     return dense
 
 
-def write_mjcf(parameters: SagittalParameters, path: Path, payload_kg: float = 0.0) -> Path:
-    """The model's MJCF at ``path`` (a new file, whole or not at all; it opens in MuJoCo's
+def write_mjcf(spec, path: Path) -> Path:
+    """``spec``'s MJCF at ``path`` (a new file, whole or not at all; it opens in MuJoCo's
     viewer: ``python -m mujoco.viewer --mjcf PATH``)."""
     if path.exists():
         raise AdaptLegError(f"--mjcf {path}: exists (name a new file)")
     if not path.parent.is_dir():
         raise AdaptLegError(f"--mjcf {path}: its directory does not exist")
-    text = sagittal_spec(parameters, payload_kg=payload_kg).to_xml()
+    text = spec.to_xml()
     partial = path.with_name(f".{path.name}.partial")
     try:
         partial.write_text(text, encoding="utf-8")
