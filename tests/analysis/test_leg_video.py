@@ -2,12 +2,15 @@
 
 import importlib.util
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import adaptleg
 from adaptleg.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _imageio():
@@ -41,17 +44,20 @@ def test_a_run_renders_as_a_gif_of_the_leg_moving(run_dir, capsys):
     assert 20 < moved.sum() < 0.5 * width * height  # the leg's pixels moved, not the scene
 
 
-def test_one_frame_as_a_png(run_dir):
+def test_frames_side_by_side_as_a_png(run_dir):
     iio = _imageio()
-    out = run_dir / "at_0.25.png"
-    assert main(["render", str(run_dir), "--frame", "0.25", "--out", str(out)]) == 0
+    out = run_dir / "strip.png"
+    assert main(["render", str(run_dir), "--frame", "0,0.25,0.5", "--out", str(out)]) == 0
     image = iio.imread(out)
-    assert image.shape[:2] == (240, 320) and image.std() > 10  # a picture, not a blank
+    assert image.shape[:2] == (240, 3 * 320) and image.std() > 10  # pictures, not a blank
+    first, last = image[:, :320].astype(int), image[:, 640:].astype(int)
+    assert (np.abs(last - first).sum(axis=-1) > 30).sum() > 20  # the leg moved between them
 
 
 @pytest.mark.parametrize("argv, says", [
     (["--out", "x.mp3"], "allowed .gif, .png"),
-    (["--out", "x.png"], "a PNG is one frame"),
+    (["--out", "x.png"], "a PNG is frames"),
+    (["--frame", "0.1,x", "--out", "x.png"], "times in seconds"),
     (["--frame", "9", "--out", "late.png"], "the run is 0 to"),
     (["--camera", "top", "--out", "top.gif"], "--camera top"),
     (["--out", "there.gif"], "exists"),
@@ -70,3 +76,24 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(run_dir, capsys, arg
 def test_a_directory_that_is_no_run_exits_2(tmp_path, capsys):
     assert main(["render", str(tmp_path)]) == 2
     assert "not a run directory" in capsys.readouterr().err
+
+
+README_PICTURES = {  # docs/images/...: (scenario, overrides, frame times)
+    "squat_70lb_frames.png": ("squat", {"payload_lb": 70.0}, "0,5,10,15"),
+    "regulation_push_frames.png": ("sagittal-regulation-push", {}, "1.9,2.1,2.3,2.6"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("picture", sorted(README_PICTURES))
+def test_the_readmes_pictures_are_what_render_draws(picture, tmp_path):
+    """Each picture the README shows, rendered again from a fresh run: the same image, within
+    a grey level on average (the software rasterizer may round a pixel differently)."""
+    iio = _imageio()
+    scenario, overrides, frames = README_PICTURES[picture]
+    run_dir = adaptleg.run(scenario, **overrides).save(tmp_path / "run", plots=False)
+    out = tmp_path / picture
+    assert main(["render", str(run_dir), "--frame", frames, "--out", str(out)]) == 0
+    shown = iio.imread(ROOT / "docs" / "images" / picture).astype(float)
+    drawn = iio.imread(out).astype(float)
+    assert shown.shape == drawn.shape and np.abs(shown - drawn).mean() < 1.0

@@ -3,8 +3,8 @@
 Any run directory with the sagittal joints' signals (``q_ankle_rad``, ``q_knee_rad``: a
 simulated run's or a hardware run's) is posed frame by frame on the leg's MuJoCo model
 (``models.mjcf_leg``, the leg and payload of the run's configuration): the links, the struts
-between their pivots, the payload at the hip. Written as a GIF (imageio), or one frame as a
-PNG. Rendering needs an OpenGL: offscreen, Debian's OSMesa (``libosmesa6``,
+between their pivots, the payload at the hip. Written as a GIF (imageio), or chosen frames side
+by side as a PNG. Rendering needs an OpenGL: offscreen, Debian's OSMesa (``libosmesa6``,
 ``MUJOCO_GL=osmesa``, which ``models.mjcf_leg`` sets where there is no display).
 """
 
@@ -52,21 +52,22 @@ def _leg_of(config: dict):
     return leg.with_payload(payload_kg), payload_kg
 
 
-def render_run(directory: str | Path, out: str | Path, frame_s: float | None = None,
+def render_run(directory: str | Path, out: str | Path, frames_s: list[float] | None = None,
                camera: str = "side") -> Path:
-    """The run at ``directory`` as a GIF at ``out`` (or, with ``frame_s``, the frame at
-    that time as a PNG); written whole or not at all. Returns ``out``."""
+    """The run at ``directory`` as a GIF at ``out``, or, with ``frames_s``, the frames at those
+    times side by side as a PNG; written whole or not at all. Returns ``out``."""
     directory, out = Path(directory), Path(out)
     if out.suffix not in FORMATS:
         raise AdaptLegError(f"--out {out}: allowed {', '.join(FORMATS)}")
-    if (out.suffix == ".png") != (frame_s is not None):
-        raise AdaptLegError(f"--out {out}: a PNG is one frame (--frame T), a video is not")
+    if (out.suffix == ".png") != (frames_s is not None):
+        raise AdaptLegError(f"--out {out}: a PNG is frames (--frame T[,T...]), a GIF the run")
     if out.exists() or not out.parent.is_dir():
         raise AdaptLegError(f"--out {out}: exists, or its directory does not")
     time_s, q, config = read_joint_motion(directory)
-    if frame_s is not None and not time_s[0] <= frame_s <= time_s[-1]:
-        raise AdaptLegError(f"--frame {frame_s:g}: the run is {time_s[0]:g} to {time_s[-1]:g} s")
-    times = np.array([frame_s]) if frame_s is not None else \
+    for t in frames_s or ():
+        if not time_s[0] <= t <= time_s[-1]:
+            raise AdaptLegError(f"--frame {t:g}: the run is {time_s[0]:g} to {time_s[-1]:g} s")
+    times = np.asarray(frames_s) if frames_s is not None else \
         np.arange(time_s[0], time_s[-1] + 1e-9, 1.0 / FRAMES_PER_S)
     poses = np.column_stack([np.interp(times, time_s, q[:, k]) for k in range(2)])
     frames = render_poses(*_leg_of(config), poses, camera)
@@ -110,8 +111,8 @@ def _write(frames: np.ndarray, out: Path) -> None:
             from None
     partial = out.with_name(f".{out.stem}.partial{out.suffix}")
     try:
-        if out.suffix == ".png":
-            iio.imwrite(partial, frames[0])
+        if out.suffix == ".png":  # the frames side by side
+            iio.imwrite(partial, np.concatenate(list(frames), axis=1))
         else:
             iio.imwrite(partial, frames, duration=1000 / FRAMES_PER_S, loop=0)
         partial.rename(out)

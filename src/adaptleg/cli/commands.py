@@ -116,9 +116,15 @@ def _emit_c(leg, struts, directory: Path, float32: bool) -> None:
 def _command_render(args: argparse.Namespace) -> int:
     from adaptleg.analysis.leg_video import render_run
 
-    out = args.out or str(Path(args.run_dir) / ("frame.png" if args.frame is not None
-                                                else "leg.gif"))  # fmt: skip
-    print(f"wrote {render_run(args.run_dir, out, args.frame, args.camera)}")
+    frames = None
+    if args.frame is not None:
+        try:
+            frames = [float(t) for t in args.frame.split(",")]
+        except ValueError:
+            raise AdaptLegError(f"--frame {args.frame}: times in seconds, T or T1,T2,...") \
+                from None
+    out = args.out or str(Path(args.run_dir) / ("frames.png" if frames else "leg.gif"))
+    print(f"wrote {render_run(args.run_dir, out, frames, args.camera)}")
     return 0
 
 
@@ -320,7 +326,8 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("run_dir", metavar="RUN_DIR", help="a run directory (simulated, hardware)")
     render.add_argument("--out", metavar="FILE",
                         help="FILE.gif (default RUN_DIR/leg.gif), or FILE.png with --frame")
-    render.add_argument("--frame", type=float, metavar="T", help="one frame, at T seconds (PNG)")
+    render.add_argument("--frame", metavar="T[,T...]",
+                        help="frames at these times [s], side by side (PNG)")
     render.add_argument("--camera", default="side", metavar="NAME", help="the model's camera")
     render.set_defaults(handler=_command_render)
 

@@ -114,7 +114,7 @@ def _new_spec(name: str, gravity_m_per_s2: float):
     world.add_light(pos=[0.0, -2.0, 2.0], dir=[0.0, 1.0, -1.0])
     world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], contype=0,
                    conaffinity=0, rgba=[0.85, 0.85, 0.85, 1.0])  # fmt: skip
-    world.add_camera(name="side", pos=[0.2, -2.2, 0.45], xyaxes=[1, 0, 0, 0, 0, 1])
+    world.add_camera(name="side", pos=[0.05, -1.6, 0.45], xyaxes=[1, 0, 0, 0, 0, 1])
     return spec
 
 
