@@ -68,3 +68,17 @@ def test_the_readmes_cross_check_table_is_the_studys():
     from adaptleg.studies.plant_cross_check import cross_check, markdown_table
 
     assert markdown_table(cross_check()) in README.read_text("utf-8")
+
+
+def test_adaptleg_run_physics_mujoco_writes_a_run_directory(tmp_path, capsys):
+    from adaptleg.cli import main
+
+    out = tmp_path / "knee"
+    assert main(["run", "knee-sim", "--physics", "mujoco", "--set", "duration_s=0.5",
+                 "--no-plots", "--out", str(out)]) == 0  # fmt: skip
+    assert 'physics = "mujoco"' in (out / "config.toml").read_text()
+    capsys.readouterr()  # what the run printed (and a compile notice, if it compiled)
+    assert main(["run", "squat", "--physics", "mujoco", "--out", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "adaptleg's plant only" in err[0]
+    assert not (tmp_path / "s").exists()

@@ -161,6 +161,11 @@ def _command_run(args: argparse.Namespace) -> int:
         overrides.append("ideal=true")
     if args.rate_hz is not None:
         overrides += ["ideal=false", f"controller_rate_hz={args.rate_hz!r}"]
+    if args.physics is not None:
+        if "physics" not in scenario.defaults:
+            raise AdaptLegError(f"--physics: {scenario.name} runs on adaptleg's plant only "
+                                "(on MuJoCo: knee-sim and the sagittal scenarios)")  # fmt: skip
+        overrides.append(f"physics={args.physics}")
     config = resolve_config(scenario.defaults, overrides)  # fails before anything runs
     with claimed_directory(args.out, scenario.name) as out:  # claimed before the run
         run = scenario.run_config(config)
@@ -185,9 +190,9 @@ def _run_batch(args: argparse.Namespace, scenario) -> int:
         write_batch_summary,
     )
 
-    if args.set or args.ideal or args.rate_hz is not None:
+    if args.set or args.ideal or args.rate_hz is not None or args.physics is not None:
         raise AdaptLegError(
-            "--batch: put every override in the batch file (no --set/--ideal/--rate-hz)"
+            "--batch: put every override in the batch file (no --set/--ideal/--rate-hz/--physics)"
         )
     variants = read_batch_file(args.batch)
     with claimed_directory(args.out, f"{scenario.name}-batch") as out:
@@ -346,6 +351,8 @@ def build_parser() -> argparse.ArgumentParser:
     rate = run.add_mutually_exclusive_group()
     rate.add_argument("--ideal", action="store_true", help="controller at the plant rate")
     rate.add_argument("--rate-hz", type=float, metavar="F", help="controller rate [Hz]")
+    run.add_argument("--physics", choices=("adaptleg", "mujoco"),
+                     help="whose physics moves the leg (mujoco: needs adaptleg[mujoco])")
     run.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
     run.add_argument(
         "--batch", metavar="FILE", help="CSV of overrides, one variant per row, run on all cores"
