@@ -31,6 +31,17 @@ def leg_and_model(request):
     return leg, sagittal_model(leg.parameters, request.param)
 
 
+def _hand_model_swing(leg, q0: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """q(t) of (3.9) without input, by scipy's DOP853 at a 1e-12 tolerance, from rest at q0."""
+    zero = np.zeros(2)
+
+    def field(_t, x):
+        return np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)])
+
+    return solve_ivp(field, (0.0, times[-1]), np.concatenate([q0, zero]), method="DOP853",
+                     t_eval=times, rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
+
+
 def _states(leg, n: int, seed: int = 1):
     rng = np.random.default_rng(seed)
     r = leg.joint_range
@@ -120,14 +131,7 @@ def test_a_passive_swing_follows_the_hand_derived_model_to_a_microradian(leg_and
         mujoco.mj_step(model, data)
         trajectory[k] = data.qpos
         drift = max(drift, abs(data.energy.sum() - energy0))
-    zero = np.zeros(2)
-
-    def field(_t, x):
-        return np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)])
-
-    times = model.opt.timestep * np.arange(1, steps + 1)
-    reference = solve_ivp(field, (0.0, times[-1]), np.concatenate([q0, zero]), method="DOP853",
-                          t_eval=times, rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
+    reference = _hand_model_swing(leg, q0, model.opt.timestep * np.arange(1, steps + 1))
     assert np.max(np.abs(trajectory - reference)) < 1e-9  # measured: at most 6e-11 rad
     assert np.ptp(trajectory[:, 1]) > 0.5  # it swung
     assert drift < 1e-6 * max(1.0, abs(energy0))
@@ -242,12 +246,7 @@ def test_the_2_dof_urdf_leg_on_mujoco_follows_the_hand_derived_model():
     for k in range(steps):
         mujoco.mj_step(model, data)
         trajectory[k] = data.qpos
-    zero = np.zeros(2)
-    times = model.opt.timestep * np.arange(1, steps + 1)
-    reference = solve_ivp(
-        lambda _t, x: np.concatenate([x[2:], leg.forward_dynamics(x[:2], x[2:], zero)]),
-        (0.0, times[-1]), np.concatenate([q0, zero]), method="DOP853", t_eval=times,
-        rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
+    reference = _hand_model_swing(leg, q0, model.opt.timestep * np.arange(1, steps + 1))
     assert np.max(np.abs(trajectory - reference)) < 1e-6
     assert np.ptp(trajectory[:, 1]) > 0.5
 

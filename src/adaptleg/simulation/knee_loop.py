@@ -17,10 +17,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import ByName, Specializations, borrowed, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import KNEE_JOINTS, KNEE_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.simulation.knee_plant import FixedShinKnee
+from adaptleg.simulation.law_on_plant import LawOnPlantLoops
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
@@ -94,32 +95,14 @@ def knee_loop(
     return row
 
 
-class LoopKind(NamedTuple):
-    """What a knee loop is compiled for: the law's step and logged values, the plant's step
-    (adaptleg's RK4 of (5.7), or MuJoCo's: ``simulation.mujoco_plant``)."""
-
-    step: Any
-    logged_into: Any
-    plant_step: ByName  # the plant's step, by the module attribute that holds it
-
-
-# ``knee_loop`` compiled for each law and plant it runs: ``loop_of(law, plant)``.
-LOOPS = Specializations(knee_loop, law_step="step", law_logged_into="logged_into",
-                        plant_step="plant_step")  # fmt: skip
-
-
-# Each plant's step, by the module attribute that holds it (numba inlines it into the loop).
-PLANT_STEPS = {
-    "adaptleg": ByName("adaptleg.simulation.knee_plant", "fixed_shin_knee_step"),
-    "mujoco": ByName("adaptleg.simulation.mujoco_plant", "mujoco_knee_step"),
-}
+# ``knee_loop`` compiled for each law and plant it runs (``loop_of``).
+LOOPS = LawOnPlantLoops(knee_loop, ByName("adaptleg.simulation.knee_plant", "fixed_shin_knee_step"),
+                        ByName("adaptleg.simulation.mujoco_plant", "mujoco_knee_step"))  # fmt: skip
 
 
 def loop_of(law: JointLaw, plant) -> Any:
     """The loop compiled for ``law`` on ``plant`` (a ``FixedShinKnee`` or MuJoCo's)."""
-    native = isinstance(plant, FixedShinKnee)
-    step = PLANT_STEPS["adaptleg" if native else "mujoco"]
-    return LOOPS.of(LoopKind(law.step, law.logged_into, step))
+    return LOOPS.of(law, isinstance(plant, FixedShinKnee))
 
 
 class KneeLoopSetup(NamedTuple):

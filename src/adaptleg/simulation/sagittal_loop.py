@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import ByName, Specializations, borrowed, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import (
     SAGITTAL_JOINTS,
     SAGITTAL_LAWS,
@@ -28,6 +28,7 @@ from adaptleg.control.joint_laws import (
     theta_names,
 )
 from adaptleg.control.reference_model import gains_for_period
+from adaptleg.simulation.law_on_plant import LawOnPlantLoops
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.sagittal_plant import SagittalLegPlant
@@ -109,32 +110,15 @@ def sagittal_loop(
     return row
 
 
-class LoopKind(NamedTuple):
-    """What a sagittal loop is compiled for: the law's step and logged values, the plant's
-    step (adaptleg's RK4 of (3.14), or MuJoCo's: ``simulation.mujoco_plant``)."""
-
-    step: Any
-    logged_into: Any
-    plant_step: ByName  # the plant's step, by the module attribute that holds it
-
-
-# ``sagittal_loop`` compiled for each law and plant it runs: ``LOOPS.of(LoopKind(...))``.
-LOOPS = Specializations(sagittal_loop, law_step="step", law_logged_into="logged_into",
-                        plant_step="plant_step")  # fmt: skip
-
-
-# Each plant's step, by the module attribute that holds it (numba inlines it into the loop).
-PLANT_STEPS = {
-    "adaptleg": ByName("adaptleg.simulation.sagittal_plant", "sagittal_leg_step"),
-    "mujoco": ByName("adaptleg.simulation.mujoco_plant", "mujoco_leg_step"),
-}
+# ``sagittal_loop`` compiled for each law and plant it runs (``loop_of``).
+LOOPS = LawOnPlantLoops(sagittal_loop,
+                        ByName("adaptleg.simulation.sagittal_plant", "sagittal_leg_step"),
+                        ByName("adaptleg.simulation.mujoco_plant", "mujoco_leg_step"))  # fmt: skip
 
 
 def loop_of(law: JointLaw, plant) -> Any:
     """The loop compiled for ``law`` on ``plant`` (a ``SagittalLegPlant`` or MuJoCo's)."""
-    native = isinstance(plant, SagittalLegPlant)
-    step = PLANT_STEPS["adaptleg" if native else "mujoco"]
-    return LOOPS.of(LoopKind(law.step, law.logged_into, step))
+    return LOOPS.of(law, isinstance(plant, SagittalLegPlant))
 
 
 class SagittalLoopSetup(NamedTuple):

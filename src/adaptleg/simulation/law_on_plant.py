@@ -1,0 +1,42 @@
+"""A closed-loop template compiled for a law and a plant: the one plumbing of the loops that run
+on either physics (``knee_loop``, ``sagittal_loop``).
+
+A loop template names three functions it does not define: the law's step and logged values
+(``control.joint_laws.JointLaw``) and the plant's step. ``LawOnPlantLoops`` compiles it for each
+pair it meets, once (``compiled.Specializations``); the plant's step is given by the module
+attribute that holds it (``compiled.ByName``): adaptleg's RK4 of its own equations, or MuJoCo's
+``mj_step`` (``mujoco_plant``), which numba inlines into the loop like the law.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+from adaptleg.compiled import ByName, Specializations
+from adaptleg.control.joint_laws import JointLaw
+
+
+class LawOnPlant(NamedTuple):
+    """What a loop is compiled for: the law's step and logged values, the plant's step."""
+
+    step: Any
+    logged_into: Any
+    plant_step: ByName
+
+
+class LawOnPlantLoops:
+    """``template`` compiled per law and plant: ``of(law, native)``, ``native`` whether the
+    plant is adaptleg's (its step ``native_step``) or MuJoCo's (``mujoco_step``)."""
+
+    def __init__(self, template, native_step: ByName, mujoco_step: ByName) -> None:
+        self.loops = Specializations(template, law_step="step", law_logged_into="logged_into",
+                                     plant_step="plant_step")  # fmt: skip
+        self.native_step, self.mujoco_step = native_step, mujoco_step
+
+    def of(self, law: JointLaw, native: bool) -> Any:
+        step = self.native_step if native else self.mujoco_step
+        return self.loops.of(LawOnPlant(law.step, law.logged_into, step))
+
+    def kernels(self) -> list:
+        """The loops compiled so far."""
+        return self.loops.kernels()
