@@ -41,6 +41,35 @@ def test_the_same_run_on_mujoco_follows_adaptlegs_plant(scenario, signals):
     assert np.ptp(ours["q_knee_rad"]) > 0.05  # it moved
 
 
+@pytest.mark.parametrize("scenario", ["urdf-tracking", "urdf-sagittal-tracking"])
+def test_a_urdf_leg_on_mujoco_follows_adaptlegs_plant_with_its_payload_rotors_and_friction(
+        scenario):
+    """MuJoCo reading the URDF (the true π: a printing variation and a payload; each joint's
+    rotor inertia as armature, its viscous friction as damping) against adaptleg's generated
+    dynamics of it: 2 s within 1e-9 rad at every joint."""
+    pytest.importorskip("pinocchio")
+    n = 6 if scenario == "urdf-tracking" else 2
+    plant = {"plant.rotor_inertia_kg_m2": [0.01 * (k + 1) for k in range(n)],
+             "plant.viscous_n_m_s_per_rad": [0.1 * (k + 2) for k in range(n)],
+             "payload_kg": 5.0, "plant.variation_percent": 10.0}  # fmt: skip
+    runs = {physics: adaptleg.run(scenario, duration_s=2.0, physics=physics, **plant)
+            for physics in ("adaptleg", "mujoco")}  # fmt: skip
+    ours, theirs = runs["adaptleg"].signals, runs["mujoco"].signals
+    angles = [name for name in ours if name.startswith("q_") and name.endswith("_rad")]
+    assert len(angles) == n
+    for name in angles:
+        np.testing.assert_allclose(theirs[name], ours[name], rtol=0, atol=1e-9, err_msg=name)
+
+
+def test_coulomb_friction_is_refused_on_mujoco():
+    from adaptleg.errors import ConfigurationError
+
+    pytest.importorskip("pinocchio")
+    with pytest.raises(ConfigurationError, match="plant.coulomb_n_m must be 0"):
+        adaptleg.run("urdf-sagittal-tracking", duration_s=0.1, physics="mujoco",
+                     **{"plant.coulomb_n_m": [0.1, 0.1]})  # fmt: skip
+
+
 def test_a_push_is_where_the_plants_part_and_only_by_how_they_hold_it():
     """The regulation's push at 2 s: identical before it; from the step it starts in, apart by
     the way each plant holds a force (MuJoCo's controls through the step, adaptleg's RK4 at

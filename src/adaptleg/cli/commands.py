@@ -163,8 +163,8 @@ def _command_run(args: argparse.Namespace) -> int:
         overrides += ["ideal=false", f"controller_rate_hz={args.rate_hz!r}"]
     if args.physics is not None:
         if "physics" not in scenario.defaults:
-            raise AdaptLegError(f"--physics: {scenario.name} runs on adaptleg's plant only "
-                                "(on MuJoCo: knee-sim and the sagittal scenarios)")  # fmt: skip
+            raise AdaptLegError(f"--physics: {scenario.name} runs on adaptleg's plant only (on "
+                                "MuJoCo: knee-sim, the sagittal and the URDF scenarios)")
         overrides.append(f"physics={args.physics}")
     config = resolve_config(scenario.defaults, overrides)  # fails before anything runs
     with claimed_directory(args.out, scenario.name) as out:  # claimed before the run

@@ -213,6 +213,36 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
     return spec
 
 
+def with_true_leg(spec, joint_names, rotary_joints, inertial, armature_kg_m2, damping_n_m_s):
+    """``spec`` (a ``urdf_spec``) as a plant: the bodies' inertia from π (10 per joint, in joint
+    order, Pinocchio's: m, m·c, the inertia about the joint frame's origin: that body's frame),
+    each joint's rotor inertia as its armature and its viscous friction as its damping, and a
+    torque motor on each rotary joint (controls after the struts', in ``rotary_joints``' order)."""
+    import numpy as np
+
+    mujoco = import_mujoco()
+    body_of = {joint.name: body for body in spec.bodies for joint in body.joints}
+    by_name = {joint.name: joint for joint in spec.joints}
+    for k, name in enumerate(joint_names):
+        mass, first, inertia = inertial[10 * k], inertial[10 * k + 1: 10 * k + 4], \
+            inertial[10 * k + 4: 10 * k + 10]
+        com = first / mass
+        ixx, ixy, iyy, ixz, iyz, izz = inertia
+        about_com = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]) \
+            - mass * (com @ com * np.eye(3) - np.outer(com, com))  # parallel axes
+        body = body_of[name]
+        body.explicitinertial = True
+        body.mass, body.ipos = float(mass), [float(v) for v in com]
+        body.fullinertia = [float(v) for v in (about_com[0, 0], about_com[1, 1], about_com[2, 2],
+                                               about_com[0, 1], about_com[0, 2], about_com[1, 2])]
+        by_name[name].armature = float(armature_kg_m2[k])
+        by_name[name].damping = [float(damping_n_m_s[k]), 0.0, 0.0]  # (linear, polynomial terms)
+    for name in rotary_joints:
+        spec.add_actuator(name=f"{name}_motor", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                          gainprm=[1.0] + [0.0] * 9, ctrllimited=False)  # fmt: skip
+    return spec
+
+
 def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
     """The compiled ``mujoco.MjModel`` of ``sagittal_spec``."""
     return sagittal_spec(parameters, payload_kg=payload_kg).compile()

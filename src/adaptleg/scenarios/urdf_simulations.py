@@ -40,7 +40,7 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.slotine_li_regressor import extra_columns
 from adaptleg.models.urdf_leg import shipped_leg
 from adaptleg.registry import Registry
-from adaptleg.scenarios.engines import engine_from_config
+from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.composed_loops import simulate_urdf_composed
@@ -75,6 +75,7 @@ def _six(*values) -> list[float]:
 
 SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip roll, hip yaw
     **RATE_DEFAULTS,
+    **PHYSICS_DEFAULTS,
     "ideal": False,  # the 1 kHz controller over the 10 kHz plant
     "urdf_file": "",  # empty: the shipped thor_6dof.urdf
     "actuators_file": "",  # empty: the URDF's "<stem>_actuators.toml" if shipped; "none": none
@@ -203,8 +204,11 @@ class UrdfSetup:
         plant = make_urdf_leg_plant(self.generated,
                                     make_actuation_map(self.generated, struts, self.joints),
                                     true, *friction)  # fmt: skip
+        leg_plant: object = plant
+        if physics_from_config(config) == "mujoco":
+            leg_plant = self._on_mujoco(config, urdf, struts, true, friction)
         self.loop_leg = UrdfLoopLeg(self.joints, tuple(actuator_names(struts, self.joints)),
-                                    tuple(s.name for s in struts), plant,
+                                    tuple(s.name for s in struts), leg_plant,
                                     make_actuation_map(self.generated, struts, self.joints))
         zeros = np.zeros(self.leg.n)
         stacked = stacked_regressor(lambda rng: _stacked(self.leg, self.generated, rng),
@@ -215,6 +219,23 @@ class UrdfSetup:
         energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
                          axis=(0, 1)) * self.leg.n  # fmt: skip
         self.gains, self.state = self._gains(config, energy[self.columns])
+
+    def _on_mujoco(self, config, urdf, struts, true: np.ndarray, friction) -> object:
+        """The leg on MuJoCo's physics (kept alive by this setup): the same π, rotor inertias
+        and viscous friction; Coulomb friction has no twin there (MuJoCo's friction loss is a
+        soft constraint, not τ_c·sign q̇), so it must be zero."""
+        from adaptleg.simulation.mujoco_plant import urdf_mujoco_leg
+
+        rotor, viscous, coulomb = friction
+        if np.any(coulomb != 0.0):
+            raise ConfigurationError("physics = mujoco: plant.coulomb_n_m must be 0 (MuJoCo's "
+                                     "friction loss is a soft constraint, not tau_c sign(dq))")
+        driven = {j for strut in struts for j in strut.joints}
+        rotary = [j for j in self.joints if j not in driven]
+        self.mujoco_leg = urdf_mujoco_leg(urdf, struts, self.joints, rotary, true, rotor,
+                                          viscous, np.radians(config["initial.q_deg"]),
+                                          timing_from_config(config).plant_dt_s)  # fmt: skip
+        return self.mujoco_leg.plant
 
     def _parameter_set(self, config, stacked: np.ndarray, cad: np.ndarray, true: np.ndarray):
         """(θ*_CAD, θ*_true, columns) of the configured set."""

@@ -21,7 +21,13 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.errors import ConfigurationError
-from adaptleg.models.mjcf_leg import fixed_shin_knee_spec, import_mujoco, sagittal_model
+from adaptleg.models.mjcf_leg import (
+    fixed_shin_knee_spec,
+    import_mujoco,
+    sagittal_model,
+    urdf_spec,
+    with_true_leg,
+)
 from adaptleg.models.parameters import SagittalParameters
 from adaptleg.simulation.pushes import hip_force_at
 
@@ -85,6 +91,28 @@ def fixed_shin_knee_mujoco(plant, shin_length_m: float, q0_rad: float, dt_s: flo
 
 # Bound when this module is imported, which a run does only on physics = mujoco (an extra).
 mj_step = _mj_step_function()
+
+
+def urdf_mujoco_leg(urdf, struts, joint_names, rotary_joints, inertial, rotor_inertia_kg_m2,
+                    viscous_n_m_s_per_rad, q0_rad, dt_s: float) -> MujocoLeg:
+    """A URDF leg on MuJoCo as ``urdf_leg_plant.UrdfLegPlant`` models it: the true π, the
+    rotor inertias and viscous friction; the struts' forces then the rotary joints' torques as
+    its controls (``strut_allocation``'s actuation vector)."""
+    spec = with_true_leg(urdf_spec(urdf, struts, list(joint_names)), joint_names, rotary_joints,
+                         inertial, rotor_inertia_kg_m2, viscous_n_m_s_per_rad)  # fmt: skip
+    return MujocoLeg(spec.compile(), q0_rad, dt_s)
+
+
+@kernel(inline="always")
+def mujoco_urdf_step(plant, x, u, dt):
+    """One step of MuJoCo's URDF leg with the actuation u (struts' forces [N], then the rotary
+    joints' torques [N·m]) held: x = [q, q̇] of its n joints."""
+    for i in range(u.size):
+        plant.ctrl[i] = u[i]
+    mj_step(plant.model, plant.data)
+    n = plant.qpos.size
+    for i in range(n):
+        x[i], x[n + i] = plant.qpos[i], plant.qvel[i]
 
 
 @kernel(inline="always")

@@ -14,7 +14,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import Specializations, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, buffer_of, buffer_pair, store_into
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw, law_columns, theta_names
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.control.strut_allocation import (
@@ -22,10 +22,11 @@ from adaptleg.control.strut_allocation import (
     actuation_from_torques_into,
     strut_lengths_into,
 )
+from adaptleg.simulation.law_on_plant import LawOnPlantLoops
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_into
-from adaptleg.simulation.urdf_leg_plant import urdf_rk4_step
+from adaptleg.simulation.urdf_leg_plant import UrdfLegPlant
 
 _PER_JOINT = (("q_{j}_rad", "rad"), ("dq_{j}_rad_per_s", "rad/s"), ("qd_{j}_rad", "rad"))
 
@@ -36,7 +37,7 @@ class UrdfLoopLeg(NamedTuple):
     joints: tuple[str, ...]
     actuators: tuple[str, ...]  # the actuation vector's: struts, then rotary joints
     struts: tuple[str, ...]
-    plant: object  # UrdfLegPlant
+    plant: object  # UrdfLegPlant, or MuJoCo's (``mujoco_plant.MujocoLegPlant``)
     actuation: ActuationMap  # the controller's (its own scratch)
 
 
@@ -97,12 +98,18 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
             )  # fmt: skip
             row += 1
         if k < n_steps:
-            urdf_rk4_step(plant, x, u, dt)
+            plant_step(plant, x, u, dt)  # noqa: F821  (bound by LOOPS)
     return row
 
 
-# ``urdf_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
-LOOPS = Specializations(urdf_loop, law_step="step", law_logged_into="logged_into")
+# ``urdf_loop`` compiled for each law and plant it runs (``loop_of``).
+LOOPS = LawOnPlantLoops(urdf_loop, ByName("adaptleg.simulation.urdf_leg_plant", "urdf_rk4_step"),
+                        ByName("adaptleg.simulation.mujoco_plant", "mujoco_urdf_step"))  # fmt: skip
+
+
+def loop_of(law: JointLaw, plant) -> Any:
+    """The loop compiled for ``law`` on ``plant`` (a ``UrdfLegPlant`` or MuJoCo's)."""
+    return LOOPS.of(law, isinstance(plant, UrdfLegPlant))
 
 
 def urdf_layout(leg: UrdfLoopLeg, columns) -> RunLayout:
@@ -139,4 +146,5 @@ def simulate_urdf(setup: UrdfLoopSetup, timing: Timing, seed: int = 0) -> Run:
         return (leg.plant, leg.actuation, gains_for_period(setup.gains, timing.controller_period_s),
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
-    return fused_run(LOOPS.of(law), arguments, columns, timing.log_rows, urdf_layout(leg, columns))
+    return fused_run(loop_of(law, leg.plant), arguments, columns, timing.log_rows,
+                     urdf_layout(leg, columns))  # fmt: skip

@@ -36,6 +36,9 @@ CHECKS = (
     Check("sagittal-regulation-push", "knee.peak_push_deflection", "worst push, knee", "°"),
     Check("sagittal-tracking-push", "ankle.peak_push_deflection", "worst push, ankle", "°"),
     Check("sagittal-tracking-push", "knee.peak_push_deflection", "worst push, knee", "°"),
+    Check("urdf-sagittal-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint",
+          "°"),
+    Check("urdf-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint", "°"),
 )
 
 
