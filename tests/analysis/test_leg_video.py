@@ -44,6 +44,16 @@ def test_a_run_renders_as_a_gif_of_the_leg_moving(run_dir, capsys):
     assert 20 < moved.sum() < 0.5 * width * height  # the leg's pixels moved, not the scene
 
 
+def test_a_run_renders_as_an_mp4(run_dir):
+    from adaptleg.analysis.leg_video import FRAMES_PER_S
+
+    iio = _imageio()
+    out = run_dir / "leg.mp4"
+    assert main(["render", str(run_dir), "--out", str(out)]) == 0
+    frames = iio.imread(out, plugin="FFMPEG")
+    assert frames.shape == (round(0.5 * FRAMES_PER_S) + 1, 240, 320, 3)
+
+
 def test_frames_side_by_side_as_a_png(run_dir):
     iio = _imageio()
     out = run_dir / "strip.png"
@@ -55,7 +65,7 @@ def test_frames_side_by_side_as_a_png(run_dir):
 
 
 @pytest.mark.parametrize("argv, says", [
-    (["--out", "x.mp3"], "allowed .gif, .png"),
+    (["--out", "x.mp3"], "allowed .gif, .mp4, .png"),
     (["--out", "x.png"], "a PNG is frames"),
     (["--frame", "0.1,x", "--out", "x.png"], "times in seconds"),
     (["--frame", "9", "--out", "late.png"], "the run is 0 to"),

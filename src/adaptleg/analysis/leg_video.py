@@ -3,9 +3,10 @@
 Any run directory with the sagittal joints' signals (``q_ankle_rad``, ``q_knee_rad``: a
 simulated run's or a hardware run's) is posed frame by frame on the leg's MuJoCo model
 (``models.mjcf_leg``, the leg and payload of the run's configuration): the links, the struts
-between their pivots, the payload at the hip. Written as a GIF (imageio), or chosen frames side
-by side as a PNG. Rendering needs an OpenGL: offscreen, Debian's OSMesa (``libosmesa6``,
-``MUJOCO_GL=osmesa``, which ``models.mjcf_leg`` sets where there is no display).
+between their pivots, the payload at the hip. Written as a GIF or an H.264 MP4 (imageio, its
+ffmpeg plugin for the MP4), or chosen frames side by side as a PNG. Rendering needs an OpenGL:
+offscreen, Debian's OSMesa (``libosmesa6``, ``MUJOCO_GL=osmesa``, which ``models.mjcf_leg``
+sets where there is no display).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from adaptleg.models.payload import KG_PER_LB
 FRAMES_PER_S = 25
 SIZE_PX = (320, 240)  # width, height
 JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad")
-FORMATS = (".gif", ".png")
+FORMATS = (".gif", ".mp4", ".png")
 
 
 def read_joint_motion(directory: Path) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -54,13 +55,14 @@ def _leg_of(config: dict):
 
 def render_run(directory: str | Path, out: str | Path, frames_s: list[float] | None = None,
                camera: str = "side") -> Path:
-    """The run at ``directory`` as a GIF at ``out``, or, with ``frames_s``, the frames at those
-    times side by side as a PNG; written whole or not at all. Returns ``out``."""
+    """The run at ``directory`` as a GIF or MP4 at ``out``, or, with ``frames_s``, the frames at
+    those times side by side as a PNG; written whole or not at all. Returns ``out``."""
     directory, out = Path(directory), Path(out)
     if out.suffix not in FORMATS:
         raise AdaptLegError(f"--out {out}: allowed {', '.join(FORMATS)}")
     if (out.suffix == ".png") != (frames_s is not None):
-        raise AdaptLegError(f"--out {out}: a PNG is frames (--frame T[,T...]), a GIF the run")
+        raise AdaptLegError(f"--out {out}: a PNG is frames (--frame T[,T...]), a GIF or an MP4 "
+                            "the run")  # fmt: skip
     if out.exists() or not out.parent.is_dir():
         raise AdaptLegError(f"--out {out}: exists, or its directory does not")
     time_s, q, config = read_joint_motion(directory)
@@ -113,6 +115,8 @@ def _write(frames: np.ndarray, out: Path) -> None:
     try:
         if out.suffix == ".png":  # the frames side by side
             iio.imwrite(partial, np.concatenate(list(frames), axis=1))
+        elif out.suffix == ".mp4":
+            iio.imwrite(partial, frames, plugin="FFMPEG", fps=FRAMES_PER_S, codec="libx264")
         else:
             iio.imwrite(partial, frames, duration=1000 / FRAMES_PER_S, loop=0)
         partial.rename(out)

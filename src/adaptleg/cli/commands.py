@@ -330,7 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
         "render", help="a run's leg moving, through MuJoCo's renderer (needs adaptleg[mujoco])")
     render.add_argument("run_dir", metavar="RUN_DIR", help="a run directory (simulated, hardware)")
     render.add_argument("--out", metavar="FILE",
-                        help="FILE.gif (default RUN_DIR/leg.gif), or FILE.png with --frame")
+                        help="FILE.gif (default RUN_DIR/leg.gif) or .mp4; FILE.png with --frame")
     render.add_argument("--frame", metavar="T[,T...]",
                         help="frames at these times [s], side by side (PNG)")
     render.add_argument("--camera", default="side", metavar="NAME", help="the model's camera")
