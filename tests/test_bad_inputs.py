@@ -458,3 +458,28 @@ def test_show_validates_exactly_as_run(argv, fragment, tmp_path, monkeypatch, ca
     run_code, run_err, _ = _cli(argv, tmp_path / "run", monkeypatch, capsys)
     show_code, show_err, _ = _cli(["show", *argv[1:]], tmp_path / "show", monkeypatch, capsys)
     assert (show_code, show_err) == (run_code, run_err)
+
+
+@pytest.mark.parametrize("what", ["--urdf", "--actuators"])
+@pytest.mark.parametrize("kind", ["fifo", "device", "directory"])
+def test_a_leg_file_that_is_no_regular_file_is_refused_at_once(what, kind, tmp_path):
+    """A FIFO would block the URDF's or the struts' reader forever, a device never end: both
+    refused in one line before anything reads them (run in a process of its own, bounded)."""
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("pinocchio")
+    legs = Path(adaptleg.__file__).parent / "data" / "legs"
+    path = {"fifo": tmp_path / "pipe", "device": Path("/dev/urandom"), "directory": tmp_path}[kind]
+    if kind == "fifo":
+        os.mkfifo(path)
+    files = {"--urdf": str(legs / "thor_sagittal.urdf"),
+             "--actuators": str(legs / "thor_sagittal_actuators.toml")}  # fmt: skip
+    files[what] = str(path)
+    done = subprocess.run([sys.executable, "-m", "adaptleg", "model", "--urdf", files["--urdf"],
+                           "--actuators", files["--actuators"]],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert str(path) in lines[0] and "cannot read file" in lines[0]

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from adaptleg.errors import AdaptLegError
+from adaptleg.models.parameter_schema import regular_file_problem
 from adaptleg.models.parameters import (
     ActuatorGeometry,
     KneeModelParameters,
@@ -180,6 +181,9 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
     locks them; each strut of its sidecar (``strut_actuators.Strut``) a tendon between its
     pivots with a force actuator, as the sagittal leg's."""
     mujoco = import_mujoco()
+    problem = regular_file_problem(urdf)  # a FIFO would block, a device never end
+    if problem:
+        raise AdaptLegError(f"{urdf}: {problem}")
     try:
         text = Path(urdf).read_text(encoding="utf-8")
         text = re.sub(r"<(visual|collision)\b.*?</\1>", "", text, flags=re.S)

@@ -19,6 +19,7 @@ import numpy as np
 
 from adaptleg.config import tomllib
 from adaptleg.errors import AdaptLegError
+from adaptleg.models.parameter_schema import regular_file_problem
 
 FIELDS = {"name": str, "joints": list, "link_a": str, "point_a_mm": list, "link_b": str,
           "point_b_mm": list, "lead_mm": float, "stroke_mm": list}  # fmt: skip
@@ -38,6 +39,9 @@ class Strut(NamedTuple):
 def load_struts(path: str | Path) -> tuple[Strut, ...]:
     """The struts of a sidecar file, each field checked (one line per mistake)."""
     path = Path(path)
+    problem = regular_file_problem(path)  # a FIFO would block, a device never end
+    if problem:
+        raise AdaptLegError(f"{path}: {problem}")
     try:
         document = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from adaptleg.errors import AdaptLegError
+from adaptleg.models.parameter_schema import regular_file_problem
 
 PARAMETERS_PER_BODY = 10  # m, m·c (3), the inertia about the joint frame's origin (6)
 BODY_PARAMETER_NAMES = ("m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
@@ -51,8 +52,11 @@ class UrdfLeg:
         ``name`` defaults to the file's stem."""
         pin = pinocchio()
         path = Path(path)
-        if not path.is_file():  # (the URDF parser would print its own lines first)
+        if not path.exists():  # (the URDF parser would print its own lines first)
             raise AdaptLegError(f"{path}: no such URDF file")
+        problem = regular_file_problem(path)  # (and block on a FIFO)
+        if problem:
+            raise AdaptLegError(f"{path}: {problem}")
         try:
             full = pin.buildModelFromUrdf(str(path))
         except (OSError, ValueError, RuntimeError) as exc:
