@@ -149,13 +149,14 @@ static al_host_link *program_link(uint32_t offset) {
     return &links[offset + selected];
 }
 
-int al_hal_read_byte(uint8_t *byte) {
-    al_host_link *l = program_link(0u);
+static int read_byte(al_host_link *l, uint8_t *byte) {
     if (l->baud != 0u && !l->interrupts) {
         serve(l); /* polled: the FIFO read when the program reads */
     }
     return al_uart_get(&l->uart.rx, byte);
 }
+
+int al_hal_read_byte(uint8_t *byte) { return read_byte(program_link(0u), byte); }
 
 static int write_bytes(al_host_link *l, const uint8_t *bytes, uint32_t count) {
     const int taken = al_uart_put_all(&l->uart.tx, bytes, count);
@@ -170,11 +171,7 @@ int al_hal_write(const uint8_t *bytes, uint32_t count) {
 }
 
 int al_hal_peer_read_byte(uint8_t *byte) {
-    al_host_link *l = program_link(AL_HOST_PEER_LINK);
-    if (l->baud != 0u && !l->interrupts) {
-        serve(l);
-    }
-    return al_uart_get(&l->uart.rx, byte);
+    return read_byte(program_link(AL_HOST_PEER_LINK), byte);
 }
 
 int al_hal_peer_write(const uint8_t *bytes, uint32_t count) {

@@ -42,6 +42,23 @@ def _hand_model_swing(leg, q0: np.ndarray, times: np.ndarray) -> np.ndarray:
                      t_eval=times, rtol=1e-12, atol=1e-12).y[:2].T  # fmt: skip
 
 
+def _pinocchios_dynamics_checked(mujoco, model, leg, rng, states: int, tolerance: float,
+                                 angle_rad: float):
+    """Checks MuJoCo's mass matrix and bias forces against Pinocchio's (``UrdfLeg``) at random
+    states, yielding each state's q and MuJoCo's data after its forward pass."""
+    data = mujoco.MjData(model)
+    for _ in range(states):
+        q, dq = rng.uniform(-angle_rad, angle_rad, leg.n), rng.uniform(-2, 2, leg.n)
+        data.qpos[:], data.qvel[:] = q, dq
+        mujoco.mj_forward(model, data)
+        mass = np.zeros((leg.n, leg.n))
+        mujoco.mj_fullM(model, data, mass)
+        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=tolerance, atol=1e-12)
+        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)
+        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=tolerance, atol=1e-10)
+        yield q, data
+
+
 def _states(leg, n: int, seed: int = 1):
     rng = np.random.default_rng(seed)
     r = leg.joint_range
@@ -213,18 +230,8 @@ def test_a_urdf_legs_struts_have_the_sidecars_moment_arms_and_its_mass_matrix(na
     kinematics = StrutKinematics(leg, struts)
     model = urdf_spec(LEGS / f"{name}.urdf", struts).compile()
     assert [model.joint(i).name for i in range(model.njnt)] == list(leg.joint_names)
-    data = mujoco.MjData(model)
     rng = np.random.default_rng(5)
-    for _ in range(20):
-        q, dq = rng.uniform(-0.6, 0.6, leg.n), rng.uniform(-2, 2, leg.n)
-        data.qpos[:], data.qvel[:] = q, dq
-        mujoco.mj_forward(model, data)
-        mass = np.zeros((leg.n, leg.n))
-        mujoco.mj_fullM(model, data, mass)
-        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=1e-10, atol=1e-12)
-        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)
-        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=1e-10,
-                                   atol=1e-10)  # fmt: skip
+    for q, data in _pinocchios_dynamics_checked(mujoco, model, leg, rng, 20, 1e-10, 0.6):
         lengths, arms = kinematics.lengths_and_moment_arms(q)
         np.testing.assert_allclose(data.ten_length, lengths, rtol=0, atol=1e-12)
         np.testing.assert_allclose(actuator_moments(model, data), arms, rtol=0, atol=1e-9)
@@ -265,17 +272,9 @@ def test_talos_left_leg_read_by_mujoco_is_pinocchios():
     model = urdf_spec(example_robot_data_urdf("talos_data/robots/talos_reduced.urdf"),
                       joints=TALOS_LEFT_LEG).compile()  # fmt: skip
     assert [model.joint(i).name for i in range(model.njnt)] == list(leg.joint_names)
-    data = mujoco.MjData(model)
     rng = np.random.default_rng(6)
-    for _ in range(10):
-        q, dq = rng.uniform(-0.5, 0.5, leg.n), rng.uniform(-2, 2, leg.n)
-        data.qpos[:], data.qvel[:] = q, dq
-        mujoco.mj_forward(model, data)
-        mass = np.zeros((leg.n, leg.n))
-        mujoco.mj_fullM(model, data, mass)
-        np.testing.assert_allclose(mass, leg.mass_matrix(q), rtol=1e-9, atol=1e-10)
-        bias = leg.coriolis_matrix(q, dq) @ dq + leg.gravity(q)
-        np.testing.assert_allclose(data.qfrc_bias, bias, rtol=1e-9, atol=1e-9)
+    for _ in _pinocchios_dynamics_checked(mujoco, model, leg, rng, 10, 1e-9, 0.5):
+        pass
 
 
 def test_adaptleg_model_writes_a_urdf_legs_mjcf_with_its_struts(tmp_path, capsys):

@@ -28,6 +28,8 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.parameter_schema import regular_file_problem
 from adaptleg.models.parameters import (
@@ -87,15 +89,31 @@ def _strut(spec, name: str, turning, holding, geometry: ActuatorGeometry,
     """The actuator ``name``: sites r_A on ``turning`` (at the joint, its frame's origin) and r_B
     on ``holding`` (``joint_at`` in its frame), a tendon between them, a force actuator on it
     (its control the actuator's force [N], positive extending, as adaptleg's f_A)."""
-    mujoco = import_mujoco()
     turning.add_site(name=f"{name}_a", pos=point(geometry.x1_m, geometry.y1_m))
     holding.add_site(name=f"{name}_b", pos=point(joint_at[0] + geometry.x2_m,
                                                  joint_at[1] + geometry.y2_m))  # fmt: skip
+    _tendon_actuator(spec, name)
+
+
+def _tendon_actuator(spec, name: str) -> None:
+    """A tendon from site ``name_a`` to ``name_b`` and a force actuator on it [N]: MuJoCo's
+    moment arm of it is its own ∂(length)/∂q, the strut's f_m of (3.8)."""
+    mujoco = import_mujoco()
     tendon = spec.add_tendon(name=name, width=0.005, rgba=[0.9, 0.5, 0.1, 1.0])
     tendon.wrap_site(f"{name}_a")
     tendon.wrap_site(f"{name}_b")
     spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_TENDON,
                       gainprm=[1.0] + [0.0] * 9, ctrllimited=False)  # fmt: skip
+
+
+def _physics_options(spec) -> None:
+    """RK4 at adaptleg's 0.1 ms step; no contact, joint limit or equality, so MuJoCo's
+    constraint stages, which would have nothing to do, are skipped (an eighth of its step)."""
+    mujoco = import_mujoco()
+    spec.option.timestep = STEP_S
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+                                   | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
 
 
 def _new_spec(name: str, gravity_m_per_s2: float):
@@ -104,13 +122,8 @@ def _new_spec(name: str, gravity_m_per_s2: float):
     mujoco = import_mujoco()
     spec = mujoco.MjSpec()
     spec.modelname = name
-    spec.option.timestep = STEP_S
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    _physics_options(spec)
     spec.option.gravity = [0.0, 0.0, -gravity_m_per_s2]
-    # No contact, no joint limit, no equality: MuJoCo's constraint stages have nothing to do
-    # (skipped: an eighth of its step)
-    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-                                   | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
     world = spec.worldbody
     world.add_light(pos=[0.0, -2.0, 2.0], dir=[0.0, 1.0, -1.0])
     world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.0, 1.0, 0.1], contype=0,
@@ -197,10 +210,7 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
             raise AdaptLegError(f"{urdf}: no joint {', '.join(map(repr, unknown))}")
         for joint in [j for j in spec.joints if j.name not in joints]:
             spec.delete(joint)
-    spec.option.timestep = STEP_S
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
-    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-                                   | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
+    _physics_options(spec)
     bodies = {body.name: body for body in spec.bodies}
     for strut in struts:
         for end, link, at in (("a", strut.link_a, strut.point_a_m),
@@ -208,12 +218,7 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
             if link not in bodies:
                 raise AdaptLegError(f"actuator {strut.name}: no link {link!r} in {urdf}")
             bodies[link].add_site(name=f"{strut.name}_{end}", pos=[float(v) for v in at])
-        tendon = spec.add_tendon(name=strut.name, width=0.005, rgba=[0.9, 0.5, 0.1, 1.0])
-        tendon.wrap_site(f"{strut.name}_a")
-        tendon.wrap_site(f"{strut.name}_b")
-        spec.add_actuator(name=strut.name, target=strut.name,
-                          trntype=mujoco.mjtTrn.mjTRN_TENDON, gainprm=[1.0] + [0.0] * 9,
-                          ctrllimited=False)  # fmt: skip
+        _tendon_actuator(spec, strut.name)
     return spec
 
 
@@ -222,8 +227,6 @@ def with_true_leg(spec, joint_names, rotary_joints, inertial, armature_kg_m2, da
     order, Pinocchio's: m, m·c, the inertia about the joint frame's origin: that body's frame),
     each joint's rotor inertia as its armature and its viscous friction as its damping, and a
     torque motor on each rotary joint (controls after the struts', in ``rotary_joints``' order)."""
-    import numpy as np
-
     mujoco = import_mujoco()
     body_of = {joint.name: body for body in spec.bodies for joint in body.joints}
     by_name = {joint.name: joint for joint in spec.joints}
@@ -255,8 +258,6 @@ def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
 def actuator_moments(model, data) -> Any:
     """The actuators' moment arms (n_actuators × n_joints) [m] at ``data``'s configuration,
     from MuJoCo's sparse ``actuator_moment`` (run ``mj_forward`` first)."""
-    import numpy as np
-
     mujoco = import_mujoco()
     dense = np.zeros((model.nu, model.nv))
     mujoco.mju_sparse2dense(dense, data.actuator_moment, data.moment_rownnz, data.moment_rowadr,
