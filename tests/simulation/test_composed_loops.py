@@ -153,6 +153,17 @@ def test_a_period_that_does_not_divide_is_refused():
         Scheduler(plant, [], Logger([], period_s=0.0015))
 
 
+def test_a_duration_that_is_not_whole_steps_is_refused():
+    """A run of 2.5 plant steps, or of none or less, is one line; the plant has not moved."""
+    plant = _leg_plant()
+    scheduler = Scheduler(plant, [Task(plant.dt_s, lambda t: None)])
+    for duration, message in ((2.5 * plant.dt_s, "not a whole number"), (0.0, "> 0"),
+                              (-plant.dt_s, "> 0")):  # fmt: skip
+        with pytest.raises(ConfigurationError, match=f"duration_s.*{message}"):
+            scheduler.run(duration)
+    assert plant.steps == 0
+
+
 def test_plants_refuse_what_they_cannot_integrate():
     """A state of the wrong size, an unregistered dynamics, a wrong actuation size."""
     leg = SagittalLeg.thor().parameters

@@ -168,7 +168,10 @@ def _stored_leaf(leaf: Leaf, field: str, spare_field: str, vector: str) -> list[
 def _checked_call(entry, count: int, array_inputs: list[tuple[int, int]]) -> Callable[..., Any]:
     """The entry point behind a dtype and dimension check of the array inputs (numba's entry
     reads a (2, 1) array as a vector, an int64 array's bits as floats): ``TypeError`` when
-    unlike. Written out with named parameters: a call through ``*args`` costs more."""
+    unlike. Written out with named parameters: a call through ``*args`` costs more. Without
+    array inputs there is nothing to check: the entry point itself."""
+    if not array_inputs:
+        return entry
     names = ", ".join(["G", "S", "S2", *(f"a{i}" for i in range(count)), "period_s"])
     checks = " or ".join(f"a{i}.dtype is not F or a{i}.ndim != {n}"
                          for i, n in array_inputs) or "False"  # fmt: skip

@@ -75,12 +75,12 @@ def simulate_knee_composed(setup: KneeLoopSetup, timing: Timing, seed: int = 0) 
 
     def control(t: float) -> None:
         nonlocal qd_rad
-        q, dq = plant.state
+        q, dq = plant.state.tolist()  # Python floats (an array unpacks into numpy scalars)
         qd_rad, dqd, ddqd = desired_of(trajectory, 0, t)
         plant.actuation = (knee.step(0.0, q, 0.0, dq, qd_rad, dqd, ddqd),)
 
     def row() -> list[float]:  # knee_loop.columns_of: the loop's, then the law's
-        q, dq = plant.state
+        q, dq = plant.state.tolist()
         return [q, dq, qd_rad, plant.actuation[0], *knee.logged()]
 
     columns = knee_columns_of(knee.law, setup.state)

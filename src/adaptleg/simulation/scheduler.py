@@ -55,30 +55,32 @@ class Scheduler:
 
     def run(self, duration_s: float) -> np.ndarray:
         """Run for ``duration_s`` from the plant's current step; returns the log's table (the
-        rows at every log period, both ends included)."""
+        rows at every log period, both ends included).
+
+        Raises:
+            ConfigurationError: ``duration_s`` is not a whole number (> 0) of plant steps.
+        """
         plant, logger = self.plant, self.logger
         k = plant.steps
-        end = k + int(round(duration_s / plant.dt_s))
-        runs = [task.run for task in self.tasks]
+        end = k + steps_per_period("duration_s", duration_s, plant.dt_s)
+        # the tasks in order, then the log: each with its steps between runs
+        runs = [task.run for task in self.tasks] + ([logger.take] if logger is not None else [])
         steps = [*self._task_steps, *([self._log_steps] if logger is not None else [])]
-        # the step at which each task (and the log, last) is next due: a multiple of its period
-        due = [k + (-k) % n for n in steps]
-        log_index = len(runs)
-        dt = plant.dt_s
+        # the step at which each is next due (a multiple of its period), then the end's
+        due = [k + (-k) % n for n in steps] + [end]
+        numbered = list(enumerate(runs))
+        dt, advance = plant.dt_s, plant.advance
         while True:
             t = k * dt
-            for i, run in enumerate(runs):
+            for i, run in numbered:
                 if due[i] == k:
                     run(t)
                     due[i] += steps[i]
-            if logger is not None and due[log_index] == k:
-                logger.take(t)
-                due[log_index] += steps[log_index]
             if k == end:
                 break
             # Nothing runs before the next due step: the plant goes there in one call (the same
             # RK4 steps with the same held actuation as one call a step).
-            until = min(end, *due) if due else end
-            plant.advance(until - k)
+            until = min(due)
+            advance(until - k)
             k = until
         return logger.table() if logger is not None else np.empty((0, 1))

@@ -321,12 +321,12 @@ def run_benchmarks(
 
 def composed_cases(fused_knee: dict, fused_squat: dict, duration: dict) -> list[dict]:
     """knee-sim and the 70 lb squat through the composed engine (plant, controller objects,
-    scheduler, log in Python; one timed run each, after the fused cases warmed the kernels),
+    scheduler, log in Python; the median of three runs each, after a warm-up),
     with their ratio to the fused loops' kernel time."""
     cases = []
     for name, overrides, fused in (("knee-sim", {"ideal": True}, fused_knee),
                                    ("squat", {"payload_lb": 70.0}, fused_squat)):  # fmt: skip
-        composed = _median_kernel(name, {**overrides, **duration, "engine": "composed"}, 1)
+        composed = _median_kernel(name, {**overrides, **duration, "engine": "composed"}, 3)
         composed["case"] = f"{name}, composed engine"
         composed["ratio_to_fused"] = composed["kernel_s"] / fused["kernel_s"]
         cases.append(composed)
