@@ -14,7 +14,8 @@ what each piece is for):
   law's other kernels run on those vectors;
 * ``compiled_function``, ``cache_directory``: generated code cached like a kernel; ``specialized``:
   a loop template compiled for one law (a compile-time plug-in), ``Specializations`` one per law;
-* ``NativeFunction``: a C function a loop takes as an argument;
+* ``NativeFunction``: a C function a loop takes as an argument; ``library_function``: one it
+  calls by its symbol in a shared library;
 * ``compile_notice``: one line on stderr when the first compilation starts.
 """
 
@@ -31,7 +32,7 @@ from adaptleg.compiled.generated import (
     specialized,
 )
 from adaptleg.compiled.kernel import SUPPORTED_NUMBA, compiled_entry, compiled_overload, kernel
-from adaptleg.compiled.native_function import NativeFunction
+from adaptleg.compiled.native_function import NativeFunction, library_function
 from adaptleg.compiled.notice import compile_notice
 
 __all__ = [
@@ -54,6 +55,7 @@ __all__ = [
     "flat_step",
     "flatten",
     "kernel",
+    "library_function",
     "spare_state",
     "specialized",
     "store_into",

@@ -19,7 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import kernel, library_function
 from adaptleg.errors import ConfigurationError
 from adaptleg.models.mjcf_leg import (
     fixed_shin_knee_spec,
@@ -35,16 +35,11 @@ from adaptleg.simulation.pushes import hip_force_at
 def _mj_step_function():
     """MuJoCo's ``mj_step(const mjModel*, mjData*)`` as a function the compiled loop calls by
     its symbol (its library loaded into the process once: the loop's cache stays valid)."""
-    import llvmlite.binding
-    from numba import types
-
     mujoco = import_mujoco()
     libraries = glob.glob(os.path.join(os.path.dirname(mujoco.__file__), "libmujoco.so*"))
     if not libraries:
         raise ConfigurationError("physics = mujoco: the mujoco package has no libmujoco.so")
-    llvmlite.binding.load_library_permanently(libraries[0])
-    # The pointers as integers (their addresses): the same registers on every 64-bit ABI.
-    return types.ExternalFunction("mj_step", types.void(types.intp, types.intp))
+    return library_function(libraries[0], "mj_step", 2)
 
 
 class MujocoLegPlant(NamedTuple):

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import time
 
-import numba
 import numpy as np
 
+from adaptleg.compiled import kernel
 from adaptleg.models.leg_codegen import GeneratedLeg
 from adaptleg.models.slotine_li_regressor import slotine_li_regressor
 from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
@@ -16,7 +16,7 @@ from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
 PYTHON_CALLS = 2_000
 
 
-@numba.njit(cache=False)
+@kernel(cache=False)
 def _loop(function, states, out, calls):
     total = 0.0
     for k in range(calls):
