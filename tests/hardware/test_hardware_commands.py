@@ -4,7 +4,9 @@ with the log kept."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import os
 import select
 import signal
 import subprocess
@@ -46,6 +48,23 @@ def test_a_hardware_run_writes_the_run_directory_of_a_simulated_run(tmp_path):
     signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
     assert len(signals) == 1501 and "q_knee_rad" in signals
     assert report["modes"] == {"knee": "idle", "ankle": "idle"} and report["drives_safe"]
+    _renders_like_a_simulated_run(tmp_path / "run", signals)
+
+
+def _renders_like_a_simulated_run(run_dir, signals) -> None:
+    """``adaptleg render`` poses the leg from the measured angles of a hardware run's directory
+    as from a simulated one's: the frames at the start and end differ where the knee moved."""
+    if importlib.util.find_spec("mujoco") is None and not os.environ.get("CI"):
+        return  # the mujoco extra is not installed (CI installs it)
+    import imageio.v3 as iio
+    import numpy as np
+
+    out = run_dir / "frames.png"
+    assert main(["render", str(run_dir), "--frame", "0,1.5", "--out", str(out)]) == 0
+    image = iio.imread(out).astype(int)
+    half = image.shape[1] // 2
+    assert np.ptp(signals["q_knee_rad"]) > 0.01  # the squat moved the knee
+    assert (np.abs(image[:, half:] - image[:, :half]).sum(axis=-1) > 30).sum() > 20
 
 
 @pytest.mark.slow
