@@ -288,3 +288,77 @@ def test_adaptleg_model_writes_a_urdf_legs_mjcf_with_its_struts(tmp_path, capsys
     assert f"MuJoCo model (MJCF): {path}" in capsys.readouterr().out
     model = mujoco.MjModel.from_xml_path(str(path))
     assert model.ntendon == model.nu > 0 and model.nq == 6
+
+
+def _hybrid_model(leg, payload_kg: float = 0.0):
+    """The hybrid leg's model with springs at rest at a 0.3 m rod."""
+    from adaptleg.models.mjcf_leg import NutOnSpring, hybrid_spec
+
+    strut = NutOnSpring(0.3, 1e6, 1e4, 33.0, 3e3)
+    return hybrid_spec(leg.parameters, leg.description.ankle_lateral, payload_kg, 0.5,
+                       (strut, strut, strut)).compile()  # fmt: skip
+
+
+def test_the_hybrid_legs_struts_are_3_8_and_appendix_b_with_their_nuts():
+    """Each of the three tendons is L(q) + D − s: the knee's (3.8) and the ankle's (B.1)–(B.4)
+    at any pitch, roll and knee angle and nut position; its moment on the joints is the knee's
+    f_m and the ankle's (B.8) pitch and roll arms, and −1 on its own nut."""
+    from adaptleg.models.ankle_3d import ankle_actuator_terms
+    from adaptleg.models.mjcf_leg import NUT_STOP_M
+
+    mujoco = _mujoco()
+    leg = SagittalLeg.thor()
+    p, offsets = leg.parameters, leg.description.ankle_lateral
+    model = _hybrid_model(leg)
+    data = mujoco.MjData(model)
+    assert [model.joint(i).name for i in range(model.njnt)] == [
+        "ankle_pitch", "ankle_roll", "knee_pitch", "knee_nut", "ankle_1_nut", "ankle_2_nut"]
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        q = rng.uniform([-0.6, -0.3, -1.6, -0.02, -0.02, -0.02], [0.6, 0.3, 0.1, 0.02, 0.02, 0.02])
+        data.qpos[:] = q
+        mujoco.mj_forward(model, data)
+        moments = np.zeros((model.ntendon, model.nv))
+        mujoco.mju_sparse2dense(moments, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr,
+                                model.ten_J_colind)  # fmt: skip
+        knee_length, knee_arm = length_and_moment_arm(q[2], p.knee_actuator)
+        expected_lengths = [knee_length]
+        expected = np.zeros((3, 6))
+        expected[0, 2] = knee_arm
+        for i in range(2):
+            length, pitch, roll = ankle_actuator_terms(i, q[0], q[1], p.ankle_actuator, offsets)
+            expected_lengths.append(length)
+            expected[1 + i, :2] = pitch, roll
+        expected[:, 3:] = -np.eye(3)
+        np.testing.assert_allclose(data.ten_length - NUT_STOP_M + q[3:], expected_lengths,
+                                   rtol=0, atol=1e-12)  # fmt: skip
+        np.testing.assert_allclose(moments, expected, rtol=0, atol=1e-12)
+
+
+def test_the_hybrid_leg_at_rest_on_its_springs_carries_the_equilibriums_forces():
+    """Nuts placed where the springs carry the forces that hold the leg at q(0) against gravity
+    (as the hybrid plant's start does), screws pushing each nut with its spring's force: MuJoCo
+    finds no acceleration of the joints or the nuts."""
+    from adaptleg.models.actuator_geometry import actuator_length, moment_arm
+    from adaptleg.models.ankle_3d import ankle_actuator_lengths
+    from adaptleg.models.mjcf_leg import NutOnSpring, hybrid_spec
+    from adaptleg.models.sagittal_dynamics import gravity_vector
+
+    mujoco = _mujoco()
+    leg = SagittalLeg.thor(payload_kg=9.07)
+    p, offsets = leg.parameters, leg.description.ankle_lateral
+    q0 = np.array([0.05, -0.4])
+    g = gravity_vector(q0, p)
+    forces = (g[1] / moment_arm(q0[1], p.knee_actuator),
+              *(g[0] / (2.0 * moment_arm(q0[0], p.ankle_actuator)),) * 2)
+    rests = (actuator_length(q0[1], p.knee_actuator),
+             *ankle_actuator_lengths(q0[0], 0.0, p.ankle_actuator, offsets))
+    k = 1e6
+    struts = tuple(NutOnSpring(float(r), k, 1e4, 33.0, 3e3) for r in rests)
+    model = hybrid_spec(p, offsets, 9.07, 0.5, struts).compile()  # type: ignore[arg-type]
+    data = mujoco.MjData(model)
+    data.qpos[:] = [q0[0], 0.0, q0[1], *(f / k for f in forces)]
+    data.ctrl[2:] = forces
+    mujoco.mj_forward(model, data)
+    np.testing.assert_allclose(data.qacc, 0.0, atol=1e-9)
+    assert abs(forces[0]) > 10.0  # the springs do carry the leg

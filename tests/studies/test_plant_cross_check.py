@@ -107,7 +107,54 @@ def test_adaptleg_run_physics_mujoco_writes_a_run_directory(tmp_path, capsys):
                  "--no-plots", "--out", str(out)]) == 0  # fmt: skip
     assert 'physics = "mujoco"' in (out / "config.toml").read_text()
     capsys.readouterr()  # what the run printed (and a compile notice, if it compiled)
-    assert main(["run", "squat", "--physics", "mujoco", "--out", str(tmp_path / "s")]) == 2
+    assert main(["run", "stand-mrac", "--physics", "mujoco", "--out", str(tmp_path / "s")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "adaptleg's plant only" in err[0]
     assert not (tmp_path / "s").exists()
+
+
+def _squats(duration_s: float, **overrides) -> tuple[dict, dict, np.ndarray]:
+    runs = {plant: adaptleg.run("squat", duration_s=duration_s, physics=plant, **overrides)
+            for plant in ("adaptleg", "mujoco")}  # fmt: skip
+    return runs["adaptleg"].signals, runs["mujoco"].signals, runs["adaptleg"].time_s
+
+
+def test_the_squat_on_mujoco_is_the_hybrid_plant_without_the_screws_coulomb_friction(tmp_path):
+    """Fig. 5.9's loops on both plants with the nuts' Coulomb friction at zero: the leg, its
+    springs, nuts and the 3-D ankle agree to their RK4s' rounding over 2 s of the squat — the
+    roll stays at zero on both (the two ankle actuators pull alike)."""
+    from importlib.resources import files
+
+    shipped = files("adaptleg.data").joinpath("thor_actuator.toml").read_text("utf-8")
+    assert "\ncoulomb_n = 20.0" in shipped
+    frictionless = tmp_path / "actuator.toml"
+    frictionless.write_text(shipped.replace("\ncoulomb_n = 20.0", "\ncoulomb_n = 0.0"), "utf-8")
+    ours, theirs, _ = _squats(2.0, actuator_file=str(frictionless))
+    for name in JOINT_SIGNALS:
+        np.testing.assert_allclose(theirs[name], ours[name], rtol=0, atol=1e-9, err_msg=name)
+    np.testing.assert_allclose(theirs["force_knee_n"], ours["force_knee_n"], rtol=0, atol=1e-6)
+    assert np.all(ours["q_roll_rad"] == 0.0) and np.all(theirs["q_roll_rad"] == 0.0)
+    assert np.ptp(ours["q_knee_rad"]) > 0.05  # it squatted
+
+
+def test_with_the_screws_friction_the_squats_part_below_an_encoder_count():
+    """The shipped actuator's 20 N of nut friction: MuJoCo's linearized at each step's start,
+    adaptleg's evaluated at every RK4 stage. Until the knee's encoder first reads a different
+    count the leg agrees to 1e-5 rad; after, a count read apart moves the controllers apart, but
+    the angles stay within one count (2π/4096 rad) over 3 s."""
+    ours, theirs, _ = _squats(3.0)
+    differs = np.flatnonzero(ours["qm_knee_rad"] != theirs["qm_knee_rad"])
+    first = differs[0] if differs.size else len(ours["qm_knee_rad"])
+    count = 2.0 * np.pi / 4096
+    for name in JOINT_SIGNALS[:2]:
+        apart = np.abs(theirs[name] - ours[name])
+        assert apart[:first].max() < 1e-5, name
+        assert apart.max() < count, name
+    assert np.abs(theirs["q_knee_rad"] - ours["q_knee_rad"]).max() > 1e-9  # they do part
+
+
+def test_lab_effects_mujoco_has_no_model_of_are_refused_in_one_line():
+    from adaptleg.errors import ConfigurationError
+
+    with pytest.raises(ConfigurationError, match="knee_backlash has no MuJoCo model"):
+        adaptleg.run("squat", duration_s=0.1, physics="mujoco", realism="lab")

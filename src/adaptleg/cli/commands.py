@@ -150,7 +150,7 @@ def _command_show(args: argparse.Namespace) -> int:
 
 def _command_run(args: argparse.Namespace) -> int:
     from adaptleg.config import resolve_config
-    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios import get_scenario, scenario_names
     from adaptleg.simulation.run_directory import claimed_directory
 
     scenario = get_scenario(args.name)
@@ -163,8 +163,9 @@ def _command_run(args: argparse.Namespace) -> int:
         overrides += ["ideal=false", f"controller_rate_hz={args.rate_hz!r}"]
     if args.physics is not None:
         if "physics" not in scenario.defaults:
+            on_mujoco = [n for n in scenario_names() if "physics" in get_scenario(n).defaults]
             raise AdaptLegError(f"--physics: {scenario.name} runs on adaptleg's plant only (on "
-                                "MuJoCo: knee-sim, the sagittal and the URDF scenarios)")
+                                f"MuJoCo: {', '.join(on_mujoco)})")
         overrides.append(f"physics={args.physics}")
     config = resolve_config(scenario.defaults, overrides)  # fails before anything runs
     with claimed_directory(args.out, scenario.name) as out:  # claimed before the run

@@ -26,7 +26,7 @@ from __future__ import annotations
 import os
 import re
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from adaptleg.errors import AdaptLegError
 from adaptleg.models.parameter_schema import regular_file_problem
 from adaptleg.models.parameters import (
     ActuatorGeometry,
+    AnkleLateralOffsets,
     KneeModelParameters,
     LinkParameters,
     SagittalParameters,
@@ -46,6 +47,14 @@ STRUTS = ("ankle_strut", "knee_strut")  # the ankle's two actuators seen as one 
 # at the hip in the frame of a site at the world's origin, so MuJoCo maps them through its own
 # hip Jacobian. Controls 2 and 3, after the struts'.
 PUSHES = ("hip_push_x", "hip_push_y")
+# The hybrid leg's (``hybrid_spec``): the roll hinge, about Appendix B's y (the model's −x), and
+# the three actuators' nuts, each on a slide joint in a row beside the leg (out of the pictures)
+# at its distance below a stop (NUT_STOP_M: far beyond a nut's travel of millimetres).
+ROLL_JOINT = "ankle_roll"
+ROLL_AXIS = (-1.0, 0.0, 0.0)
+NUTS = ("knee_nut", "ankle_1_nut", "ankle_2_nut")
+NUT_ROW_Y_M = 10.0
+NUT_STOP_M = 1.0
 HINGE_AXIS = (0.0, -1.0, 0.0)
 LINK_RADIUS_M = 0.02  # how thick the links are drawn (no contact: drawing only)
 PAYLOAD_RADIUS_M = 0.05
@@ -136,13 +145,27 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
                   payload_kg: float = 0.0):
     """The leg as an ``mujoco.MjSpec``: shin on the ankle's hinge, thigh on the knee's, both
     struts, the pushes' actuators, gravity."""
-    mujoco = import_mujoco()
     spec = _new_spec(name, parameters.gravity_m_per_s2)
-    world = spec.worldbody
+    shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s=None)
+    _strut(spec, STRUTS[0], shin, spec.worldbody, parameters.ankle_actuator, (0.0, 0.0))
+    _strut(spec, STRUTS[1], thigh, shin, parameters.knee_actuator,
+           (0.0, parameters.shin.length_m))  # fmt: skip
+    _pushes(spec, thigh, parameters)
+    return spec
+
+
+def _leg_bodies(spec, parameters: SagittalParameters, payload_kg: float,
+                roll_damping_n_m_s: float | None):  # fmt: skip
+    """The shin on the ankle's hinge (and, with a roll damping, on the roll hinge after it), the
+    thigh on the knee's, the payload drawn at the hip: (shin, thigh)."""
+    mujoco = import_mujoco()
     shin_length = parameters.shin.length_m
-    shin = world.add_body(name="shin", pos=point(0.0, 0.0))
+    shin = spec.worldbody.add_body(name="shin", pos=point(0.0, 0.0))
     _inertial(shin, parameters.shin)
     shin.add_joint(name=JOINTS[0], type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(HINGE_AXIS))
+    if roll_damping_n_m_s is not None:  # (B.1): OB = R_x(−q_AP)·R_y(q_AR)·OB₀, pitch first
+        shin.add_joint(name=ROLL_JOINT, type=mujoco.mjtJoint.mjJNT_HINGE,
+                       axis=list(ROLL_AXIS), damping=[roll_damping_n_m_s, 0.0, 0.0])  # fmt: skip
     _drawn_link(shin, shin_length, [0.3, 0.5, 0.8, 1.0])
     thigh = shin.add_body(name="thigh", pos=point(0.0, shin_length))
     _inertial(thigh, parameters.thigh)
@@ -154,14 +177,77 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
                        pos=point(0.0, parameters.thigh.length_m), size=[radius, 0, 0],
                        contype=0, conaffinity=0, rgba=[0.5, 0.5, 0.5, 1.0],
                        mass=0.0)  # fmt: skip
-    _strut(spec, STRUTS[0], shin, world, parameters.ankle_actuator, (0.0, 0.0))
-    _strut(spec, STRUTS[1], thigh, shin, parameters.knee_actuator, (0.0, shin_length))
+    return shin, thigh
+
+
+def _pushes(spec, thigh, parameters: SagittalParameters) -> None:
+    """The pushes of (3.81): two force actuators at the hip along the world's x and z."""
+    mujoco = import_mujoco()
     thigh.add_site(name="hip", pos=point(0.0, parameters.thigh.length_m))
-    world.add_site(name="origin", pos=point(0.0, 0.0))
+    spec.worldbody.add_site(name="origin", pos=point(0.0, 0.0))
     for name, gear in zip(PUSHES, ([1.0, 0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0, 0]), strict=True):
         spec.add_actuator(name=name, target="hip", refsite="origin", gear=gear,
                           trntype=mujoco.mjtTrn.mjTRN_SITE, gainprm=[1.0] + [0.0] * 9,
                           ctrllimited=False)  # fmt: skip
+
+
+class NutOnSpring(NamedTuple):
+    """A ball-screw actuator as the hybrid leg's (``simulation.linear_actuator``): a nut of
+    reflected mass on the screw, its viscous friction, and the series compliance between it and
+    the rod, whose length is the pivots' distance minus ``rest_length_m`` at zero force."""
+
+    rest_length_m: float
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
+    nut_mass_kg: float
+    nut_viscous_n_s_per_m: float
+
+
+def hybrid_spec(parameters: SagittalParameters, offsets: AnkleLateralOffsets, payload_kg: float,
+                roll_damping_n_m_s: float, struts: tuple[NutOnSpring, NutOnSpring, NutOnSpring]):
+    """The leg of the hardware experiments (Fig. 5.9) as an ``mujoco.MjSpec``: the sagittal leg
+    with the ankle's roll hinge after its pitch (Appendix B's order), the knee's strut and the
+    ankle's two at ±offset ((B.1)–(B.4)), each a nut on a spring (``NUTS``, then ``PUSHES``:
+    the controls are the pushes' forces, then the screws' forces on the nuts [N]).
+
+    A nut is a body on a slide joint of its own, far from the leg, and its spring a tendon of
+    two branches joined by a pulley: the pivots' distance L(q), then the distance D − s from a
+    fixed site to the nut at s, so the tendon's length is L(q) + D − s and its spring, at rest
+    at L₀ + D, pulls with k·(s − (L − L₀)) + c·(ṡ − L̇): the compliance force, pushing the
+    joint by MuJoCo's own ∂L/∂q and the nut back. The roll is the leg's own 3-D roll (where
+    adaptleg's hybrid plant has a decoupled pendulum: docs/design.md, D21)."""
+    mujoco = import_mujoco()
+    spec = _new_spec("adaptleg hybrid leg", parameters.gravity_m_per_s2)
+    world = spec.worldbody
+    shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s)
+    _pushes(spec, thigh, parameters)
+    knee, ankle = parameters.knee_actuator, parameters.ankle_actuator
+    thigh.add_site(name=f"{NUTS[0]}_a", pos=point(knee.x1_m, knee.y1_m))
+    shin.add_site(name=f"{NUTS[0]}_b", pos=point(knee.x2_m, parameters.shin.length_m + knee.y2_m))
+    for name, side in zip(NUTS[1:], (1.0, -1.0), strict=True):  # Appendix B's ±x: the model's ±y
+        shin.add_site(name=f"{name}_a", pos=[ankle.x1_m, side * offsets.shin_m, ankle.y1_m])
+        world.add_site(name=f"{name}_b", pos=[ankle.x2_m, side * offsets.foot_m, ankle.y2_m])
+    for i, (name, strut) in enumerate(zip(NUTS, struts, strict=True)):
+        at = [0.0, NUT_ROW_Y_M + i, 0.0]
+        world.add_site(name=f"{name}_stop", pos=[NUT_STOP_M, at[1], 0.0])
+        nut = world.add_body(name=name, pos=at, mass=strut.nut_mass_kg,
+                             inertia=[1e-6, 1e-6, 1e-6])  # fmt: skip
+        nut.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1.0, 0.0, 0.0],
+                      damping=[strut.nut_viscous_n_s_per_m, 0.0, 0.0])  # fmt: skip
+        nut.add_site(name=f"{name}_nut", pos=[0.0, 0.0, 0.0])
+        tendon = spec.add_tendon(name=name, width=0.005, rgba=[0.9, 0.5, 0.1, 1.0],
+                                 stiffness=[strut.stiffness_n_per_m, 0.0, 0.0],
+                                 damping=[strut.damping_n_s_per_m, 0.0, 0.0])  # fmt: skip
+        rest = strut.rest_length_m + NUT_STOP_M
+        tendon.springlength = [rest, rest]
+        tendon.wrap_site(f"{name}_a")
+        tendon.wrap_site(f"{name}_b")
+        tendon.wrap_pulley(1.0)
+        tendon.wrap_site(f"{name}_stop")
+        tendon.wrap_site(f"{name}_nut")
+    for name in NUTS:
+        spec.add_actuator(name=f"{name}_screw", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                          gainprm=[1.0] + [0.0] * 9, ctrllimited=False)  # fmt: skip
     return spec
 
 

@@ -31,7 +31,12 @@ import math
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
-from adaptleg.scenarios.engines import ENGINE_DEFAULTS, engine_from_config
+from adaptleg.scenarios.engines import (
+    ENGINE_DEFAULTS,
+    PHYSICS_DEFAULTS,
+    engine_from_config,
+    physics_from_config,
+)
 from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS, hybrid_setup_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
@@ -51,6 +56,7 @@ COMMON = {
     "actuator_file": "",
     "seed": 1,
     **ENGINE_DEFAULTS,  # or engine = "composed" (scenarios.engines): the same run, composed
+    **PHYSICS_DEFAULTS,  # or physics = "mujoco": the same leg on MuJoCo's physics
     **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
     "payload_lb": 20.0,
     "squat": False,
@@ -118,8 +124,15 @@ SQUAT = {
 
 def _run_hybrid(name: str, config: dict) -> Run:
     setup = hybrid_setup_from_config(config)
+    loop = setup.loop
+    if physics_from_config(config) == "mujoco":
+        from adaptleg.simulation.mujoco_plant import hybrid_mujoco_leg
+
+        # its MuJoCo objects live in mujoco_leg until the run ends
+        mujoco_leg = hybrid_mujoco_leg(setup.plant, setup.x0, setup.timing.plant_dt_s)
+        loop = loop._replace(physics=mujoco_leg.plant)
     simulate = engine_from_config(name, config, simulate_hybrid, simulate_hybrid_composed)
-    run = simulate(setup.loop, setup.timing, config["seed"])
+    run = simulate(loop, setup.timing, config["seed"])
     add_hybrid_metrics(run, setup, name)
     return run
 

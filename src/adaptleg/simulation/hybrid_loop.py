@@ -1,7 +1,9 @@
 """The hybrid closed loop of Fig. 5.9: knee torque control with ankle position control.
 
 Plant: ``hybrid_plant.HybridPlant`` (the leg with its shin, ankle roll, three actuators, hip
-pushes), integrated at 10 kHz with its RK4 step (``rk4.register_plant``, inlined).
+pushes), integrated at 10 kHz with its RK4 step (``rk4.register_plant``, inlined) — or the same
+leg on MuJoCo's physics (``mujoco_plant.mujoco_hybrid_step``), whose state the loop reads back
+each step; the sensors, drives and log read the state through the ``HybridPlant``'s models.
 
 Controllers, as on the hardware (5.4):
 * 100 Hz: the knee's adaptive torque controller (5.22)–(5.28), φ = q1 + q2, v_K × P neglected,
@@ -11,8 +13,8 @@ Controllers, as on the hardware (5.4):
   counts; the ankle PID (5.36) with the mixing (5.37), pitch to q_1,d and roll to 0; the AIVSDE
   (5.38)–(5.40) on each encoder's counts; squats set q_1,d = slope·q2 measured (5.47).
 
-``hybrid_loop`` is a template compiled for the knee's law (``LOOPS.of(law)``, as
-``sagittal_loop``). Its log is the boards' telemetry (``COLUMNS``, the thesis's law's): the
+``hybrid_loop`` is a template compiled for the knee's law and the plant (``loop_of``, as
+``knee_loop``). Its log is the boards' telemetry (``COLUMNS``, the thesis's law's): the
 knee's reference between its samples is the law's ``reference_between``, and the law's own
 logged values (θ of the thesis's law) stand before the fault count.
 """
@@ -23,7 +25,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import Specializations, borrowed, buffer_of, buffer_pair, store_into
+from adaptleg.compiled import ByName, borrowed, buffer_of, buffer_pair, store_into
 from adaptleg.control.ankle_pid import AnklePIDParams, AnklePIDState, ankle_pid_step
 from adaptleg.control.force_pi import ForcePIParams, ForcePIState, force_pi_step
 from adaptleg.control.joint_laws import (
@@ -38,7 +40,8 @@ from adaptleg.estimation.aivsde import AIVSDEParams, AIVSDEState, aivsde_step
 from adaptleg.estimation.filters import FilterState, LowPassParams, low_pass_step
 from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.actuator_parameters import LoadCellChain
-from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques, hybrid_step
+from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
+from adaptleg.simulation.law_on_plant import LawOnPlantLoops
 from adaptleg.simulation.linear_actuator import drive_current
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, fused_run
@@ -102,6 +105,7 @@ COLUMNS = LOOP_COLUMNS + (("theta_1", "N·m"), ("theta_2", "N·m"), ("theta_3", 
 
 def hybrid_loop(
     plant,
+    physics,
     ctl,
     states,
     pairs,
@@ -116,10 +120,12 @@ def hybrid_loop(
     log,
 ):
     """Run Fig. 5.9's loops; one row of ``columns_of(law)`` per 1 kHz sample; ``logged`` is
-    scratch for the law's logged values. Returns the rows written. A template: ``law_step``,
-    ``law_logged_into`` and ``law_reference_between`` are the law's (``LOOPS``)."""
+    scratch for the law's logged values. Returns the rows written. ``physics`` is what
+    ``plant_step`` moves (``plant`` itself, or MuJoCo's). A template: ``law_step``,
+    ``law_logged_into`` and ``law_reference_between`` are the law's, ``plant_step`` the
+    plant's (``LOOPS``)."""
     # Non-owning views of the arguments: the loop then does no reference counting on them.
-    plant, ctl, trajectory = borrowed((plant, ctl, trajectory))
+    plant, physics, ctl, trajectory = borrowed((plant, physics, ctl, trajectory))
     states, pairs = borrowed(states), borrowed(pairs)
     _, pi_state, _, est1, est2, filt = states  # states of scalars: each step returns a new one
     knee_pair, ankle_pair = pairs  # states with arrays: double-buffered (compiled.buffer_pair)
@@ -212,13 +218,19 @@ def hybrid_loop(
             log[row, log.shape[1] - 1] = float(faults)
             row += 1
         if k < n_steps:
-            hybrid_step(plant, x, (currents[0], currents[1], currents[2]), t, dt)
+            plant_step(physics, x, (currents[0], currents[1], currents[2]), t, dt)  # noqa: F821
     return row
 
 
-# ``hybrid_loop`` compiled for each law it runs: ``LOOPS.of(law)``.
-LOOPS = Specializations(hybrid_loop, law_step="step", law_logged_into="logged_into",
-                        law_reference_between="reference_between")  # fmt: skip
+# ``hybrid_loop`` compiled for each law and plant it runs (``loop_of``).
+LOOPS = LawOnPlantLoops(hybrid_loop, ByName("adaptleg.simulation.hybrid_plant", "hybrid_step"),
+                        ByName("adaptleg.simulation.mujoco_plant", "mujoco_hybrid_step"),
+                        reference_between=True)  # fmt: skip
+
+
+def loop_of(law: JointLaw, physics) -> Any:
+    """``hybrid_loop`` compiled for ``law`` on ``physics`` (a ``HybridPlant`` or MuJoCo's)."""
+    return LOOPS.of(law, isinstance(physics, HybridPlant))
 
 
 class HybridLoopSetup(NamedTuple):
@@ -230,6 +242,8 @@ class HybridLoopSetup(NamedTuple):
             knee's prepared for its period); states: every loop's initial state.
         trajectory: The knee's desired angle (``SineTrajectory``).
         knee_steps: Plant steps per knee-controller period.
+        physics: What moves the leg: None for ``plant``'s own equations, or the same leg on
+            MuJoCo (``mujoco_plant.hybrid_mujoco_leg(...).plant``, from x0).
     """
 
     plant: Any
@@ -238,6 +252,7 @@ class HybridLoopSetup(NamedTuple):
     states: HybridStates
     trajectory: Any
     knee_steps: int
+    physics: Any = None
 
 
 def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Run:
@@ -246,15 +261,17 @@ def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Ru
     ctl, states = setup.controllers, setup.states
     law = KNEE_LAWS.of(ctl.knee)
     columns = columns_of(law, states.knee)
+    physics = setup.plant if setup.physics is None else setup.physics
 
     def arguments() -> tuple:
         noise = sensor_noise(timing.controller_rows, ctl.load_cell.noise_v_rms, seed)
         logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
         pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
-        return (setup.plant, ctl, states, pairs, setup.x0, setup.trajectory, timing.plant_dt_s,
+        return (setup.plant, physics, ctl, states, pairs, setup.x0, setup.trajectory,
+                timing.plant_dt_s,
                 timing.controller_steps, setup.knee_steps, timing.n_steps, noise,
                 logged)  # fmt: skip
 
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
                        pushes=setup.plant.pushes)  # fmt: skip
-    return fused_run(LOOPS.of(law), arguments, columns, timing.controller_rows, layout)
+    return fused_run(loop_of(law, physics), arguments, columns, timing.controller_rows, layout)

@@ -17,10 +17,12 @@ from adaptleg.control.joint_laws import JointLaw
 
 
 class LawOnPlant(NamedTuple):
-    """What a loop is compiled for: the law's step and logged values, the plant's step."""
+    """What a loop is compiled for: the law's step, logged values and (a knee law's) reference
+    between samples, the plant's step."""
 
     step: Any
     logged_into: Any
+    reference_between: Any
     plant_step: ByName
 
 
@@ -28,14 +30,20 @@ class LawOnPlantLoops:
     """``template`` compiled per law and plant: ``of(law, native)``, ``native`` whether the
     plant is adaptleg's (its step ``native_step``) or MuJoCo's (``mujoco_step``)."""
 
-    def __init__(self, template, native_step: ByName, mujoco_step: ByName) -> None:
-        self.loops = Specializations(template, law_step="step", law_logged_into="logged_into",
-                                     plant_step="plant_step")  # fmt: skip
+    def __init__(self, template, native_step: ByName, mujoco_step: ByName,
+                 reference_between: bool = False) -> None:  # fmt: skip
+        """``reference_between``: the template calls the law's ``law_reference_between`` too."""
+        names = {"law_step": "step", "law_logged_into": "logged_into", "plant_step": "plant_step"}
+        if reference_between:
+            names["law_reference_between"] = "reference_between"
+        self.loops = Specializations(template, **names)
         self.native_step, self.mujoco_step = native_step, mujoco_step
+        self.reference_between = reference_between
 
     def of(self, law: JointLaw, native: bool) -> Any:
         step = self.native_step if native else self.mujoco_step
-        return self.loops.of(LawOnPlant(law.step, law.logged_into, step))
+        between = law.reference_between if self.reference_between else None
+        return self.loops.of(LawOnPlant(law.step, law.logged_into, between, step))
 
     def kernels(self) -> list:
         """The loops compiled so far."""

@@ -42,9 +42,22 @@ def drive_current(command_a, motor):
 @kernel
 def friction_force(velocity_m_per_s, transmission):
     """F_c·v/√(v² + v_s²) + b·v [N]: always opposes the nut's motion."""
-    t = transmission
-    v, v_s = velocity_m_per_s, t.smoothing_velocity_m_per_s
-    return t.coulomb_n * v / math.sqrt(v * v + v_s * v_s) + t.viscous_n_s_per_m * v
+    v = velocity_m_per_s
+    return coulomb_friction_force(v, transmission) + transmission.viscous_n_s_per_m * v
+
+
+@kernel
+def coulomb_friction_force(velocity_m_per_s, transmission):
+    """F_c·v/√(v² + v_s²) [N], the smoothed Coulomb part of ``friction_force``."""
+    v, v_s = velocity_m_per_s, transmission.smoothing_velocity_m_per_s
+    return transmission.coulomb_n * v / math.sqrt(v * v + v_s * v_s)
+
+
+@kernel
+def coulomb_friction_slope(velocity_m_per_s, transmission):
+    """∂/∂v of ``coulomb_friction_force``: F_c·v_s²/(v² + v_s²)^(3/2) [N·s/m]."""
+    v, v_s = velocity_m_per_s, transmission.smoothing_velocity_m_per_s
+    return transmission.coulomb_n * v_s * v_s / (v * v + v_s * v_s) ** 1.5
 
 
 @kernel

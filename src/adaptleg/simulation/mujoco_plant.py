@@ -9,26 +9,37 @@ from MuJoCo's own after each step, so the controller sees MuJoCo's leg, not adap
 MuJoCo's data lives in memory its Python objects own: ``MujocoLegPlant`` carries their addresses
 and views of the arrays the loop touches, and ``mujoco_leg_plant`` keeps the objects alive with
 it (``MujocoLeg``). Importing this module loads MuJoCo's library (the ``mujoco`` extra).
+
+The hybrid leg of Fig. 5.9 (``mujoco_hybrid_step``, the hybrid loop's plant) is MuJoCo's
+``hybrid_spec``: its nuts and springs are MuJoCo's bodies and tendons, the screws' forces its
+controls. MuJoCo has no smooth Coulomb friction, so the nut's F_c·v/√(v² + v_s²) is linearized
+at its velocity at the start of each step: the slope added to the nut joint's damping, which
+MuJoCo's RK4 evaluates at every stage, the rest a force held through the step (adaptleg's RK4
+evaluates the curve itself at every stage): the one modelling difference between the two squats
+but the roll's (D21).
 """
 
 from __future__ import annotations
 
 import glob
 import os
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from adaptleg.compiled import kernel, library_function
 from adaptleg.errors import ConfigurationError
 from adaptleg.models.mjcf_leg import (
+    NutOnSpring,
     fixed_shin_knee_spec,
+    hybrid_spec,
     import_mujoco,
     sagittal_model,
     urdf_spec,
     with_true_leg,
 )
 from adaptleg.models.parameters import SagittalParameters
+from adaptleg.simulation.linear_actuator import coulomb_friction_force, coulomb_friction_slope
 from adaptleg.simulation.pushes import hip_force_at
 
 
@@ -58,13 +69,16 @@ class MujocoLeg:
     """A MuJoCo model and its data from q(0) at rest, alive as long as this object; ``plant``
     for the loop (``pushes``: the hip's, for the sagittal leg's push actuators)."""
 
-    def __init__(self, model, q0_rad, dt_s: float, pushes: np.ndarray | None = None) -> None:
+    def __init__(self, model, q0_rad, dt_s: float, pushes: np.ndarray | None = None,
+                 dq0_rad_per_s=None) -> None:  # fmt: skip
         mujoco = import_mujoco()
         if abs(model.opt.timestep - dt_s) > 1e-15:
             raise ConfigurationError(f"physics = mujoco: its step is {model.opt.timestep:g} s, "
                                      f"the run's plant step {dt_s:g} s (plant_rate_hz = 10000)")
         self.model, self.data = model, mujoco.MjData(model)
         self.data.qpos[:] = np.atleast_1d(np.asarray(q0_rad, float))
+        if dq0_rad_per_s is not None:
+            self.data.qvel[:] = np.asarray(dq0_rad_per_s, float)
         mujoco.mj_forward(self.model, self.data)
         pushes = np.zeros((0, 4)) if pushes is None else np.asarray(pushes, float)
         self.plant = MujocoLegPlant(self.model._address, self.data._address, self.data.qpos,
@@ -126,3 +140,74 @@ def mujoco_leg_step(plant, x, u, t, dt):
     plant.ctrl[0], plant.ctrl[1], plant.ctrl[2], plant.ctrl[3] = u[0], u[1], fx, fy
     mj_step(plant.model, plant.data)
     x[0], x[1], x[2], x[3] = plant.qpos[0], plant.qpos[1], plant.qvel[0], plant.qvel[1]
+
+
+class MujocoHybridPlant(NamedTuple):
+    """What ``mujoco_hybrid_step`` reads: ``MujocoLegPlant``'s fields, then the screw's force per
+    ampere [N/A], the transmission (its friction) and a view of the model's joint dampings
+    (the nuts' carry the slope of their Coulomb friction)."""
+
+    model: int
+    data: int
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    pushes: np.ndarray
+    force_per_amp: float
+    transmission: Any
+    damping: np.ndarray
+
+
+# The hybrid plant's lab effects that MuJoCo's hybrid leg has no model of, by the field that
+# holds each (the others, sensor noise, pickup, PWM steps, screw friction, mount damping, it runs).
+_NO_MUJOCO_MODEL = (("knee_backlash", "knee_play_m"), ("knee_friction", "knee_friction_n_m"))
+
+
+def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.0) -> MujocoLeg:
+    """The hybrid leg (``hybrid_plant.HybridPlant``'s parameters) on MuJoCo, from its state
+    x0 (15,): the angles, rates and nuts (the currents follow their commands at once).
+
+    Raises:
+        ConfigurationError: A lab effect it has no model of (knee backlash or friction, a drive's
+            current-loop bandwidth).
+    """
+    for effect, field in _NO_MUJOCO_MODEL:
+        if getattr(plant, field) > 0.0:
+            raise ConfigurationError(f"physics = mujoco: the lab effect {effect} has no MuJoCo "
+                                     "model here (allowed: the sensor, PWM, screw-friction and "
+                                     "mount effects)")  # fmt: skip
+    if max(plant.knee_motor.current_bandwidth_hz, plant.ankle_motor.current_bandwidth_hz) > 0.0:
+        raise ConfigurationError("physics = mujoco: the lab effect drive_bandwidth has no MuJoCo "
+                                 "model here (the currents follow their commands at once)")
+    t = plant.transmission
+    rests = (plant.knee_rod_length_0_m, *plant.ankle_rod_length_0_m)
+    struts = tuple(NutOnSpring(float(rest), t.stiffness_n_per_m, t.damping_n_s_per_m,
+                               plant.nut_mass_kg, t.viscous_n_s_per_m) for rest in rests)
+    model = hybrid_spec(plant.leg, plant.ankle_offsets, payload_kg, plant.roll_damping_n_m_s,
+                        struts).compile()  # type: ignore[arg-type]  # fmt: skip
+    # MuJoCo's joints: ankle pitch, roll, knee, then the three nuts (mjcf_leg.hybrid_spec)
+    q0 = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
+    dq0 = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
+    leg = MujocoLeg(model, q0, dt_s, plant.pushes, dq0)
+    leg.plant = MujocoHybridPlant(*leg.plant, plant.force_per_amp, t,  # type: ignore[assignment]
+                                  leg.model.dof_damping)  # fmt: skip
+    return leg
+
+
+@kernel(inline="always")
+def mujoco_hybrid_step(plant, x, u, t, dt):
+    """One step of MuJoCo's hybrid leg with the motor currents u [A] held and the pushes' hip
+    force at t: the new state into x (its currents, which follow their commands, unchanged)."""
+    plant.ctrl[0], plant.ctrl[1] = hip_force_at(plant.pushes, t)
+    transmission = plant.transmission
+    for i in range(3):  # the Coulomb friction linearized at the step's start, v0
+        v0 = plant.qvel[3 + i]
+        slope = coulomb_friction_slope(v0, transmission)
+        plant.damping[3 + i] = transmission.viscous_n_s_per_m + slope  # slope·v at every stage
+        held = coulomb_friction_force(v0, transmission) - slope * v0
+        plant.ctrl[2 + i] = plant.force_per_amp * u[i] - held
+    mj_step(plant.model, plant.data)
+    q, v = plant.qpos, plant.qvel
+    x[0], x[1], x[2], x[3], x[4], x[5] = q[0], q[2], v[0], v[2], q[1], v[1]
+    for i in range(3):
+        x[6 + 2 * i], x[7 + 2 * i] = q[3 + i], v[3 + i]

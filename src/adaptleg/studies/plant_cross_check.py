@@ -19,12 +19,18 @@ PLANTS = ("adaptleg", "mujoco")
 
 
 class Check(NamedTuple):
-    """A scenario's metric that the thesis reports."""
+    """A scenario's metric that the thesis reports (with ``overrides`` of its configuration)."""
 
     scenario: str
     metric: str
     label: str
     unit: str
+    overrides: tuple[str, ...] = ()
+
+    @property
+    def run_name(self) -> str:
+        """The scenario and its overrides, as the table names the run."""
+        return " ".join([self.scenario, *self.overrides])
 
 
 CHECKS = (
@@ -39,6 +45,12 @@ CHECKS = (
     Check("urdf-sagittal-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint",
           "°"),
     Check("urdf-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint", "°"),
+    *(check for lb in (20, 45, 70) for check in (
+        Check("squat", "knee.rms_position_error", "rms e knee", "°", (f"payload_lb={lb}",)),
+        Check("squat", "ankle.max_abs_position_error", r"max \|e\| ankle", "°",
+              (f"payload_lb={lb}",)),
+        Check("squat", "force.rms_error", "rms force error", " N", (f"payload_lb={lb}",)),
+    )),
 )
 
 
@@ -50,13 +62,14 @@ def _worst(value) -> float:
 def cross_check(overrides: tuple[str, ...] = ()) -> list[tuple[Check, float, float]]:
     """(check, adaptleg's value, MuJoCo's) for every check, each scenario run once per plant."""
     metrics: dict[tuple[str, str], dict] = {}
-    for scenario in dict.fromkeys(c.scenario for c in CHECKS):
+    for check in {c.run_name: c for c in CHECKS}.values():
         for plant in PLANTS:
-            definition = get_scenario(scenario)
-            run = definition.run(definition.check([*overrides, f"physics={plant}"]))
-            metrics[(scenario, plant)] = {k: m.value for k, m in run.metrics.items()}
-    return [(c, _worst(metrics[(c.scenario, "adaptleg")][c.metric]),
-             _worst(metrics[(c.scenario, "mujoco")][c.metric])) for c in CHECKS]  # fmt: skip
+            definition = get_scenario(check.scenario)
+            config = definition.check([*check.overrides, *overrides, f"physics={plant}"])
+            run = definition.run(config)
+            metrics[(check.run_name, plant)] = {k: m.value for k, m in run.metrics.items()}
+    return [(c, _worst(metrics[(c.run_name, "adaptleg")][c.metric]),
+             _worst(metrics[(c.run_name, "mujoco")][c.metric])) for c in CHECKS]  # fmt: skip
 
 
 def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
@@ -67,7 +80,7 @@ def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
     for check, ours, theirs in rows:
         difference = abs(theirs - ours) / max(abs(ours), 1e-300)
         shown = "< 1e-6" if difference < 1e-6 else f"{difference:.0e}"
-        lines.append(f"| `{check.scenario}` | {check.label} | {ours:.3g}{check.unit} | "
+        lines.append(f"| `{check.run_name}` | {check.label} | {ours:.3g}{check.unit} | "
                      f"{theirs:.3g}{check.unit} | {shown} |")  # fmt: skip
     return "\n".join(lines)
 
