@@ -290,13 +290,9 @@ def test_adaptleg_model_writes_a_urdf_legs_mjcf_with_its_struts(tmp_path, capsys
     assert model.ntendon == model.nu > 0 and model.nq == 6
 
 
-def _hybrid_model(leg, payload_kg: float = 0.0):
+def _hybrid_model(leg):
     """The hybrid leg's model with springs at rest at a 0.3 m rod."""
-    from adaptleg.models.mjcf_leg import NutOnSpring, hybrid_spec
-
-    strut = NutOnSpring(0.3, 1e6, 1e4, 33.0, 3e3)
-    return hybrid_spec(leg.parameters, leg.description.ankle_lateral, payload_kg, 0.5,
-                       (strut, strut, strut)).compile()  # fmt: skip
+    return _hybrid_model_spec(leg).compile()
 
 
 def test_the_hybrid_legs_struts_are_3_8_and_appendix_b_with_their_nuts():
@@ -362,3 +358,35 @@ def test_the_hybrid_leg_at_rest_on_its_springs_carries_the_equilibriums_forces()
     mujoco.mj_forward(model, data)
     np.testing.assert_allclose(data.qacc, 0.0, atol=1e-9)
     assert abs(forces[0]) > 10.0  # the springs do carry the leg
+
+
+def test_a_model_for_stepping_moves_as_the_drawn_one_to_the_bit():
+    """``for_stepping`` drops what only drawing needs and MuJoCo's spring and damper stages
+    where there is nothing for them: 1,000 steps of the sagittal leg equal the drawn model's
+    bit for bit; a model with damping (the hybrid leg's nuts) keeps those stages."""
+    from adaptleg.models.mjcf_leg import for_stepping, sagittal_spec
+
+    mujoco = _mujoco()
+    leg = SagittalLeg.thor(payload_kg=9.07)
+    drawn = sagittal_spec(leg.parameters, payload_kg=9.07).compile()
+    stepped = for_stepping(sagittal_spec(leg.parameters, payload_kg=9.07)).compile()
+    assert stepped.ngeom == 0 and drawn.ngeom > 0
+    off = int(mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER)
+    assert stepped.opt.disableflags & off == off
+    states = []
+    for model in (drawn, stepped):
+        data = mujoco.MjData(model)
+        data.qpos[:], data.ctrl[:] = [0.05, -0.3], [40.0, -300.0, 5.0, 0.0]
+        mujoco.mj_step(model, data, nstep=1000)
+        states.append(np.concatenate([data.qpos, data.qvel]))
+    assert np.array_equal(states[0], states[1]) and np.ptp(states[0]) > 0.01
+    hybrid = _hybrid_model_spec(SagittalLeg.thor())
+    assert for_stepping(hybrid).compile().opt.disableflags & off == 0
+
+
+def _hybrid_model_spec(leg):
+    from adaptleg.models.mjcf_leg import NutOnSpring, hybrid_spec
+
+    strut = NutOnSpring(0.3, 1e6, 1e4, 33.0, 3e3)
+    return hybrid_spec(leg.parameters, leg.description.ankle_lateral, 0.0, 0.5,
+                       (strut, strut, strut))  # fmt: skip

@@ -142,15 +142,17 @@ def _new_spec(name: str, gravity_m_per_s2: float):
 
 
 def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal leg",
-                  payload_kg: float = 0.0):
+                  payload_kg: float = 0.0, pushes: bool = True):
     """The leg as an ``mujoco.MjSpec``: shin on the ankle's hinge, thigh on the knee's, both
-    struts, the pushes' actuators, gravity."""
+    struts, gravity, and the pushes' actuators (unless ``pushes`` is False: a run without
+    pushes steps a tenth faster without their site transmissions)."""
     spec = _new_spec(name, parameters.gravity_m_per_s2)
     shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s=None)
     _strut(spec, STRUTS[0], shin, spec.worldbody, parameters.ankle_actuator, (0.0, 0.0))
     _strut(spec, STRUTS[1], thigh, shin, parameters.knee_actuator,
            (0.0, parameters.shin.length_m))  # fmt: skip
-    _pushes(spec, thigh, parameters)
+    if pushes:
+        _pushes(spec, thigh, parameters)
     return spec
 
 
@@ -336,9 +338,26 @@ def with_true_leg(spec, joint_names, rotary_joints, inertial, armature_kg_m2, da
     return spec
 
 
-def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
+def for_stepping(spec):
+    """``spec`` as a plant steps it: without what only drawing needs (its geometries, which have
+    neither mass nor contact here, its cameras and lights), and without MuJoCo's spring and
+    damper stages when it has neither (the sagittal leg, the fixed-shin knee): the same
+    dynamics, about an eighth less work a step."""
+    mujoco = import_mujoco()
+    for element in [*spec.geoms, *spec.cameras, *spec.lights]:
+        spec.delete(element)
+    passive = [*(j.stiffness for j in spec.joints), *(j.damping for j in spec.joints),
+               *(t.stiffness for t in spec.tendons), *(t.damping for t in spec.tendons)]
+    if not any(np.any(np.asarray(values) != 0.0) for values in passive):
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SPRING
+                                        | mujoco.mjtDisableBit.mjDSBL_DAMPER)  # fmt: skip
+    return spec
+
+
+def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0,
+                   pushes: bool = True):  # fmt: skip
     """The compiled ``mujoco.MjModel`` of ``sagittal_spec``."""
-    return sagittal_spec(parameters, payload_kg=payload_kg).compile()
+    return sagittal_spec(parameters, payload_kg=payload_kg, pushes=pushes).compile()
 
 
 def actuator_moments(model, data) -> Any:

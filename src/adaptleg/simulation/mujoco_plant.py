@@ -32,9 +32,10 @@ from adaptleg.errors import ConfigurationError
 from adaptleg.models.mjcf_leg import (
     NutOnSpring,
     fixed_shin_knee_spec,
+    for_stepping,
     hybrid_spec,
     import_mujoco,
-    sagittal_model,
+    sagittal_spec,
     urdf_spec,
     with_true_leg,
 )
@@ -88,14 +89,15 @@ class MujocoLeg:
 def sagittal_mujoco_leg(leg: SagittalParameters, pushes: np.ndarray, q0_rad, payload_kg: float,
                         dt_s: float) -> MujocoLeg:
     """The sagittal leg (``models.mjcf_leg.sagittal_model``) with its pushes, from q(0)."""
-    return MujocoLeg(sagittal_model(leg, payload_kg), q0_rad, dt_s, pushes)
+    spec = sagittal_spec(leg, payload_kg=payload_kg, pushes=len(pushes) > 0)
+    return MujocoLeg(for_stepping(spec).compile(), q0_rad, dt_s, pushes)
 
 
 def fixed_shin_knee_mujoco(plant, shin_length_m: float, q0_rad: float, dt_s: float) -> MujocoLeg:
     """5.3's fixed-shin knee (``knee_plant.FixedShinKnee``'s parameters) on MuJoCo, from φ(0)."""
     spec = fixed_shin_knee_spec(plant.model, plant.geometry, plant.gravity_m_per_s2,
                                 shin_length_m)  # fmt: skip
-    return MujocoLeg(spec.compile(), q0_rad, dt_s)
+    return MujocoLeg(for_stepping(spec).compile(), q0_rad, dt_s)
 
 
 # Bound when this module is imported, which a run does only on physics = mujoco (an extra).
@@ -109,7 +111,7 @@ def urdf_mujoco_leg(urdf, struts, joint_names, rotary_joints, inertial, rotor_in
     its controls (``strut_allocation``'s actuation vector)."""
     spec = with_true_leg(urdf_spec(urdf, struts, list(joint_names)), joint_names, rotary_joints,
                          inertial, rotor_inertia_kg_m2, viscous_n_m_s_per_rad)  # fmt: skip
-    return MujocoLeg(spec.compile(), q0_rad, dt_s)
+    return MujocoLeg(for_stepping(spec).compile(), q0_rad, dt_s)
 
 
 @kernel(inline="always")
@@ -136,8 +138,9 @@ def mujoco_knee_step(plant, x, u, t, dt):
 def mujoco_leg_step(plant, x, u, t, dt):
     """One step of MuJoCo's leg with actuator forces u [N] and the pushes' hip force at t: the
     new state into x. (dt is the model's own step, checked when the plant was made.)"""
-    fx, fy = hip_force_at(plant.pushes, t)
-    plant.ctrl[0], plant.ctrl[1], plant.ctrl[2], plant.ctrl[3] = u[0], u[1], fx, fy
+    plant.ctrl[0], plant.ctrl[1] = u[0], u[1]
+    if plant.ctrl.size > 2:  # the pushes' actuators (a model without pushes has none)
+        plant.ctrl[2], plant.ctrl[3] = hip_force_at(plant.pushes, t)
     mj_step(plant.model, plant.data)
     x[0], x[1], x[2], x[3] = plant.qpos[0], plant.qpos[1], plant.qvel[0], plant.qvel[1]
 
@@ -183,8 +186,9 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
     rests = (plant.knee_rod_length_0_m, *plant.ankle_rod_length_0_m)
     struts = tuple(NutOnSpring(float(rest), t.stiffness_n_per_m, t.damping_n_s_per_m,
                                plant.nut_mass_kg, t.viscous_n_s_per_m) for rest in rests)
-    model = hybrid_spec(plant.leg, plant.ankle_offsets, payload_kg, plant.roll_damping_n_m_s,
-                        struts).compile()  # type: ignore[arg-type]  # fmt: skip
+    spec = hybrid_spec(plant.leg, plant.ankle_offsets, payload_kg, plant.roll_damping_n_m_s,
+                       struts)  # type: ignore[arg-type]  # fmt: skip
+    model = for_stepping(spec).compile()
     # MuJoCo's joints: ankle pitch, roll, knee, then the three nuts (mjcf_leg.hybrid_spec)
     q0 = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
     dq0 = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
