@@ -158,3 +158,46 @@ def test_lab_effects_mujoco_has_no_model_of_are_refused_in_one_line():
 
     with pytest.raises(ConfigurationError, match="knee_backlash has no MuJoCo model"):
         adaptleg.run("squat", duration_s=0.1, physics="mujoco", realism="lab")
+
+
+def test_a_foot_standing_on_the_ground_stays_where_the_fixed_foot_is():
+    """The 70 lb squat on MuJoCo with the foot on the ground (contact) instead of bolted down:
+    the foot neither slides nor tips (it sinks by the contact's compliance, a millimetre), and
+    the joints follow the fixed foot's run within 5e-3 rad (0.3°): the difference is the
+    contact's give."""
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.hybrid_experiments import _foot_from_config
+    from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+    from adaptleg.simulation.hybrid_loop import simulate_hybrid
+    from adaptleg.simulation.mujoco_plant import hybrid_mujoco_leg
+
+    runs, feet = {}, {}
+    for mode in ("fixed", "ground"):
+        config = get_scenario("squat").check(["duration_s=3", "physics=mujoco", "payload_lb=70",
+                                              f"foot.mode={mode}"])  # fmt: skip
+        setup = hybrid_setup_from_config(config)
+        leg = hybrid_mujoco_leg(setup.plant, setup.x0, setup.timing.plant_dt_s,
+                                foot=_foot_from_config(config))  # fmt: skip
+        runs[mode] = simulate_hybrid(setup.loop._replace(physics=leg.plant), setup.timing, 1)
+        feet[mode] = leg.data.qpos[:7].copy()
+    x, _, z, w, _, qy, _ = feet["ground"]
+    assert abs(x) < 1e-3 and -3e-3 < z < 0.0  # it sank a little, slid less than a millimetre
+    assert 2.0 * abs(np.arcsin(qy)) < np.radians(0.5) and w > 0.999  # it did not tip
+    ours, theirs = runs["fixed"].signals, runs["ground"].signals
+    for name in JOINT_SIGNALS[:2]:
+        assert np.max(np.abs(theirs[name] - ours[name])) < 5e-3, name
+    assert np.ptp(ours["q_knee_rad"]) > 0.3  # it squatted
+
+
+@pytest.mark.parametrize("overrides, says", [
+    ({"foot.mode": "ground"}, 'needs physics = "mujoco"'),
+    ({"foot.mode": "sand", "physics": "mujoco"}, "allowed: fixed, ground"),
+    ({"foot.mode": "ground", "physics": "mujoco", "foot.length_m": 0.0}, "foot.length_m = 0.0"),
+    ({"foot.mode": "ground", "physics": "mujoco", "foot.friction": float("nan")},
+     "foot.friction: got nan"),
+])  # fmt: skip
+def test_a_foot_that_cannot_stand_is_refused_in_one_line(overrides, says):
+    from adaptleg.errors import ConfigurationError
+
+    with pytest.raises(ConfigurationError, match=says):
+        adaptleg.run("squat", duration_s=0.1, **overrides)

@@ -157,12 +157,13 @@ def sagittal_spec(parameters: SagittalParameters, name: str = "adaptleg sagittal
 
 
 def _leg_bodies(spec, parameters: SagittalParameters, payload_kg: float,
-                roll_damping_n_m_s: float | None):  # fmt: skip
-    """The shin on the ankle's hinge (and, with a roll damping, on the roll hinge after it), the
-    thigh on the knee's, the payload drawn at the hip: (shin, thigh)."""
+                roll_damping_n_m_s: float | None, base=None):  # fmt: skip
+    """The shin on the ankle's hinge on ``base`` (default: the world), and with a roll damping
+    on the roll hinge after it; the thigh on the knee's, the payload drawn at the hip:
+    (shin, thigh)."""
     mujoco = import_mujoco()
     shin_length = parameters.shin.length_m
-    shin = spec.worldbody.add_body(name="shin", pos=point(0.0, 0.0))
+    shin = (spec.worldbody if base is None else base).add_body(name="shin", pos=point(0.0, 0.0))
     _inertial(shin, parameters.shin)
     shin.add_joint(name=JOINTS[0], type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(HINGE_AXIS))
     if roll_damping_n_m_s is not None:  # (B.1): OB = R_x(−q_AP)·R_y(q_AR)·OB₀, pitch first
@@ -193,6 +194,27 @@ def _pushes(spec, thigh, parameters: SagittalParameters) -> None:
                           ctrllimited=False)  # fmt: skip
 
 
+def _standing_foot(spec, foot: Foot):
+    """The foot's body (its origin at the ankle) on a free joint, its sole a box in contact with
+    a ground plane at the sole's height; contact and constraints on."""
+    mujoco = import_mujoco()
+    ground_z = -foot.sole_below_ankle_m
+    spec.worldbody.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE,
+                            pos=[0.0, 0.0, ground_z], size=[2.0, 2.0, 0.1],
+                            friction=[foot.friction, 0.005, 0.0001],
+                            rgba=[0.8, 0.8, 0.8, 1.0])  # fmt: skip
+    body = spec.worldbody.add_body(name="foot", pos=[0.0, 0.0, 0.0])
+    body.add_freejoint(name="foot")
+    half = [0.5 * foot.length_m, 0.5 * foot.width_m, 0.5 * foot.thickness_m]
+    centre = [0.5 * foot.length_m - foot.heel_m, 0.0, ground_z + half[2]]
+    body.add_geom(name="sole", type=mujoco.mjtGeom.mjGEOM_BOX, pos=centre, size=half,
+                  mass=foot.mass_kg, friction=[foot.friction, 0.005, 0.0001],
+                  rgba=[0.4, 0.4, 0.4, 1.0])  # fmt: skip
+    spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+                                     | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
+    return body
+
+
 class NutOnSpring(NamedTuple):
     """A ball-screw actuator as the hybrid leg's (``simulation.linear_actuator``): a nut of
     reflected mass on the screw, its viscous friction, and the series compliance between it and
@@ -205,8 +227,22 @@ class NutOnSpring(NamedTuple):
     nut_viscous_n_s_per_m: float
 
 
+class Foot(NamedTuple):
+    """A foot standing on the ground (beyond the thesis, whose foot is bolted to a plate): a box
+    sole under the ankle, on a free joint, in contact with a ground plane."""
+
+    length_m: float
+    width_m: float
+    heel_m: float  # the ankle's distance ahead of the heel
+    sole_below_ankle_m: float
+    thickness_m: float
+    mass_kg: float
+    friction: float  # sliding friction coefficient, sole on ground
+
+
 def hybrid_spec(parameters: SagittalParameters, offsets: AnkleLateralOffsets, payload_kg: float,
-                roll_damping_n_m_s: float, struts: tuple[NutOnSpring, NutOnSpring, NutOnSpring]):
+                roll_damping_n_m_s: float, struts: tuple[NutOnSpring, NutOnSpring, NutOnSpring],
+                foot: Foot | None = None):
     """The leg of the hardware experiments (Fig. 5.9) as an ``mujoco.MjSpec``: the sagittal leg
     with the ankle's roll hinge after its pitch (Appendix B's order), the knee's strut and the
     ankle's two at ±offset ((B.1)–(B.4)), each a nut on a spring (``NUTS``, then ``PUSHES``:
@@ -217,18 +253,21 @@ def hybrid_spec(parameters: SagittalParameters, offsets: AnkleLateralOffsets, pa
     fixed site to the nut at s, so the tendon's length is L(q) + D − s and its spring, at rest
     at L₀ + D, pulls with k·(s − (L − L₀)) + c·(ṡ − L̇): the compliance force, pushing the
     joint by MuJoCo's own ∂L/∂q and the nut back. The roll is the leg's own 3-D roll (where
-    adaptleg's hybrid plant has a decoupled pendulum: docs/design.md, D21)."""
+    adaptleg's hybrid plant has a decoupled pendulum: docs/design.md, D21). Without a ``foot``
+    the ankle's pivots on the foot are fixed to the world, as on the thesis's stand; with one,
+    they are on the foot, which stands on the ground (contact on: MuJoCo's constraint stage)."""
     mujoco = import_mujoco()
     spec = _new_spec("adaptleg hybrid leg", parameters.gravity_m_per_s2)
     world = spec.worldbody
-    shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s)
+    base = world if foot is None else _standing_foot(spec, foot)
+    shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s, base)
     _pushes(spec, thigh, parameters)
     knee, ankle = parameters.knee_actuator, parameters.ankle_actuator
     thigh.add_site(name=f"{NUTS[0]}_a", pos=point(knee.x1_m, knee.y1_m))
     shin.add_site(name=f"{NUTS[0]}_b", pos=point(knee.x2_m, parameters.shin.length_m + knee.y2_m))
     for name, side in zip(NUTS[1:], (1.0, -1.0), strict=True):  # Appendix B's ±x: the model's ±y
         shin.add_site(name=f"{name}_a", pos=[ankle.x1_m, side * offsets.shin_m, ankle.y1_m])
-        world.add_site(name=f"{name}_b", pos=[ankle.x2_m, side * offsets.foot_m, ankle.y2_m])
+        base.add_site(name=f"{name}_b", pos=[ankle.x2_m, side * offsets.foot_m, ankle.y2_m])
     for i, (name, strut) in enumerate(zip(NUTS, struts, strict=True)):
         at = [0.0, NUT_ROW_Y_M + i, 0.0]
         world.add_site(name=f"{name}_stop", pos=[NUT_STOP_M, at[1], 0.0])
@@ -339,12 +378,13 @@ def with_true_leg(spec, joint_names, rotary_joints, inertial, armature_kg_m2, da
 
 
 def for_stepping(spec):
-    """``spec`` as a plant steps it: without what only drawing needs (its geometries, which have
-    neither mass nor contact here, its cameras and lights), and without MuJoCo's spring and
-    damper stages when it has neither (the sagittal leg, the fixed-shin knee): the same
-    dynamics, about an eighth less work a step."""
+    """``spec`` as a plant steps it: without what only drawing needs (its geometries without
+    contact, which have no mass here either, its cameras and lights), and without MuJoCo's
+    spring and damper stages when it has neither (the sagittal leg, the fixed-shin knee): the
+    same dynamics, about an eighth less work a step."""
     mujoco = import_mujoco()
-    for element in [*spec.geoms, *spec.cameras, *spec.lights]:
+    drawn = [g for g in spec.geoms if g.contype == 0 and g.conaffinity == 0]
+    for element in [*drawn, *spec.cameras, *spec.lights]:
         spec.delete(element)
     passive = [*(j.stiffness for j in spec.joints), *(j.damping for j in spec.joints),
                *(t.stiffness for t in spec.tendons), *(t.damping for t in spec.tendons)]

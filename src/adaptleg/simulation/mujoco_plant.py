@@ -30,6 +30,10 @@ import numpy as np
 from adaptleg.compiled import kernel, library_function
 from adaptleg.errors import ConfigurationError
 from adaptleg.models.mjcf_leg import (
+    JOINTS,
+    NUTS,
+    ROLL_JOINT,
+    Foot,
     NutOnSpring,
     fixed_shin_knee_spec,
     for_stepping,
@@ -70,16 +74,13 @@ class MujocoLeg:
     """A MuJoCo model and its data from q(0) at rest, alive as long as this object; ``plant``
     for the loop (``pushes``: the hip's, for the sagittal leg's push actuators)."""
 
-    def __init__(self, model, q0_rad, dt_s: float, pushes: np.ndarray | None = None,
-                 dq0_rad_per_s=None) -> None:  # fmt: skip
+    def __init__(self, model, q0_rad, dt_s: float, pushes: np.ndarray | None = None) -> None:
         mujoco = import_mujoco()
         if abs(model.opt.timestep - dt_s) > 1e-15:
             raise ConfigurationError(f"physics = mujoco: its step is {model.opt.timestep:g} s, "
                                      f"the run's plant step {dt_s:g} s (plant_rate_hz = 10000)")
         self.model, self.data = model, mujoco.MjData(model)
         self.data.qpos[:] = np.atleast_1d(np.asarray(q0_rad, float))
-        if dq0_rad_per_s is not None:
-            self.data.qvel[:] = np.asarray(dq0_rad_per_s, float)
         mujoco.mj_forward(self.model, self.data)
         pushes = np.zeros((0, 4)) if pushes is None else np.asarray(pushes, float)
         self.plant = MujocoLegPlant(self.model._address, self.data._address, self.data.qpos,
@@ -159,6 +160,8 @@ class MujocoHybridPlant(NamedTuple):
     force_per_amp: float
     transmission: Any
     damping: np.ndarray
+    qpos_at: np.ndarray  # where ankle pitch, roll, knee and the three nuts are in qpos
+    dof_at: np.ndarray  # and in qvel (after a standing foot's free joint, if it has one)
 
 
 # The hybrid plant's lab effects that MuJoCo's hybrid leg has no model of, by the field that
@@ -166,9 +169,11 @@ class MujocoHybridPlant(NamedTuple):
 _NO_MUJOCO_MODEL = (("knee_backlash", "knee_play_m"), ("knee_friction", "knee_friction_n_m"))
 
 
-def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.0) -> MujocoLeg:
+def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.0,
+                      foot: Foot | None = None) -> MujocoLeg:  # fmt: skip
     """The hybrid leg (``hybrid_plant.HybridPlant``'s parameters) on MuJoCo, from its state
-    x0 (15,): the angles, rates and nuts (the currents follow their commands at once).
+    x0 (15,): the angles, rates and nuts (the currents follow their commands at once); its foot
+    fixed to the world, or ``foot`` standing on the ground (``mjcf_leg.Foot``).
 
     Raises:
         ConfigurationError: A lab effect it has no model of (knee backlash or friction, a drive's
@@ -187,14 +192,19 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
     struts = tuple(NutOnSpring(float(rest), t.stiffness_n_per_m, t.damping_n_s_per_m,
                                plant.nut_mass_kg, t.viscous_n_s_per_m) for rest in rests)
     spec = hybrid_spec(plant.leg, plant.ankle_offsets, payload_kg, plant.roll_damping_n_m_s,
-                       struts)  # type: ignore[arg-type]  # fmt: skip
+                       struts, foot)  # type: ignore[arg-type]  # fmt: skip
     model = for_stepping(spec).compile()
-    # MuJoCo's joints: ankle pitch, roll, knee, then the three nuts (mjcf_leg.hybrid_spec)
-    q0 = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
-    dq0 = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
-    leg = MujocoLeg(model, q0, dt_s, plant.pushes, dq0)
+    joints = [model.joint(name) for name in (JOINTS[0], ROLL_JOINT, JOINTS[1], *NUTS)]
+    qpos_at = np.array([int(j.qposadr[0]) for j in joints])
+    dof_at = np.array([int(j.dofadr[0]) for j in joints])
+    leg = MujocoLeg(model, np.zeros(model.nq), dt_s, plant.pushes)
+    if foot is not None:  # its free joint at the world's origin, upright (w, x, y, z = 1, 0, 0, 0)
+        leg.data.qpos[:7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+    leg.data.qpos[qpos_at] = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
+    leg.data.qvel[dof_at] = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
+    import_mujoco().mj_forward(leg.model, leg.data)
     leg.plant = MujocoHybridPlant(*leg.plant, plant.force_per_amp, t,  # type: ignore[assignment]
-                                  leg.model.dof_damping)  # fmt: skip
+                                  leg.model.dof_damping, qpos_at, dof_at)  # fmt: skip
     return leg
 
 
@@ -203,15 +213,17 @@ def mujoco_hybrid_step(plant, x, u, t, dt):
     """One step of MuJoCo's hybrid leg with the motor currents u [A] held and the pushes' hip
     force at t: the new state into x (its currents, which follow their commands, unchanged)."""
     plant.ctrl[0], plant.ctrl[1] = hip_force_at(plant.pushes, t)
-    transmission = plant.transmission
+    transmission, qat, vat = plant.transmission, plant.qpos_at, plant.dof_at
     for i in range(3):  # the Coulomb friction linearized at the step's start, v0
-        v0 = plant.qvel[3 + i]
+        v0 = plant.qvel[vat[3 + i]]
         slope = coulomb_friction_slope(v0, transmission)
-        plant.damping[3 + i] = transmission.viscous_n_s_per_m + slope  # slope·v at every stage
+        # slope·v at every stage
+        plant.damping[vat[3 + i]] = transmission.viscous_n_s_per_m + slope
         held = coulomb_friction_force(v0, transmission) - slope * v0
         plant.ctrl[2 + i] = plant.force_per_amp * u[i] - held
     mj_step(plant.model, plant.data)
     q, v = plant.qpos, plant.qvel
-    x[0], x[1], x[2], x[3], x[4], x[5] = q[0], q[2], v[0], v[2], q[1], v[1]
+    x[0], x[1], x[2], x[3] = q[qat[0]], q[qat[2]], v[vat[0]], v[vat[2]]
+    x[4], x[5] = q[qat[1]], v[vat[1]]
     for i in range(3):
-        x[6 + 2 * i], x[7 + 2 * i] = q[3 + i], v[3 + i]
+        x[6 + 2 * i], x[7 + 2 * i] = q[qat[3 + i]], v[vat[3 + i]]
