@@ -101,7 +101,11 @@ def _read_until(process: subprocess.Popen, line: str, timeout_s: float) -> None:
 
 
 @pytest.mark.slow
-def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path):
+@pytest.mark.parametrize("ending, code", [(signal.SIGINT, EXIT_INTERRUPTED),
+                                          (signal.SIGTERM, 143), (signal.SIGHUP, 129)])
+def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path, ending, code):
+    """Ctrl-C, a ``kill`` (SIGTERM) or a closed terminal (SIGHUP) mid-run: the host stops both
+    boards and keeps the log so far; exit 128 + the signal."""
     emulator = EmulatorProcess(("duration_s=60",), pace="realtime")
     try:
         process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=60",
@@ -110,12 +114,12 @@ def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path):
         # to import and connect), and after some of their ticks have reached the log
         _read_until(process, RUNNING, timeout_s=300)
         time.sleep(0.5)
-        process.send_signal(signal.SIGINT)
+        process.send_signal(ending)
         _, err = process.communicate(timeout=120)
         report = emulator.report()
     finally:
         emulator.kill()
-    assert process.returncode == EXIT_INTERRUPTED, err
+    assert process.returncode == code, err
     assert "ended early (interrupted)" in err
     signals = pd.read_parquet(tmp_path / "run" / "signals.parquet")
     assert len(signals) > 0 and signals["time_s"].iloc[-1] < 60.0  # the log up to the Ctrl-C

@@ -74,6 +74,29 @@ def test_ctrl_c_at_random_moments_never_hangs(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("ending, code, says", [
+    (signal.SIGTERM, 143, "adaptleg: interrupted by SIGTERM (nothing written)"),
+    (signal.SIGHUP, 129, "adaptleg: interrupted by SIGHUP (nothing written)"),
+])  # fmt: skip
+def test_sigterm_and_sighup_end_a_sweep_as_ctrl_c_does(tmp_path, ending, code, says):
+    """A ``timeout`` or ``kill`` (SIGTERM), a closed terminal (SIGHUP) mid-sweep: the workers
+    stop, one line, exit 128 + the signal, neither the directory nor a partial left."""
+    out = tmp_path / "sweep"
+    process = _sweep(out)
+    deadline = time.monotonic() + 120
+    while len(_processes_naming(str(out))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)  # until the workers exist: the sweep is under way
+    process.send_signal(ending)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == code, err[-500:]
+    assert err.replace("\r", "\n").strip().splitlines()[-1] == says
+    assert "Traceback" not in err, err[-2000:]
+    assert not out.exists() and not list(tmp_path.glob(f".{out.name}*"))
+    assert _gone(str(out), within_s=5.0), "workers left running"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_workers_of_a_killed_sweep_stop(tmp_path):
     """When the parent is killed outright (no clean-up possible), its workers stop too."""
     out = tmp_path / "killed"

@@ -16,7 +16,6 @@ from adaptleg.analysis.metrics_table import metrics_table
 from adaptleg.cli import interrupts
 from adaptleg.cli.exit_codes import (
     EXIT_DIVERGED,
-    EXIT_INTERRUPTED,
     EXIT_USER_ERROR,
     diverged_exit,
 )
@@ -434,8 +433,8 @@ def main(argv: list[str] | None = None) -> int:
         # A progress bar the interrupt cut short leaves its line unfinished (seen in CI): the
         # message starts a line of its own (on a terminal, over the bar).
         start = "\r\033[K" if sys.stderr.isatty() else "\n"
-        print(f"{start}adaptleg: interrupted (nothing written)", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        print(f"{start}adaptleg: {interrupts.what_ended()} (nothing written)", file=sys.stderr)
+        return interrupts.exit_code()
     finally:
         interrupts.restore(previous)
 

@@ -2,7 +2,8 @@
 
 0 success; 2 an input refused before anything ran; 3 a run that diverged (its results are kept,
 docs/design.md D11); 4 a hardware run ended by a board's fault or a lost link (its log is kept);
-130 interrupted (128 + SIGINT, what a shell reports for Ctrl-C).
+130 interrupted (128 + SIGINT, what a shell reports for Ctrl-C; 143 for SIGTERM, 129 for SIGHUP:
+``cli.interrupts.exit_code``).
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ import json
 import sys
 
 from adaptleg.cli import interrupts
-from adaptleg.cli.exit_codes import EXIT_HARDWARE, EXIT_INTERRUPTED
+from adaptleg.cli.exit_codes import EXIT_HARDWARE
 from adaptleg.errors import AdaptLegError
 from adaptleg.hardware.transports import DEFAULT_BAUD
 
@@ -69,7 +69,7 @@ def command_emulate(args: argparse.Namespace) -> int:
     finally:
         emulator.close()
     print(json.dumps(emulator.report()), flush=True)
-    return EXIT_INTERRUPTED if interrupted else 0
+    return interrupts.exit_code() if interrupted else 0
 
 
 RUNNING = "adaptleg: the boards are running (Ctrl-C stops them; the log is kept)"
@@ -115,7 +115,7 @@ def command_hardware_run(args: argparse.Namespace) -> int:
     print(f"adaptleg: error: the run ended early ({result.ended}) at "
           f"t = {result.run.time_s[-1] if len(result.run.time_s) else 0.0:.3f} s; its log is "
           f"kept in {path}", file=sys.stderr)  # fmt: skip
-    return EXIT_INTERRUPTED if result.ended == "interrupted" else EXIT_HARDWARE
+    return interrupts.exit_code() if result.ended == "interrupted" else EXIT_HARDWARE
 
 
 def command_hardware_replay(args: argparse.Namespace) -> int:

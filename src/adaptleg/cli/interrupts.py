@@ -1,5 +1,11 @@
 """Ctrl-C for the command line: one clean interrupt, never lost, never inside an import.
 
+SIGTERM (a ``timeout``, a ``kill``) and SIGHUP (a closed terminal) end a command the same way:
+each is the same request, so its clean-up (workers stopped, a claimed directory removed, a
+hardware run's boards stopped and its log kept) is Ctrl-C's, and the exit code is 128 plus the
+signal's number, as a shell reports it (``exit_code``). SIGKILL cannot be caught: nothing may
+depend on a clean exit for correctness (``simulation.run_directory``).
+
 A KeyboardInterrupt raised while Python imports a compiled extension (scipy's, numba's) does not
 always arrive as one: it was seen to become ``ImportError: initialization failed``, or to kill
 the process by SIGINT after the command had reported the interrupt; raised while numba compiles,
@@ -22,8 +28,11 @@ import sys
 from types import FrameType
 
 _RETRY_S = 0.05
+# The signals that end a command as Ctrl-C does (``install``).
+ENDING = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 _requested = False
 _handled = False  # the request has arrived where it is handled for good (``handled``)
+_signal_number = int(signal.SIGINT)  # which of ENDING asked
 
 
 # Where an exception would leave a library half done: an import, numba compiling (an
@@ -55,10 +64,10 @@ def _deliver(frame: FrameType | None) -> None:
         raise KeyboardInterrupt
 
 
-def _on_sigint(signum: int, frame: FrameType | None) -> None:
-    global _requested
-    if not _requested:  # a second Ctrl-C adds nothing
-        _requested = True
+def _on_ending(signum: int, frame: FrameType | None) -> None:
+    global _requested, _signal_number
+    if not _requested:  # a second Ctrl-C (or any other ending signal) adds nothing
+        _requested, _signal_number = True, signum
         _deliver(frame)
 
 
@@ -89,11 +98,25 @@ def _after_interrupt(info) -> None:
 
 def install() -> tuple:
     """Install the handlers; returns the previous ones for ``restore``."""
-    global _requested, _handled, _previous_unraisable
+    global _requested, _handled, _previous_unraisable, _signal_number
     _requested = _handled = False
+    _signal_number = int(signal.SIGINT)
     _previous_unraisable = sys.unraisablehook
     sys.unraisablehook = _unraisable
-    return signal.signal(signal.SIGINT, _on_sigint), signal.signal(signal.SIGALRM, _on_alarm)
+    ending = tuple(signal.signal(number, _on_ending) for number in ENDING)
+    return ending, signal.signal(signal.SIGALRM, _on_alarm)
+
+
+def exit_code() -> int:
+    """An interrupted command's exit code: 128 + the signal's number (130 for Ctrl-C)."""
+    return 128 + _signal_number
+
+
+def what_ended() -> str:
+    """"interrupted" (Ctrl-C), or "interrupted by SIGTERM" (another ending signal)."""
+    if _signal_number == signal.SIGINT:
+        return "interrupted"
+    return f"interrupted by {signal.Signals(_signal_number).name}"
 
 
 def handled() -> None:
@@ -105,11 +128,12 @@ def handled() -> None:
 
 def restore(previous: tuple) -> None:
     """The command is done (and has handled any interrupt): stop the timer and put the previous
-    handlers back — except after an interrupt, when SIGINT stays ignored until the process
-    exits, so a late Ctrl-C cannot cut the exit short."""
+    handlers back — except after an interrupt, when the ending signals stay ignored until the
+    process exits, so a late Ctrl-C (or ``kill``) cannot cut the exit short."""
     global _requested, _handled
     signal.setitimer(signal.ITIMER_REAL, 0.0)
-    signal.signal(signal.SIGINT, signal.SIG_IGN if _requested else previous[0])
+    for number, handler in zip(ENDING, previous[0], strict=True):
+        signal.signal(number, signal.SIG_IGN if _requested else handler)
     signal.signal(signal.SIGALRM, previous[1])
     sys.unraisablehook = _after_interrupt if _requested else _previous_unraisable
     _requested = _handled = False

@@ -4,8 +4,10 @@
 worker too (they share the terminal's process group) and its shutdown deadlocked in 3 of 5 tries,
 and workers of a killed parent ran on as orphans holding the terminal's pipes. Here:
 
-* workers ignore SIGINT — only the parent decides, and on an interrupt (or any error) it
-  terminates them (``multiprocessing.Pool.terminate``) before the exception goes on;
+* workers ignore SIGINT and SIGHUP (a closed terminal reaches its whole process group) — only
+  the parent decides, and on an interrupt (or any error) it terminates them
+  (``multiprocessing.Pool.terminate``: SIGTERM, which ends a worker at once, not through the
+  parent's handler it inherited, ``cli.interrupts``) before the exception goes on;
 * on Linux each worker asks the kernel for SIGTERM when its parent dies
   (``prctl(PR_SET_PDEATHSIG)``), and exits at once if the parent is already gone.
 """
@@ -26,6 +28,10 @@ _PR_SET_PDEATHSIG = 1
 
 def _worker_start(parent_pid: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGALRM, signal.SIG_DFL)
+    signal.setitimer(signal.ITIMER_REAL, 0.0)  # a retry timer the parent had running
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):  # a libc without prctl: no guard
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
