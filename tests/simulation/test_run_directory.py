@@ -1,6 +1,7 @@
 """Run directories: contents readable by standard tools, atomic, never half-written."""
 
 import json
+import os
 import sys
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 from adaptleg.cli import main
 from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios import get_scenario
+from adaptleg.simulation.run_directory import claimed_directory
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -98,3 +100,65 @@ def test_an_endless_run_exits_2_and_writes_nothing(tmp_path, capsys):
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and "GiB" in lines[0]
     assert not out.exists()
+
+
+def _a_finished_pid() -> int:
+    """The PID of a process that has exited (a killed run's, for the clean-up to find)."""
+    import subprocess
+
+    process = subprocess.Popen([sys.executable, "-c", "pass"])
+    process.wait()
+    return process.pid
+
+
+def test_what_a_killed_run_left_is_cleaned_by_the_next_and_a_live_claim_is_not(tmp_path):
+    """SIGKILL leaves an empty claim, its marker and a partial, each naming the dead PID: the
+    next run with that --out removes them and writes there; a running process's claim stays."""
+    dead = _a_finished_pid()
+    out = tmp_path / "run"
+    out.mkdir()
+    (tmp_path / f".run.claim-{dead}").write_text("run")
+    (tmp_path / f".run.partial-{dead}-abcdefgh").mkdir()
+    (tmp_path / f".run.partial-{dead}-abcdefgh" / "signals.parquet").write_bytes(b"half")
+    live = tmp_path / "live"
+    live.mkdir()
+    (tmp_path / f".live.claim-{os.getpid()}").write_text("live")  # this process: running
+    assert main(["run", "knee-sim", "--set", "duration_s=0.2", "--no-plots",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert (out / "metrics.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["run", "live", f".live.claim-{os.getpid()}"])
+    with pytest.raises(ConfigurationError, match="exists already"), claimed_directory(live):
+        pass
+
+
+def test_a_run_killed_outright_is_recognized_by_its_claim_marker(tmp_path):
+    """A real ``adaptleg run`` killed by SIGKILL mid-run leaves its claim and marker (no
+    clean-up is possible); the next run with the same --out takes the name over."""
+    import signal
+    import subprocess
+    import time
+
+    out = tmp_path / "run"
+    process = subprocess.Popen([sys.executable, "-m", "adaptleg", "run", "squat", "--set",
+                                "duration_s=600", "--no-plots", "--out", str(out)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    marker = tmp_path / f".run.claim-{process.pid}"
+    deadline = time.monotonic() + 120
+    while not marker.exists() and time.monotonic() < deadline:  # the claim is made
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert marker.exists() and out.is_dir() and not any(out.iterdir())
+    assert main(["run", "knee-sim", "--set", "duration_s=0.2", "--no-plots",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert (out / "metrics.json").exists() and not marker.exists()
+
+
+def test_a_long_name_that_can_be_claimed_can_be_written(tmp_path):
+    """A 250-byte --out name: the hidden partial's name is cut to fit 255 bytes."""
+    out = tmp_path / ("é" * 125)  # 250 bytes of UTF-8
+    assert main(["run", "knee-sim", "--set", "duration_s=0.2", "--no-plots",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert (out / "metrics.json").exists()
+    assert [p.name for p in tmp_path.iterdir()] == [out.name]
