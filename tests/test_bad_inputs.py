@@ -134,6 +134,14 @@ OPTION_CASES = [
     (["run", "squat", "--out", "/proc/adaptleg-cannot"], "cannot create it"),
 ]  # fmt: skip
 
+# A push scenario shorter than its first push, or a push before the start (issue 31).
+for _name in ("sagittal-regulation-push", "sagittal-tracking-push", "knee-regulation-push"):
+    OPTION_CASES += [
+        (["run", _name, "--set", "duration_s=0.5"], "every push starts after the run"),
+        (["run", _name, "--set", "pushes.starts_s=[-1.0]", "--set", "pushes.directions=['+x']"],
+         "a push before the run starts"),
+    ]  # fmt: skip
+
 # Every scenario refuses the same classes of value for the keys it shares.
 for _name in SCENARIOS:
     OPTION_CASES += [
@@ -144,6 +152,10 @@ for _name in SCENARIOS:
         (["run", _name, "--set", "duration_s=[1]"], "expected a number"),
         (["run", _name, "--set", "plant_rate_hz=0"], "plant_rate_hz"),
         (["run", _name, "--set", "plant_rate_hz=-100"], "plant_rate_hz"),
+        # runs that could not measure what they report, or would not end (issue 31)
+        (["run", _name, "--set", "plant_rate_hz=1e12"], "allowed: up to 1e+06 Hz"),
+        (["run", _name, "--set", "duration_s=1e9"], "plant steps (allowed: up to 1e+09)"),
+        (["run", _name, "--set", "duration_s=1e-7"], "duration_s = 1e-07"),
         (["run", _name, "--set", "engine=fast"], "engine"),
         (["run", _name, "--set", "nokey=1"], "unknown key"),
         (["run", _name, "--set", "seed=-1"], "seed"),

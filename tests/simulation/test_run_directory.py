@@ -94,9 +94,11 @@ def test_a_log_larger_than_memory_is_one_line(monkeypatch):
 
 
 def test_an_endless_run_exits_2_and_writes_nothing(tmp_path, capsys):
-    """duration_s = 1e9 s: the CLI says the log cannot fit and leaves no directory."""
+    """duration_s = 1e5 s (10⁹ plant steps, the most a run takes) logged at every step: the CLI
+    says the log cannot fit and leaves no directory."""
     out = tmp_path / "run"
-    assert main(["run", "knee-sim", "--set", "duration_s=1e9", "--out", str(out)]) == 2
+    assert main(["run", "knee-sim", "--set", "duration_s=1e5", "--set", "log_rate_hz=10000",
+                 "--out", str(out)]) == 2  # fmt: skip
     lines = capsys.readouterr().err.strip().splitlines()
     assert len(lines) == 1 and "GiB" in lines[0]
     assert not out.exists()

@@ -229,7 +229,7 @@ def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
         ankle_rod_length_0_m=ankle_actuator_lengths(q0[0], 0.0, p.ankle_actuator, offsets),
         pushes=push_table(
             config["pushes.magnitude_n"], config["pushes.duration_s"],
-            config["pushes.starts_s"], config["pushes.directions"],
+            config["pushes.starts_s"], config["pushes.directions"], config["duration_s"],
         ),
         knee_play_m=realism.knee_play_m,
         knee_friction_n_m=realism.knee_friction[0],

@@ -112,7 +112,7 @@ def _runner(name: str, with_pushes: bool, thesis: dict):
     def run(config: dict):
         pushes = push_table(
             config["pushes.magnitude_n"], config["pushes.duration_s"],
-            config["pushes.starts_s"], config["pushes.directions"],
+            config["pushes.starts_s"], config["pushes.directions"], config["duration_s"],
         )  # fmt: skip
         drawn = load_leg_description(config["leg_file"] or None)  # read once per run
         q0_deg = config["initial.q_deg"]

@@ -17,11 +17,15 @@ from adaptleg.errors import ConfigurationError
 _DIRECTIONS = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
 
 
-def push_table(magnitude_n: float, duration_s: float, starts_s, directions) -> np.ndarray:
-    """Rows [start, duration, F_x, F_y] for pushes of one magnitude along ±x / ±y.
+def push_table(magnitude_n: float, duration_s: float, starts_s, directions,
+               run_s: float = math.inf) -> np.ndarray:  # fmt: skip
+    """Rows [start, duration, F_x, F_y] for pushes of one magnitude along ±x / ±y, in a run
+    of ``run_s`` seconds (pushes after its end do not act, and their metrics ignore them).
 
     Raises:
-        ConfigurationError: A direction is not one of +x, -x, +y, -y, or the counts differ.
+        ConfigurationError: A direction is not one of +x, -x, +y, -y, the counts differ, a push
+            starts before 0, or every push starts after the run's end (the push metrics would
+            have nothing to measure).
     """
     starts = list(starts_s)
     directions = list(directions)
@@ -40,6 +44,15 @@ def push_table(magnitude_n: float, duration_s: float, starts_s, directions) -> n
     if not all(math.isfinite(v) for row in rows for v in row) or duration_s <= 0:
         raise ConfigurationError(
             "pushes: start, duration and magnitude must be finite, duration > 0"
+        )
+    if any(row[0] < 0.0 for row in rows):
+        raise ConfigurationError(f"pushes.starts_s = {starts}: a push before the run starts "
+                                 "(allowed: starts from 0 s)")  # fmt: skip
+    if rows and min(row[0] for row in rows) >= run_s:
+        raise ConfigurationError(
+            f"pushes.starts_s: every push starts after the run (the first at "
+            f"{min(row[0] for row in rows):g} s, duration_s = {run_s:g}): the push metrics "
+            "would have nothing to measure (allowed: a run past the first push)"
         )
     return np.array(rows, dtype=float).reshape(-1, 4)
 

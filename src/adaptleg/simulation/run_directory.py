@@ -97,6 +97,7 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
         marker.write_text(target.name, encoding="utf-8")
         yield target
     except BaseException:
+        marker.unlink(missing_ok=True)  # first: the parents it would keep are removed too
         _remove_if_empty(target, created)
         raise
     finally:

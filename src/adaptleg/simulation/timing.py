@@ -96,6 +96,14 @@ def steps_per_rate(name: str, rate_hz: float, base_rate_hz: float,
     )  # fmt: skip
 
 
+# The finest plant step a run takes: RK4 at 1 µs is already far below these legs' fastest
+# mode (the nut on its spring, 28 Hz; a 1 kHz drive lag), and a finer step adds round-off,
+# not accuracy. And the most plant steps one run takes (10⁹: a day of the leg at 10 kHz): a
+# request beyond either is a typo (``plant_rate_hz = 1e12``), not a run that will end.
+MAX_PLANT_RATE_HZ = 1e6
+MAX_PLANT_STEPS = 10**9
+
+
 def make_timing(
     duration_s: float,
     plant_rate_hz: float,
@@ -113,8 +121,16 @@ def make_timing(
     """
     if not math.isfinite(plant_rate_hz) or plant_rate_hz <= 0:
         raise ConfigurationError(f"plant_rate_hz = {plant_rate_hz!r}: must be a rate > 0 [Hz]")
+    if plant_rate_hz > MAX_PLANT_RATE_HZ:
+        raise ConfigurationError(f"plant_rate_hz = {plant_rate_hz:g}: above the finest step "
+                                 f"a run takes (allowed: up to {MAX_PLANT_RATE_HZ:g} Hz)")
     if not math.isfinite(duration_s) or duration_s <= 0:
         raise ConfigurationError(f"duration_s = {duration_s!r}: must be > 0 [s]")
+    if duration_s * plant_rate_hz > MAX_PLANT_STEPS:
+        raise ConfigurationError(
+            f"duration_s = {duration_s:g} at plant_rate_hz = {plant_rate_hz:g}: "
+            f"{duration_s * plant_rate_hz:.3g} plant steps (allowed: up to {MAX_PLANT_STEPS:.0e})"
+        )
     controller = (
         1
         if controller_rate_hz is None
@@ -127,4 +143,10 @@ def make_timing(
             f"log_rate_hz = {log_rate_hz:g} Hz is not a whole number of controller periods "
             f"(controller at {plant_rate_hz / controller:g} Hz)"
         )
-    return Timing(1.0 / plant_rate_hz, controller, log, int(round(duration_s * plant_rate_hz)))
+    n_steps = int(round(duration_s * plant_rate_hz))
+    if n_steps < controller:
+        raise ConfigurationError(
+            f"duration_s = {duration_s:g}: shorter than one controller period "
+            f"({controller / plant_rate_hz:g} s): the run would measure nothing"
+        )
+    return Timing(1.0 / plant_rate_hz, controller, log, n_steps)
