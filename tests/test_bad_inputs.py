@@ -336,8 +336,31 @@ def _api_cases():
                                                     [adaptleg.Task(0.0, lambda t: None)]),
         "Task period not dividing": lambda: adaptleg.Scheduler(
             _knee_plant(leg), [adaptleg.Task(1.5e-4, lambda t: None)]),
+        # gains of the wrong type, and initial states that are not finite (issue 31)
+        **{f"make_force_pi_params(kp={v!r})": (lambda v=v: make_force_pi_params(v, 0.5))
+           for v in ("a", "0.6", None, True, 1j, [0.6], np.ma.masked)},
+        **{f"make_force_pi_params(ki={v!r})": (lambda v=v: make_force_pi_params(0.6, v))
+           for v in ("a", None, False, 2j)},
+        **{f"AIVSDE r0={v!r}": (lambda v=v: adaptleg.AIVSDEEstimator(_aivsde(), v, 1e-3))
+           for v in (math.nan, math.inf, "0", None)},
+        "AIVSDE k_r0=nan": lambda: adaptleg.AIVSDEEstimator(_aivsde(), 0.0, 1e-3, math.nan),
+        **{f"knee q0={v!r}": (lambda v=v: adaptleg.KneeAdaptiveController(knee, v, (1, 1, 1),
+                                                                           1e-2))
+           for v in (math.nan, math.inf, "0.1", None)},
+        "knee theta0 nan": lambda: adaptleg.KneeAdaptiveController(knee, 0.0, (1, math.nan, 1),
+                                                                   1e-2),
+        "knee dq0 inf": lambda: adaptleg.KneeAdaptiveController(knee, 0.0, (1, 1, 1), 1e-2,
+                                                                math.inf),
+        "scheduler duration half a step": lambda: adaptleg.Scheduler(
+            _knee_plant(leg), [adaptleg.Task(1e-4, lambda t: None)]).run(0.5e-4),
     }  # fmt: skip
     return cases
+
+
+def _aivsde():
+    from adaptleg.estimation.aivsde import make_aivsde_params
+
+    return make_aivsde_params(10.0, 20.0, 5.0, 0.1, 1.0)
 
 
 def _knee_plant(leg):
@@ -495,3 +518,47 @@ def test_a_leg_file_that_is_no_regular_file_is_refused_at_once(what, kind, tmp_p
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1, done.stderr
     assert str(path) in lines[0] and "cannot read file" in lines[0]
+
+
+@pytest.mark.parametrize("value, shown", [
+    (np.float64(-1.0), "kp = -1.0:"), (np.array(-2.0), "kp = -2.0:"),
+    (np.int64(-3), "kp = -3:"), (np.ma.masked, "kp = masked:"), ("a", "kp = 'a':"),
+])  # fmt: skip
+def test_a_refused_gain_is_shown_as_typed_not_as_numpys_repr(value, shown):
+    from adaptleg.control.force_pi import make_force_pi_params
+
+    with pytest.raises(AdaptLegError) as info:
+        make_force_pi_params(value, 0.5)
+    assert str(info.value).startswith(shown) and "np." not in str(info.value)
+
+
+_INERTIAL = ('<inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" '
+             'iyz="0"/></inertial>')
+
+
+def _urdf(links: str, joints: list[tuple[str, str]]) -> str:
+    body = "".join(f'<link name="{n}">{_INERTIAL}</link>' for n in links)
+    body += "".join(f'<joint name="j{i}" type="revolute"><parent link="{p}"/><child link="{c}"/>'
+                    '<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+                    "</joint>" for i, (p, c) in enumerate(joints))  # fmt: skip
+    return f'<robot name="bad">{body}</robot>'
+
+
+@pytest.mark.parametrize("text, says", [
+    (_urdf("ab", [("a", "b"), ("b", "a")]), "not a valid tree"),  # a cycle: no root
+    (_urdf("abc", [("a", "c"), ("b", "c")]), "Two root links found"),  # a link with two parents
+    ("<robot name='x'><link name='a'>", "cannot read the URDF"),  # cut short
+])  # fmt: skip
+def test_a_urdf_that_is_no_tree_is_one_line_of_ours(text, says, tmp_path):
+    """urdfdom prints its own reason on the process's stderr: it becomes part of our one line
+    (exit 2), nothing else is printed (``adaptleg model --urdf``, in a process of its own)."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("pinocchio")
+    urdf = tmp_path / "bad.urdf"
+    urdf.write_text(text)
+    done = subprocess.run([sys.executable, "-m", "adaptleg", "model", "--urdf", str(urdf)],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 2
+    _assert_one_line_error(done.stderr, says)

@@ -19,6 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from adaptleg.compiled import flat_function
+from adaptleg.control import gain_checks
 from adaptleg.control.ankle_pid import AnklePIDParams, ankle_pid_initial_state, ankle_pid_step
 from adaptleg.control.force_adppi import ADPPIParams, adppi_initial_state, adppi_step
 from adaptleg.control.force_mrac import MRACParams, mrac_initial_state, mrac_step
@@ -157,6 +158,7 @@ class KneeAdaptiveController(KneeLawController):
     GAINS = KneeAdaptiveParams
 
     def __init__(self, gains, q0: float, theta0, period_s: float, dq0: float = 0.0) -> None:
+        q0, dq0 = gain_checks.finite("q0", q0), gain_checks.finite("dq0", dq0)
         self._start(gains, lambda: knee_initial_state(q0, theta0, dq0), period_s)
 
 

@@ -123,9 +123,8 @@ def knee_initial_state(q2_0: float, theta0, dq2_0: float = 0.0) -> KneeAdaptiveS
     theta = np.array(theta0, dtype=float)
     if theta.shape != (KNEE_THETA_SIZE,) or not np.all(np.isfinite(theta)):
         raise gain_checks.InvalidInputError("theta0: expected 3 finite values (θ1, θ2, θ3)")
-    return KneeAdaptiveState(
-        float(q2_0), float(dq2_0), theta, np.zeros(KNEE_THETA_SIZE), 0.0, 0.0, 0.0, 0.0, 0
-    )
+    q2_0, dq2_0 = gain_checks.finite("q2_0", q2_0), gain_checks.finite("dq2_0", dq2_0)
+    return KneeAdaptiveState(q2_0, dq2_0, theta, np.zeros(KNEE_THETA_SIZE), 0.0, 0.0, 0.0, 0.0, 0)
 
 
 @kernel(inline="always")

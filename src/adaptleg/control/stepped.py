@@ -43,7 +43,8 @@ def _check_finite_gains(gains, path: str) -> None:
         is_bound = "max" in name or "min" in name
         if np.any(np.isnan(values)) or (not is_bound and not np.all(np.isfinite(values))):
             allowed = "finite values or inf (no bound)" if is_bound else "finite values"
-            raise InvalidInputError(f"{where} = {value!r}: not allowed (allowed: {allowed})")
+            raise InvalidInputError(f"{where} = {gain_checks.shown(value)}: not allowed "
+                                    f"(allowed: {allowed})")  # fmt: skip
 
 
 class SteppedAlgorithm:
@@ -76,6 +77,7 @@ class SteppedAlgorithm:
         except TypeError as error:
             raise InvalidInputError(f"{type(self).__name__}: {error}") from None
         self._leaves = self._layout.leaves()
+        self._check_finite_state(initial_state)
         self._fault_offset = self._leaves["fault_count"].offset
         array_output = isinstance(self._probe(prepared, example_inputs), np.ndarray)
         self._gains_vector = flatten(prepared, gains_layout)
@@ -83,6 +85,21 @@ class SteppedAlgorithm:
         self.reset()
         self._call = flat_step(self.STEP, gains_layout, self._layout, example_inputs,
                                array_output)  # fmt: skip
+
+    def _check_finite_state(self, state) -> None:
+        """One line naming the first field of the initial state that is not finite (a NaN there
+        would be stepped on as a value: the fault counter sees only the inputs)."""
+        vector = flatten(state, self._layout)
+        if np.all(np.isfinite(vector)):
+            return
+        for name, leaf in self._leaves.items():
+            value = leaf.read(vector)
+            if not np.all(np.isfinite(value)):
+                raise InvalidInputError(f"{type(self).__name__}: the initial state's {name} = "
+                                        f"{gain_checks.shown(value)}: not finite (allowed: "
+                                        "finite values)")  # fmt: skip
+        raise InvalidInputError(f"{type(self).__name__}: the initial state is not finite "
+                                "(allowed: finite values)")
 
     def _check_gains_class(self, gains) -> None:
         """One line when ``gains`` are not of the class the step takes (``GAINS``)."""
@@ -173,7 +190,8 @@ class SteppedAlgorithm:
             array = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
             wanted = "a number" if shape is None else f"an array of shape {shape}"
-            raise InvalidInputError(f"{where} = {value!r}: expected {wanted}") from None
+            raise InvalidInputError(f"{where} = {gain_checks.shown(value)}: expected "
+                                    f"{wanted}") from None  # fmt: skip
         if shape is None:
             if array.shape != ():
                 raise InvalidInputError(f"{where}: expected a number, got shape {array.shape}")

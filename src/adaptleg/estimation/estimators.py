@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+from adaptleg.control import gain_checks
 from adaptleg.control.stepped import SteppedAlgorithm
 from adaptleg.estimation.aivsde import AIVSDEParams, aivsde_initial_state, aivsde_step
 from adaptleg.estimation.filters import LowPassParams, filter_initial_state, low_pass_step
@@ -25,6 +26,7 @@ class AIVSDEEstimator(SteppedAlgorithm):
     INPUTS = ("r",)
 
     def __init__(self, gains, r0: float, period_s: float, k_r0: float = 0.1) -> None:
+        r0, k_r0 = gain_checks.finite("r0", r0), gain_checks.finite("k_r0", k_r0)
         super().__init__(gains, lambda: aivsde_initial_state(r0, k_r0), period_s, (0.0,))
 
     def step(self, r) -> float:

@@ -8,6 +8,12 @@ the generic regressor is tested against.
 
 from __future__ import annotations
 
+import contextlib
+import io
+import os
+import sys
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -57,10 +63,18 @@ class UrdfLeg:
         problem = regular_file_problem(path)  # (and block on a FIFO)
         if problem:
             raise AdaptLegError(f"{path}: {problem}")
-        try:
-            full = pin.buildModelFromUrdf(str(path))
-        except (OSError, ValueError, RuntimeError) as exc:
-            raise AdaptLegError(f"{path}: cannot read the URDF ({exc})") from None
+        with _native_stderr() as printed:  # urdfdom prints its errors itself, on fd 2
+            try:
+                full = pin.buildModelFromUrdf(str(path))
+            except (OSError, ValueError, RuntimeError) as exc:
+                failure: Exception | None = exc
+            else:
+                failure = None
+        if failure is not None:
+            said = [line.strip().removeprefix("Error:").strip()
+                    for line in printed.getvalue().splitlines() if line.startswith("Error:")]
+            reason = said[0] if said else str(failure)
+            raise AdaptLegError(f"{path}: cannot read the URDF ({reason})") from None
         if joints is not None:
             unknown = [j for j in joints if not full.existJointName(j)]
             if unknown:
@@ -125,3 +139,24 @@ def example_robot_data_urdf(relative: str) -> Path:
             return path
     raise AdaptLegError(f"example-robot-data's {relative} not found: pip install "
                         "'adaptleg[urdf]' (it ships example-robot-data)")  # fmt: skip
+
+
+@contextlib.contextmanager
+def _native_stderr() -> Iterator[io.StringIO]:
+    """What compiled code writes to file descriptor 2 inside the block, captured (and given
+    to the caller) instead of printed: a bad URDF is then one line, ours, naming urdfdom's
+    reason."""
+    printed = io.StringIO()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with tempfile.TemporaryFile() as capture:
+            os.dup2(capture.fileno(), 2)
+            try:
+                yield printed
+            finally:
+                os.dup2(saved, 2)
+                capture.seek(0)
+                printed.write(capture.read().decode("utf-8", errors="replace"))
+    finally:
+        os.close(saved)
