@@ -562,3 +562,19 @@ def test_a_urdf_that_is_no_tree_is_one_line_of_ours(text, says, tmp_path):
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert done.returncode == 2
     _assert_one_line_error(done.stderr, says)
+
+
+@pytest.mark.parametrize("key", ["leg_file", "actuator_file"])
+def test_toml_nested_deeper_than_its_parser_goes_is_one_line(key, tmp_path, monkeypatch, capsys):
+    """A parameter file of 2,000 nested arrays: "not valid TOML", not a RecursionError; a
+    --set value that deep is echoed cut to a line a person reads."""
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 2000 + "]" * 2000 + "\n")
+    code, err, left = _cli(["run", "squat", "--set", f"{key}={deep}"], tmp_path, monkeypatch,
+                           capsys)  # fmt: skip
+    assert code == 2 and left == []
+    _assert_one_line_error(err, "nested too deeply")
+    code, err, _ = _cli(["run", "squat", "--set", "duration_s=" + "[" * 2000 + "]" * 2000],
+                        tmp_path / "again", monkeypatch, capsys)  # fmt: skip
+    assert code == 2 and len(err) < 200
+    _assert_one_line_error(err, "(4002 characters)")

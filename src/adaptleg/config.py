@@ -26,10 +26,20 @@ else:  # pragma: no cover
     import tomli as tomllib  # pyright: ignore[reportMissingImports]
 
 
+def parse_toml(text: str) -> dict:
+    """A TOML document: ``tomllib.loads``, where one nested too deeply for its recursive parser
+    is a ``TOMLDecodeError`` like any other invalid TOML, not a ``RecursionError``. Every TOML
+    the project reads goes through here."""
+    try:
+        return tomllib.loads(text)
+    except RecursionError:
+        raise tomllib.TOMLDecodeError("arrays or tables nested too deeply") from None
+
+
 def parse_value(text: str) -> Any:
     """A TOML value, or the text itself when it is not one (a bare string)."""
     try:
-        return tomllib.loads(f"value = {text}")["value"]
+        return parse_toml(f"value = {text}")["value"]
     except tomllib.TOMLDecodeError:
         return text
 
@@ -46,11 +56,18 @@ def _kind(value: Any) -> str:
     return type(value).__name__
 
 
+SHOWN_CHARACTERS = 60  # of a value echoed in an error: its line stays one a person reads
+
+
 def _shown(value: Any) -> str:
-    """A value as a user typed it: numpy values and tuples as plain numbers and lists."""
+    """A value as a user typed it: numpy values and tuples as plain numbers and lists, a long
+    one cut (with its length)."""
     if isinstance(value, (tuple, np.ndarray, np.generic)):
         value = np.asarray(value).tolist()
-    return repr(value)
+    text = repr(value)
+    if len(text) <= SHOWN_CHARACTERS:
+        return text
+    return f"{text[:SHOWN_CHARACTERS - 20]}… ({len(text)} characters)"
 
 
 def _coerce(key: str, value: Any, default: Any) -> Any:
@@ -64,7 +81,7 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
     if isinstance(default, float) and not isinstance(value, bool):
         value = float(value)
         if not math.isfinite(value):
-            raise ConfigurationError(f"{key}: got {value!r}, expected a finite number")
+            raise ConfigurationError(f"{key}: got {_shown(value)}, expected a finite number")
     if isinstance(default, int) and not isinstance(default, bool):
         # An integer setting (a seed, a switch): 3.0 is 3, 1.5 is an error.
         if not (isinstance(value, int) or (math.isfinite(value) and float(value).is_integer())):
@@ -73,7 +90,7 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
             )
         value = int(value)
         if key.split(".")[-1] == "seed" and value < 0:
-            raise ConfigurationError(f"{key}: got {value!r}, expected an integer >= 0")
+            raise ConfigurationError(f"{key}: got {_shown(value)}, expected an integer >= 0")
     if isinstance(default, list) and default and isinstance(value, list):
         item_kind = _kind(default[0])
         for item in value:

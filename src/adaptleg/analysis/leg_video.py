@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptleg.config import flatten, tomllib
+from adaptleg.config import flatten, parse_toml
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.payload import KG_PER_LB
 
@@ -31,7 +31,7 @@ def read_joint_motion(directory: Path) -> tuple[np.ndarray, np.ndarray, dict]:
 
     try:
         table = pq.read_table(directory / "signals.parquet")
-        config = flatten(tomllib.loads((directory / "config.toml").read_text(encoding="utf-8")))
+        config = flatten(parse_toml((directory / "config.toml").read_text(encoding="utf-8")))
     except (OSError, ValueError) as error:
         raise AdaptLegError(f"{directory}: not a run directory ({error})") from None
     missing = [name for name in ("time_s", *JOINT_SIGNALS) if name not in table.column_names]

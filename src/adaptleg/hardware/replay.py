@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptleg.config import flatten, resolve_config, tomllib
+from adaptleg.config import flatten, parse_toml, resolve_config
 from adaptleg.errors import AdaptLegError
 from adaptleg.firmware import bindings as fw
 from adaptleg.firmware.board_configs import knee_board_config
@@ -45,7 +45,7 @@ def read_hardware_log(directory: str | Path) -> tuple[str, dict, dict[str, np.nd
     path = Path(directory)
     try:
         table = pq.read_table(path / "signals.parquet")
-        config = flatten(tomllib.loads((path / "config.toml").read_text()))
+        config = flatten(parse_toml((path / "config.toml").read_text()))
     except (OSError, ValueError) as exc:
         raise AdaptLegError(f"{path}: not a run directory ({exc})") from None
     metadata = table.schema.metadata or {}

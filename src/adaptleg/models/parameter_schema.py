@@ -9,18 +9,13 @@ from __future__ import annotations
 
 import math
 import stat
-import sys
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from adaptleg.config import parse_toml, tomllib
 from adaptleg.errors import ParameterFileError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python 3.10 only
-    import tomli as tomllib  # pyright: ignore[reportMissingImports]
 
 MM = 1e-3
 DEG = math.pi / 180.0
@@ -127,6 +122,6 @@ def read_toml_document(path: str | Path | None, builtin: str) -> tuple[dict, str
         except UnicodeDecodeError:
             raise ParameterFileError(source, None, "not a UTF-8 text file") from None
     try:
-        return tomllib.loads(text), source
+        return parse_toml(text), source
     except tomllib.TOMLDecodeError as exc:
         raise ParameterFileError(source, None, f"not valid TOML: {exc}") from None

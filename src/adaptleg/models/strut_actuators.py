@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.config import tomllib
+from adaptleg.config import parse_toml, tomllib
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.parameter_schema import regular_file_problem
 
@@ -43,7 +43,7 @@ def load_struts(path: str | Path) -> tuple[Strut, ...]:
     if problem:
         raise AdaptLegError(f"{path}: {problem}")
     try:
-        document = tomllib.loads(path.read_text())
+        document = parse_toml(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise AdaptLegError(f"{path}: cannot read the actuator file ({exc})") from None
     entries = document.get("actuator")
