@@ -164,3 +164,27 @@ def test_a_long_name_that_can_be_claimed_can_be_written(tmp_path):
                  "--out", str(out)]) == 0  # fmt: skip
     assert (out / "metrics.json").exists()
     assert [p.name for p in tmp_path.iterdir()] == [out.name]
+
+
+def test_lab_sensitivity_refuses_an_existing_out_before_running(tmp_path, capsys):
+    """``lab-sensitivity --out`` an existing file or a directory: one line, exit 2, before its
+    minutes of runs (it overwrote the file, or ran everything and then raised)."""
+    existing = tmp_path / "table.md"
+    existing.write_text("mine")
+    for out in (existing, tmp_path):
+        assert main(["lab-sensitivity", "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "exists (name a new file)" in err[0]
+    assert existing.read_text() == "mine"
+
+
+def test_a_file_partial_of_a_killed_process_is_removed_by_the_next_writer(tmp_path):
+    """A single file's partial names its process too: the next file written beside it removes
+    it once that process has gone."""
+    from adaptleg.partial_output import new_file
+
+    stale = tmp_path / f".leg.partial-{_a_finished_pid()}-0.xml"
+    stale.write_text("half")
+    with new_file(tmp_path / "model.xml", "--mjcf") as partial:
+        partial.write_text("<mujoco/>")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model.xml"]

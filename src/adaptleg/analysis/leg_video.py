@@ -18,6 +18,7 @@ import numpy as np
 from adaptleg.config import flatten, parse_toml
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.payload import KG_PER_LB
+from adaptleg.partial_output import new_file
 
 FRAMES_PER_S = 25
 SIZE_PX = (320, 240)  # width, height
@@ -111,15 +112,10 @@ def _write(frames: np.ndarray, out: Path) -> None:
     except ImportError:
         raise AdaptLegError("writing pictures needs imageio: pip install 'adaptleg[mujoco]'") \
             from None
-    partial = out.with_name(f".{out.stem}.partial{out.suffix}")
-    try:
+    with new_file(out, "--out") as partial:
         if out.suffix == ".png":  # the frames side by side
             iio.imwrite(partial, np.concatenate(list(frames), axis=1))
         elif out.suffix == ".mp4":
             iio.imwrite(partial, frames, plugin="FFMPEG", fps=FRAMES_PER_S, codec="libx264")
         else:
             iio.imwrite(partial, frames, duration=1000 / FRAMES_PER_S, loop=0)
-        partial.rename(out)
-    except BaseException:
-        partial.unlink(missing_ok=True)
-        raise

@@ -20,6 +20,7 @@ from adaptleg.cli.exit_codes import (
     diverged_exit,
 )
 from adaptleg.errors import AdaptLegError
+from adaptleg.partial_output import new_file
 
 FORCE_COMPARISON_DURATION_S = 10.0
 
@@ -273,17 +274,12 @@ def _command_lab_sensitivity(args: argparse.Namespace) -> int:
     def show(label: str) -> None:
         print(f"running {label}", file=sys.stderr, flush=True)
 
-    out = None if args.out is None else Path(args.out)
-    if out is not None and not out.parent.is_dir():  # before minutes of runs, not after
-        raise AdaptLegError(f"--out {out}: its directory does not exist")
-    table = markdown_table(sensitivity_table(progress=show))
-    if out is None:
-        print(table, end="")
+    if args.out is None:
+        print(markdown_table(sensitivity_table(progress=show)), end="")
         return 0
-    partial = out.with_name(out.name + ".partial")
-    partial.write_text(table, "utf-8")
-    partial.replace(out)  # all of it or nothing
-    print(f"wrote {out}")
+    with new_file(args.out, "--out") as partial:  # refused before minutes of runs, not after
+        partial.write_text(markdown_table(sensitivity_table(progress=show)), "utf-8")
+    print(f"wrote {args.out}")
     return 0
 
 

@@ -39,6 +39,7 @@ from adaptleg.models.parameters import (
     LinkParameters,
     SagittalParameters,
 )
+from adaptleg.partial_output import new_file
 
 STEP_S = 1e-4  # the plant's step of adaptleg's own simulations (10 kHz)
 JOINTS = ("ankle_pitch", "knee_pitch")
@@ -413,17 +414,6 @@ def actuator_moments(model, data) -> Any:
 def write_mjcf(spec, path: Path) -> Path:
     """``spec``'s MJCF at ``path`` (a new file, whole or not at all; it opens in MuJoCo's
     viewer: ``python -m mujoco.viewer --mjcf PATH``)."""
-    if path.exists():
-        raise AdaptLegError(f"--mjcf {path}: exists (name a new file)")
-    if not path.parent.is_dir():
-        raise AdaptLegError(f"--mjcf {path}: its directory does not exist")
-    text = spec.to_xml()
-    partial = path.with_name(f".{path.name}.partial")
-    try:
-        partial.write_text(text, encoding="utf-8")
-        partial.rename(path)
-    except BaseException:
-        partial.unlink(missing_ok=True)
-        raise
+    with new_file(path, "--mjcf") as partial:
+        partial.write_text(spec.to_xml(), encoding="utf-8")
     return path
-

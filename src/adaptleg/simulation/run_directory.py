@@ -13,14 +13,13 @@ work fails or is interrupted, the claim is removed.
 
 A process killed outright (SIGKILL, a power cut) can clean nothing up, so what it leaves says
 whose it was: beside a claim, a hidden marker ``.NAME.claim-PID`` names it, and a partial is
-``.NAME.partial-PID-…``. The next command that claims or writes a directory beside them removes
-those of processes that no longer run (an empty claim, its marker, its partials). Hidden names
-are cut to fit a file name's 255 bytes, so any name that can be claimed can be written.
+``.NAME.partial-PID-…`` (``adaptleg.partial_output``). The next command that claims or writes a
+directory beside them removes those of processes that no longer run (an empty claim, its
+marker, its partials).
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
 import shutil
 import tempfile
@@ -30,9 +29,9 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from adaptleg.errors import ConfigurationError
+from adaptleg.partial_output import clean_after_killed, hidden_name, partial_tag
 
 DEFAULT_ROOT = Path("runs")
-NAME_MAX_BYTES = 255  # a file name's limit on Linux's and macOS's file systems
 _RANDOM_SUFFIX = 8  # what tempfile.mkdtemp appends to a prefix
 
 # Directories this process claimed and has not filled yet: atomic_directory may replace them.
@@ -81,7 +80,7 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
         ConfigurationError: ``directory`` exists already, or cannot be created (one line).
     """
     created = _missing_ancestors(Path(directory) if directory is not None else DEFAULT_ROOT / "x")
-    _clean_after_killed(Path(directory).parent if directory is not None else DEFAULT_ROOT)
+    clean_after_killed(Path(directory).parent if directory is not None else DEFAULT_ROOT)
     if directory is None:
         target = default_run_directory(default_name)
         while not _claim(target):  # another process took the name since: the next suffix
@@ -92,7 +91,7 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
             raise ConfigurationError(f"{target}: exists already (choose another --out)")
     key = target.resolve()
     _CLAIMED.add(key)
-    marker = target.parent / _hidden_name(target.name, f"claim-{os.getpid()}")
+    marker = target.parent / hidden_name(target.name, f"claim-{os.getpid()}")
     try:
         marker.write_text(target.name, encoding="utf-8")
         yield target
@@ -104,41 +103,6 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
         _CLAIMED.discard(key)
         marker.unlink(missing_ok=True)
     _remove_if_empty(target, created)  # claimed but never written (the block wrote nothing)
-
-
-def _hidden_name(name: str, tag: str, reserve: int = 0) -> str:
-    """``.NAME.TAG``, NAME cut (at a character) so that it and ``reserve`` more bytes fit."""
-    budget = NAME_MAX_BYTES - len(f"..{tag}".encode()) - reserve
-    stem = name.encode()[:budget].decode("utf-8", errors="ignore")
-    return f".{stem}.{tag}"
-
-
-def _running(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True  # another user's: running
-    return True
-
-
-def _clean_after_killed(parent: Path) -> None:
-    """Remove what processes killed outright left in ``parent``: their partials, and their
-    claims while empty (with the markers that name them)."""
-    if not parent.is_dir():
-        return
-    for entry in parent.glob(".*.partial-*"):
-        pid = entry.name.rpartition(".partial-")[2].partition("-")[0]
-        if pid.isdigit() and not _running(int(pid)):
-            shutil.rmtree(entry, ignore_errors=True)
-    for marker in parent.glob(".*.claim-*"):
-        pid = marker.name.rpartition(".claim-")[2]
-        if not pid.isdigit() or _running(int(pid)):
-            continue
-        with contextlib.suppress(OSError):  # written after all, or gone: no empty claim
-            (parent / marker.read_text(encoding="utf-8")).rmdir()  # only while empty
-        marker.unlink(missing_ok=True)
 
 
 def _missing_ancestors(target: Path) -> list[Path]:
@@ -168,13 +132,13 @@ def atomic_directory(directory: str | Path) -> Iterator[Path]:
     target = Path(directory)
     claimed = target.resolve() in _CLAIMED
     if not claimed:
-        _clean_after_killed(target.parent)
+        clean_after_killed(target.parent)
         if target.exists():
             raise ConfigurationError(f"{target}: exists already (choose another --out)")
         if not _claim(target):
             raise ConfigurationError(f"{target}: exists already (choose another --out)")
         target.rmdir()  # checked writable; the rename below creates it
-    prefix = _hidden_name(target.name, f"partial-{os.getpid()}-", reserve=_RANDOM_SUFFIX)
+    prefix = hidden_name(target.name, partial_tag(), reserve=_RANDOM_SUFFIX)
     partial = Path(tempfile.mkdtemp(prefix=prefix, dir=target.parent))
     try:
         yield partial
