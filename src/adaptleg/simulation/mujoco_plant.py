@@ -147,16 +147,11 @@ def mujoco_leg_step(plant, x, u, t, dt):
 
 
 class MujocoHybridPlant(NamedTuple):
-    """What ``mujoco_hybrid_step`` reads: ``MujocoLegPlant``'s fields, then the screw's force per
-    ampere [N/A], the transmission (its friction) and a view of the model's joint dampings
-    (the nuts' carry the slope of their Coulomb friction)."""
+    """What ``mujoco_hybrid_step`` reads: the leg's MuJoCo objects (``MujocoLegPlant``), the
+    screw's force per ampere [N/A], the transmission (its friction) and a view of the model's
+    joint dampings (the nuts' carry the slope of their Coulomb friction)."""
 
-    model: int
-    data: int
-    qpos: np.ndarray
-    qvel: np.ndarray
-    ctrl: np.ndarray
-    pushes: np.ndarray
+    leg: MujocoLegPlant
     force_per_amp: float
     transmission: Any
     damping: np.ndarray
@@ -203,7 +198,7 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
     leg.data.qpos[qpos_at] = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
     leg.data.qvel[dof_at] = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
     import_mujoco().mj_forward(leg.model, leg.data)
-    leg.plant = MujocoHybridPlant(*leg.plant, plant.force_per_amp, t,  # type: ignore[assignment]
+    leg.plant = MujocoHybridPlant(leg.plant, plant.force_per_amp, t,  # type: ignore[assignment]
                                   leg.model.dof_damping, qpos_at, dof_at)  # fmt: skip
     return leg
 
@@ -212,17 +207,18 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
 def mujoco_hybrid_step(plant, x, u, t, dt):
     """One step of MuJoCo's hybrid leg with the motor currents u [A] held and the pushes' hip
     force at t: the new state into x (its currents, which follow their commands, unchanged)."""
-    plant.ctrl[0], plant.ctrl[1] = hip_force_at(plant.pushes, t)
+    mujoco = plant.leg
+    mujoco.ctrl[0], mujoco.ctrl[1] = hip_force_at(mujoco.pushes, t)
     transmission, qat, vat = plant.transmission, plant.qpos_at, plant.dof_at
     for i in range(3):  # the Coulomb friction linearized at the step's start, v0
-        v0 = plant.qvel[vat[3 + i]]
+        v0 = mujoco.qvel[vat[3 + i]]
         slope = coulomb_friction_slope(v0, transmission)
         # slope·v at every stage
         plant.damping[vat[3 + i]] = transmission.viscous_n_s_per_m + slope
         held = coulomb_friction_force(v0, transmission) - slope * v0
-        plant.ctrl[2 + i] = plant.force_per_amp * u[i] - held
-    mj_step(plant.model, plant.data)
-    q, v = plant.qpos, plant.qvel
+        mujoco.ctrl[2 + i] = plant.force_per_amp * u[i] - held
+    mj_step(mujoco.model, mujoco.data)
+    q, v = mujoco.qpos, mujoco.qvel
     x[0], x[1], x[2], x[3] = q[qat[0]], q[qat[2]], v[vat[0]], v[vat[2]]
     x[4], x[5] = q[qat[1]], v[vat[1]]
     for i in range(3):
