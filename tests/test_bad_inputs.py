@@ -19,6 +19,7 @@ from adaptleg.cli import main
 from adaptleg.errors import AdaptLegError
 
 SCENARIOS = adaptleg.scenario_names()
+_SHIPPED_URDF = str(Path(adaptleg.__file__).parent / "data" / "legs" / "thor_sagittal.urdf")
 
 
 def _cli(argv: list[str], tmp_path: Path, monkeypatch, capsys) -> tuple[int, str, list[Path]]:
@@ -132,6 +133,16 @@ OPTION_CASES = [
     (["run", "squat", "--batch", "/"], "a directory"),
     (["run", "squat", "--batch", "x.csv", "--set", "seed=2"], "put every override"),
     (["run", "squat", "--out", "/proc/adaptleg-cannot"], "cannot create it"),
+    # options that would change nothing, or mean the opposite of what they say (issue 31)
+    (["run", "squat", "--set", "lab.profile_file=lab.toml"], "with realism = 'ideal'"),
+    (["model", "--float32"], "--float32 goes with --emit-c"),
+    (["model", "--urdf", _SHIPPED_URDF, "--payload-kg", "5"], "not --urdf"),
+    (["model", "--urdf", _SHIPPED_URDF, "--leg", "leg.toml"], "not --urdf"),
+    (["compare", "squat", "--controllers", "", "--samples", "1"], "names none"),
+    (["compare", "squat", "--controllers", ",", "--samples", "1"], "names none"),
+    (["emulate", "squat", "--inject", "cut_at_s=nan"], "must be a finite number >= 0"),
+    (["emulate", "squat", "--inject", "cut_at_s=-1"], "must be a finite number >= 0"),
+    (["emulate", "squat", "--inject", "stuck_knee_encoder_at_s=inf"], "finite number >= 0"),
 ]  # fmt: skip
 
 # A push scenario shorter than its first push, or a push before the start (issue 31).

@@ -49,6 +49,8 @@ def _command_model(args: argparse.Namespace) -> int:
     from adaptleg.analysis.model_report import format_model_report, summarize_model
     from adaptleg.models.sagittal_leg import SagittalLeg
 
+    if args.float32 and args.emit_c is None:  # it would change nothing
+        raise AdaptLegError("--float32 goes with --emit-c DIR (the generated C's precision)")
     if args.urdf is not None:
         return _model_from_urdf(args)
     if args.actuators is not None or args.joints is not None or args.emit_c is not None:
@@ -74,6 +76,9 @@ def _model_from_urdf(args: argparse.Namespace) -> int:
     from adaptleg.models.strut_actuators import StrutKinematics, load_struts
     from adaptleg.models.urdf_leg import UrdfLeg
 
+    if args.payload_kg or args.leg is not None:  # (a URDF leg's payload is its scenarios')
+        raise AdaptLegError("--leg and --payload-kg go with the sagittal leg, not --urdf (a "
+                            "URDF leg carries a payload in its scenarios: --set payload_kg)")
     joints = [j.strip() for j in args.joints.split(",")] if args.joints else None
     leg = UrdfLeg.from_urdf(args.urdf, joints)
     struts = StrutKinematics(leg, load_struts(args.actuators)) if args.actuators else None

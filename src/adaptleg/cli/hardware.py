@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from adaptleg.cli import interrupts
@@ -43,6 +44,8 @@ def _parse_injections(items: list[str] | None):
             value = int(text) if key == "seed" else float(text)
         except ValueError:
             raise AdaptLegError(f"--inject {item!r}: {text!r} is not a number") from None
+        if not math.isfinite(value) or value < 0:  # a time, a fraction or a seed
+            raise AdaptLegError(f"--inject {item!r}: must be a finite number >= 0")
         (leg if key in InjectedFaults._fields else link)[key] = value
     return InjectedFaults(**leg), LinkFaults(**link).check()  # type: ignore[arg-type]
 

@@ -93,7 +93,10 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
     fixed = _fixed_overrides(scenario, args.set)
     if "controller" in fixed:
         raise AdaptLegError("compare: choose controllers with --controllers A,B, not --set")
-    controllers = args.controllers.split(",") if args.controllers else None
+    if args.controllers is not None and not args.controllers.strip(", "):  # "" is not "all"
+        raise AdaptLegError(f"--controllers {args.controllers!r}: names none (allowed: "
+                            f"{', '.join(scenario.controllers)}; leave it out for all)")
+    controllers = [c.strip() for c in args.controllers.split(",")] if args.controllers else None
     unknown = [c for c in controllers or () if c not in scenario.controllers]
     if unknown:  # before the progress bar
         raise AdaptLegError(

@@ -159,6 +159,9 @@ def realism_from_config(config: dict, supported: tuple[str, ...] = LAB_EFFECTS) 
         if listed:
             raise ConfigurationError(f"lab.effects = {listed!r} with realism = 'ideal' "
                                      "(allowed: an empty list, or realism = 'lab')")  # fmt: skip
+        if config.get("lab.profile_file"):  # it would be read by nothing
+            raise ConfigurationError(f"lab.profile_file = {config['lab.profile_file']!r} with "
+                                     "realism = 'ideal' (allowed: '', or realism = 'lab')")
         return IDEAL
     if not supported:
         raise ConfigurationError("realism = 'lab': this scenario drives ideal joints with "
