@@ -589,3 +589,49 @@ def test_toml_nested_deeper_than_its_parser_goes_is_one_line(key, tmp_path, monk
                         tmp_path / "again", monkeypatch, capsys)  # fmt: skip
     assert code == 2 and len(err) < 200
     _assert_one_line_error(err, "(4002 characters)")
+
+
+def _edited_shipped_urdf(tmp_path, pattern: str, replacement: str) -> Path:
+    import re
+
+    text = Path(_SHIPPED_URDF).read_text()
+    edited, count = re.subn(pattern, replacement, text, count=1)
+    assert count == 1
+    path = tmp_path / "edited.urdf"
+    path.write_text(edited)
+    return path
+
+
+@pytest.mark.parametrize("pattern, replacement, says", [
+    (r'<mass value="2.25"/>', '<mass value="-2.25"/>', "mass -2.25 kg"),
+    (r'<mass value="2.25"/>', '<mass value="1e400"/>', "mass [1e400] is not a float"),
+    (r'<mass value="2.25"/>', '<mass value="nan"/>', "mass [nan] is not a float"),
+    (r'ixx="[^"]*"', 'ixx="5.0"', "each at most the sum of the other two"),
+    (r'ixx="[^"]*"', 'ixx="-0.5"', "principal moments"),
+    (r'<axis xyz="[^"]*"/>', '<axis xyz="0 0 0"/>', "a joint moves no mass"),
+    (r'type="revolute"', 'type="fixed"', None),  # one joint left: still a leg
+])  # fmt: skip
+def test_a_urdf_no_rigid_body_could_be_is_refused(pattern, replacement, says, tmp_path):
+    """Physically impossible inertial data or a joint that moves nothing: one line naming the
+    joint's body and what is allowed (it was a massless link, or a divergence later)."""
+    pytest.importorskip("pinocchio")
+    from adaptleg.models.urdf_leg import UrdfLeg
+
+    path = _edited_shipped_urdf(tmp_path, pattern, replacement)
+    if says is None:
+        assert UrdfLeg.from_urdf(path).n == 1
+        return
+    with pytest.raises(AdaptLegError) as info:
+        UrdfLeg.from_urdf(path)
+    assert says in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_urdf_without_a_movable_joint_is_refused(tmp_path):
+    pytest.importorskip("pinocchio")
+    from adaptleg.models.urdf_leg import UrdfLeg
+
+    text = Path(_SHIPPED_URDF).read_text().replace('type="revolute"', 'type="fixed"')
+    path = tmp_path / "rigid.urdf"
+    path.write_text(text)
+    with pytest.raises(AdaptLegError, match="no movable joint"):
+        UrdfLeg.from_urdf(path)

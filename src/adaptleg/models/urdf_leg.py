@@ -50,6 +50,7 @@ class UrdfLeg:
         self.n = model.nv
         self.joint_names = tuple(model.names[1:])
         self.body_count = model.njoints - 1
+        _check_physical(self)
 
     @classmethod
     def from_urdf(cls, path: str | Path, joints: list[str] | None = None,
@@ -70,9 +71,9 @@ class UrdfLeg:
                 failure: Exception | None = exc
             else:
                 failure = None
-        if failure is not None:
-            said = [line.strip().removeprefix("Error:").strip()
-                    for line in printed.getvalue().splitlines() if line.startswith("Error:")]
+        said = [line.strip().removeprefix("Error:").strip()
+                for line in printed.getvalue().splitlines() if line.startswith("Error:")]
+        if failure is not None or said:  # urdfdom goes on past a bad inertial: a massless link
             reason = said[0] if said else str(failure)
             raise AdaptLegError(f"{path}: cannot read the URDF ({reason})") from None
         if joints is not None:
@@ -139,6 +140,32 @@ def example_robot_data_urdf(relative: str) -> Path:
             return path
     raise AdaptLegError(f"example-robot-data's {relative} not found: pip install "
                         "'adaptleg[urdf]' (it ships example-robot-data)")  # fmt: skip
+
+
+def _check_physical(leg: UrdfLeg) -> None:
+    """One line for a leg no rigid body could be: no movable joint; a body's mass negative or
+    not finite; its inertia about its centre of mass not positive semi-definite or breaking the
+    triangle inequality (each principal moment at most the sum of the other two); or a joint that
+    moves no mass at all (a zero axis, or only massless links beyond it: M(q) singular)."""
+    if leg.n == 0:
+        raise AdaptLegError(f"{leg.name}: no movable joint (allowed: revolute or prismatic ones)")
+    for j, joint in enumerate(leg.joint_names, start=1):
+        body = leg.model.inertias[j]
+        where = f"{leg.name}: the body of joint {joint!r}"
+        mass, inertia = float(body.mass), np.asarray(body.inertia, dtype=float)
+        if not (np.isfinite(mass) and mass >= 0.0) or not np.all(np.isfinite(inertia)):
+            raise AdaptLegError(f"{where}: mass {mass:g} kg, inertia {inertia.tolist()} "
+                                "(allowed: finite, mass >= 0)")  # fmt: skip
+        moments = np.linalg.eigvalsh(0.5 * (inertia + inertia.T))
+        scale = max(float(np.max(np.abs(moments))), 1e-12)
+        if moments[0] < -1e-9 * scale or moments[2] > moments[0] + moments[1] + 1e-9 * scale:
+            raise AdaptLegError(f"{where}: principal moments {np.round(moments, 9).tolist()} "
+                                "kg·m² (allowed: >= 0, each at most the sum of the other two)")
+    mass_matrix = leg.mass_matrix(leg.pin.neutral(leg.model))
+    smallest = np.linalg.eigvalsh(mass_matrix)[0]
+    if not smallest > 1e-12 * max(1.0, float(np.max(np.abs(mass_matrix)))):
+        raise AdaptLegError(f"{leg.name}: a joint moves no mass (M(q) singular at q = 0: a zero "
+                            "axis, or only massless links beyond a joint)")
 
 
 @contextlib.contextmanager
