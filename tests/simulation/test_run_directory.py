@@ -188,3 +188,16 @@ def test_a_file_partial_of_a_killed_process_is_removed_by_the_next_writer(tmp_pa
     with new_file(tmp_path / "model.xml", "--mjcf") as partial:
         partial.write_text("<mujoco/>")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["model.xml"]
+
+
+def test_an_out_through_dot_dot_makes_no_directory_on_the_way(tmp_path, capsys):
+    """``--out a/b/..`` is ``a``: written there when new, refused when it exists, and ``a/b``
+    is never made (it was left behind)."""
+    out = tmp_path / "a" / "b" / ".."
+    argv = ["run", "knee-sim", "--set", "duration_s=0.1", "--no-plots", "--out", str(out)]
+    assert main(argv) == 0
+    assert (tmp_path / "a" / "metrics.json").exists() and not (tmp_path / "a" / "b").exists()
+    capsys.readouterr()
+    assert main(argv) == 2
+    assert "exists already" in capsys.readouterr().err
+    assert not (tmp_path / "a" / "b").exists()

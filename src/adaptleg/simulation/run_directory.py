@@ -79,8 +79,10 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
     Raises:
         ConfigurationError: ``directory`` exists already, or cannot be created (one line).
     """
-    created = _missing_ancestors(Path(directory) if directory is not None else DEFAULT_ROOT / "x")
-    clean_after_killed(Path(directory).parent if directory is not None else DEFAULT_ROOT)
+    if directory is not None:  # "a/b/.." is "a": no "b" made on the way to it
+        directory = Path(os.path.normpath(directory))
+    created = _missing_ancestors(directory if directory is not None else DEFAULT_ROOT / "x")
+    clean_after_killed(directory.parent if directory is not None else DEFAULT_ROOT)
     if directory is None:
         target = default_run_directory(default_name)
         while not _claim(target):  # another process took the name since: the next suffix
@@ -129,7 +131,7 @@ def atomic_directory(directory: str | Path) -> Iterator[Path]:
         ConfigurationError: ``directory`` exists already and is not this process's claim, or
             cannot be created (nothing is written).
     """
-    target = Path(directory)
+    target = Path(os.path.normpath(directory))
     claimed = target.resolve() in _CLAIMED
     if not claimed:
         clean_after_killed(target.parent)
