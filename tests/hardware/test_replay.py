@@ -64,3 +64,38 @@ def test_a_simulated_run_is_refused_in_one_line(tmp_path):
     path = run.save(tmp_path / "sim", plots=False)
     with pytest.raises(AdaptLegError, match="not a hardware run's log"):
         replay(path)
+
+
+def _damaged_copy(recorded, tmp_path, damage):
+    """The recorded run directory with its signals table changed by ``damage(table)``."""
+    import shutil
+
+    import pyarrow.parquet as pq
+
+    copy = tmp_path / "damaged"
+    shutil.copytree(recorded, copy)
+    table = pq.read_table(copy / "signals.parquet")
+    pq.write_table(damage(table), copy / "signals.parquet")
+    return copy
+
+
+def _nan_in_row_5(table):
+    import pyarrow as pa
+
+    counts = table.column("knee_encoder_counts").to_numpy().astype(float)
+    counts[5] = np.nan
+    index = table.column_names.index("knee_encoder_counts")
+    return table.set_column(index, "knee_encoder_counts", pa.array(counts))
+
+
+@pytest.mark.parametrize("damage, says", [
+    (lambda t: t.drop(["time_s"]), "no time_s"),
+    (lambda t: t.slice(0, 0), "its log is empty"),
+    (_nan_in_row_5, "knee_encoder_counts = nan in row 5"),
+])  # fmt: skip
+def test_a_damaged_log_is_refused_in_one_line(recorded, tmp_path, damage, says):
+    """A log without its times, without rows (a link that closed before the first tick), or
+    with counts no board read: one line, not a KeyError, an IndexError or a replay of nonsense."""
+    with pytest.raises(AdaptLegError) as info:
+        replay(_damaged_copy(recorded, tmp_path, damage))
+    assert says in str(info.value) and "\n" not in str(info.value)

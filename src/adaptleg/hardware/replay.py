@@ -51,10 +51,19 @@ def read_hardware_log(directory: str | Path) -> tuple[str, dict, dict[str, np.nd
     metadata = table.schema.metadata or {}
     scenario = metadata.get(b"scenario", b"").decode()
     signals = {name: table.column(name).to_numpy() for name in table.column_names}
-    missing = [name for name, _ in RAW_COLUMNS if name not in signals]
+    missing = [name for name in ("time_s", *dict(RAW_COLUMNS)) if name not in signals]
     if missing:
         raise AdaptLegError(f"{path}: no {', '.join(missing)}: not a hardware run's log "
                             "(adaptleg hardware run writes them)")  # fmt: skip
+    if not len(signals["time_s"]):
+        raise AdaptLegError(f"{path}: its log is empty (the link closed before the first "
+                            "tick): nothing to replay")  # fmt: skip
+    for name, _ in RAW_COLUMNS:  # what the board read: whole counts, or the log is damaged
+        values = np.asarray(signals[name], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values) | (values != np.round(values)))
+        if bad.size:
+            raise AdaptLegError(f"{path}: {name} = {float(values[bad[0]])!r} in row {bad[0]} "
+                                "(allowed: whole counts, as the board read them)")  # fmt: skip
     return scenario, config, signals
 
 
