@@ -143,6 +143,8 @@ OPTION_CASES = [
     (["emulate", "squat", "--inject", "cut_at_s=nan"], "must be a finite number >= 0"),
     (["emulate", "squat", "--inject", "cut_at_s=-1"], "must be a finite number >= 0"),
     (["emulate", "squat", "--inject", "stuck_knee_encoder_at_s=inf"], "finite number >= 0"),
+    (["run", "squat", "--set", "seed=99999999999999999999"], "TOML's 64 bits"),
+    (["run", "squat", "--set", "seed=-99999999999999999999"], "expected an integer >= 0"),
 ]  # fmt: skip
 
 # A push scenario shorter than its first push, or a push before the start (issue 31).
@@ -171,6 +173,7 @@ for _name in SCENARIOS:
         (["run", _name, "--set", "nokey=1"], "unknown key"),
         (["run", _name, "--set", "seed=-1"], "seed"),
         (["run", _name, "--set", "seed=1.5"], "seed"),
+        (["run", _name, "--set", "seed=99999999999999999999"], "seed"),
         (["show", _name, "--set", "duration_s=nan"], "expected a finite number"),
         (["show", _name, "--set", "nokey=1"], "unknown key"),
     ]

@@ -56,6 +56,7 @@ def _kind(value: Any) -> str:
     return type(value).__name__
 
 
+TOML_INT_MAX = 2**63 - 1  # TOML's integers are 64-bit signed
 SHOWN_CHARACTERS = 60  # of a value echoed in an error: its line stays one a person reads
 
 
@@ -91,6 +92,9 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
         value = int(value)
         if key.split(".")[-1] == "seed" and value < 0:
             raise ConfigurationError(f"{key}: got {_shown(value)}, expected an integer >= 0")
+        if abs(value) > TOML_INT_MAX:  # its config.toml would not be TOML
+            raise ConfigurationError(f"{key}: got {_shown(value)}, expected an integer of at "
+                                     f"most {TOML_INT_MAX} (TOML's 64 bits)")
     if isinstance(default, list) and default and isinstance(value, list):
         item_kind = _kind(default[0])
         for item in value:
