@@ -60,9 +60,12 @@ TOML_INT_MAX = 2**63 - 1  # TOML's integers are 64-bit signed
 SHOWN_CHARACTERS = 60  # of a value echoed in an error: its line stays one a person reads
 
 
-def _shown(value: Any) -> str:
-    """A value as a user typed it: numpy values and tuples as plain numbers and lists, a long
-    one cut (with its length)."""
+def shown(value: Any) -> str:
+    """A value as a user typed it, for an error's line: numpy values and tuples as plain numbers
+    and lists (``-1.0``, not ``np.float64(-1.0)``), a masked one as ``masked``, a long one cut
+    (with its length)."""
+    if value is np.ma.masked:
+        return "masked"
     if isinstance(value, (tuple, np.ndarray, np.generic)):
         value = np.asarray(value).tolist()
     text = repr(value)
@@ -77,23 +80,23 @@ def _coerce(key: str, value: Any, default: Any) -> Any:
     expected = _kind(default)
     if _kind(value) != expected:
         raise ConfigurationError(
-            f"{key}: got {_shown(value)}, expected {expected} like {_shown(default)}"
+            f"{key}: got {shown(value)}, expected {expected} like {shown(default)}"
         )
     if isinstance(default, float) and not isinstance(value, bool):
         value = float(value)
         if not math.isfinite(value):
-            raise ConfigurationError(f"{key}: got {_shown(value)}, expected a finite number")
+            raise ConfigurationError(f"{key}: got {shown(value)}, expected a finite number")
     if isinstance(default, int) and not isinstance(default, bool):
         # An integer setting (a seed, a switch): 3.0 is 3, 1.5 is an error.
         if not (isinstance(value, int) or (math.isfinite(value) and float(value).is_integer())):
             raise ConfigurationError(
-                f"{key}: got {_shown(value)}, expected an integer like {_shown(default)}"
+                f"{key}: got {shown(value)}, expected an integer like {shown(default)}"
             )
         value = int(value)
         if key.split(".")[-1] == "seed" and value < 0:
-            raise ConfigurationError(f"{key}: got {_shown(value)}, expected an integer >= 0")
+            raise ConfigurationError(f"{key}: got {shown(value)}, expected an integer >= 0")
         if abs(value) > TOML_INT_MAX:  # its config.toml would not be TOML
-            raise ConfigurationError(f"{key}: got {_shown(value)}, expected an integer of at "
+            raise ConfigurationError(f"{key}: got {shown(value)}, expected an integer of at "
                                      f"most {TOML_INT_MAX} (TOML's 64 bits)")
     if isinstance(default, list) and default and isinstance(value, list):
         item_kind = _kind(default[0])

@@ -42,13 +42,13 @@ def test_a_loop_reaches_the_modules_it_inlines_and_not_the_command_line():
     from adaptleg import SagittalLeg
     from adaptleg.control.joint_laws import KNEE_LAWS
     from adaptleg.control.knee_adaptive import make_knee_adaptive_params
-    from adaptleg.simulation.knee_loop import loop_of
+    from adaptleg.simulation.knee_loop import LOOPS
     from adaptleg.simulation.knee_plant import FixedShinKnee
 
     leg = SagittalLeg.thor()
     gains = make_knee_adaptive_params(leg.parameters.knee_actuator)
     plant = FixedShinKnee(leg.description.knee_model, leg.parameters.knee_actuator, 9.81)
-    loop = loop_of(KNEE_LAWS.of(gains), plant)
+    loop = LOOPS.of(KNEE_LAWS.of(gains), plant)
     files = reachable_files(Path(inspect.getfile(loop.py_func)))
     reached = {p.relative_to(PACKAGE).as_posix() for p in files if p.is_relative_to(PACKAGE)}
     # the template, the plant it integrates, the law it steps, a constant of the law

@@ -6,17 +6,8 @@ import math
 
 import numpy as np
 
+from adaptleg.config import shown
 from adaptleg.errors import InvalidInputError
-
-
-def shown(value) -> str:
-    """``value`` as a user typed it: a numpy scalar as its Python number (``-1.0``, not
-    ``np.float64(-1.0)``), an array as a list."""
-    if value is np.ma.masked:
-        return "masked"
-    if isinstance(value, (np.generic, np.ndarray)):
-        value = value.tolist()
-    return repr(value)
 
 
 def number(name: str, value, wanted: str = "a number") -> float:
@@ -31,36 +22,33 @@ def number(name: str, value, wanted: str = "a number") -> float:
     return float(value)
 
 
+def _checked(name: str, value, wanted: str, allowed) -> float:
+    """``value`` as a float if it is a number that ``allowed`` accepts, else one line saying
+    it must be ``wanted``."""
+    x = number(name, value, wanted)
+    if not allowed(x):
+        raise InvalidInputError(f"{name} = {shown(value)}: must be {wanted}")
+    return x
+
+
 def positive(name: str, value) -> float:
     """``value`` as a float, or an error unless it is finite and > 0."""
-    x = number(name, value, "a finite number > 0")
-    if not math.isfinite(x) or x <= 0.0:
-        raise InvalidInputError(f"{name} = {shown(value)}: must be a finite number > 0")
-    return x
+    return _checked(name, value, "a finite number > 0", lambda x: math.isfinite(x) and x > 0.0)
 
 
 def non_negative(name: str, value) -> float:
     """``value`` as a float, or an error unless it is finite and ≥ 0."""
-    x = number(name, value, "a finite number >= 0")
-    if not math.isfinite(x) or x < 0.0:
-        raise InvalidInputError(f"{name} = {shown(value)}: must be a finite number >= 0")
-    return x
+    return _checked(name, value, "a finite number >= 0", lambda x: math.isfinite(x) and x >= 0.0)
 
 
 def finite(name: str, value) -> float:
     """``value`` as a float, or an error unless it is finite."""
-    x = number(name, value, "a finite number")
-    if not math.isfinite(x):
-        raise InvalidInputError(f"{name} = {shown(value)}: must be a finite number")
-    return x
+    return _checked(name, value, "a finite number", math.isfinite)
 
 
 def bound(name: str, value) -> float:
     """A bound: > 0, possibly ``inf`` (no bound)."""
-    x = number(name, value, "> 0 (inf for no bound)")
-    if math.isnan(x) or x <= 0.0:
-        raise InvalidInputError(f"{name} = {shown(value)}: must be > 0 (inf for no bound)")
-    return x
+    return _checked(name, value, "> 0 (inf for no bound)", lambda x: x > 0.0)
 
 
 def vector(name: str, value, size: int, check=positive) -> np.ndarray:

@@ -23,6 +23,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from adaptleg.compiled import FlatLayout, flat_step, flatten, spare_state, unflatten
+from adaptleg.config import shown
 from adaptleg.control import gain_checks
 from adaptleg.errors import InvalidInputError
 
@@ -43,7 +44,7 @@ def _check_finite_gains(gains, path: str) -> None:
         is_bound = "max" in name or "min" in name
         if np.any(np.isnan(values)) or (not is_bound and not np.all(np.isfinite(values))):
             allowed = "finite values or inf (no bound)" if is_bound else "finite values"
-            raise InvalidInputError(f"{where} = {gain_checks.shown(value)}: not allowed "
+            raise InvalidInputError(f"{where} = {shown(value)}: not allowed "
                                     f"(allowed: {allowed})")  # fmt: skip
 
 
@@ -96,7 +97,7 @@ class SteppedAlgorithm:
             value = leaf.read(vector)
             if not np.all(np.isfinite(value)):
                 raise InvalidInputError(f"{type(self).__name__}: the initial state's {name} = "
-                                        f"{gain_checks.shown(value)}: not finite (allowed: "
+                                        f"{shown(value)}: not finite (allowed: "
                                         "finite values)")  # fmt: skip
         raise InvalidInputError(f"{type(self).__name__}: the initial state is not finite "
                                 "(allowed: finite values)")
@@ -190,7 +191,7 @@ class SteppedAlgorithm:
             array = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
             wanted = "a number" if shape is None else f"an array of shape {shape}"
-            raise InvalidInputError(f"{where} = {gain_checks.shown(value)}: expected "
+            raise InvalidInputError(f"{where} = {shown(value)}: expected "
                                     f"{wanted}") from None  # fmt: skip
         if shape is None:
             if array.shape != ():

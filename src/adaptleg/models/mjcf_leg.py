@@ -96,13 +96,20 @@ def _drawn_link(body, length_m: float, rgba: list[float]) -> None:
 
 def _strut(spec, name: str, turning, holding, geometry: ActuatorGeometry,
            joint_at: tuple[float, float]) -> None:
-    """The actuator ``name``: sites r_A on ``turning`` (at the joint, its frame's origin) and r_B
-    on ``holding`` (``joint_at`` in its frame), a tendon between them, a force actuator on it
-    (its control the actuator's force [N], positive extending, as adaptleg's f_A)."""
+    """The actuator ``name``: its pivots' sites (``_pivot_sites``), a tendon between them, a
+    force actuator on it (its control the actuator's force [N], positive extending, as
+    adaptleg's f_A)."""
+    _pivot_sites(name, turning, holding, geometry, joint_at)
+    _tendon_actuator(spec, name)
+
+
+def _pivot_sites(name: str, turning, holding, geometry: ActuatorGeometry,
+                 joint_at: tuple[float, float]) -> None:  # fmt: skip
+    """Sites ``name_a`` at r_A on ``turning`` (at the joint, its frame's origin) and ``name_b``
+    at r_B on ``holding`` (``joint_at`` [m] in its frame): Fig. 3.2's pivots."""
     turning.add_site(name=f"{name}_a", pos=point(geometry.x1_m, geometry.y1_m))
     holding.add_site(name=f"{name}_b", pos=point(joint_at[0] + geometry.x2_m,
                                                  joint_at[1] + geometry.y2_m))  # fmt: skip
-    _tendon_actuator(spec, name)
 
 
 def _tendon_actuator(spec, name: str) -> None:
@@ -263,9 +270,8 @@ def hybrid_spec(parameters: SagittalParameters, offsets: AnkleLateralOffsets, pa
     base = world if foot is None else _standing_foot(spec, foot)
     shin, thigh = _leg_bodies(spec, parameters, payload_kg, roll_damping_n_m_s, base)
     _pushes(spec, thigh, parameters)
-    knee, ankle = parameters.knee_actuator, parameters.ankle_actuator
-    thigh.add_site(name=f"{NUTS[0]}_a", pos=point(knee.x1_m, knee.y1_m))
-    shin.add_site(name=f"{NUTS[0]}_b", pos=point(knee.x2_m, parameters.shin.length_m + knee.y2_m))
+    ankle = parameters.ankle_actuator
+    _pivot_sites(NUTS[0], thigh, shin, parameters.knee_actuator, (0.0, parameters.shin.length_m))
     for name, side in zip(NUTS[1:], (1.0, -1.0), strict=True):  # Appendix B's ±x: the model's ±y
         shin.add_site(name=f"{name}_a", pos=[ankle.x1_m, side * offsets.shin_m, ankle.y1_m])
         base.add_site(name=f"{name}_b", pos=[ankle.x2_m, side * offsets.foot_m, ankle.y2_m])
@@ -395,10 +401,9 @@ def for_stepping(spec):
     return spec
 
 
-def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0,
-                   pushes: bool = True):  # fmt: skip
+def sagittal_model(parameters: SagittalParameters, payload_kg: float = 0.0):
     """The compiled ``mujoco.MjModel`` of ``sagittal_spec``."""
-    return sagittal_spec(parameters, payload_kg=payload_kg, pushes=pushes).compile()
+    return sagittal_spec(parameters, payload_kg=payload_kg).compile()
 
 
 def actuator_moments(model, data) -> Any:

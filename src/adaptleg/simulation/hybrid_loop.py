@@ -13,10 +13,10 @@ Controllers, as on the hardware (5.4):
   counts; the ankle PID (5.36) with the mixing (5.37), pitch to q_1,d and roll to 0; the AIVSDE
   (5.38)–(5.40) on each encoder's counts; squats set q_1,d = slope·q2 measured (5.47).
 
-``hybrid_loop`` is a template compiled for the knee's law and the plant (``loop_of``, as
-``knee_loop``). Its log is the boards' telemetry (``COLUMNS``, the thesis's law's): the
-knee's reference between its samples is the law's ``reference_between``, and the law's own
-logged values (θ of the thesis's law) stand before the fault count.
+``hybrid_loop`` is a template compiled for the knee's law and the plant
+(``LOOPS.of(law, plant)``, as ``knee_loop``). Its log is the boards' telemetry (``COLUMNS``, the
+thesis's law's): the knee's reference between its samples is the law's ``reference_between``,
+and the law's own logged values (θ of the thesis's law) stand before the fault count.
 """
 
 from __future__ import annotations
@@ -222,15 +222,11 @@ def hybrid_loop(
     return row
 
 
-# ``hybrid_loop`` compiled for each law and plant it runs (``loop_of``).
-LOOPS = LawOnPlantLoops(hybrid_loop, ByName("adaptleg.simulation.hybrid_plant", "hybrid_step"),
+# ``hybrid_loop`` compiled for each law and plant it runs (``LOOPS.of(law, plant)``).
+LOOPS = LawOnPlantLoops(hybrid_loop, HybridPlant,
+                        ByName("adaptleg.simulation.hybrid_plant", "hybrid_step"),
                         ByName("adaptleg.simulation.mujoco_plant", "mujoco_hybrid_step"),
                         reference_between=True)  # fmt: skip
-
-
-def loop_of(law: JointLaw, physics) -> Any:
-    """``hybrid_loop`` compiled for ``law`` on ``physics`` (a ``HybridPlant`` or MuJoCo's)."""
-    return LOOPS.of(law, isinstance(physics, HybridPlant))
 
 
 class HybridLoopSetup(NamedTuple):
@@ -268,10 +264,9 @@ def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Ru
         logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
         pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
         return (setup.plant, physics, ctl, states, pairs, setup.x0, setup.trajectory,
-                timing.plant_dt_s,
-                timing.controller_steps, setup.knee_steps, timing.n_steps, noise,
-                logged)  # fmt: skip
+                timing.plant_dt_s, timing.controller_steps, setup.knee_steps, timing.n_steps,
+                noise, logged)  # fmt: skip
 
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
                        pushes=setup.plant.pushes)  # fmt: skip
-    return fused_run(loop_of(law, physics), arguments, columns, timing.controller_rows, layout)
+    return fused_run(LOOPS.of(law, physics), arguments, columns, timing.controller_rows, layout)

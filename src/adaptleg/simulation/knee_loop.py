@@ -6,7 +6,7 @@ knee law (``control.joint_laws.KNEE_LAWS``; the thesis's is ``knee_adaptive_step
 ``controller_steps`` plant steps with F_A held. Sensors are perfect and sampled when the
 controller runs.
 
-``knee_loop`` is a template: ``loop_of(law, plant)`` compiles it for a law's step, its logged
+``knee_loop`` is a template: ``LOOPS.of(law, plant)`` compiles it for a law's step, its logged
 values and the plant's step (adaptleg's RK4 or MuJoCo's ``mj_step``)
 (``adaptleg.compiled.specialized``), as ``sagittal_loop`` does.
 """
@@ -95,14 +95,10 @@ def knee_loop(
     return row
 
 
-# ``knee_loop`` compiled for each law and plant it runs (``loop_of``).
-LOOPS = LawOnPlantLoops(knee_loop, ByName("adaptleg.simulation.knee_plant", "fixed_shin_knee_step"),
+# ``knee_loop`` compiled for each law and plant it runs (``LOOPS.of(law, plant)``).
+LOOPS = LawOnPlantLoops(knee_loop, FixedShinKnee,
+                        ByName("adaptleg.simulation.knee_plant", "fixed_shin_knee_step"),
                         ByName("adaptleg.simulation.mujoco_plant", "mujoco_knee_step"))  # fmt: skip
-
-
-def loop_of(law: JointLaw, plant) -> Any:
-    """The loop compiled for ``law`` on ``plant`` (a ``FixedShinKnee`` or MuJoCo's)."""
-    return LOOPS.of(law, isinstance(plant, FixedShinKnee))
 
 
 class KneeLoopSetup(NamedTuple):
@@ -136,4 +132,4 @@ def simulate_knee(setup: KneeLoopSetup, timing: Timing, seed: int = 0) -> Run:
                 *timing)  # fmt: skip
 
     layout = RunLayout(joints=KNEE_JOINTS, theta=theta_names(columns))
-    return fused_run(loop_of(law, setup.plant), arguments, columns, timing.log_rows, layout)
+    return fused_run(LOOPS.of(law, setup.plant), arguments, columns, timing.log_rows, layout)

@@ -27,21 +27,22 @@ class LawOnPlant(NamedTuple):
 
 
 class LawOnPlantLoops:
-    """``template`` compiled per law and plant: ``of(law, native)``, ``native`` whether the
-    plant is adaptleg's (its step ``native_step``) or MuJoCo's (``mujoco_step``)."""
+    """``template`` compiled per law and plant: ``of(law, plant)``, with ``native_step`` for a
+    plant of adaptleg's class ``native``, ``mujoco_step`` for MuJoCo's."""
 
-    def __init__(self, template, native_step: ByName, mujoco_step: ByName,
+    def __init__(self, template, native: type, native_step: ByName, mujoco_step: ByName,
                  reference_between: bool = False) -> None:  # fmt: skip
         """``reference_between``: the template calls the law's ``law_reference_between`` too."""
         names = {"law_step": "step", "law_logged_into": "logged_into", "plant_step": "plant_step"}
         if reference_between:
             names["law_reference_between"] = "reference_between"
         self.loops = Specializations(template, **names)
-        self.native_step, self.mujoco_step = native_step, mujoco_step
+        self.native, self.native_step, self.mujoco_step = native, native_step, mujoco_step
         self.reference_between = reference_between
 
-    def of(self, law: JointLaw, native: bool) -> Any:
-        step = self.native_step if native else self.mujoco_step
+    def of(self, law: JointLaw, plant) -> Any:
+        """The template compiled for ``law`` on ``plant`` (adaptleg's or MuJoCo's)."""
+        step = self.native_step if isinstance(plant, self.native) else self.mujoco_step
         between = law.reference_between if self.reference_between else None
         return self.loops.of(LawOnPlant(law.step, law.logged_into, between, step))
 

@@ -89,7 +89,8 @@ class MujocoLeg:
 
 def sagittal_mujoco_leg(leg: SagittalParameters, pushes: np.ndarray, q0_rad, payload_kg: float,
                         dt_s: float) -> MujocoLeg:
-    """The sagittal leg (``models.mjcf_leg.sagittal_model``) with its pushes, from q(0)."""
+    """The sagittal leg (``models.mjcf_leg.sagittal_spec``, built for stepping) with its pushes,
+    from q(0)."""
     spec = sagittal_spec(leg, payload_kg=payload_kg, pushes=len(pushes) > 0)
     return MujocoLeg(for_stepping(spec).compile(), q0_rad, dt_s, pushes)
 
@@ -192,12 +193,12 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
     joints = [model.joint(name) for name in (JOINTS[0], ROLL_JOINT, JOINTS[1], *NUTS)]
     qpos_at = np.array([int(j.qposadr[0]) for j in joints])
     dof_at = np.array([int(j.dofadr[0]) for j in joints])
-    leg = MujocoLeg(model, np.zeros(model.nq), dt_s, plant.pushes)
+    q0 = np.zeros(model.nq)
     if foot is not None:  # its free joint at the world's origin, upright (w, x, y, z = 1, 0, 0, 0)
-        leg.data.qpos[:7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
-    leg.data.qpos[qpos_at] = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
-    leg.data.qvel[dof_at] = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]
-    import_mujoco().mj_forward(leg.model, leg.data)
+        q0[:7] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+    q0[qpos_at] = [x0[0], x0[4], x0[1], x0[6], x0[8], x0[10]]
+    leg = MujocoLeg(model, q0, dt_s, plant.pushes)
+    leg.data.qvel[dof_at] = [x0[2], x0[5], x0[3], x0[7], x0[9], x0[11]]  # (mj_step reads it)
     leg.plant = MujocoHybridPlant(leg.plant, plant.force_per_amp, t,  # type: ignore[assignment]
                                   leg.model.dof_damping, qpos_at, dof_at)  # fmt: skip
     return leg

@@ -48,11 +48,12 @@ def push_table(magnitude_n: float, duration_s: float, starts_s, directions,
     if any(row[0] < 0.0 for row in rows):
         raise ConfigurationError(f"pushes.starts_s = {starts}: a push before the run starts "
                                  "(allowed: starts from 0 s)")  # fmt: skip
-    if rows and min(row[0] for row in rows) >= run_s:
+    first = min((row[0] for row in rows), default=-math.inf)
+    if first >= run_s:
         raise ConfigurationError(
-            f"pushes.starts_s: every push starts after the run (the first at "
-            f"{min(row[0] for row in rows):g} s, duration_s = {run_s:g}): the push metrics "
-            "would have nothing to measure (allowed: a run past the first push)"
+            f"pushes.starts_s: every push starts after the run (the first at {first:g} s, "
+            f"duration_s = {run_s:g}): the push metrics would have nothing to measure "
+            "(allowed: a run past the first push)"
         )
     return np.array(rows, dtype=float).reshape(-1, 4)
 

@@ -97,14 +97,11 @@ def claimed_directory(directory: str | Path | None, default_name: str = "run") -
     try:
         marker.write_text(target.name, encoding="utf-8")
         yield target
-    except BaseException:
-        marker.unlink(missing_ok=True)  # first: the parents it would keep are removed too
-        _remove_if_empty(target, created)
-        raise
     finally:
         _CLAIMED.discard(key)
-        marker.unlink(missing_ok=True)
-    _remove_if_empty(target, created)  # claimed but never written (the block wrote nothing)
+        marker.unlink(missing_ok=True)  # first: the parents it would keep are removed too
+        # the claim, if the block failed or wrote nothing (a written directory is not empty)
+        _remove_if_empty(target, created)
 
 
 def _missing_ancestors(target: Path) -> list[Path]:

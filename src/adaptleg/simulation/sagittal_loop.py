@@ -8,7 +8,7 @@ sagittal law (``control.joint_laws.SAGITTAL_LAWS``; the thesis's is ``sagittal_a
 in ideal mode it runs every step. Sensors are perfect here (the sensor models belong to the hardware
 scenarios) and sampled when the controller runs.
 
-``sagittal_loop`` is a template: ``loop_of(law, plant)`` compiles it for a law's step and logged
+``sagittal_loop`` is a template: ``LOOPS.of(law, plant)`` compiles it for a law's step and logged
 values and the plant's step (``adaptleg.compiled.specialized``), so each runs in a loop of its
 own, inline.
 """
@@ -110,15 +110,10 @@ def sagittal_loop(
     return row
 
 
-# ``sagittal_loop`` compiled for each law and plant it runs (``loop_of``).
-LOOPS = LawOnPlantLoops(sagittal_loop,
+# ``sagittal_loop`` compiled for each law and plant it runs (``LOOPS.of(law, plant)``).
+LOOPS = LawOnPlantLoops(sagittal_loop, SagittalLegPlant,
                         ByName("adaptleg.simulation.sagittal_plant", "sagittal_leg_step"),
                         ByName("adaptleg.simulation.mujoco_plant", "mujoco_leg_step"))  # fmt: skip
-
-
-def loop_of(law: JointLaw, plant) -> Any:
-    """The loop compiled for ``law`` on ``plant`` (a ``SagittalLegPlant`` or MuJoCo's)."""
-    return LOOPS.of(law, isinstance(plant, SagittalLegPlant))
 
 
 class SagittalLoopSetup(NamedTuple):
@@ -152,4 +147,4 @@ def simulate_sagittal(setup: SagittalLoopSetup, timing: Timing, seed: int = 0) -
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
     layout = RunLayout(joints=JOINTS, theta=theta_names(columns))
-    return fused_run(loop_of(law, setup.plant), arguments, columns, timing.log_rows, layout)
+    return fused_run(LOOPS.of(law, setup.plant), arguments, columns, timing.log_rows, layout)

@@ -102,14 +102,10 @@ def urdf_loop(plant, actuation, gains, buffers, x0, trajectory, dt, controller_s
     return row
 
 
-# ``urdf_loop`` compiled for each law and plant it runs (``loop_of``).
-LOOPS = LawOnPlantLoops(urdf_loop, ByName("adaptleg.simulation.urdf_leg_plant", "urdf_rk4_step"),
+# ``urdf_loop`` compiled for each law and plant it runs (``LOOPS.of(law, plant)``).
+LOOPS = LawOnPlantLoops(urdf_loop, UrdfLegPlant,
+                        ByName("adaptleg.simulation.urdf_leg_plant", "urdf_rk4_step"),
                         ByName("adaptleg.simulation.mujoco_plant", "mujoco_urdf_step"))  # fmt: skip
-
-
-def loop_of(law: JointLaw, plant) -> Any:
-    """The loop compiled for ``law`` on ``plant`` (a ``UrdfLegPlant`` or MuJoCo's)."""
-    return LOOPS.of(law, isinstance(plant, UrdfLegPlant))
 
 
 def urdf_layout(leg: UrdfLoopLeg, columns) -> RunLayout:
@@ -146,5 +142,5 @@ def simulate_urdf(setup: UrdfLoopSetup, timing: Timing, seed: int = 0) -> Run:
         return (leg.plant, leg.actuation, gains_for_period(setup.gains, timing.controller_period_s),
                 buffer_pair(setup.state), x0, setup.trajectory, *timing)  # fmt: skip
 
-    return fused_run(loop_of(law, leg.plant), arguments, columns, timing.log_rows,
+    return fused_run(LOOPS.of(law, leg.plant), arguments, columns, timing.log_rows,
                      urdf_layout(leg, columns))  # fmt: skip
