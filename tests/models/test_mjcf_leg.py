@@ -258,6 +258,30 @@ def test_the_2_dof_urdf_leg_on_mujoco_follows_the_hand_derived_model():
     assert np.ptp(trajectory[:, 1]) > 0.5
 
 
+def test_a_urdf_legs_root_stands_on_a_level_sole_under_its_ankle():
+    """thor_6dof.urdf's root link (its foot, whose frame the URDF turns y-up into z-up): the
+    sole is level in the world, centred ahead of the ankle by half its length less the heel,
+    its underside on the ground plane, the root on a free joint that starts where the URDF
+    puts it (and the leg's joints after it); a foot's mass has it, the leg's are the URDF's."""
+    from adaptleg.models.mjcf_leg import Foot, urdf_spec
+
+    mujoco = _mujoco()
+    foot = Foot(0.24, 0.12, 0.08, 0.08, 0.02, 1.0, 1.0)
+    fixed = urdf_spec(LEGS / "thor_6dof.urdf").compile()
+    model = urdf_spec(LEGS / "thor_6dof.urdf", foot=foot).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    sole, ground = model.geom("sole").id, model.geom("ground").id
+    np.testing.assert_allclose(data.geom_xmat[sole].reshape(3, 3), np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(data.geom_xpos[sole], [0.04, 0.0, -0.07], atol=1e-12)
+    assert data.geom_xpos[ground][2] == pytest.approx(-0.08, abs=1e-12)
+    np.testing.assert_allclose(model.geom_size[sole], [0.12, 0.06, 0.01])
+    assert model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE and model.nq == fixed.nq + 7
+    np.testing.assert_allclose(model.qpos0[3:7], [np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0])
+    assert model.body("foot").mass[0] == pytest.approx(1.0)
+    np.testing.assert_allclose(model.body_mass[2:], fixed.body_mass[1:], rtol=1e-12)
+
+
 def test_talos_left_leg_read_by_mujoco_is_pinocchios():
     """Talos's URDF (example-robot-data), the left leg's six joints free and the rest welded:
     MuJoCo's mass matrix and bias forces against Pinocchio's reduced model."""

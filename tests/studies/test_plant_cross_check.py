@@ -61,13 +61,49 @@ def test_a_urdf_leg_on_mujoco_follows_adaptlegs_plant_with_its_payload_rotors_an
         np.testing.assert_allclose(theirs[name], ours[name], rtol=0, atol=1e-9, err_msg=name)
 
 
-def test_coulomb_friction_is_refused_on_mujoco():
-    from adaptleg.errors import ConfigurationError
+def _sagittal_urdf_setups(**plant):
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.urdf_simulations import UrdfSetup
 
+    definition = get_scenario("urdf-sagittal-tracking")
+    return {physics: UrdfSetup(definition.check({"physics": physics, **plant}),
+                               "thor_sagittal.urdf") for physics in ("adaptleg", "mujoco")}
+
+
+def test_coulomb_friction_on_mujoco_is_adaptlegs_while_its_sign_holds_through_a_step():
+    """τ_c·sign q̇: MuJoCo's applied at a step's start and held, adaptleg's evaluated at every
+    RK4 stage. A step whose velocities keep their signs is the same step on both (to their
+    RK4s' rounding); a step from rest is not (MuJoCo's holds no friction, adaptleg's stages
+    meet it): the one place the two part."""
     pytest.importorskip("pinocchio")
-    with pytest.raises(ConfigurationError, match="plant.coulomb_n_m must be 0"):
-        adaptleg.run("urdf-sagittal-tracking", duration_s=0.1, physics="mujoco",
-                     **{"plant.coulomb_n_m": [0.1, 0.1]})  # fmt: skip
+    from adaptleg.simulation.mujoco_plant import mujoco_urdf_step
+    from adaptleg.simulation.urdf_leg_plant import urdf_rk4_step
+
+    setups = _sagittal_urdf_setups(**{"plant.coulomb_n_m": [0.5, 0.8]})
+    ours, theirs = (setups[p].loop_leg.plant for p in ("adaptleg", "mujoco"))
+    data = setups["mujoco"].mujoco_leg.data
+    forces = np.array([150.0, -80.0])  # the struts' [N]
+    for velocity, apart in (([0.8, -0.6], False), ([0.0, 0.0], True)):
+        x = np.array([-0.1, -0.4, *velocity])
+        data.qpos[:], data.qvel[:] = x[:2], x[2:]
+        ours_x, theirs_x = x.copy(), x.copy()
+        urdf_rk4_step(ours, ours_x, forces, 1e-4)
+        mujoco_urdf_step(theirs, theirs_x, forces, 1e-4)
+        difference = np.max(np.abs(theirs_x - ours_x))
+        assert (difference > 1e-9) if apart else (difference < 1e-11), (velocity, difference)
+
+
+def test_with_coulomb_friction_the_urdf_legs_on_both_plants_stay_within_1e_4_rad():
+    """0.5 N·m of Coulomb friction at each joint over 4 s of tracking: apart by the steps
+    where a velocity changes sign, by less than 1e-4 rad (0.006°)."""
+    pytest.importorskip("pinocchio")
+    plant = {"plant.coulomb_n_m": [0.5, 0.5], "plant.viscous_n_m_s_per_rad": [0.1, 0.1]}
+    runs = {physics: adaptleg.run("urdf-sagittal-tracking", duration_s=4.0, physics=physics,
+                                  **plant) for physics in ("adaptleg", "mujoco")}  # fmt: skip
+    for joint in ("ankle_pitch", "knee_pitch"):
+        name = f"q_{joint}_rad"
+        apart = np.abs(runs["mujoco"].signals[name] - runs["adaptleg"].signals[name])
+        assert 1e-9 < apart.max() < 1e-4, joint
 
 
 def test_a_push_is_where_the_plants_part_and_only_by_how_they_hold_it():
@@ -166,7 +202,7 @@ def test_a_foot_standing_on_the_ground_stays_where_the_fixed_foot_is():
     the joints follow the fixed foot's run within 5e-3 rad (0.3°): the difference is the
     contact's give."""
     from adaptleg.scenarios import get_scenario
-    from adaptleg.scenarios.hybrid_experiments import _foot_from_config
+    from adaptleg.scenarios.foot import foot_from_config
     from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
     from adaptleg.simulation.hybrid_loop import simulate_hybrid
     from adaptleg.simulation.mujoco_plant import hybrid_mujoco_leg
@@ -177,7 +213,7 @@ def test_a_foot_standing_on_the_ground_stays_where_the_fixed_foot_is():
                                               f"foot.mode={mode}"])  # fmt: skip
         setup = hybrid_setup_from_config(config)
         leg = hybrid_mujoco_leg(setup.plant, setup.x0, setup.timing.plant_dt_s,
-                                foot=_foot_from_config(config))  # fmt: skip
+                                foot=foot_from_config(config, "mujoco"))  # fmt: skip
         runs[mode] = simulate_hybrid(setup.loop._replace(physics=leg.plant), setup.timing, 1)
         feet[mode] = leg.data.qpos[:7].copy()
     x, _, z, w, _, qy, _ = feet["ground"]
@@ -189,15 +225,70 @@ def test_a_foot_standing_on_the_ground_stays_where_the_fixed_foot_is():
     assert np.ptp(ours["q_knee_rad"]) > 0.3  # it squatted
 
 
-@pytest.mark.parametrize("overrides, says", [
-    ({"foot.mode": "ground"}, 'needs physics = "mujoco"'),
-    ({"foot.mode": "sand", "physics": "mujoco"}, "allowed: fixed, ground"),
-    ({"foot.mode": "ground", "physics": "mujoco", "foot.length_m": 0.0}, "foot.length_m = 0.0"),
-    ({"foot.mode": "ground", "physics": "mujoco", "foot.friction": float("nan")},
+def _urdf_squat_standing(foot_mode: str, duration_s: float):
+    """urdf-squat on MuJoCo with its foot bolted down or standing: (run, MuJoCo leg)."""
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.scenarios.rates import timing_from_config
+    from adaptleg.scenarios.urdf_simulations import UrdfSetup
+    from adaptleg.simulation.trajectory import trajectory_from_config
+    from adaptleg.simulation.urdf_loop import UrdfLoopSetup, simulate_urdf
+
+    config = get_scenario("urdf-squat").check([f"duration_s={duration_s}", "physics=mujoco",
+                                               f"foot.mode={foot_mode}"])  # fmt: skip
+    setup = UrdfSetup(config, "thor_6dof.urdf")
+    loop = UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
+                         np.radians(config["initial.q_deg"]), trajectory_from_config(config))
+    return simulate_urdf(loop, timing_from_config(config)), setup.mujoco_leg
+
+
+def test_the_6_joint_leg_standing_on_the_ground_squats_as_on_its_fixed_foot():
+    """The 6-joint leg's squat (20 lb on the pelvis, the hip kept above the ankle) to the
+    squat's deepest point at 5 s, on its root link (the foot) standing on the ground: the foot
+    stays (it sinks by the contact's give, under a millimetre, slides and tilts by less than
+    0.2 mm and 0.2°) and every joint follows the bolted foot's run within 1e-3 rad."""
+    pytest.importorskip("pinocchio")
+    fixed, _ = _urdf_squat_standing("fixed", 6.0)
+    standing, leg = _urdf_squat_standing("ground", 6.0)
+    start, end = leg.model.qpos0[:7], leg.data.qpos[:7]
+    assert np.hypot(*(end[:2] - start[:2])) < 2e-4 and 0.0 < start[2] - end[2] < 1e-3
+    assert 2.0 * np.degrees(np.arccos(min(1.0, abs(end[3:] @ start[3:])))) < 0.2
+    angles = [name for name in fixed.signals if name.startswith("q_") and name.endswith("_rad")]
+    assert len(angles) == 6
+    for name in angles:
+        assert np.max(np.abs(standing.signals[name] - fixed.signals[name])) < 1e-3, name
+    assert np.ptp(fixed.signals["q_knee_pitch_rad"]) > 0.8  # it squatted 50°
+
+
+def test_a_leg_whose_centre_of_mass_leaves_its_sole_falls_and_its_foot_metrics_say_so():
+    """urdf-tracking's sinusoids (20° at the ankle, 15° of hip yaw) carry the centre of mass
+    past the sole's edge: bolted down the leg tracks within a degree, standing it tips over,
+    and the run's foot metrics show the foot turned over and gone from where it stood."""
+    pytest.importorskip("pinocchio")
+    runs = {mode: adaptleg.run("urdf-tracking", duration_s=5.0, physics="mujoco",
+                               **{"foot.mode": mode}) for mode in ("fixed", "ground")}  # fmt: skip
+    assert runs["fixed"].metrics["tracking.max_abs_position_error"].value < 1.0
+    assert "foot.tilt_at_end" not in runs["fixed"].metrics
+    fallen = runs["ground"].metrics
+    assert fallen["foot.tilt_at_end"].value > 45.0
+    assert fallen["foot.slide_at_end"].value > 100.0
+    assert fallen["tracking.max_abs_position_error"].value > 10.0
+
+
+@pytest.mark.parametrize("scenario, overrides, says", [
+    ("urdf-squat", {"foot.mode": "ground"}, 'needs physics = "mujoco"'),
+    ("urdf-squat", {"foot.mode": "ground", "physics": "mujoco", "foot.mass_kg": -1.0},
+     "foot.mass_kg = -1.0"),
+    ("squat", {"foot.mode": "ground"}, 'needs physics = "mujoco"'),
+    ("squat", {"foot.mode": "sand", "physics": "mujoco"}, "allowed: fixed, ground"),
+    ("squat", {"foot.mode": "ground", "physics": "mujoco", "foot.length_m": 0.0},
+     "foot.length_m = 0.0"),
+    ("squat", {"foot.mode": "ground", "physics": "mujoco", "foot.friction": float("nan")},
      "foot.friction: got nan"),
 ])  # fmt: skip
-def test_a_foot_that_cannot_stand_is_refused_in_one_line(overrides, says):
+def test_a_foot_that_cannot_stand_is_refused_in_one_line(scenario, overrides, says):
     from adaptleg.errors import ConfigurationError
 
+    if scenario.startswith("urdf"):
+        pytest.importorskip("pinocchio")
     with pytest.raises(ConfigurationError, match=says):
-        adaptleg.run("squat", duration_s=0.1, **overrides)
+        adaptleg.run(scenario, duration_s=0.1, **overrides)

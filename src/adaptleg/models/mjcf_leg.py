@@ -57,6 +57,7 @@ NUTS = ("knee_nut", "ankle_1_nut", "ankle_2_nut")
 NUT_ROW_Y_M = 10.0
 NUT_STOP_M = 1.0
 HINGE_AXIS = (0.0, -1.0, 0.0)
+FOOT_JOINT = "foot"  # a standing foot's free joint (qpos 0..6, qvel 0..5: before the leg's)
 LINK_RADIUS_M = 0.02  # how thick the links are drawn (no contact: drawing only)
 PAYLOAD_RADIUS_M = 0.05
 
@@ -203,24 +204,36 @@ def _pushes(spec, thigh, parameters: SagittalParameters) -> None:
 
 
 def _standing_foot(spec, foot: Foot):
-    """The foot's body (its origin at the ankle) on a free joint, its sole a box in contact with
-    a ground plane at the sole's height; contact and constraints on."""
+    """The foot's body (its origin at the ankle, the world's origin) standing on the ground."""
+    body = spec.worldbody.add_body(name="foot", pos=[0.0, 0.0, 0.0])
+    _stand_on_ground(spec, body, foot)
+    return body
+
+
+def _stand_on_ground(spec, body, foot: Foot) -> None:
+    """``body`` (a child of the world; its origin the ankle) on a free joint, with ``foot``'s
+    sole: a box, level with the world whatever the body's frame, under the ankle and in
+    contact with a ground plane at the sole's height; contact and constraints on."""
     mujoco = import_mujoco()
-    ground_z = -foot.sole_below_ankle_m
+    at, turned = np.asarray(body.pos, float), np.zeros(9)
+    mujoco.mju_quat2Mat(turned, np.asarray(body.quat, float))
+    ground_z = at[2] - foot.sole_below_ankle_m
     spec.worldbody.add_geom(name="ground", type=mujoco.mjtGeom.mjGEOM_PLANE,
-                            pos=[0.0, 0.0, ground_z], size=[2.0, 2.0, 0.1],
+                            pos=[at[0], at[1], ground_z], size=[2.0, 2.0, 0.1],
                             friction=[foot.friction, 0.005, 0.0001],
                             rgba=[0.8, 0.8, 0.8, 1.0])  # fmt: skip
-    body = spec.worldbody.add_body(name="foot", pos=[0.0, 0.0, 0.0])
-    body.add_freejoint(name="foot")
+    body.add_freejoint(name=FOOT_JOINT)
     half = [0.5 * foot.length_m, 0.5 * foot.width_m, 0.5 * foot.thickness_m]
-    centre = [0.5 * foot.length_m - foot.heel_m, 0.0, ground_z + half[2]]
-    body.add_geom(name="sole", type=mujoco.mjtGeom.mjGEOM_BOX, pos=centre, size=half,
-                  mass=foot.mass_kg, friction=[foot.friction, 0.005, 0.0001],
+    centre = [0.5 * foot.length_m - foot.heel_m, 0.0, half[2] - foot.sole_below_ankle_m]
+    level = np.zeros(4)
+    mujoco.mju_negQuat(level, np.asarray(body.quat, float))
+    body.add_geom(name="sole", type=mujoco.mjtGeom.mjGEOM_BOX,
+                  pos=[float(v) for v in turned.reshape(3, 3).T @ centre],
+                  quat=[float(v) for v in level], size=half, mass=foot.mass_kg,
+                  friction=[foot.friction, 0.005, 0.0001],
                   rgba=[0.4, 0.4, 0.4, 1.0])  # fmt: skip
     spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
                                      | mujoco.mjtDisableBit.mjDSBL_CONTACT)  # fmt: skip
-    return body
 
 
 class NutOnSpring(NamedTuple):
@@ -320,13 +333,15 @@ def fixed_shin_knee_spec(model: KneeModelParameters, geometry: ActuatorGeometry,
     return spec
 
 
-def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
+def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None,
+              foot: Foot | None = None):  # fmt: skip
     """A URDF leg as an ``mujoco.MjSpec`` (MuJoCo's own URDF reader: its links, joints and
     inertias, without their visual and collision shapes, whose meshes it would need), its root
-    fixed to the world, RK4 at adaptleg's step, the joints' limits off (as in adaptleg's model
-    of it); only ``joints`` free (default: all), the others welded at zero, as ``UrdfLeg``
-    locks them; each strut of its sidecar (``strut_actuators.Strut``) a tendon between its
-    pivots with a force actuator, as the sagittal leg's."""
+    fixed to the world (or, with a ``foot``, standing on the ground: ``_stand_on_ground``), RK4
+    at adaptleg's step, the joints' limits off (as in adaptleg's model of it); only ``joints``
+    free (default: all), the others welded at zero, as ``UrdfLeg`` locks them; each strut of its
+    sidecar (``strut_actuators.Strut``) a tendon between its pivots with a force actuator, as
+    the sagittal leg's."""
     mujoco = import_mujoco()
     problem = regular_file_problem(urdf)  # a FIFO would block, a device never end
     if problem:
@@ -345,6 +360,9 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None):
         for joint in [j for j in spec.joints if j.name not in joints]:
             spec.delete(joint)
     _physics_options(spec)
+    if foot is not None:
+        # the URDF's root link (fixed to the world: thor_6dof.urdf's foot) on the ground
+        _stand_on_ground(spec, spec.worldbody.first_body(), foot)
     bodies = {body.name: body for body in spec.bodies}
     for strut in struts:
         for end, link, at in (("a", strut.link_a, strut.point_a_m),

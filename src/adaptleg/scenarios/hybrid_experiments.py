@@ -31,13 +31,13 @@ import math
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
-from adaptleg.errors import ConfigurationError
 from adaptleg.scenarios.engines import (
     ENGINE_DEFAULTS,
     PHYSICS_DEFAULTS,
     engine_from_config,
     physics_from_config,
 )
+from adaptleg.scenarios.foot import FOOT_DEFAULTS, foot_from_config, foot_metrics
 from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS, hybrid_setup_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
@@ -91,19 +91,7 @@ COMMON = {
     "aivsde.mu": 1.0,
     "aivsde.k_r0": 0.1,
     "roll.damping_n_m_s": 1.0,
-    # The foot: bolted to a plate in the thesis ("fixed"), or, on MuJoCo only, standing on the
-    # ground ("ground"; beyond the thesis, which gives no foot). Its assumed sole: an adult-sized
-    # humanoid's, 24 × 12 cm, the ankle 8 cm above it (below the ankle struts' foot pivots,
-    # 5.6 cm down) and 8 cm ahead of the heel; 1 kg of printed plastic, struts' mounts and bolts;
-    # rubber on a floor, μ = 1.
-    "foot.mode": "fixed",
-    "foot.length_m": 0.24,
-    "foot.width_m": 0.12,
-    "foot.heel_m": 0.08,
-    "foot.sole_below_ankle_m": 0.08,
-    "foot.thickness_m": 0.02,
-    "foot.mass_kg": 1.0,
-    "foot.friction": 1.0,
+    **FOOT_DEFAULTS,  # bolted to a plate, as in the thesis, or (MuJoCo) on the ground
     "pushes.magnitude_n": 10.0,
     "pushes.duration_s": 1.0,
     "pushes.starts_s": [],
@@ -139,7 +127,7 @@ SQUAT = {
 def _run_hybrid(name: str, config: dict) -> Run:
     setup = hybrid_setup_from_config(config)
     loop = setup.loop
-    foot = _foot_from_config(config)
+    foot = foot_from_config(config, physics_from_config(config))
     if physics_from_config(config) == "mujoco":
         from adaptleg.simulation.mujoco_plant import hybrid_mujoco_leg
 
@@ -147,32 +135,14 @@ def _run_hybrid(name: str, config: dict) -> Run:
         mujoco_leg = hybrid_mujoco_leg(setup.plant, setup.x0, setup.timing.plant_dt_s,
                                        foot=foot)  # fmt: skip
         loop = loop._replace(physics=mujoco_leg.plant)
-    elif foot is not None:
-        raise ConfigurationError('foot.mode = "ground" needs physics = "mujoco" (adaptleg\'s '
-                                 'plant has the thesis\'s foot, fixed: foot.mode = "fixed")')
     simulate = engine_from_config(name, config, simulate_hybrid, simulate_hybrid_composed)
     run = simulate(loop, setup.timing, config["seed"])
     add_hybrid_metrics(run, setup, name)
+    if foot is not None:
+        run.metrics.update(foot_metrics(mujoco_leg))
     return run
 
 
-FOOT_MODES = ("fixed", "ground")
-
-
-def _foot_from_config(config: dict):
-    """None for the fixed foot, else the ``mjcf_leg.Foot`` standing on the ground."""
-    mode = config["foot.mode"]
-    if mode not in FOOT_MODES:
-        raise ConfigurationError(f"foot.mode = {mode!r} (allowed: {', '.join(FOOT_MODES)})")
-    if mode == "fixed":
-        return None
-    from adaptleg.models.mjcf_leg import Foot
-
-    values = {f: config[f"foot.{f}"] for f in Foot._fields}
-    bad = [f"foot.{f} = {v!r}" for f, v in values.items() if not (math.isfinite(v) and v > 0)]
-    if bad:
-        raise ConfigurationError(f"{bad[0]}: must be a finite number > 0")
-    return Foot(**values)
 
 
 def add_hybrid_metrics(run: Run, setup, name: str) -> None:

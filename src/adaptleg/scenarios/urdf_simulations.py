@@ -41,6 +41,7 @@ from adaptleg.models.slotine_li_regressor import extra_columns
 from adaptleg.models.urdf_leg import shipped_leg
 from adaptleg.registry import Registry
 from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
+from adaptleg.scenarios.foot import FOOT_DEFAULTS, foot_from_config, foot_metrics
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.composed_loops import simulate_urdf_composed
@@ -76,6 +77,7 @@ def _six(*values) -> list[float]:
 SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip roll, hip yaw
     **RATE_DEFAULTS,
     **PHYSICS_DEFAULTS,
+    **FOOT_DEFAULTS,  # the root link (the foot) bolted down, or (MuJoCo) standing on the ground
     "ideal": False,  # the 1 kHz controller over the 10 kHz plant
     "urdf_file": "",  # empty: the shipped thor_6dof.urdf
     "actuators_file": "",  # empty: the URDF's "<stem>_actuators.toml" if shipped; "none": none
@@ -205,8 +207,9 @@ class UrdfSetup:
                                     make_actuation_map(self.generated, struts, self.joints),
                                     true, *friction)  # fmt: skip
         leg_plant: object = plant
+        foot = foot_from_config(config, physics_from_config(config))
         if physics_from_config(config) == "mujoco":
-            leg_plant = self._on_mujoco(config, urdf, struts, true, friction)
+            leg_plant = self._on_mujoco(config, urdf, struts, true, friction, foot)
         self.loop_leg = UrdfLoopLeg(self.joints, tuple(actuator_names(struts, self.joints)),
                                     tuple(s.name for s in struts), leg_plant,
                                     make_actuation_map(self.generated, struts, self.joints))
@@ -220,21 +223,16 @@ class UrdfSetup:
                          axis=(0, 1)) * self.leg.n  # fmt: skip
         self.gains, self.state = self._gains(config, energy[self.columns])
 
-    def _on_mujoco(self, config, urdf, struts, true: np.ndarray, friction) -> object:
+    def _on_mujoco(self, config, urdf, struts, true: np.ndarray, friction, foot) -> object:
         """The leg on MuJoCo's physics (kept alive by this setup): the same π, rotor inertias
-        and viscous friction; Coulomb friction has no twin there (MuJoCo's friction loss is a
-        soft constraint, not τ_c·sign q̇), so it must be zero."""
+        and friction, its root fixed or its ``foot`` standing on the ground."""
         from adaptleg.simulation.mujoco_plant import urdf_mujoco_leg
 
-        rotor, viscous, coulomb = friction
-        if np.any(coulomb != 0.0):
-            raise ConfigurationError("physics = mujoco: plant.coulomb_n_m must be 0 (MuJoCo's "
-                                     "friction loss is a soft constraint, not tau_c sign(dq))")
         driven = {j for strut in struts for j in strut.joints}
         rotary = [j for j in self.joints if j not in driven]
-        self.mujoco_leg = urdf_mujoco_leg(urdf, struts, self.joints, rotary, true, rotor,
-                                          viscous, np.radians(config["initial.q_deg"]),
-                                          timing_from_config(config).plant_dt_s)  # fmt: skip
+        self.mujoco_leg = urdf_mujoco_leg(urdf, struts, self.joints, rotary, true, friction,
+                                          np.radians(config["initial.q_deg"]),
+                                          timing_from_config(config).plant_dt_s, foot)  # fmt: skip
         return self.mujoco_leg.plant
 
     def _parameter_set(self, config, stacked: np.ndarray, cad: np.ndarray, true: np.ndarray):
@@ -305,6 +303,8 @@ def _runner(name: str, default_leg: str):
         simulate = engine_from_config(name, config, simulate_urdf, simulate_urdf_composed)
         result = simulate(loop, timing_from_config(config))
         result.metrics.update(_metrics(result, setup))
+        if config["foot.mode"] == "ground":
+            result.metrics.update(foot_metrics(setup.mujoco_leg))
         return result
 
     return run

@@ -106,26 +106,54 @@ def fixed_shin_knee_mujoco(plant, shin_length_m: float, q0_rad: float, dt_s: flo
 mj_step = _mj_step_function()
 
 
-def urdf_mujoco_leg(urdf, struts, joint_names, rotary_joints, inertial, rotor_inertia_kg_m2,
-                    viscous_n_m_s_per_rad, q0_rad, dt_s: float) -> MujocoLeg:
-    """A URDF leg on MuJoCo as ``urdf_leg_plant.UrdfLegPlant`` models it: the true π, the
-    rotor inertias and viscous friction; the struts' forces then the rotary joints' torques as
-    its controls (``strut_allocation``'s actuation vector)."""
-    spec = with_true_leg(urdf_spec(urdf, struts, list(joint_names)), joint_names, rotary_joints,
-                         inertial, rotor_inertia_kg_m2, viscous_n_m_s_per_rad)  # fmt: skip
-    return MujocoLeg(for_stepping(spec).compile(), q0_rad, dt_s)
+class MujocoUrdfPlant(NamedTuple):
+    """What ``mujoco_urdf_step`` reads: the leg's MuJoCo objects (``MujocoLegPlant``, its qpos
+    and qvel the joints' part, after a standing foot's free joint), a view of the joints' part
+    of MuJoCo's applied generalized forces, and each joint's Coulomb friction τ_c [N·m]."""
+
+    leg: MujocoLegPlant
+    applied: np.ndarray
+    coulomb_n_m: np.ndarray
+
+
+def urdf_mujoco_leg(urdf, struts, joint_names, rotary_joints, inertial, friction, q0_rad,
+                    dt_s: float, foot: Foot | None = None) -> MujocoLeg:  # fmt: skip
+    """A URDF leg on MuJoCo as ``urdf_leg_plant.UrdfLegPlant`` models it: the true π, and
+    ``friction`` = (rotor inertias, viscous, Coulomb) per joint; the struts' forces then the
+    rotary joints' torques as its controls (``strut_allocation``'s actuation vector). Its root
+    fixed to the world, or with ``foot`` standing on the ground (``mjcf_leg.Foot``)."""
+    rotor, viscous, coulomb = friction
+    spec = with_true_leg(urdf_spec(urdf, struts, list(joint_names), foot), joint_names,
+                         rotary_joints, inertial, rotor, viscous)  # fmt: skip
+    model = for_stepping(spec).compile()
+    n = len(joint_names)
+    q0 = model.qpos0.copy()  # a standing foot's free joint where the URDF puts its root
+    q0[model.nq - n:] = q0_rad
+    leg = MujocoLeg(model, q0, dt_s)
+    data = leg.data
+    joints = leg.plant._replace(qpos=data.qpos[model.nq - n:], qvel=data.qvel[model.nv - n:])
+    leg.plant = MujocoUrdfPlant(joints, data.qfrc_applied[model.nv - n:],  # type: ignore
+                                np.array(coulomb, dtype=float).reshape(n))  # fmt: skip
+    return leg
 
 
 @kernel(inline="always")
 def mujoco_urdf_step(plant, x, u, dt):
     """One step of MuJoCo's URDF leg with the actuation u (struts' forces [N], then the rotary
-    joints' torques [N·m]) held: x = [q, q̇] of its n joints."""
+    joints' torques [N·m]) held, and each joint's Coulomb friction −τ_c·sign q̇ at the step's
+    start held through it (adaptleg's plant evaluates it at every RK4 stage: the one difference
+    of the two: docs/design.md, D21): x = [q, q̇] of its n joints."""
+    leg = plant.leg
     for i in range(u.size):
-        plant.ctrl[i] = u[i]
-    mj_step(plant.model, plant.data)
-    n = plant.qpos.size
+        leg.ctrl[i] = u[i]
+    n = leg.qpos.size
     for i in range(n):
-        x[i], x[n + i] = plant.qpos[i], plant.qvel[i]
+        v = leg.qvel[i]
+        plant.applied[i] = 0.0 if v == 0.0 else (
+            -plant.coulomb_n_m[i] if v > 0.0 else plant.coulomb_n_m[i])
+    mj_step(leg.model, leg.data)
+    for i in range(n):
+        x[i], x[n + i] = leg.qpos[i], leg.qvel[i]
 
 
 @kernel(inline="always")

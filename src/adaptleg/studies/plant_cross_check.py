@@ -19,18 +19,27 @@ PLANTS = ("adaptleg", "mujoco")
 
 
 class Check(NamedTuple):
-    """A scenario's metric that the thesis reports (with ``overrides`` of its configuration)."""
+    """A scenario's metric that the thesis reports (with ``overrides`` of its configuration, and
+    ``on_mujoco``: MuJoCo's run's own, a modelling difference only it has, as a standing foot)."""
 
     scenario: str
     metric: str
     label: str
     unit: str
     overrides: tuple[str, ...] = ()
+    on_mujoco: tuple[str, ...] = ()
 
     @property
     def run_name(self) -> str:
         """The scenario and its overrides, as the table names the run."""
         return " ".join([self.scenario, *self.overrides])
+
+    def settings(self, plant: str) -> tuple[str, ...]:
+        """The overrides of the run on ``plant``."""
+        return (*self.overrides, *(self.on_mujoco if plant == "mujoco" else ()))
+
+
+GROUND = ("foot.mode=ground",)  # MuJoCo's foot standing on the ground, adaptleg's bolted down
 
 
 CHECKS = (
@@ -45,12 +54,17 @@ CHECKS = (
     Check("urdf-sagittal-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint",
           "°"),
     Check("urdf-tracking", "tracking.max_abs_position_error", r"max \|e\|, worst joint", "°"),
+    Check("urdf-squat", "tracking.max_abs_position_error", r"max \|e\|, worst joint", "°"),
+    Check("urdf-squat", "tracking.max_abs_position_error",
+          r"max \|e\|, worst joint; MuJoCo's foot on the ground", "°", on_mujoco=GROUND),
     *(check for lb in (20, 45, 70) for check in (
         Check("squat", "knee.rms_position_error", "rms e knee", "°", (f"payload_lb={lb}",)),
         Check("squat", "ankle.max_abs_position_error", r"max \|e\| ankle", "°",
               (f"payload_lb={lb}",)),
         Check("squat", "force.rms_error", "rms force error", " N", (f"payload_lb={lb}",)),
     )),
+    Check("squat", "knee.rms_position_error", "rms e knee; MuJoCo's foot on the ground", "°",
+          ("payload_lb=70",), GROUND),
 )
 
 
@@ -61,15 +75,16 @@ def _worst(value) -> float:
 
 def cross_check(overrides: tuple[str, ...] = ()) -> list[tuple[Check, float, float]]:
     """(check, adaptleg's value, MuJoCo's) for every check, each scenario run once per plant."""
-    metrics: dict[tuple[str, str], dict] = {}
-    for check in {c.run_name: c for c in CHECKS}.values():
+    metrics: dict[tuple[str, tuple[str, ...], str], dict] = {}
+    for check in CHECKS:
         for plant in PLANTS:
-            definition = get_scenario(check.scenario)
-            config = definition.check([*check.overrides, *overrides, f"physics={plant}"])
-            run = definition.run(config)
-            metrics[(check.run_name, plant)] = {k: m.value for k, m in run.metrics.items()}
-    return [(c, _worst(metrics[(c.run_name, "adaptleg")][c.metric]),
-             _worst(metrics[(c.run_name, "mujoco")][c.metric])) for c in CHECKS]  # fmt: skip
+            key = (check.scenario, check.settings(plant), plant)
+            if key not in metrics:  # each run once
+                definition = get_scenario(check.scenario)
+                config = definition.check([*key[1], *overrides, f"physics={plant}"])
+                metrics[key] = {k: m.value for k, m in definition.run(config).metrics.items()}
+    return [(c, *(_worst(metrics[(c.scenario, c.settings(p), p)][c.metric]) for p in PLANTS))
+            for c in CHECKS]  # type: ignore[misc]  # fmt: skip
 
 
 def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
