@@ -88,6 +88,41 @@ def test_a_directory_that_is_no_run_exits_2(tmp_path, capsys):
     assert "not a run directory" in capsys.readouterr().err
 
 
+def test_a_urdf_legs_run_renders_its_skeleton_moving(tmp_path):
+    """urdf-tracking's 6-joint leg, 0.5 s: the GIF has the run's frames, and the leg (drawn
+    from its URDF's joints, with its struts) moves between the first and the last."""
+    pytest.importorskip("pinocchio")
+    from adaptleg.analysis.leg_video import FRAMES_PER_S, SIZE_PX
+
+    iio = _imageio()
+    run_dir = adaptleg.run("urdf-tracking", duration_s=0.5).save(tmp_path / "six", plots=False)
+    out = tmp_path / "six.gif"
+    assert main(["render", str(run_dir), "--out", str(out)]) == 0
+    frames = iio.imread(out)
+    width, height = SIZE_PX
+    assert frames.shape[:3] == (round(0.5 * FRAMES_PER_S) + 1, height, width)
+    assert frames[0].std() > 10  # a picture, not a blank
+    moved = np.abs(frames[-1].astype(int) - frames[0].astype(int)).sum(axis=-1) > 30
+    assert 20 < moved.sum() < 0.5 * width * height
+
+
+def test_a_urdf_run_of_a_scenario_without_a_leg_of_its_own_is_refused(tmp_path, capsys):
+    """A URDF run directory whose scenario is unknown and whose urdf_file is empty: which leg
+    it ran cannot be told, and render says so in one line."""
+    pytest.importorskip("pinocchio")
+    import pyarrow.parquet as pq
+
+    _imageio()
+    run_dir = adaptleg.run("urdf-tracking", duration_s=0.1).save(tmp_path / "six", plots=False)
+    table = pq.read_table(run_dir / "signals.parquet")
+    metadata = {**table.schema.metadata, b"scenario": b"my-own-leg"}
+    pq.write_table(table.replace_schema_metadata(metadata), run_dir / "signals.parquet")
+    assert main(["render", str(run_dir)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "'my-own-leg' has no leg of its own" in err[0]
+    assert not (run_dir / "leg.gif").exists()
+
+
 README_PICTURES = {  # docs/images/...: (scenario, overrides, frame times)
     "squat_70lb_frames.png": ("squat", {"payload_lb": 70.0}, "0,5,10,15"),
     "regulation_push_frames.png": ("sagittal-regulation-push", {}, "1.9,2.1,2.3,2.6"),

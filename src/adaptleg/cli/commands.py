@@ -119,7 +119,8 @@ def _emit_c(leg, struts, directory: Path, float32: bool) -> None:
 
 
 def _command_render(args: argparse.Namespace) -> int:
-    from adaptleg.analysis.leg_video import render_run
+    from adaptleg.analysis.leg_video import read_run, render_run
+    from adaptleg.scenarios.urdf_simulations import run_leg_files
 
     frames = None
     if args.frame is not None:
@@ -129,7 +130,14 @@ def _command_render(args: argparse.Namespace) -> int:
             raise AdaptLegError(f"--frame {args.frame}: times in seconds, T or T1,T2,...") \
                 from None
     out = args.out or str(Path(args.run_dir) / ("frames.png" if frames else "leg.gif"))
-    print(f"wrote {render_run(args.run_dir, out, frames, args.camera)}")
+    record = read_run(Path(args.run_dir))
+    urdf_leg = None
+    if "urdf_file" in record.config:  # a run of a URDF leg: its URDF and struts
+        from adaptleg.models.strut_actuators import load_struts
+
+        urdf, actuators = run_leg_files(record.config, record.scenario)
+        urdf_leg = (urdf, load_struts(actuators) if actuators is not None else ())
+    print(f"wrote {render_run(args.run_dir, out, frames, args.camera, urdf_leg)}")
     return 0
 
 

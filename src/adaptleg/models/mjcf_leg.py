@@ -374,6 +374,49 @@ def urdf_spec(urdf: str | Path, struts=(), joints: list[str] | None = None,
     return spec
 
 
+def urdf_picture_spec(urdf: str | Path, struts=(), joints: list[str] | None = None,
+                      payload: tuple[str, Any, float] | None = None):  # fmt: skip
+    """A URDF leg as ``urdf_spec`` to draw (its meshes are not read): each link a capsule from
+    its origin to each child's joint (an end link: through its centre of mass to twice as far,
+    about its length for a uniform link), the struts' tendons, ``payload`` (link, point [m] in
+    its frame, mass [kg]) a sphere, a floor under the leg's lowest point at q = 0, a light and
+    the ``side`` camera (along the world's y, as the sagittal leg's) framing it."""
+    mujoco = import_mujoco()
+    spec = urdf_spec(urdf, struts, joints)
+    spec.compiler.discardvisual = False  # (the URDF reader's default drops what only draws)
+    for body in spec.bodies[1:]:
+        children = [child for child in spec.bodies if child.parent is not None
+                    and child.parent.name == body.name and child.name != body.name]
+        ends = [np.asarray(child.pos, float) for child in children] or \
+            [2.0 * np.asarray(body.ipos, float)]
+        for end in [e for e in ends if np.linalg.norm(e) > 1e-9]:
+            body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, *end],
+                          size=[LINK_RADIUS_M, 0, 0], contype=0, conaffinity=0,
+                          rgba=[0.3, 0.6, 0.7, 1.0], mass=0.0)  # fmt: skip
+    if payload is not None and payload[2] > 0.0:
+        link, at_m, mass_kg = payload
+        radius = PAYLOAD_RADIUS_M * max(0.5, min(2.0, (mass_kg / 20.0) ** (1.0 / 3.0)))
+        spec.body(link).add_geom(name="payload", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                                 pos=[float(v) for v in at_m], size=[radius, 0, 0],
+                                 contype=0, conaffinity=0, rgba=[0.5, 0.5, 0.5, 1.0],
+                                 mass=0.0)  # fmt: skip
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    axes = data.geom_xmat.reshape(-1, 3, 3)[:, :, 2]  # a capsule's ends: centre ± half-length
+    ends = np.vstack([data.geom_xpos + sign * model.geom_size[:, 1:2] * axes for sign in (1, -1)])
+    low, high = ends.min(axis=0), ends.max(axis=0)
+    centre, extent = 0.5 * (low + high), float(np.max(high - low))
+    world = spec.worldbody
+    world.add_light(pos=[centre[0], centre[1] - 2.0, high[2] + 1.0], dir=[0.0, 1.0, -1.0])
+    world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, pos=[centre[0], centre[1], low[2] - 0.02],
+                   size=[1.0, 1.0, 0.1], contype=0, conaffinity=0,
+                   rgba=[0.85, 0.85, 0.85, 1.0])  # fmt: skip
+    world.add_camera(name="side", pos=[centre[0], centre[1] - 1.8 * max(extent, 0.5), centre[2]],
+                     xyaxes=[1, 0, 0, 0, 0, 1])  # fmt: skip
+    return spec
+
+
 def with_true_leg(spec, joint_names, rotary_joints, inertial, armature_kg_m2, damping_n_m_s):
     """``spec`` (a ``urdf_spec``) as a plant: the bodies' inertia from π (10 per joint, in joint
     order, Pinocchio's: m, m·c, the inertia about the joint frame's origin: that body's frame),

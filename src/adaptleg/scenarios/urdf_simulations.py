@@ -143,6 +143,19 @@ SAGITTAL = {  # sagittal-tracking's values (3.4), on thor_sagittal.urdf
 TRACKING_SUCCESS_DEG = 1.0  # sagittal-tracking's ±1° (Fig. 3.7), at every joint
 
 
+# Each scenario's leg where its urdf_file is empty (a shipped URDF, its sidecar beside it).
+DEFAULT_LEGS = {"urdf-tracking": "thor_6dof.urdf", "urdf-squat": "thor_6dof.urdf",
+                "urdf-sagittal-tracking": "thor_sagittal.urdf"}  # fmt: skip
+
+
+def run_leg_files(config: dict, scenario: str) -> tuple[Path, Path | None]:
+    """The URDF and the strut sidecar (or None) a run of ``scenario`` with ``config`` used."""
+    if not config["urdf_file"] and scenario not in DEFAULT_LEGS:
+        raise ConfigurationError(f"urdf_file is empty and {scenario!r} has no leg of its own "
+                                 f"(allowed: {', '.join(DEFAULT_LEGS)})")  # fmt: skip
+    return _leg_files(config, DEFAULT_LEGS.get(scenario, ""))
+
+
 def _leg_files(config: dict, default: str) -> tuple[Path, Path | None]:
     urdf = Path(config["urdf_file"]) if config["urdf_file"] else shipped_leg(default)
     actuators = config["actuators_file"]
@@ -294,9 +307,9 @@ def _metrics(run: Run, setup: UrdfSetup) -> dict:
     return metrics
 
 
-def _runner(name: str, default_leg: str):
+def _runner(name: str):
     def run(config: dict) -> Run:
-        setup = UrdfSetup(config, default_leg)
+        setup = UrdfSetup(config, DEFAULT_LEGS[name])
         trajectory = trajectory_from_config(config)
         loop = UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
                              np.radians(config["initial.q_deg"]), trajectory)
@@ -315,17 +328,17 @@ NEEDS = ("pinocchio", "casadi")  # the urdf extra
 register(Scenario(
     "urdf-tracking", "6-joint THOR-like leg from its URDF, sinusoids at every joint, adaptive "
     "impedance control with the generated regressor", "3.65, 3.67 generalized (chapter 6)",
-    SIX_JOINTS, _runner("urdf-tracking", "thor_6dof.urdf"), SUCCESS, URDF_CONTROLLERS,
+    SIX_JOINTS, _runner("urdf-tracking"), SUCCESS, URDF_CONTROLLERS,
     needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-squat", "6-joint leg on its fixed foot squatting 25° (knee) with 20 lb on the pelvis",
-    "5.4's squat, 3.65, 3.67 generalized", SQUAT, _runner("urdf-squat", "thor_6dof.urdf"),
+    "5.4's squat, 3.65, 3.67 generalized", SQUAT, _runner("urdf-squat"),
     SUCCESS, URDF_CONTROLLERS, needs=NEEDS,
 ))  # fmt: skip
 register(Scenario(
     "urdf-sagittal-tracking", "sagittal-tracking on THOR's 2-DOF leg read from its URDF "
     "(generated regressor, base parameters)", "3.4, Figs 3.6-3.9", SAGITTAL,
-    _runner("urdf-sagittal-tracking", "thor_sagittal.urdf"), SUCCESS, URDF_CONTROLLERS,
+    _runner("urdf-sagittal-tracking"), SUCCESS, URDF_CONTROLLERS,
     needs=NEEDS,
 ))  # fmt: skip
