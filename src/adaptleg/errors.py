@@ -2,7 +2,8 @@
 
 Every error a user can cause (a bad parameter file, an unknown key, a non-finite input) is an
 ``AdaptLegError`` whose message is one line that says what is wrong and what is allowed. The CLI
-prints that line and exits with code 2; nothing deep inside numpy reaches the user.
+prints that line and exits with code 2 (4 for a ``HardwareError``: the input was fine, the
+boards were not); nothing deep inside numpy reaches the user.
 """
 
 from __future__ import annotations
@@ -41,3 +42,8 @@ class InvalidInputError(AdaptLegError):
 class ConfigurationError(AdaptLegError):
     """A simulation or scenario configuration that cannot run: unknown scenario or key, a value
     of the wrong type, or controller periods that do not divide the plant step."""
+
+
+class HardwareError(AdaptLegError):
+    """A board that does not answer, answers wrongly, or reports a fault: not the user's input
+    (the command line's exit code 4, as a hardware run that a fault ended)."""

@@ -143,6 +143,36 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     assert not out.exists()
 
 
+def test_boards_that_do_not_answer_exit_4_in_one_line_and_write_nothing(tmp_path, capsys):
+    """A link that echoes the host's own frames (pyserial's loop://): no board answers hello.
+    That is the hardware's failure, not the user's input: exit 4, not 2."""
+    out = tmp_path / "run"
+    argv = ["hardware", "run", "squat", "--knee", "loop://", "--ankle", "loop://", "--out",
+            str(out)]  # fmt: skip
+    assert main(argv) == EXIT_HARDWARE
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "did not answer hello" in err[0]
+    assert not out.exists()
+
+
+@pytest.mark.slow
+def test_a_lossy_link_ends_the_command_with_exit_4_and_says_how_lossy(tmp_path):
+    """A link that drops a tenth of its frames: the run goes to its end, its log is kept, and
+    the command fails in one line that gives the loss against the allowed 2 %."""
+    emulator = EmulatorProcess(("duration_s=1",), ("drop_fraction=0.1", "seed=3"))
+    try:
+        process = hardware_run(emulator, tmp_path / "run", "--set", "duration_s=1", "--no-plots")
+        _, err = process.communicate(timeout=300)
+    finally:
+        emulator.kill()
+    assert process.returncode == EXIT_HARDWARE, err
+    last = err.strip().splitlines()[-1]
+    assert "the link lost" in last and "(allowed: up to 2 %)" in last
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())["metrics"]
+    assert metrics["hardware.ended"]["value"] == "link lossy"
+    assert 0.05 < metrics["link.lost_fraction"]["value"] < 0.2
+
+
 @pytest.mark.slow
 def test_ctrl_c_ends_the_emulator_with_its_report():
     emulator = EmulatorProcess(("duration_s=1",))

@@ -61,9 +61,18 @@ def test_a_short_squat_completes_and_leaves_both_boards_idle():
 @pytest.mark.parametrize("kind", ["drop", "corrupt"])
 def test_a_lossy_link_loses_frames_but_not_the_run(kind, fraction):
     """Lost or damaged frames each way: commands are sent again until acked (and run once),
-    telemetry lost is counted, damaged frames are counted by the boards and never executed."""
+    telemetry lost is counted, damaged frames are counted by the boards and never executed. A
+    link that loses 1 % completes; one that loses 10 % runs to the end but fails ("link lossy",
+    past ``LOSSY_LINK_FRACTION``), its log kept. A lost ankle record's row holds the ankle's
+    last: both joints' errors stay those of a clean link (a lost relay is one stale tick)."""
+    from adaptleg.hardware.host import LOSSY_LINK_FRACTION
+
     result, report = run_host(inject=(f"{kind}_fraction={fraction}", "seed=3"))
-    assert result.ended == "completed", [fault_line(f) for f in result.faults]
+    lost = metric(result, "link.lost_fraction")
+    assert 0.5 * fraction < lost < 2 * fraction
+    expected = "completed" if fraction < LOSSY_LINK_FRACTION else "link lossy"
+    assert result.ended == expected, [fault_line(f) for f in result.faults]
+    assert result.run.time_s[-1] > 1.99
     assert report[f"frames_{'dropped' if kind == 'drop' else 'corrupted'}"] > 0
     assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}
     missing = metric(result, "link.missing_samples")
@@ -71,10 +80,15 @@ def test_a_lossy_link_loses_frames_but_not_the_run(kind, fraction):
     if kind == "corrupt":
         assert metric(result, "link.knee_crc_errors") + metric(result, "link.ankle_crc_errors") > 0
     assert metric(result, "knee.max_abs_position_error") < 0.2  # a lost relay: one stale tick
+    assert metric(result, "ankle.max_abs_position_error") < 0.2
 
 
 @pytest.mark.slow
-def test_a_host_stall_of_half_a_second_damps_both_joints():
+def test_a_host_stall_damps_both_joints():
+    """The host stops talking for 2 s (twenty of the boards' 100 ms heartbeat timeouts) in a
+    real-time run: both boards lose its heartbeat and damp their joints, the log is whole up to
+    there. (On a loaded machine the host can stall before the deliberate stall: the same fault,
+    sooner; so the test asks for that fault and a whole log, not for the time it came.)"""
     stalled = []
 
     def progress(done: float) -> None:
@@ -82,13 +96,13 @@ def test_a_host_stall_of_half_a_second_damps_both_joints():
             stalled.append(done)
             import time
 
-            time.sleep(0.5)
+            time.sleep(2.0)
 
     result, report = run_host(overrides=("duration_s=3",), pace="realtime", progress=progress)
     assert result.ended == "fault"
     assert {f["fault"] for f in result.faults} == {FAULTS["heartbeat_lost"]}
     assert report["drives_safe"] and set(report["modes"].values()) == {"damping"}
-    assert_log_complete_up_to(result, 1.0)
+    assert metric(result, "link.missing_samples") == 0 and len(result.run.time_s) > 10
 
 
 @pytest.mark.slow
@@ -154,3 +168,77 @@ def test_a_board_built_for_another_start_is_refused_in_one_line():
     finally:
         emulator.kill()
     assert "\n" not in str(refused.value)
+
+
+def _host_session(emulator, config) -> object:
+    host = Host(emulator.streams["knee"], emulator.streams["ankle"], "squat", config)
+    result = host.run(float(config["duration_s"]))
+    emulator.close_links()
+    emulator._streams = {}  # the next session opens its own
+    return result
+
+
+def test_every_session_starts_clean_after_one_that_failed():
+    """A host that opened the knee's link, said hello and died (a mistyped ankle port, then a
+    crash) leaves the emulator counts a session of its own: the next host's run completes as
+    on a fresh emulator (it crawled at a tick a second: lock-step waited on the dead session's
+    relays), on a leg back on its stand with its boards just powered up."""
+    import serial
+
+    from adaptleg.hardware.board_link import BoardLink
+
+    config = get_scenario("squat").check(list(SHORT))
+    emulator = EmulatorProcess(SHORT)
+    try:
+        knee = serial.serial_for_url(emulator.urls["knee"], timeout=0)
+        BoardLink("knee", knee).send("hello")
+        knee.write(b"\x05\x91\x01")  # and a frame cut short as the host died
+        knee.close()
+        result = _host_session(emulator, config)
+        assert result.ended == "completed", [fault_line(f) for f in result.faults]
+        assert_log_complete_up_to(result, 2.0)
+        report = emulator.report()
+    finally:
+        emulator.kill()
+    assert report["sessions"] == 2 and report["drives_safe"]
+    assert metric(result, "knee.max_abs_position_error") < 0.2  # the leg started on its stand
+
+
+@pytest.mark.slow
+def test_a_flood_neither_grows_the_emulator_nor_leaves_it_deaf():
+    """20 MB sent to the knee's port by a host gone wrong: the emulator reads it at a bounded
+    rate and loses what its boards cannot take (counted); the next host's hello is answered and
+    its run completes, and the emulator's peak memory is within 20 MB of one that ran the same
+    run without the flood."""
+    import os
+    import socket
+
+    config = get_scenario("squat").check(list(SHORT))
+    reports = {}
+    for flooded in (False, True):
+        emulator = EmulatorProcess(SHORT)
+        try:
+            if flooded:
+                host, port = emulator.urls["knee"].removeprefix("socket://").split(":")
+                with socket.create_connection((host, int(port))) as flood:
+                    flood.sendall(os.urandom(1 << 20) * 20)
+            result = _host_session(emulator, config)
+            reports[flooded] = emulator.report()
+        finally:
+            emulator.kill()
+        assert result.ended == "completed", [fault_line(f) for f in result.faults]
+    assert reports[True]["overrun_bytes"] > 10_000_000 and reports[True]["sessions"] == 2
+    assert reports[True]["max_resident_kb"] - reports[False]["max_resident_kb"] < 20_000
+
+
+def test_a_host_whose_boards_make_no_progress_ends_the_run_stalled(monkeypatch):
+    """The progress check: ticks too few for the window (here any number: the window asks for
+    more than a board can give) end the run "stalled", the boards stopped, the log kept."""
+    import adaptleg.hardware.host as host_module
+
+    monkeypatch.setattr(host_module, "PROGRESS_WINDOW_S", 0.2)
+    monkeypatch.setattr(host_module, "MIN_TICKS_PER_WINDOW", 10**9)
+    result, report = run_host()
+    assert result.ended == "stalled"
+    assert metric(result, "hardware.ended") == "stalled" and len(result.run.time_s) > 0
+    assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}

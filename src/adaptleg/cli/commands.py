@@ -16,10 +16,11 @@ from adaptleg.analysis.metrics_table import metrics_table
 from adaptleg.cli import interrupts
 from adaptleg.cli.exit_codes import (
     EXIT_DIVERGED,
+    EXIT_HARDWARE,
     EXIT_USER_ERROR,
     diverged_exit,
 )
-from adaptleg.errors import AdaptLegError
+from adaptleg.errors import AdaptLegError, HardwareError
 from adaptleg.partial_output import new_file
 
 FORCE_COMPARISON_DURATION_S = 10.0
@@ -437,7 +438,7 @@ def main(argv: list[str] | None = None) -> int:
             return args.handler(args)
     except AdaptLegError as exc:
         print(f"adaptleg: error: {exc}", file=sys.stderr)
-        return EXIT_USER_ERROR
+        return EXIT_HARDWARE if isinstance(exc, HardwareError) else EXIT_USER_ERROR
     except KeyboardInterrupt:
         # A progress bar the interrupt cut short leaves its line unfinished (seen in CI): the
         # message starts a line of its own (on a terminal, over the bar).

@@ -1,7 +1,8 @@
 """The command line's exit codes, and the one line a command ends with when a run diverged.
 
 0 success; 2 an input refused before anything ran; 3 a run that diverged (its results are kept,
-docs/design.md D11); 4 a hardware run ended by a board's fault or a lost link (its log is kept);
+docs/design.md D11); 4 a hardware run ended by a board's fault, a lost, lossy or stalled link
+(its log is kept), or boards that did not answer or answered wrongly (``errors.HardwareError``);
 130 interrupted (128 + SIGINT, what a shell reports for Ctrl-C; 143 for SIGTERM, 129 for SIGHUP:
 ``cli.interrupts.exit_code``).
 """

@@ -115,10 +115,24 @@ def command_hardware_run(args: argparse.Namespace) -> int:
     print(f"run directory: {path}")
     if result.ended == "completed":
         return 0
-    print(f"adaptleg: error: the run ended early ({result.ended}) at "
-          f"t = {result.run.time_s[-1] if len(result.run.time_s) else 0.0:.3f} s; its log is "
-          f"kept in {path}", file=sys.stderr)  # fmt: skip
+    print(f"adaptleg: error: {_ended_line(result)}; its log is kept in {path}", file=sys.stderr)
     return interrupts.exit_code() if result.ended == "interrupted" else EXIT_HARDWARE
+
+
+def _ended_line(result) -> str:
+    """Why a hardware run is not a run that completed, in a line's words."""
+    from adaptleg.hardware.host import LOSSY_LINK_FRACTION, MIN_TICKS_PER_WINDOW, PROGRESS_WINDOW_S
+
+    if result.ended == "link lossy":
+        lost = result.run.metrics["link.lost_fraction"].value
+        return (f"the link lost {100 * lost:.1f} % of its frames (allowed: up to "
+                f"{100 * LOSSY_LINK_FRACTION:g} %): the log misses as many samples, the boards "
+                "as many relays")  # fmt: skip
+    at = result.run.time_s[-1] if len(result.run.time_s) else 0.0
+    if result.ended == "stalled":
+        return (f"the boards stalled at t = {at:.3f} s (fewer than {MIN_TICKS_PER_WINDOW} "
+                f"ticks in {PROGRESS_WINDOW_S:g} s of the wall clock)")  # fmt: skip
+    return f"the run ended early ({result.ended}) at t = {at:.3f} s"
 
 
 def command_hardware_replay(args: argparse.Namespace) -> int:

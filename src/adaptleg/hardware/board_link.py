@@ -28,18 +28,25 @@ class BoardLink:
         self.stream = stream
         self.reader = FrameReader()
         self._sequence = 0
+        self.sent = 0  # frames sent, each with a sequence number of its own (not repeats)
+        self._synced = False
 
     def send(self, message: str, /, **fields: float | int) -> int:
         """Send a message; its sequence number."""
         sequence = self._sequence
         self._sequence = (self._sequence + 1) & 0xFFFF
+        self.sent += 1
         self.repeat(message, sequence, **fields)
         return sequence
 
     def repeat(self, message: str, sequence: int, /, **fields: float | int) -> None:
         """Send a message again with its first sequence number: a board that executed it
-        answers with the same ack and does not execute it twice (docs/protocol.md)."""
-        self.stream.write(codec.encode(message, sequence, **fields))
+        answers with the same ack and does not execute it twice (docs/protocol.md). The first
+        frame on a link comes after a zero byte: a frame a host before cut short ends there,
+        so the board does not read this one as its tail."""
+        data = codec.encode(message, sequence, **fields)
+        self.stream.write(data if self._synced else b"\x00" + data)
+        self._synced = True
 
     def poll(self) -> list[Decoded]:
         """The messages that have arrived."""

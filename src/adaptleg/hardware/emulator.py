@@ -17,6 +17,7 @@ run on for ``AFTER_HOSTS_S`` (a board does not stop when its host does: its watc
 from __future__ import annotations
 
 import os
+import resource
 import socket
 import time
 import tty
@@ -34,6 +35,13 @@ RELAYS = ("host", "boards")  # who relays each board's angle to the other
 HEARTBEAT_EVERY_POSITIONS = 10  # = host.HEARTBEAT_EVERY_POSITIONS
 LOCKSTEP_WAIT_S = 1.0  # a host that stopped relaying: the boards tick on (their watchdogs act)
 AFTER_HOSTS_S = 0.3
+# What one tick reads of a host, and holds for a board whose ring is full: 4 KB, 44 ticks of the
+# wire at 921,600 baud (92 bytes a tick) and 8 of the board's 512-byte ring. A host that sends
+# faster floods the link: the socket's own buffer then holds it back, and what the board cannot
+# take beyond the 4 KB is lost as a full UART ring loses it (counted: ``overrun_bytes``), so a
+# flood neither grows the emulator nor leaves it deaf after it has passed.
+RECEIVE_BYTES_PER_TICK = 4096
+PENDING_BYTES = 4096
 
 
 class _TcpEndpoint:
@@ -66,7 +74,7 @@ class _TcpEndpoint:
         if self.connection is None:
             return b""
         try:
-            data = self.connection.recv(65536)
+            data = self.connection.recv(RECEIVE_BYTES_PER_TICK)
         except BlockingIOError:
             return b""
         except OSError:
@@ -114,7 +122,7 @@ class _PtyEndpoint:
 
     def receive(self) -> bytes | None:
         try:
-            data = os.read(self.master, 65536)
+            data = os.read(self.master, RECEIVE_BYTES_PER_TICK)
         except BlockingIOError:
             self.connected = True  # the other end is open, with nothing to say yet
             return b""
@@ -189,13 +197,20 @@ class _Port:
         self.pending = b""  # from the host, not yet taken by the board's ring
         self.to_board = LossyFrames(faults, 2 * stream)
         self.to_host = LossyFrames(faults, 2 * stream + 1)
-        self.relays_in = FrameReader()
-        self.positions_out = FrameReader()
+        self.was_connected = False
+        self.cut = False
+        self.overrun_bytes = 0
+        self.new_session()
+
+    def new_session(self) -> None:
+        """Counts from zero, nothing pending: what a session before left says nothing of this
+        one's (a host that relayed none of it would hold lock-step back a second a tick)."""
+        self.pending = b""
+        self.relays_in, self.positions_out = FrameReader(), FrameReader()
         self.relays = 0  # sent by the host (lost ones too: lockstep waits for none of them)
         self.heartbeats = 0
         self.positions = 0
-        self.was_connected = False
-        self.cut = False
+        self.heard = False  # a byte of this session's host has reached the board
 
     @property
     def connected(self) -> bool:
@@ -212,11 +227,14 @@ class _Port:
             return
         if not data:
             return
-        self.was_connected = True
+        self.was_connected = self.heard = True
         for message in self.relays_in.feed(data):
             self.relays += message.name == "relay"
             self.heartbeats += message.name == "heartbeat"
         self.pending += self.to_board.pass_through(data)
+        if len(self.pending) > PENDING_BYTES:  # a UART's ring full: the rest is lost
+            self.overrun_bytes += len(self.pending) - PENDING_BYTES
+            self.pending = self.pending[:PENDING_BYTES]
 
     def send(self, data: bytes) -> None:
         if not data or not self.connected:
@@ -250,7 +268,11 @@ class Emulator:
         if relay not in RELAYS:
             raise ValueError(f"relay {relay!r}: one of {', '.join(RELAYS)}")
         self.relay = relay
-        self.leg = EmulatedLeg(config, faults, wired=relay == "boards")
+        self._leg_of = lambda: EmulatedLeg(config, faults, wired=relay == "boards")
+        self.leg = self._leg_of()
+        self._in_session = False  # a host on either link
+        self._leg_used = False  # a host's bytes have reached its boards
+        self.sessions = 0
         self.pace = pace
         self.link_faults = link_faults.check()
         ports = ports if ports is not None else {"knee": 0, "ankle": 0}
@@ -279,9 +301,28 @@ class Emulator:
         for port in self.ports.values():
             port.accept()
             port.receive()
+        self._sessions()
+        for port in self.ports.values():
             if port.pending:
                 taken = self.leg.boards[port.board].receive(port.pending)
                 port.pending = port.pending[taken:]
+
+    def _sessions(self) -> None:
+        """Every session from a clean state: a session is from a host's first connection to
+        the moment no host is on either link. When one ends its counts and what it left pending
+        go; when the next begins, a leg a host has spoken to is a new one, on its stand with
+        its boards just powered up (what a session before did to it, a failed one too, is not
+        this one's)."""
+        present = any(p.connected for p in self.ports.values())
+        if self._in_session and not present:
+            self._leg_used |= any(p.heard for p in self.ports.values())
+            for port in self.ports.values():
+                port.new_session()
+        elif present and not self._in_session:
+            if self._leg_used:
+                self.leg, self._leg_used = self._leg_of(), False
+            self.sessions += 1
+        self._in_session = present
 
     def _relayed(self) -> bool:
         """Every position sent has been relayed (or no host is there to relay it, or the boards
@@ -353,6 +394,9 @@ class Emulator:
             "frames_corrupted": sum(p.to_board.corrupted + p.to_host.corrupted
                                     for p in self.ports.values()),
             "relay_round_trip_us": _percentiles(self.relay_waits_s),
+            "overrun_bytes": sum(p.overrun_bytes for p in self.ports.values()),
+            "max_resident_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+            "sessions": self.sessions,
         }  # fmt: skip
 
     def close(self) -> None:

@@ -56,6 +56,7 @@ class HardwareLog:
         # from, with the reference model's input r of that tick (5.8), computed once per sample
         self._held: list[tuple[int, float, float, float]] = []
         self._ankle: dict[int, dict] = {}
+        self._last_ankle: dict | None = None  # the last row's own ankle record
         self._newest_ankle = -1
         # knee_fast records (with the knee_slow before them) whose ankle record may still come:
         # the two boards' links are read one after the other, in any order
@@ -101,9 +102,15 @@ class HardwareLog:
         s, rpc = self.setup, self._rad_per_count
         t = fast["tick"] * s.timing.controller_period_s
         # The ankle's record of the same tick of the leg: the one after the relayed angle the
-        # knee used (the host's relay is a tick late); lost, the knee's relayed angle.
+        # knee used (the host's relay is a tick late); lost, its angle is the knee's relayed
+        # one and the rest is held from the ankle's last record, as a board holds a lost relay
+        # (with zeros the row's ankle error was its whole desired angle: 8° at 1 % lost).
         ankle = self._ankle.get(fast["ankle_tick"] + 1)
         q1 = (ankle["pitch_counts"] if ankle else fast["ankle_counts"]) * rpc
+        if ankle is None:
+            ankle = self._last_ankle
+        else:
+            self._last_ankle = ankle
         q2 = fast["knee_counts"] * rpc
         qr, dqr = self._reference(fast["tick"])
         currents = (fast["current_a"], ankle["current_1_a"] if ankle else 0.0,

@@ -12,7 +12,7 @@ import time
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from adaptleg.errors import AdaptLegError
+from adaptleg.errors import HardwareError
 from adaptleg.firmware.board_configs import ankle_board_config, knee_board_config
 from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_config
 from adaptleg.hardware.board_link import BoardLink
@@ -39,17 +39,30 @@ HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
 HEARTBEAT_EVERY_POSITIONS = 10
 REPLY_TIMEOUT_S = 2.0
 RESEND_AFTER_S = 0.05  # a command whose ack has not come is sent again (a lossy link)
-STOP_WITHIN_S = 0.3
+# The stop is sent again until both boards ack it, for at most a reply's timeout: on a loaded
+# machine an ack can take longer than a few tenths to be read (0.3 s left boards to their
+# watchdogs' damping in a loaded test run); it ends as soon as both have acked.
+STOP_WITHIN_S = REPLY_TIMEOUT_S
+# Progress: a board runs 1,000 ticks a second of the wall clock; one whose ticks come at under
+# 1 % of that (fewer than 50 in 5 s: an emulator held back, a board's loop starved) is running
+# no loop the run's figures could describe, though the link is alive. The run ends "stalled".
+PROGRESS_WINDOW_S = 5.0
+MIN_TICKS_PER_WINDOW = 50
+# A link that loses more than 2 % of the frames either way ends the run "link lossy": a wired
+# UART link in order loses none (CRC-checked; at a bit error rate of 1e-9 one 600-bit frame in
+# 1.7 million), so two in a hundred is a link at fault (a loose cable, a wrong baud, a noisy
+# ground), and the log misses as many of the run's samples, the boards as many relays.
+LOSSY_LINK_FRACTION = 0.02
 HELLO = "hello"  # the key of hello's reply (which, unlike an ack, carries no sequence number)
 
 
-class HostError(AdaptLegError):
+class HostError(HardwareError):
     """A board that does not answer, answers wrongly, or reports a fault."""
 
 
 class HardwareRun(NamedTuple):
     run: Run
-    ended: str  # "completed", "fault", "interrupted", "link lost"
+    ended: str  # "completed", "fault", "interrupted", "link lost", "stalled", "link lossy"
     faults: list[dict]
 
 
@@ -212,9 +225,15 @@ class Host:
         try:
             self.connect()
             self.start()
+            window = (time.monotonic(), self._last_tick["knee"])
             while self._last_tick["knee"] < samples - 1:
                 self._pump()
                 now = time.monotonic()
+                if now - window[0] >= PROGRESS_WINDOW_S:
+                    if self._last_tick["knee"] - window[1] < MIN_TICKS_PER_WINDOW:
+                        ended = "stalled"
+                        break
+                    window = (now, self._last_tick["knee"])
                 if now - last_beat >= HEARTBEAT_PERIOD_S:
                     last_beat = now
                     for link in self.links.values():
@@ -239,9 +258,23 @@ class Host:
         self._drain(0.05 if ended != "link lost" else 0.0)
         self.log.keep_ticks(samples)  # a last read may bring a tick more than asked for
         run = self.log.run(self.name, self.config)
+        loss = self._link_loss(run)
+        run.metrics["link.lost_fraction"] = Metric(loss, "")
+        if ended == "completed" and loss > LOSSY_LINK_FRACTION:
+            ended = "link lossy"
         run.metrics["hardware.ended"] = Metric(ended, "")
         run.metrics["hardware.faults"] = Metric(len(self.log.faults), "faults")
         return HardwareRun(run, ended, self.log.faults)
+
+    def _link_loss(self, run: Run) -> float:
+        """The larger of the fractions lost each way: the knee's ticks without a row of the
+        log, and the host's frames a board saw missing (its count wraps at 65,536: the last
+        65 s of a longer run)."""
+        missing = run.metrics["link.missing_samples"].value
+        lost = [missing / max(1, missing + len(run.time_s))]
+        for board, link in self.links.items():
+            lost.append(run.metrics[f"link.{board}_lost_frames"].value / max(1, link.sent))
+        return float(max(lost))
 
     def _drain(self, seconds: float) -> None:
         """Read what is still arriving (the stop's acks, a last fault) for ``seconds``."""
