@@ -84,6 +84,15 @@ int al_message_to_fields(uint8_t type, const uint8_t *in, uint32_t length, doubl
         values[2] = (double)m.restart;
         return 3;
     }
+    case AL_MSG_EMULATION_REPLY: {
+        al_msg_emulation_reply m;
+        if (!al_msg_emulation_reply_unpack(in, length, &m)) {
+            return -1;
+        }
+        values[0] = (double)m.payload_kg;
+        values[1] = (double)m.leg_crc;
+        return 2;
+    }
     case AL_MSG_POSITION: {
         al_msg_position m;
         if (!al_msg_position_unpack(in, length, &m)) {
@@ -248,6 +257,12 @@ uint32_t al_message_from_fields(uint8_t type, const double *values, uint8_t *out
         m.firmware = (uint16_t)values[1];
         m.restart = (uint8_t)values[2];
         return al_msg_boot_pack(&m, out);
+    }
+    case AL_MSG_EMULATION_REPLY: {
+        al_msg_emulation_reply m;
+        m.payload_kg = (float)values[0];
+        m.leg_crc = (uint16_t)values[1];
+        return al_msg_emulation_reply_pack(&m, out);
     }
     case AL_MSG_POSITION: {
         al_msg_position m;

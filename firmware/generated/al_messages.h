@@ -218,6 +218,10 @@ static inline int al_msg_relay_unpack(const uint8_t *in, uint32_t length, al_msg
     return 1;
 }
 
+/* emulation (host -> board): what leg do you emulate: the emulator answers emulation_reply, a board (which emulates none) acks unknown_type */
+#define AL_MSG_EMULATION 0x0Au
+#define AL_MSG_EMULATION_BYTES 0u
+
 /* hello_reply (board -> host): the answer to hello */
 #define AL_MSG_HELLO_REPLY 0x81u
 #define AL_MSG_HELLO_REPLY_BYTES 9u
@@ -305,6 +309,29 @@ static inline int al_msg_boot_unpack(const uint8_t *in, uint32_t length, al_msg_
     m->board = al_get_u8(&p);
     m->firmware = al_get_u16(&p);
     m->restart = al_get_u8(&p);
+    return 1;
+}
+
+/* emulation_reply (board -> host): the emulator's answer to emulation (never a board's) */
+#define AL_MSG_EMULATION_REPLY 0x84u
+#define AL_MSG_EMULATION_REPLY_BYTES 6u
+typedef struct {
+    float payload_kg; /* [kg] the emulated leg's payload */
+    uint16_t leg_crc; /* [-] CRC-16 of the emulated leg's plant */
+} al_msg_emulation_reply;
+static inline uint32_t al_msg_emulation_reply_pack(const al_msg_emulation_reply *m, uint8_t *out) {
+    uint8_t *p = out;
+    al_put_f32(&p, m->payload_kg);
+    al_put_u16(&p, m->leg_crc);
+    return (uint32_t)(p - out);
+}
+static inline int al_msg_emulation_reply_unpack(const uint8_t *in, uint32_t length, al_msg_emulation_reply *m) {
+    if (length != AL_MSG_EMULATION_REPLY_BYTES) {
+        return 0;
+    }
+    const uint8_t *p = in;
+    m->payload_kg = al_get_f32(&p);
+    m->leg_crc = al_get_u16(&p);
     return 1;
 }
 

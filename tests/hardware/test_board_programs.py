@@ -89,6 +89,18 @@ def test_hello_names_the_board_and_its_configurations_crc(config):
     assert reply["config_crc"] == _config_crc(knee_board_config(setup), knee_safety_config(setup))
 
 
+@pytest.mark.parametrize("board", ["knee", "ankle"])
+def test_a_board_emulates_no_leg_and_acks_the_question_unknown_type(config, board):
+    """``emulation`` is the emulator's to answer (``leg_identity``); a board's program knows no
+    such message and acks it ``unknown_type``, which the host takes as a real board."""
+    host = TickHost(EmulatedLeg(config))
+    host.tick(1)
+    sequence = host.send(board, "emulation")
+    host.tick(1)
+    assert [a["status"] for a in host.acks(board, sequence)] == [STATUS["unknown_type"]]
+    assert not any(m.name == "emulation_reply" for m in host.said[board])
+
+
 def test_a_gain_changes_the_crc_as_the_host_computes_it_and_only_while_idle(config):
     host = TickHost(EmulatedLeg(config))
     host.tick(2)

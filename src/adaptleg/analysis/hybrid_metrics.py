@@ -30,7 +30,11 @@ def _oscillation_metrics(run: Run, error_deg: np.ndarray, settled: np.ndarray) -
     """The vibration the thesis saw (5.4.4): ``knee.position_oscillation_p2p`` [deg], the peak to
     peak (0.5–99.5 percentile) of the knee's error above 2 Hz, and ``knee.position_oscillation_
     visible``, whether it reaches ``VISIBLE_DEG``; ``knee.velocity_oscillation`` [deg/s], the RMS
-    of the estimated knee velocity above 2 Hz (Fig. 5.21)."""
+    of the estimated knee velocity above 2 Hz (Fig. 5.21). None for a run shorter than a period
+    of the cutoff (0.5 s), which has no oscillation above it to measure (the filter run both
+    ways needs more samples than that, too)."""
+    if run.time_s[-1] - run.time_s[0] < 1.0 / OSCILLATION_CUTOFF_HZ:
+        return {}
     rate_hz = 1.0 / float(run.time_s[1] - run.time_s[0])
     shake = _high_pass(error_deg, rate_hz)[settled]
     p2p = float(np.percentile(shake, 99.5) - np.percentile(shake, 0.5))

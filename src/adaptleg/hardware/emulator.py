@@ -26,9 +26,11 @@ from typing import Any
 import numpy as np
 
 from adaptleg.hardware.emulated_leg import NO_FAULTS, EmulatedLeg, InjectedFaults
+from adaptleg.hardware.leg_identity import leg_identity
 from adaptleg.hardware.lossy_link import NO_LINK_FAULTS, LinkFaults, LossyFrames
+from adaptleg.link import codec, frame
 from adaptleg.link.can_stream import CanByteStream
-from adaptleg.link.messages import MODE_NAMES, MODES
+from adaptleg.link.messages import BY_NAME, MODE_NAMES, MODES
 from adaptleg.link.stream import FrameReader
 
 RELAYS = ("host", "boards")  # who relays each board's angle to the other
@@ -41,6 +43,7 @@ AFTER_HOSTS_S = 0.3
 # take beyond the 4 KB is lost as a full UART ring loses it (counted: ``overrun_bytes``), so a
 # flood neither grows the emulator nor leaves it deaf after it has passed.
 RECEIVE_BYTES_PER_TICK = 4096
+EMULATION = BY_NAME["emulation"].code
 PENDING_BYTES = 4096
 
 
@@ -187,6 +190,31 @@ class _CanEndpoint:
         self.stream.close()
 
 
+class _Queries:
+    """The host's frames the emulator answers itself (``emulation``), taken out of the bytes to
+    the board (which would ack them ``unknown_type``, as a real board does); a frame's bytes
+    wait for its end."""
+
+    def __init__(self) -> None:
+        self._partial = b""
+
+    def take(self, data: bytes) -> tuple[bytes, int]:
+        """(the bytes for the board, how many queries were among them)."""
+        *frames, self._partial = (self._partial + data).split(b"\x00")
+        kept, asked = bytearray(), 0
+        for wire in frames:
+            body = frame.cobs_decode(wire) if wire else None
+            checked = frame.check_body(body) if body is not None else "cobs"
+            if not isinstance(checked, str) and checked[0] == EMULATION:
+                asked += 1
+                continue
+            kept += wire + b"\x00"
+        if len(self._partial) > frame.MAX_WIRE_BYTES:  # no frame: junk, for the board to drop
+            kept += self._partial
+            self._partial = b""
+        return bytes(kept), asked
+
+
 class _Port:
     """One board's link to the host (a TCP or CAN endpoint) with the injected losses, and the
     counts lock-step pacing needs."""
@@ -200,17 +228,22 @@ class _Port:
         self.was_connected = False
         self.cut = False
         self.overrun_bytes = 0
+        self.queries = _Queries()
+        self.asked = 0  # emulation queries not yet answered
         self.new_session()
 
     def new_session(self) -> None:
-        """Counts from zero, nothing pending: what a session before left says nothing of this
-        one's (a host that relayed none of it would hold lock-step back a second a tick)."""
-        self.pending = b""
+        """Counts from zero: what a session before left says nothing of this one's (a host
+        that relayed none of it would hold lock-step back a second a tick)."""
         self.relays_in, self.positions_out = FrameReader(), FrameReader()
         self.relays = 0  # sent by the host (lost ones too: lockstep waits for none of them)
         self.heartbeats = 0
         self.positions = 0
-        self.heard = False  # a byte of this session's host has reached the board
+
+    def _closed(self) -> None:
+        """The host closed the link: what it left half-sent goes with it."""
+        self.endpoint.disconnect()
+        self.pending, self.queries, self.asked = b"", _Queries(), 0
 
     @property
     def connected(self) -> bool:
@@ -223,15 +256,17 @@ class _Port:
     def receive(self) -> None:
         data = self.endpoint.receive()
         if data is None:  # the host closed the link
-            self.endpoint.disconnect()
+            self._closed()
             return
         if not data:
             return
-        self.was_connected = self.heard = True
+        self.was_connected = True
         for message in self.relays_in.feed(data):
             self.relays += message.name == "relay"
             self.heartbeats += message.name == "heartbeat"
-        self.pending += self.to_board.pass_through(data)
+        to_board, asked = self.queries.take(self.to_board.pass_through(data))
+        self.asked += asked
+        self.pending += to_board
         if len(self.pending) > PENDING_BYTES:  # a UART's ring full: the rest is lost
             self.overrun_bytes += len(self.pending) - PENDING_BYTES
             self.pending = self.pending[:PENDING_BYTES]
@@ -270,8 +305,9 @@ class Emulator:
         self.relay = relay
         self._leg_of = lambda: EmulatedLeg(config, faults, wired=relay == "boards")
         self.leg = self._leg_of()
-        self._in_session = False  # a host on either link
-        self._leg_used = False  # a host's bytes have reached its boards
+        self._identity = leg_identity(self.leg.setup, config)
+        self._in_session = False  # a host on both links
+        self._leg_heard = False  # a host's bytes have reached this leg's boards
         self.sessions = 0
         self.pace = pace
         self.link_faults = link_faults.check()
@@ -303,26 +339,30 @@ class Emulator:
             port.receive()
         self._sessions()
         for port in self.ports.values():
+            if port.asked:  # what leg this is (``leg_identity``), answered at once
+                payload_kg, crc = self._identity
+                port.send(codec.encode("emulation_reply", 0, payload_kg=payload_kg,
+                                       leg_crc=crc) * port.asked)  # fmt: skip
+                port.asked = 0
             if port.pending:
                 taken = self.leg.boards[port.board].receive(port.pending)
                 port.pending = port.pending[taken:]
+                self._leg_heard = True
 
     def _sessions(self) -> None:
-        """Every session from a clean state: a session is from a host's first connection to
-        the moment no host is on either link. When one ends its counts and what it left pending
-        go; when the next begins, a leg a host has spoken to is a new one, on its stand with
-        its boards just powered up (what a session before did to it, a failed one too, is not
-        this one's)."""
-        present = any(p.connected for p in self.ports.values())
-        if self._in_session and not present:
-            self._leg_used |= any(p.heard for p in self.ports.values())
+        """Every session from a clean state: a session is a host on both links, and each
+        begins with its counts at zero and, when a host before (a failed one too, on one link)
+        spoke to the leg's boards, a new leg, on its stand with its boards just powered up.
+        Called between reading the hosts and handing their bytes on: this session's first
+        bytes go to the new leg."""
+        both = all(p.connected for p in self.ports.values())
+        if both and not self._in_session:
+            if self._leg_heard:
+                self.leg, self._leg_heard = self._leg_of(), False
             for port in self.ports.values():
                 port.new_session()
-        elif present and not self._in_session:
-            if self._leg_used:
-                self.leg, self._leg_used = self._leg_of(), False
             self.sessions += 1
-        self._in_session = present
+        self._in_session = both
 
     def _relayed(self) -> bool:
         """Every position sent has been relayed (or no host is there to relay it, or the boards

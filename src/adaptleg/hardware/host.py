@@ -18,6 +18,7 @@ from adaptleg.firmware.safety_config import ankle_safety_config, knee_safety_con
 from adaptleg.hardware.board_link import BoardLink
 from adaptleg.hardware.board_settings import board_settings
 from adaptleg.hardware.hardware_log import HardwareLog
+from adaptleg.hardware.leg_identity import leg_identity
 from adaptleg.link.frame import PROTOCOL_VERSION, crc16
 from adaptleg.link.messages import (
     BOARDS,
@@ -53,7 +54,9 @@ MIN_TICKS_PER_WINDOW = 50
 # 1.7 million), so two in a hundred is a link at fault (a loose cable, a wrong baud, a noisy
 # ground), and the log misses as many of the run's samples, the boards as many relays.
 LOSSY_LINK_FRACTION = 0.02
-HELLO = "hello"  # the key of hello's reply (which, unlike an ack, carries no sequence number)
+# The requests answered by a reply of their own (which, unlike an ack, carries no sequence
+# number: kept under the request's name), by the reply's name.
+REQUEST_OF_REPLY = {"hello_reply": "hello", "emulation_reply": "emulation"}
 
 
 class HostError(HardwareError):
@@ -108,8 +111,8 @@ class Host:
                         link.send("heartbeat")
         elif name == "ack":
             self._pending[(board, values["sequence"])] = values
-        elif name == "hello_reply":
-            self._pending[(board, HELLO)] = values
+        elif name in REQUEST_OF_REPLY:
+            self._pending[(board, REQUEST_OF_REPLY[name])] = values
         elif name == "boot":  # a board that restarts mid-run has lost its run
             if self._last_tick[board] >= 0:
                 self.log.faults.append({"board": board, "fault": -1, "tick": 0,
@@ -119,12 +122,16 @@ class Host:
                 self._last_tick[board] = values["tick"]
             self.log.add(board, name, values)
 
-    def _request(self, board: str, message: str, **fields) -> dict:
-        """Send a command until its ack (or hello's reply) comes; an error when refused."""
+    def _request(self, board: str, message: str, unknown_ok: bool = False, **fields) -> dict:
+        """Send a command until its ack (or its reply) comes; an error when refused, but for
+        ``unknown_ok``, an empty reply when the board knows no such message."""
         link = self.links[board]
         sequence = link.send(message, **fields)
-        key = (board, HELLO if message == "hello" else sequence)
-        self._pending.pop(key, None)
+        keys: list[tuple[str, int | str]] = [(board, sequence)]  # its ack
+        if message in REQUEST_OF_REPLY.values():
+            keys.insert(0, (board, message))  # its reply
+        for key in keys:
+            self._pending.pop(key, None)
         start = time.monotonic()
         resent = start
         while time.monotonic() < start + REPLY_TIMEOUT_S:
@@ -132,9 +139,11 @@ class Host:
                 resent = time.monotonic()
                 link.repeat(message, sequence, **fields)
             self._pump()
-            if key in self._pending:
+            for key in [k for k in keys if k in self._pending]:
                 reply = self._pending.pop(key)
                 status = reply.get("status", 0)
+                if unknown_ok and status == STATUS["unknown_type"]:
+                    return {}
                 if status != STATUS["ok"]:
                     raise HostError(f"the {board} board refused {message}: "
                                     f"{STATUS_NAMES.get(status, status)}")  # fmt: skip
@@ -142,11 +151,29 @@ class Host:
             time.sleep(0.0002)
         raise HostError(f"the {board} board did not answer {message} within {REPLY_TIMEOUT_S} s")
 
+    def _check_emulated_leg(self) -> None:
+        """An emulator's leg must be the run's (``leg_identity``); a board emulates none."""
+        emulated = self._request("knee", "emulation", unknown_ok=True)
+        if not emulated:
+            return
+        payload_kg, crc = leg_identity(self.setup, self.config)
+        if emulated["payload_kg"] != payload_kg:
+            raise HostError(f"the emulator's leg carries {emulated['payload_kg']:.4g} kg, this "
+                            f"run's {payload_kg:.4g} kg (payload_lb = "
+                            f"{self.config['payload_lb']:g}): start the emulator with the "
+                            "run's --set")  # fmt: skip
+        if emulated["leg_crc"] != crc:
+            raise HostError("the emulator's leg is not this run's (its plant differs: the leg, "
+                            "actuator, lab or push settings): start the emulator with the run's "
+                            "--set")  # fmt: skip
+
     # --- the run ---
     def connect(self) -> None:
         """Hello to both: the right boards, protocol and firmware, and the scenario's
         configuration (the CRC of what the board holds against the host's); a board whose
-        configuration differs is sent the scenario's gains and trajectory, then checked again."""
+        configuration differs is sent the scenario's gains and trajectory, then checked again.
+        Last, an emulator is asked what leg it emulates, which must be the run's (a board
+        emulates none)."""
         s = self.setup
         structs = {"knee": (knee_board_config(s), knee_safety_config(s)),
                    "ankle": (ankle_board_config(s), ankle_safety_config(s))}  # fmt: skip
@@ -174,6 +201,7 @@ class Host:
                         f"the host can set (CRC {crc:#06x} after its gains and trajectory, "
                         f"expected {expected[board]:#06x}): build its firmware with this "
                         "scenario's header (python -m adaptleg.firmware.config_header)")
+        self._check_emulated_leg()  # (last: what the boards hold is theirs to say first)
 
     def _configure(self, board: str, structs: tuple) -> None:
         """Send the scenario's gains and trajectory (``board_settings``) to an idle board."""

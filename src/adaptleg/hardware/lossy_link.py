@@ -8,6 +8,7 @@ import random
 from typing import NamedTuple
 
 from adaptleg.errors import AdaptLegError
+from adaptleg.link import frame
 
 
 class LinkFaults(NamedTuple):
@@ -56,6 +57,9 @@ class LossyFrames:
                 wire = self._flip_a_bit(wire)
                 self.corrupted += 1
             out += wire + b"\x00"
+        if len(self._partial) > frame.MAX_WIRE_BYTES:  # longer than any frame: junk, passed on
+            out += self._partial  # (for the receiver to drop; held, a flood would grow it)
+            self._partial = b""
         return bytes(out)
 
     def _flip_a_bit(self, wire: bytes) -> bytes:

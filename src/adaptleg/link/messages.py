@@ -113,6 +113,9 @@ MESSAGES: tuple[Message, ...] = (
             (_f("joint", "B", "-", "JOINTS"), _f("counts", "i", "counts", "the encoder's word"),
              _f("tick", "I", "ticks", "the source board's tick")),
             "the other board's joint angle (sec. 2.2.3)"),  # fmt: skip
+    Message("emulation", 0x0A, "host", (),
+            "what leg do you emulate: the emulator answers emulation_reply, a board (which "
+            "emulates none) acks unknown_type"),  # fmt: skip
     Message("hello_reply", 0x81, "board",
             (_f("board", "B", "-", "BOARDS"), _f("protocol", "B", "-", "PROTOCOL_VERSION"),
              _f("firmware", "H", "-", "FIRMWARE_VERSION"),
@@ -126,6 +129,10 @@ MESSAGES: tuple[Message, ...] = (
     Message("boot", 0x83, "board", (_f("board", "B", "-", "BOARDS"), _f("firmware", "H"),
                                     _f("restart", "B", "-", "RESTARTS: why it started")),
             "sent once after power-up or reset: a reset mid-run is seen"),  # fmt: skip
+    Message("emulation_reply", 0x84, "board",
+            (_f("payload_kg", "f", "kg", "the emulated leg's payload"),
+             _f("leg_crc", "H", "-", "CRC-16 of the emulated leg's plant")),
+            "the emulator's answer to emulation (never a board's)"),  # fmt: skip
     Message("position", 0x89, "board",
             (_f("joint", "B", "-", "JOINTS"), _f("counts", "i", "counts"),
              _f("tick", "I", "ticks")),
