@@ -41,3 +41,22 @@ def test_a_registered_sagittal_controller_runs_by_name():
     finally:
         SAGITTAL_CONTROLLERS._entries.pop("no-gravity-adaptation")
     assert "no-gravity-adaptation" not in get_scenario("sagittal-tracking").controllers
+
+
+@pytest.mark.parametrize("overrides, logged_hz", [
+    ({"log_rate_hz": 1e9}, 10_000.0),  # ideal: the controller at the plant's 10 kHz
+    ({"log_rate_hz": 1e9, "ideal": False}, 1000.0),  # the 1 kHz controller
+    ({"log_rate_hz": 100.0}, 100.0),  # what was asked, when it ran
+])  # fmt: skip
+def test_a_run_records_the_log_rate_it_ran_at(overrides, logged_hz, tmp_path):
+    """A log rate above the controller's is clamped to it (every logged sample a controller
+    sample): the run's configuration, and the config.toml it writes, say the rate that ran."""
+    import adaptleg
+    from adaptleg.config import flatten, parse_toml
+
+    run = adaptleg.run("knee-sim", duration_s=0.2, **overrides)
+    assert run.config["log_rate_hz"] == logged_hz
+    assert np.allclose(np.diff(run.time_s), 1.0 / logged_hz)
+    saved = run.save(tmp_path / "run", plots=False)
+    written = flatten(parse_toml((saved / "config.toml").read_text(encoding="utf-8")))
+    assert written["log_rate_hz"] == logged_hz

@@ -91,7 +91,19 @@ class Scenario:
         if "run.diverged" not in run.metrics:  # a runner that knows the actuators checks more
             run.metrics.update(divergence_metrics(run))
         run.draw_figures = draw_figures
+        _record_the_log_rate_that_ran(run)
         return run
+
+
+def _record_the_log_rate_that_ran(run: Run) -> None:
+    """A log rate above the controller's logs at the controller's (every logged sample is a
+    controller sample: ``simulation.timing``); the run's configuration then says so, not what
+    was asked (``log_rate_hz = 1e9`` went into config.toml beside a 1 kHz log)."""
+    if "log_rate_hz" not in run.config or len(run.time_s) < 2:
+        return
+    ran = float(f"{1.0 / float(run.time_s[1] - run.time_s[0]):.12g}")
+    if ran < run.config["log_rate_hz"]:
+        run.config = {**run.config, "log_rate_hz": ran}
 
 
 def draw_figures(run: Run, directory) -> None:
