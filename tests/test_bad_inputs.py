@@ -613,6 +613,9 @@ def _edited_shipped_urdf(tmp_path, pattern: str, replacement: str) -> Path:
     (r'ixx="[^"]*"', 'ixx="-0.5"', "principal moments"),
     (r'<axis xyz="[^"]*"/>', '<axis xyz="0 0 0"/>', "a joint moves no mass"),
     (r'type="revolute"', 'type="fixed"', None),  # one joint left: still a leg
+    (r'lower="([^"]*)" upper="([^"]*)"', r'lower="\2" upper="\1"',
+     "has limits lower = 0.785398, upper = -0.785398 (allowed: lower <= upper)"),
+    (r'lower="[^"]*"', 'lower="nan"', "lower value (nan) is not a valid float"),
 ])  # fmt: skip
 def test_a_urdf_no_rigid_body_could_be_is_refused(pattern, replacement, says, tmp_path):
     """Physically impossible inertial data or a joint that moves nothing: one line naming the

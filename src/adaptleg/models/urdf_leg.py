@@ -145,10 +145,16 @@ def example_robot_data_urdf(relative: str) -> Path:
 def _check_physical(leg: UrdfLeg) -> None:
     """One line for a leg no rigid body could be: no movable joint; a body's mass negative or
     not finite; its inertia about its centre of mass not positive semi-definite or breaking the
-    triangle inequality (each principal moment at most the sum of the other two); or a joint that
-    moves no mass at all (a zero axis, or only massless links beyond it: M(q) singular)."""
+    triangle inequality (each principal moment at most the sum of the other two); a joint whose
+    limits are not a range (lower above upper); or a joint that moves no mass at
+    all (a zero axis, or only massless links beyond it: M(q) singular)."""
     if leg.n == 0:
         raise AdaptLegError(f"{leg.name}: no movable joint (allowed: revolute or prismatic ones)")
+    limits = zip(leg.joint_names, leg.model.lowerPositionLimit, leg.model.upperPositionLimit)
+    for joint, lower, upper in limits:
+        if lower > upper:  # (not numbers: urdfdom refuses them, its reason is ours)
+            raise AdaptLegError(f"{leg.name}: joint {joint!r} has limits lower = {lower:g}, "
+                                f"upper = {upper:g} (allowed: lower <= upper)")  # fmt: skip
     for j, joint in enumerate(leg.joint_names, start=1):
         body = leg.model.inertias[j]
         where = f"{leg.name}: the body of joint {joint!r}"
