@@ -47,3 +47,12 @@ class ConfigurationError(AdaptLegError):
 class HardwareError(AdaptLegError):
     """A board that does not answer, answers wrongly, or reports a fault: not the user's input
     (the command line's exit code 4, as a hardware run that a fault ended)."""
+
+
+class OutputError(AdaptLegError):
+    """A file or run directory that could not be written (a full disk, a quota, a file-size
+    limit): nothing of it is left behind."""
+
+    def __init__(self, path, error: OSError) -> None:
+        reason = error.strerror or str(error)
+        super().__init__(f"{path}: cannot be written ({reason}); nothing of it was left")

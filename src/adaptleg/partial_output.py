@@ -19,7 +19,7 @@ import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
-from adaptleg.errors import AdaptLegError
+from adaptleg.errors import AdaptLegError, OutputError
 
 NAME_MAX_BYTES = 255  # a file name's limit on Linux's and macOS's file systems
 
@@ -89,6 +89,9 @@ def new_file(path: str | Path, option: str) -> Iterator[Path]:
         if path.exists():
             raise AdaptLegError(f"{option} {path}: appeared while it was written (not replaced)")
         os.replace(partial, path)
+    except OSError as error:  # a full disk, a quota, a file-size limit: one line, no partial
+        partial.unlink(missing_ok=True)
+        raise OutputError(path, error) from None
     except BaseException:
         partial.unlink(missing_ok=True)
         raise

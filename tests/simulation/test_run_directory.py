@@ -201,3 +201,43 @@ def test_an_out_through_dot_dot_makes_no_directory_on_the_way(tmp_path, capsys):
     assert main(argv) == 2
     assert "exists already" in capsys.readouterr().err
     assert not (tmp_path / "a" / "b").exists()
+
+
+def _limited_to(size_bytes: int):
+    """A child's files limited to ``size_bytes`` (a full disk, as a process meets it: its write
+    fails; SIGXFSZ ignored so that it fails with EFBIG instead of killing the process)."""
+    import resource
+    import signal
+
+    def limit() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (size_bytes, size_bytes))
+
+    return limit
+
+
+@pytest.mark.parametrize("what, limit_bytes", [("run", 100_000), ("mjcf", 1_000)])
+def test_a_full_disk_is_one_line_the_metrics_printed_and_nothing_left(tmp_path, what,
+                                                                      limit_bytes):
+    """A write that fails for want of space (here a file-size limit: the 5 s run's signals are
+    0.6 MB, the MJCF 8 kB) ends in one line naming the path, after a run's metrics are printed;
+    no partial, no claimed directory is left; the kernels' cache, which cannot be written
+    either, costs nothing but a compile."""
+    import subprocess
+
+    if what == "run":
+        argv = ["run", "knee-sim", "--set", "duration_s=5", "--no-plots", "--out",
+                str(tmp_path / "out")]  # fmt: skip
+        get_scenario("knee-sim").run({"duration_s": 0.01})  # its kernels cached: no compile
+    else:
+        if not os.environ.get("CI"):
+            pytest.importorskip("mujoco")
+        argv = ["model", "--mjcf", str(tmp_path / "leg.xml")]
+    process = subprocess.run([sys.executable, "-m", "adaptleg", *argv], capture_output=True,
+                             text=True, preexec_fn=_limited_to(limit_bytes))  # fmt: skip
+    assert process.returncode == 2, process.stderr
+    lines = [line for line in process.stderr.strip().splitlines() if "compiling" not in line]
+    assert len(lines) == 1 and "cannot be written" in lines[0] and "nothing of it" in lines[0]
+    if what == "run":
+        assert "knee.max_abs_position_error" in process.stdout  # the results were printed
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

@@ -178,6 +178,12 @@ class KernelCache(FunctionCache):
             source_stamp=stamp,
         )  # fmt: skip
 
+    def save_overload(self, sig, data):
+        """Save a compiled overload; a cache that cannot be written (a full disk, a quota, a
+        read-only install) costs the next process a compile, and never this run its results."""
+        with contextlib.suppress(OSError):
+            super().save_overload(sig, data)
+
     def _index_key(self, sig, codegen):
         files = sorted(_signature_files(getattr(sig, "args", sig)))
         reached = "".join(source_digest(file) for file in files if os.path.exists(file))

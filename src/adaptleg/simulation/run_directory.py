@@ -28,7 +28,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from adaptleg.errors import ConfigurationError
+from adaptleg.errors import ConfigurationError, OutputError
 from adaptleg.partial_output import clean_after_killed, hidden_name, partial_tag
 
 DEFAULT_ROOT = Path("runs")
@@ -145,6 +145,9 @@ def atomic_directory(directory: str | Path) -> Iterator[Path]:
         os.umask(mask)
         os.chmod(partial, 0o777 & ~mask)  # mkdtemp makes it private; a run directory is not
         _rename_into_place(partial, target, claimed)
+    except OSError as error:  # a full disk, a quota, a file-size limit: one line, no partial
+        shutil.rmtree(partial, ignore_errors=True)
+        raise OutputError(target, error) from None
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
         raise
