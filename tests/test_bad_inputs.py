@@ -641,3 +641,47 @@ def test_a_urdf_without_a_movable_joint_is_refused(tmp_path):
     path.write_text(text)
     with pytest.raises(AdaptLegError, match="no movable joint"):
         UrdfLeg.from_urdf(path)
+
+
+_DATA = Path(adaptleg.__file__).parent / "data"
+_IMPLAUSIBLE = [  # (file, scenario key, text, replacement, what the one line says)
+    ("thor_leg.toml", "leg_file", "length_m = 0.4354", "length_m = 1e-300",
+     "shin.length_m: got 1e-300 (allowed: a number in [0.001, 10])"),
+    ("thor_leg.toml", "leg_file", "mass_kg = 2.25", "mass_kg = 1e300",
+     "shin.mass_kg: got 1e+300 (allowed: a number in [0.001, 10000])"),
+    ("thor_leg.toml", "leg_file", "y1_mm", "y1_mm = 1e300 #", "a number in [-10000, 10000]"),
+    ("thor_actuator.toml", "actuator_file", "continuous_current_a = 6.0",
+     "continuous_current_a = 20.0", "got 20, above peak_current_a = 12"),
+    ("thor_actuator.toml", "actuator_file", "current_bandwidth_hz = 0.0",
+     "current_bandwidth_hz = 1e-300", "a number in [1, 1e+06] or 0"),
+    ("thor_actuator.toml", "actuator_file", "lead_mm = 2.0", "lead_mm = 1e-300",
+     "ball_screw.lead_mm: got 1e-300 (allowed: a number in [0.1, 100])"),
+    ("legs/thor_sagittal_actuators.toml", "actuators_file", "lead_mm = 2.0", "lead_mm = 1e-300",
+     "lead_mm = 1e-300 (allowed: a number in [0.1, 100])"),
+    ("legs/thor_sagittal_actuators.toml", "actuators_file", "point_b_mm = [60.438, 379.157, 0.0]",
+     "point_b_mm = [98.101, 746.472, 0.0]",  # the thigh's pivot at q = 0
+     "mm apart (allowed: pivots at least 1 mm apart at every angle)"),
+    ("legs/thor_sagittal_actuators.toml", "actuators_file", "point_b_mm = [60.438, 379.157, 0.0]",
+     "point_b_mm = [196.202, 1057.544, 0.0]", "its moment arm reaches 0"),  # radial at q = 0
+    ("legs/thor_sagittal_actuators.toml", "actuators_file", "point_a_mm = [98.101, 311.072, 0.0]",
+     "point_a_mm = [1e300, 311.072, 0.0]", "each a number in [-10000, 10000]"),
+]
+
+
+@pytest.mark.parametrize("file, key, text, replacement, says", _IMPLAUSIBLE)
+def test_an_implausible_leg_actuator_or_strut_is_refused_where_it_is_written(
+        file, key, text, replacement, says, tmp_path):
+    """The plausibility ranges (``parameter_schema``: written once) on the leg file, the actuator
+    file and a URDF leg's strut sidecar: a typo's 1e-300 or 1e300 (it overflowed in ``show``, or
+    divided by nothing later), a drive's continuous current above its peak, struts whose pivots
+    coincide or whose moment arm crosses zero: one line that names the field, before any run."""
+    scenario = "urdf-sagittal-tracking" if key == "actuators_file" else "squat"
+    if scenario.startswith("urdf"):
+        pytest.importorskip("pinocchio")
+    shipped = (_DATA / file).read_text(encoding="utf-8")
+    assert text in shipped
+    edited = tmp_path / Path(file).name
+    edited.write_text(shipped.replace(text, replacement, 1), encoding="utf-8")
+    with pytest.raises(AdaptLegError) as refused:
+        adaptleg.run(scenario, duration_s=0.01, **{key: str(edited)})
+    assert says in str(refused.value) and "\n" not in str(refused.value)

@@ -51,7 +51,7 @@ def test_user_file_of_same_shape_loads(tmp_path):
 def test_missing_field(tmp_path):
     """A missing field is named, with what it should be."""
     err = _error(_edited(tmp_path, "mass_kg = 2.25                           # m1\n", ""))
-    assert err.field == "shin.mass_kg" and "missing" in str(err) and "> 0" in str(err)
+    assert err.field == "shin.mass_kg" and "missing" in str(err) and "[0.001, 10000]" in str(err)
 
 
 def test_missing_section(tmp_path):
@@ -84,7 +84,7 @@ def test_non_finite_value(tmp_path, value):
 def test_mass_not_positive(tmp_path, value):
     """mass ≤ 0 is refused."""
     err = _error(_edited(tmp_path, "mass_kg = 1.6458", f"mass_kg = {value}"))
-    assert err.field == "thigh.mass_kg" and "> 0" in err.allowed
+    assert err.field == "thigh.mass_kg" and err.allowed == "a number in [0.001, 10000]"
 
 
 @pytest.mark.parametrize("value", ["0.0", "-0.01"])

@@ -22,10 +22,15 @@ from adaptleg.models.actuator_geometry import (
 )
 from adaptleg.models.parameter_schema import (
     ANGLE,
-    ANY,
     DEG,
+    GRAVITY_M_PER_S2,
+    LATERAL_MM,
+    LINK_INERTIA_KG_M2,
+    LINK_LENGTH_M,
+    LINK_MASS_KG,
     MM,
-    POSITIVE,
+    OFFSET_M,
+    PIVOT_MM,
     Field,
     number,
     read_toml_document,
@@ -45,13 +50,13 @@ from adaptleg.models.parameters import (
 BUILTIN_THOR = "thor_leg.toml"
 
 _LINK = (
-    Field("length_m", 1.0, POSITIVE, "m"),
-    Field("com_x_m", 1.0, ANY, "m"),
-    Field("com_y_m", 1.0, ANY, "m"),
-    Field("mass_kg", 1.0, POSITIVE, "kg"),
-    Field("inertia_kg_m2", 1.0, POSITIVE, "kg·m²"),
+    Field("length_m", 1.0, LINK_LENGTH_M, "m"),
+    Field("com_x_m", 1.0, OFFSET_M, "m"),
+    Field("com_y_m", 1.0, OFFSET_M, "m"),
+    Field("mass_kg", 1.0, LINK_MASS_KG, "kg"),
+    Field("inertia_kg_m2", 1.0, LINK_INERTIA_KG_M2, "kg·m²"),
 )
-_ACTUATOR = tuple(Field(k, MM, ANY, "mm") for k in ("x1_mm", "y1_mm", "x2_mm", "y2_mm"))
+_ACTUATOR = tuple(Field(k, MM, PIVOT_MM, "mm") for k in ("x1_mm", "y1_mm", "x2_mm", "y2_mm"))
 
 # section name -> (typed object, its fields in the object's order)
 _SECTIONS: dict[str, tuple[type, tuple[Field, ...]]] = {
@@ -62,8 +67,8 @@ _SECTIONS: dict[str, tuple[type, tuple[Field, ...]]] = {
     "ankle_lateral": (
         AnkleLateralOffsets,
         (
-            Field("shin_offset_mm", MM, POSITIVE, "mm"),
-            Field("foot_offset_mm", MM, POSITIVE, "mm"),
+            Field("shin_offset_mm", MM, LATERAL_MM, "mm"),
+            Field("foot_offset_mm", MM, LATERAL_MM, "mm"),
         ),
     ),
     "joint_range": (
@@ -76,10 +81,10 @@ _SECTIONS: dict[str, tuple[type, tuple[Field, ...]]] = {
     "knee_model": (
         KneeModelParameters,
         (
-            Field("inertia_kg_m2", 1.0, POSITIVE, "kg·m²"),
-            Field("com_x_m", 1.0, ANY, "m"),
-            Field("com_y_m", 1.0, ANY, "m"),
-            Field("mass_kg", 1.0, POSITIVE, "kg"),
+            Field("inertia_kg_m2", 1.0, LINK_INERTIA_KG_M2, "kg·m²"),
+            Field("com_x_m", 1.0, OFFSET_M, "m"),
+            Field("com_y_m", 1.0, OFFSET_M, "m"),
+            Field("mass_kg", 1.0, LINK_MASS_KG, "kg"),
         ),
     ),
 }
@@ -106,7 +111,7 @@ def parse_leg_description(document: dict[str, Any], source: str) -> LegDescripti
     name = document["name"]
     if not isinstance(name, str) or not name.strip():
         raise ParameterFileError(source, "name", f"got {name!r}", "a non-empty string")
-    gravity = number(document["gravity_m_per_s2"], source, "gravity_m_per_s2", POSITIVE)
+    gravity = number(document["gravity_m_per_s2"], source, "gravity_m_per_s2", GRAVITY_M_PER_S2)
     groups = {
         name: section(document[name], source, name, cls, fields)
         for name, (cls, fields) in _SECTIONS.items()
@@ -136,7 +141,7 @@ def _describe_top(key: str) -> str:
     if key == "name":
         return "a non-empty string"
     if key == "gravity_m_per_s2":
-        return POSITIVE.allowed
+        return GRAVITY_M_PER_S2.allowed
     if key == "assumed":
         return "a list of dotted field names, possibly empty"
     return "a table with " + ", ".join(f.key for f in _SECTIONS[key][1])

@@ -34,6 +34,43 @@ NON_NEGATIVE = Check(lambda v: v >= 0.0, "a finite number >= 0")
 ANGLE = Check(lambda v: -180.0 <= v <= 180.0, "a finite number in [-180, 180]")
 
 
+def between(low: float, high: float, zero: bool = False) -> Check:
+    """A number in [low, high] (or, with ``zero``, exactly 0: "none", as a drive's bandwidth)."""
+    allowed = f"a number in [{low:g}, {high:g}]" + (" or 0" if zero else "")
+    return Check(lambda v: low <= v <= high or (zero and v == 0.0), allowed)
+
+
+# What a robot leg's parameters can be, in the units of the files' keys: written once, used by
+# the leg file, the actuator file and the URDF legs' strut sidecar. Each range is wider than any
+# leg or actuator built by an order of magnitude or more each way (a link of a millimetre to ten
+# metres, a screw lead of a tenth of a millimetre to 10 cm): what they refuse is a typo's 1e-300
+# or 1e300, which would pass "> 0" and then overflow, divide by nothing or diverge far from the
+# line that holds it.
+LINK_LENGTH_M = between(1e-3, 10.0)
+OFFSET_M = between(-10.0, 10.0)  # a centre of mass from its joint
+LINK_MASS_KG = between(1e-3, 1e4)
+LINK_INERTIA_KG_M2 = between(1e-9, 1e4)
+PIVOT_MM = between(-1e4, 1e4)  # an actuator's pivot from its joint
+LATERAL_MM = between(1e-3, 1e3)
+GRAVITY_M_PER_S2 = between(1e-3, 100.0)
+TORQUE_CONSTANT_MNM_PER_A = between(0.1, 1e5)
+ROTOR_INERTIA_G_CM2 = between(1e-3, 1e7)
+CURRENT_A = between(1e-3, 1e3)
+BANDWIDTH_HZ = between(1.0, 1e6, zero=True)  # 0: the current follows its command at once
+LEAD_MM = between(0.1, 100.0)
+STROKE_MM = between(0.0, 1e4)
+FORCE_N = between(0.0, 1e6)  # a friction force (0: none)
+CALIBRATION_FORCE_N = between(1e-3, 1e6)
+VISCOUS_N_S_PER_M = between(0.0, 1e7)
+SMOOTHING_MM_PER_S = between(1e-3, 1e4)
+STIFFNESS_N_PER_MM = between(1e-3, 1e7)
+LOAD_CELL_CAPACITY_LB = between(1e-3, 1e6)
+COUNTS = between(1.0, 2.0**32)
+VOLTS = between(1e-3, 1e3)
+MILLIVOLTS = between(0.0, 1e4)
+FREQUENCY_HZ = between(1e-3, 1e6)
+
+
 class Field(NamedTuple):
     """One key of a section and how to read it."""
 

@@ -19,7 +19,9 @@ import numpy as np
 
 from adaptleg.config import parse_toml, tomllib
 from adaptleg.errors import AdaptLegError
-from adaptleg.models.parameter_schema import regular_file_problem
+from adaptleg.models.parameter_schema import LEAD_MM, PIVOT_MM, STROKE_MM, regular_file_problem
+
+MIN_PIVOT_DISTANCE_M = 1e-3  # closer, a strut's ∂L/∂q = d·J/L divides by next to nothing
 
 FIELDS = {"name": str, "joints": list, "link_a": str, "point_a_mm": list, "link_b": str,
           "point_b_mm": list, "lead_mm": float, "stroke_mm": list}  # fmt: skip
@@ -60,13 +62,15 @@ def _strut(path: Path, k: int, entry: dict) -> Strut:
         raise AdaptLegError(f"{where}: missing {missing or 'nothing'}, unknown {unknown or 'none'}"
                             f"; fields: {', '.join(FIELDS)}")  # fmt: skip
     points = [np.asarray(entry[f], dtype=float) for f in ("point_a_mm", "point_b_mm")]
-    if any(p.shape != (3,) or not np.all(np.isfinite(p)) for p in points):
-        raise AdaptLegError(f"{where}: point_a_mm and point_b_mm are [x, y, z] in millimetres")
+    if any(p.shape != (3,) or not np.all([PIVOT_MM.test(v) for v in p]) for p in points):
+        raise AdaptLegError(f"{where}: point_a_mm and point_b_mm are [x, y, z] in millimetres, "
+                            f"each {PIVOT_MM.allowed}")  # fmt: skip
     stroke = entry["stroke_mm"]
-    if len(stroke) != 2 or not 0 <= stroke[0] < stroke[1]:
-        raise AdaptLegError(f"{where}: stroke_mm = {stroke}: [shortest, longest], 0 <= a < b")
-    if not float(entry["lead_mm"]) > 0:
-        raise AdaptLegError(f"{where}: lead_mm = {entry['lead_mm']}: must be > 0")
+    if len(stroke) != 2 or not (all(STROKE_MM.test(v) for v in stroke) and stroke[0] < stroke[1]):
+        raise AdaptLegError(f"{where}: stroke_mm = {stroke}: [shortest, longest], shortest < "
+                            f"longest, each {STROKE_MM.allowed}")  # fmt: skip
+    if not LEAD_MM.test(float(entry["lead_mm"])):
+        raise AdaptLegError(f"{where}: lead_mm = {entry['lead_mm']} (allowed: {LEAD_MM.allowed})")
     return Strut(entry["name"], tuple(entry["joints"]), entry["link_a"], points[0] / 1e3,
                  entry["link_b"], points[1] / 1e3, float(entry["lead_mm"]) / 1e3,
                  (stroke[0] / 1e3, stroke[1] / 1e3))  # fmt: skip
@@ -96,6 +100,21 @@ class StrutKinematics:
                 ids.append(model.addFrame(frame))
             self._frames.append((ids[0], ids[1]))
         leg.data = model.createData()  # with the new frames
+        self._check_geometry()
+
+    def _check_geometry(self) -> None:
+        """Each strut over its first joint's range (``moment_arm_ranges``): its pivots never
+        closer than a millimetre (coinciding, ∂L/∂q = d·J/L divides by nothing) and its moment
+        arm never 0 (the strut would hold nothing there: a singular allocation)."""
+        for strut, (shortest, _, low, high) in zip(self.struts, self.moment_arm_ranges(),
+                                                   strict=True):  # fmt: skip
+            where = f"actuator {strut.name} over {strut.joints[0]}'s range"
+            if shortest < MIN_PIVOT_DISTANCE_M:
+                raise AdaptLegError(f"{where}: its pivots come {1e3 * shortest:.3g} mm apart "
+                                    "(allowed: pivots at least 1 mm apart at every angle)")
+            if low <= 0.0 <= high:
+                raise AdaptLegError(f"{where}: its moment arm reaches 0 (from {1e3 * low:.3g} "
+                                    f"to {1e3 * high:.3g} mm; allowed: one sign over the range)")
 
     def lengths_and_moment_arms(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(L [m] per strut, ∂L/∂q [m/rad], shape (struts, n)) at q."""
@@ -109,7 +128,8 @@ class StrutKinematics:
             jac = [pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3]
                    for f in (a, b)]  # fmt: skip
             lengths[k] = np.linalg.norm(d)
-            arms[k] = d @ (jac[0] - jac[1]) / lengths[k]
+            # (coinciding pivots have no direction: no moment arm, refused by _check_geometry)
+            arms[k] = d @ (jac[0] - jac[1]) / lengths[k] if lengths[k] > 0.0 else np.nan
         return lengths, arms
 
     def moment_arm_ranges(self, samples: int = 201) -> list[tuple[float, float, float, float]]:

@@ -13,8 +13,21 @@ from typing import NamedTuple
 
 from adaptleg.errors import ParameterFileError
 from adaptleg.models.parameter_schema import (
-    NON_NEGATIVE,
-    POSITIVE,
+    BANDWIDTH_HZ,
+    CALIBRATION_FORCE_N,
+    COUNTS,
+    CURRENT_A,
+    FORCE_N,
+    FREQUENCY_HZ,
+    LEAD_MM,
+    LOAD_CELL_CAPACITY_LB,
+    MILLIVOLTS,
+    ROTOR_INERTIA_G_CM2,
+    SMOOTHING_MM_PER_S,
+    STIFFNESS_N_PER_MM,
+    TORQUE_CONSTANT_MNM_PER_A,
+    VISCOUS_N_S_PER_M,
+    VOLTS,
     Check,
     Field,
     read_toml_document,
@@ -101,36 +114,36 @@ class ActuatorDescription:
 
 _TABLES = {
     "motor": (
-        Field("torque_constant_mnm_per_a", 1e-3, POSITIVE, "mN·m/A"),
-        Field("rotor_inertia_g_cm2", 1e-7, POSITIVE, "g·cm²"),
+        Field("torque_constant_mnm_per_a", 1e-3, TORQUE_CONSTANT_MNM_PER_A, "mN·m/A"),
+        Field("rotor_inertia_g_cm2", 1e-7, ROTOR_INERTIA_G_CM2, "g·cm²"),
     ),
     "drive": (
-        Field("peak_current_a", 1.0, POSITIVE, "A"),
-        Field("continuous_current_a", 1.0, POSITIVE, "A"),
-        Field("current_bandwidth_hz", 1.0, NON_NEGATIVE, "Hz"),
+        Field("peak_current_a", 1.0, CURRENT_A, "A"),
+        Field("continuous_current_a", 1.0, CURRENT_A, "A"),
+        Field("current_bandwidth_hz", 1.0, BANDWIDTH_HZ, "Hz"),
         Field("command_sign", 1.0, SIGN, "-"),
     ),
-    "ball_screw": (Field("lead_mm", 1e-3, POSITIVE, "mm"), Field("efficiency", 1.0, FRACTION, "-")),
+    "ball_screw": (Field("lead_mm", 1e-3, LEAD_MM, "mm"), Field("efficiency", 1.0, FRACTION, "-")),
     "friction": (
-        Field("coulomb_n", 1.0, NON_NEGATIVE, "N"),
-        Field("viscous_n_s_per_m", 1.0, NON_NEGATIVE, "N·s/m"),
-        Field("smoothing_velocity_mm_per_s", 1e-3, POSITIVE, "mm/s"),
+        Field("coulomb_n", 1.0, FORCE_N, "N"),
+        Field("viscous_n_s_per_m", 1.0, VISCOUS_N_S_PER_M, "N·s/m"),
+        Field("smoothing_velocity_mm_per_s", 1e-3, SMOOTHING_MM_PER_S, "mm/s"),
     ),
     "compliance": (
-        Field("stiffness_n_per_mm", 1e3, POSITIVE, "N/mm"),
-        Field("damping_n_s_per_m", 1.0, NON_NEGATIVE, "N·s/m"),
+        Field("stiffness_n_per_mm", 1e3, STIFFNESS_N_PER_MM, "N/mm"),
+        Field("damping_n_s_per_m", 1.0, VISCOUS_N_S_PER_M, "N·s/m"),
     ),
     "load_cell": (
-        Field("capacity_lb", LB_TO_N, POSITIVE, "lb"),
-        Field("calibration_counts", 1.0, POSITIVE, "counts"),
-        Field("calibration_force_n", 1.0, POSITIVE, "N"),
-        Field("amplifier_limit_v", 1.0, POSITIVE, "V"),
-        Field("adc_reference_v", 1.0, POSITIVE, "V"),
+        Field("capacity_lb", LB_TO_N, LOAD_CELL_CAPACITY_LB, "lb"),
+        Field("calibration_counts", 1.0, COUNTS, "counts"),
+        Field("calibration_force_n", 1.0, CALIBRATION_FORCE_N, "N"),
+        Field("amplifier_limit_v", 1.0, VOLTS, "V"),
+        Field("adc_reference_v", 1.0, VOLTS, "V"),
         Field("adc_bits", 1.0, BITS, "bits"),
-        Field("noise_mv_rms", 1e-3, NON_NEGATIVE, "mV"),
-        Field("interference_mv", 1e-3, NON_NEGATIVE, "mV"),
-        Field("interference_hz", 1.0, POSITIVE, "Hz"),
-        Field("filter_cutoff_hz", 1.0, POSITIVE, "Hz"),
+        Field("noise_mv_rms", 1e-3, MILLIVOLTS, "mV"),
+        Field("interference_mv", 1e-3, MILLIVOLTS, "mV"),
+        Field("interference_hz", 1.0, FREQUENCY_HZ, "Hz"),
+        Field("filter_cutoff_hz", 1.0, FREQUENCY_HZ, "Hz"),
     ),
     "encoder": (Field("bits", 1.0, BITS, "bits"),),
 }
@@ -166,6 +179,10 @@ def load_actuator_description(path: str | Path | None = None) -> ActuatorDescrip
     motor, drive, screw, friction, compliance, cell, encoder = (
         _table(document, source, t) for t in _TABLES
     )
+    if drive[1] > drive[0]:  # a drive cannot hold more than its peak
+        raise ParameterFileError(source, "drive.continuous_current_a",
+                                 f"got {drive[1]:g}, above peak_current_a = {drive[0]:g}",
+                                 "at most the peak current")  # fmt: skip
     counts, force, limit, reference, bits = cell[1], cell[2], cell[3], cell[4], cell[5]
     levels = 2.0**bits
     # counts per newton = levels/reference · (reference / (2·limit)) · volts_per_newton
