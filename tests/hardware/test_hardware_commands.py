@@ -133,6 +133,8 @@ def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path, ending, code):
      "cannot open the knee link"),
     (["emulate", "squat", "--inject", "wobble=1"], "KEY one of stuck_knee_encoder_at_s"),
     (["emulate", "squat", "--inject", "drop_fraction=2"], "drop_fraction = 2.0: allowed 0 to 1"),
+    (["emulate", "squat", "--knee-port", "99999"], "--knee-port 99999: allowed 0"),
+    (["emulate", "squat", "--ankle-port", "-1"], "--ankle-port -1: allowed 0"),
 ])  # fmt: skip
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, argv, says):
     out = tmp_path / "run"

@@ -55,6 +55,9 @@ def command_emulate(args: argparse.Namespace) -> int:
 
     config = _hybrid_config(args.name, args.set)
     leg_faults, link_faults = _parse_injections(args.inject)
+    for option, port in (("--knee-port", args.knee_port), ("--ankle-port", args.ankle_port)):
+        if not 0 <= port <= 65535:
+            raise AdaptLegError(f"{option} {port}: allowed 0 (any free port) to 65535")
     try:
         emulator = Emulator(config, {"knee": args.knee_port, "ankle": args.ankle_port},
                             args.pace, leg_faults, link_faults, args.bind,
