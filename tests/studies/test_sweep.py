@@ -154,3 +154,22 @@ def test_a_diverged_samples_missing_metrics_count_as_non_finite():
     summary = sweep_summary(sweep)
     entry = summary["metrics"]["e"]
     assert entry["non_finite"] == 1 and entry["max"] == 0.7
+
+
+def test_a_draw_its_run_would_refuse_is_named_before_any_sample_runs(tmp_path, capsys,
+                                                                     monkeypatch):
+    """A list with one duration of -1 s: the sweep stops before its first run, in one line that
+    names the sample and its draws (it ran the samples before it, then stopped without saying
+    which, and kept none)."""
+    import adaptleg.studies.batch as batch
+
+    ran = []
+    monkeypatch.setattr(batch, "_run_variant", lambda job: ran.append(job) or {})
+    out = tmp_path / "sweep"
+    argv = ["sweep", "knee-sim", "--samples", "40", "--vary", "duration_s=[0.2, -1.0]",
+            "--workers", "1", "--no-plots", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 2
+    err = [line for line in capsys.readouterr().err.splitlines() if "error" in line]
+    assert len(err) == 1 and " of 40 (duration_s = -1.0): duration_s = -1.0: must be > 0" in err[0]
+    assert err[0].split("error: ")[1].startswith("sample ")
+    assert ran == [] and not out.exists()

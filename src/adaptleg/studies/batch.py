@@ -18,8 +18,8 @@ import pyarrow as pa
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
-from adaptleg.config import parse_value, resolve_config
-from adaptleg.errors import ConfigurationError
+from adaptleg.config import parse_value, shown
+from adaptleg.errors import AdaptLegError, ConfigurationError
 from adaptleg.models.parameter_schema import regular_file_problem
 from adaptleg.studies.worker_pool import map_in_workers
 
@@ -76,17 +76,26 @@ def run_batch(
     variants: list[dict],
     workers: int | None = None,
     progress: Callable[[], object] | None = None,
+    noun: str = "variant",
 ) -> list[dict]:
     """Metrics of each variant (``{key: {value, unit, thesis}}``), in the variants' order.
 
-    Every variant is checked against the scenario's keys before any runs. ``progress`` is called
-    once per finished variant (a progress bar's update).
+    Every variant is checked as its run would check it (``Scenario.check``) before any runs, and
+    one that would be refused is named with its number and overrides: a sweep's draw of -1 s
+    ran the 25 before it, then stopped without saying which, and kept none. ``progress`` is
+    called once per finished variant (a progress bar's update); ``noun`` names a variant in
+    that line (a sweep's are samples).
     """
     from adaptleg.scenarios import get_scenario
 
     scenario = get_scenario(name)
-    for overrides in variants:
-        resolve_config(scenario.defaults, overrides)
+    for number, overrides in enumerate(variants, start=1):
+        try:
+            scenario.check(overrides)
+        except AdaptLegError as error:
+            settings = ", ".join(f"{k} = {shown(v)}" for k, v in overrides.items())
+            raise ConfigurationError(f"{noun} {number} of {len(variants)} ({settings}): "
+                                     f"{error}") from None  # fmt: skip
     jobs = [(name, overrides) for overrides in variants]
     workers = workers or os.cpu_count() or 1
     if workers == 1 or len(jobs) == 1:

@@ -152,7 +152,7 @@ def run_sweep(
     resolve_config(scenario.defaults, fixed)
     distributions = sweep_distributions(name, scenario.defaults, fixed, vary or {})
     drawn = draw_variants(scenario.defaults, distributions, samples, seed)
-    documents = run_batch(name, [{**fixed, **v} for v in drawn], workers, progress)
+    documents = run_batch(name, [{**fixed, **v} for v in drawn], workers, progress, "sample")
     metrics = [{key: m["value"] for key, m in doc.items()} for doc in documents]
     units = {key: m["unit"] for key, m in documents[0].items()}
     return Sweep(
