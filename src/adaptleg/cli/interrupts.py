@@ -39,8 +39,12 @@ _signal_number = int(signal.SIGINT)  # which of ENDING asked
 # interrupted LLVM pass builder raised from its finaliser at exit), and multiprocessing's
 # finaliser registry (a ``Finalize`` interrupted in its constructor was called at exit and
 # printed a traceback; seen in CI). Not the rest of multiprocessing: a sweep waits on its
-# workers' results there, and must stop when asked.
-_UNSAFE = ("<frozen importlib", "/numba/", "/llvmlite/", "/multiprocessing/util.py")
+# workers' results there, and must stop when asked. And adaptleg's own claims and renames of
+# its outputs: one interrupted between a claim's mkdir and its bookkeeping left the claimed
+# directory behind (seen on a loaded machine). Their frames are on the stack only while they
+# claim, rename or clean up, never while the block that writes an output runs.
+_UNSAFE = ("<frozen importlib", "/numba/", "/llvmlite/", "/multiprocessing/util.py",
+           "/adaptleg/simulation/run_directory.py", "/adaptleg/partial_output.py")  # fmt: skip
 
 
 def _inside_unsafe(frame: FrameType | None) -> bool:

@@ -37,14 +37,15 @@ RELAYS = ("host", "boards")  # who relays each board's angle to the other
 HEARTBEAT_EVERY_POSITIONS = 10  # = host.HEARTBEAT_EVERY_POSITIONS
 LOCKSTEP_WAIT_S = 1.0  # a host that stopped relaying: the boards tick on (their watchdogs act)
 AFTER_HOSTS_S = 0.3
-# What one tick reads of a host, and holds for a board whose ring is full: 4 KB, 44 ticks of the
-# wire at 921,600 baud (92 bytes a tick) and 8 of the board's 512-byte ring. A host that sends
-# faster floods the link: the socket's own buffer then holds it back, and what the board cannot
-# take beyond the 4 KB is lost as a full UART ring loses it (counted: ``overrun_bytes``), so a
-# flood neither grows the emulator nor leaves it deaf after it has passed.
-RECEIVE_BYTES_PER_TICK = 4096
-EMULATION = BY_NAME["emulation"].code
+# What one tick reads of a host (64 KB: the few MB a flood leaves in the kernel's socket buffers
+# drain in a hundred ticks; 4 KB took seconds on a loaded machine, past a host's hello timeout)
+# and holds for a board whose ring is full (4 KB: 44 ticks of the wire at 921,600 baud, 92 bytes
+# a tick, and 8 of the board's 512-byte ring). What the board cannot take beyond that is lost as
+# a full UART ring loses it (counted: ``overrun_bytes``), so a flood neither grows the emulator
+# nor leaves it deaf after it has passed.
+RECEIVE_BYTES_PER_TICK = 65536
 PENDING_BYTES = 4096
+EMULATION = BY_NAME["emulation"].code
 
 
 class _TcpEndpoint:
