@@ -288,8 +288,11 @@ DIVERGING = [
 def test_a_diverged_run_exits_3_says_so_and_keeps_its_record(argv, fragment, tmp_path, monkeypatch,
                                                              capsys):  # fmt: skip
     import json
+    import warnings
 
-    code, err, _ = _cli([*argv, "--out", "r", "--no-plots"], tmp_path, monkeypatch, capsys)
+    with warnings.catch_warnings():  # numpy's overflow warnings of its metrics are no message
+        warnings.simplefilter("error", RuntimeWarning)
+        code, err, _ = _cli([*argv, "--out", "r", "--no-plots"], tmp_path, monkeypatch, capsys)
     assert code == 3, err
     _assert_one_line_error(err, fragment)
     metrics = json.loads((tmp_path / "work" / "r" / "metrics.json").read_text())["metrics"]

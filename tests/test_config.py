@@ -1,5 +1,7 @@
 """Scenario configuration: overrides, type checks, TOML."""
 
+from pathlib import Path
+
 import pytest
 
 from adaptleg.config import config_toml, nest, parse_value, resolve_config
@@ -76,3 +78,18 @@ def test_every_scenarios_configuration_reads_back_from_its_config_toml():
         defaults = get_scenario(name).defaults
         written = flatten(tomllib.loads(config_toml(defaults)))
         assert resolve_config(defaults, written) == resolve_config(defaults, {}), name
+
+
+def test_a_byte_order_mark_is_no_content(tmp_path):
+    """A TOML file an editor on Windows saved with a BOM: read as without it (tomllib called it
+    "Invalid statement (at line 1, column 1)")."""
+    from adaptleg.config import flatten, parse_toml
+
+    assert parse_toml("\ufeffduration_s = 1.5\n") == {"duration_s": 1.5}
+    leg = tmp_path / "leg.toml"
+    import adaptleg
+
+    shipped = (Path(adaptleg.__file__).parent / "data" / "thor_leg.toml").read_text("utf-8")
+    leg.write_text("\ufeff" + shipped, encoding="utf-8")
+    run = adaptleg.run("knee-sim", duration_s=0.01, leg_file=str(leg))
+    assert flatten(run.config)["leg_file"] == str(leg)

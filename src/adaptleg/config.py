@@ -28,10 +28,11 @@ else:  # pragma: no cover
 
 def parse_toml(text: str) -> dict:
     """A TOML document: ``tomllib.loads``, where one nested too deeply for its recursive parser
-    is a ``TOMLDecodeError`` like any other invalid TOML, not a ``RecursionError``. Every TOML
-    the project reads goes through here."""
+    is a ``TOMLDecodeError`` like any other invalid TOML, not a ``RecursionError``; a leading
+    byte-order mark, which editors on Windows write and tomllib calls an "Invalid statement",
+    is no content and is skipped. Every TOML the project reads goes through here."""
     try:
-        return tomllib.loads(text)
+        return tomllib.loads(text.removeprefix("\ufeff"))
     except RecursionError:
         raise tomllib.TOMLDecodeError("arrays or tables nested too deeply") from None
 

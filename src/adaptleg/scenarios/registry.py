@@ -8,6 +8,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.config import resolve_config
 from adaptleg.registry import Registry
@@ -87,7 +89,11 @@ class Scenario:
     def run_config(self, config: dict[str, Any]) -> Run:
         """Run a resolved configuration; the ``Run`` knows how to draw its figures."""
         self._check_realism(config)
-        run = self.runner(config)
+        # A diverged run's metrics overflow (the square of an error gone to 1e200, a mean of
+        # inf): the run says so (run.diverged, exit 3); numpy's warnings would only repeat it
+        # in words no user needs (they reached the command line's stderr).
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            run = self.runner(config)
         if "run.diverged" not in run.metrics:  # a runner that knows the actuators checks more
             run.metrics.update(divergence_metrics(run))
         run.draw_figures = draw_figures
