@@ -134,6 +134,12 @@ def test_ctrl_c_stops_both_boards_and_keeps_the_log(tmp_path, ending, code):
     (["emulate", "squat", "--inject", "wobble=1"], "KEY one of stuck_knee_encoder_at_s"),
     (["emulate", "squat", "--inject", "drop_fraction=2"], "drop_fraction = 2.0: allowed 0 to 1"),
     (["emulate", "squat", "--knee-port", "99999"], "--knee-port 99999: allowed 0"),
+    (["hardware", "run", "squat", "--knee", "socket://localhost:99999", "--ankle", "loop://"],
+     "expected socket://HOST:PORT, PORT 1 to 65535"),
+    (["hardware", "run", "squat", "--knee", "rfc2217://x", "--ankle", "loop://"],
+     "expected rfc2217://HOST:PORT"),
+    (["hardware", "run", "squat", "--knee", "loop://", "--ankle", "socket://:5"],
+     "the ankle link 'socket://:5': expected socket://HOST:PORT"),
     (["emulate", "squat", "--ankle-port", "-1"], "--ankle-port -1: allowed 0"),
 ])  # fmt: skip
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, argv, says):

@@ -20,12 +20,30 @@ def open_link(url: str, board: str, baud: int = DEFAULT_BAUD):
         import serial
     except ImportError:
         raise AdaptLegError("the host needs pyserial: pip install 'adaptleg[hardware]'") from None
+    _check_network_url(url, board)
     try:
         stream = serial.serial_for_url(url, baudrate=baud, timeout=0)
-    except (serial.SerialException, ValueError, OSError) as exc:
+    except (serial.SerialException, ValueError, OSError, TypeError) as exc:
         raise AdaptLegError(f"cannot open the {board} link {url!r}: {exc}") from None
     _no_delay(stream)
     return stream
+
+
+NETWORK_SCHEMES = ("socket://", "rfc2217://")
+
+
+def _check_network_url(url: str, board: str) -> None:
+    """A ``socket://`` or ``rfc2217://`` URL is SCHEME HOST:PORT (then pyserial's options): one
+    line for what pyserial reports in its internals' words (a port of 99999 came back as
+    ``'debug|info|warning|error'``, a missing one as a comparison with None)."""
+    scheme = next((s for s in NETWORK_SCHEMES if url.startswith(s)), None)
+    if scheme is None:
+        return
+    address = url.removeprefix(scheme).partition("?")[0].partition("/")[0]
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise AdaptLegError(f"the {board} link {url!r}: expected {scheme}HOST:PORT, PORT 1 to "
+                            "65535")  # fmt: skip
 
 
 def _no_delay(stream) -> None:
