@@ -35,7 +35,11 @@ def _cli(argv: list[str], tmp_path: Path, monkeypatch, capsys) -> tuple[int, str
 
 
 def _assert_one_line_error(err: str, fragment: str) -> None:
-    lines = err.strip().splitlines()
+    """One line of error (besides the compile notice a process prints when it compiles a
+    kernel: a developer's first run after an edit, or a second suite that shares the cache)."""
+    from adaptleg.compiled.notice import MESSAGE
+
+    lines = [line for line in err.strip().splitlines() if line != MESSAGE]
     assert len(lines) == 1, err
     assert lines[0].startswith("adaptleg: error: "), err
     assert fragment in lines[0], (fragment, err)

@@ -41,8 +41,9 @@ AFTER_HOSTS_S = 0.3
 # drain in a hundred ticks; 4 KB took seconds on a loaded machine, past a host's hello timeout)
 # and holds for a board whose ring is full (4 KB: 44 ticks of the wire at 921,600 baud, 92 bytes
 # a tick, and 8 of the board's 512-byte ring). What the board cannot take beyond that is lost as
-# a full UART ring loses it (counted: ``overrun_bytes``), so a flood neither grows the emulator
-# nor leaves it deaf after it has passed.
+# a full UART ring loses it (counted: ``overrun_bytes``), before it is parsed: a tick's work is
+# bounded whatever a host sends, and a flood neither grows the emulator nor leaves it deaf after
+# it has passed (its relays are lost with it: lock-step may wait for them, as for any lost one).
 RECEIVE_BYTES_PER_TICK = 65536
 PENDING_BYTES = 4096
 EMULATION = BY_NAME["emulation"].code
@@ -262,6 +263,10 @@ class _Port:
         if not data:
             return
         self.was_connected = True
+        room = PENDING_BYTES + frame.MAX_WIRE_BYTES - len(self.pending)
+        if len(data) > room:  # a flood: what cannot reach the board is lost before any parsing
+            self.overrun_bytes += len(data) - room
+            data = data[:room]
         for message in self.relays_in.feed(data):
             self.relays += message.name == "relay"
             self.heartbeats += message.name == "heartbeat"
@@ -436,13 +441,23 @@ class Emulator:
                                     for p in self.ports.values()),
             "relay_round_trip_us": _percentiles(self.relay_waits_s),
             "overrun_bytes": sum(p.overrun_bytes for p in self.ports.values()),
-            "max_resident_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+            "max_resident_kb": _peak_resident_kb(),
             "sessions": self.sessions,
         }  # fmt: skip
 
     def close(self) -> None:
         for port in self.ports.values():
             port.endpoint.close()
+
+
+def _peak_resident_kb() -> int:
+    """This process's peak resident memory [kB]: Linux's VmHWM, which starts again at an exec
+    (``ru_maxrss`` does not: it kept the forking parent's peak, a test runner's 200 MB)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            return int(next(line.split()[1] for line in status if line.startswith("VmHWM")))
+    except (OSError, StopIteration, ValueError):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
 def _percentiles(seconds: list[float]) -> dict[str, float]:
