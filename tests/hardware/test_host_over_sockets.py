@@ -260,3 +260,25 @@ def test_a_run_of_another_leg_than_the_emulators_is_refused_in_one_line(override
     finally:
         emulator.kill()
     assert "\n" not in str(refused.value)
+
+
+def test_a_new_host_takes_a_board_over_from_one_that_hangs_on_to_it():
+    """A host that hung with the knee's link open (its socket never closed, or a flood still
+    draining from it): the next host's connection takes the board over, as a serial port is
+    its last opener's, and its run completes (it waited for an accept that never came)."""
+    import socket
+
+    config = get_scenario("squat").check(list(SHORT))
+    emulator = EmulatorProcess(SHORT)
+    host, port = emulator.urls["knee"].removeprefix("socket://").split(":")
+    hung = socket.create_connection((host, int(port)))
+    try:
+        hung.sendall(b"\x00\x05")  # and a frame it never finished
+        result = _host_session(emulator, config)
+        report = emulator.report()
+    finally:
+        hung.close()
+        emulator.kill()
+    assert result.ended == "completed", [fault_line(f) for f in result.faults]
+    assert_log_complete_up_to(result, 2.0)
+    assert report["drives_safe"] and report["modes"] == {"knee": "idle", "ankle": "idle"}

@@ -63,13 +63,15 @@ class _TcpEndpoint:
         return self.connection is not None
 
     def accept(self) -> bool:
-        """True when a host has just connected."""
-        if self.connection is not None:
-            return False
+        """True when a host has just connected. A new host takes the board over from one still
+        connected (as a serial port is the last opener's): the old one is gone or going, and
+        what it left in the socket (a flood) must not keep the new one waiting."""
         try:
-            self.connection, _ = self.listener.accept()
+            connection, _ = self.listener.accept()
         except BlockingIOError:
             return False
+        self.disconnect()
+        self.connection = connection
         self.connection.setblocking(False)
         self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         return True
@@ -230,6 +232,7 @@ class _Port:
         self.was_connected = False
         self.cut = False
         self.overrun_bytes = 0
+        self.new_host = False  # a host connected since the session began
         self.queries = _Queries()
         self.asked = 0  # emulation queries not yet answered
         self.new_session()
@@ -253,7 +256,8 @@ class _Port:
 
     def accept(self) -> None:
         if not self.cut and self.endpoint.accept():
-            self.was_connected = True
+            self.pending, self.queries, self.asked = b"", _Queries(), 0  # a host before's
+            self.was_connected = self.new_host = True
 
     def receive(self) -> None:
         data = self.endpoint.receive()
@@ -356,18 +360,22 @@ class Emulator:
                 self._leg_heard = True
 
     def _sessions(self) -> None:
-        """Every session from a clean state: a session is a host on both links, and each
-        begins with its counts at zero and, when a host before (a failed one too, on one link)
-        spoke to the leg's boards, a new leg, on its stand with its boards just powered up.
-        Called between reading the hosts and handing their bytes on: this session's first
-        bytes go to the new leg."""
+        """Every session from a clean state: a session is a host on both links (a new host on
+        either, taking a board over, begins another), and each begins with its counts at zero
+        and, when a host before (a failed one too, on one link) spoke to the leg's boards, a
+        new leg, on its stand with its boards just powered up. Called between reading the
+        hosts and handing their bytes on: this session's first bytes go to the new leg."""
         both = all(p.connected for p in self.ports.values())
-        if both and not self._in_session:
+        taken_over = self._in_session and any(p.new_host for p in self.ports.values())
+        if both and (taken_over or not self._in_session):
             if self._leg_heard:
                 self.leg, self._leg_heard = self._leg_of(), False
             for port in self.ports.values():
                 port.new_session()
             self.sessions += 1
+        if both:
+            for port in self.ports.values():
+                port.new_host = False
         self._in_session = both
 
     def _relayed(self) -> bool:
