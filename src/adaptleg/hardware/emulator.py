@@ -226,15 +226,13 @@ class _Port:
     def __init__(self, board: str, endpoint, faults: LinkFaults, stream: int) -> None:
         self.board = board
         self.endpoint = endpoint
-        self.pending = b""  # from the host, not yet taken by the board's ring
         self.to_board = LossyFrames(faults, 2 * stream)
         self.to_host = LossyFrames(faults, 2 * stream + 1)
         self.was_connected = False
         self.cut = False
         self.overrun_bytes = 0
         self.new_host = False  # a host connected since the session began
-        self.queries = _Queries()
-        self.asked = 0  # emulation queries not yet answered
+        self._forget_host()  # pending, queries, asked: none yet
         self.new_session()
 
     def new_session(self) -> None:
@@ -245,9 +243,10 @@ class _Port:
         self.heartbeats = 0
         self.positions = 0
 
-    def _closed(self) -> None:
-        """The host closed the link: what it left half-sent goes with it."""
-        self.endpoint.disconnect()
+    def _forget_host(self) -> None:
+        """What a host that has gone (closed, or taken over by a new one) left half-sent:
+        ``pending`` (its bytes not yet taken by the board's ring), its query bytes, and the
+        emulation queries not yet answered."""
         self.pending, self.queries, self.asked = b"", _Queries(), 0
 
     @property
@@ -256,13 +255,14 @@ class _Port:
 
     def accept(self) -> None:
         if not self.cut and self.endpoint.accept():
-            self.pending, self.queries, self.asked = b"", _Queries(), 0  # a host before's
+            self._forget_host()
             self.was_connected = self.new_host = True
 
     def receive(self) -> None:
         data = self.endpoint.receive()
         if data is None:  # the host closed the link
-            self._closed()
+            self.endpoint.disconnect()
+            self._forget_host()
             return
         if not data:
             return

@@ -385,9 +385,7 @@ def urdf_picture_spec(urdf: str | Path, struts=(), joints: list[str] | None = No
     spec = urdf_spec(urdf, struts, joints)
     spec.compiler.discardvisual = False  # (the URDF reader's default drops what only draws)
     for body in spec.bodies[1:]:
-        children = [child for child in spec.bodies if child.parent is not None
-                    and child.parent.name == body.name and child.name != body.name]
-        ends = [np.asarray(child.pos, float) for child in children] or \
+        ends = [np.asarray(child.pos, float) for child in body.bodies] or \
             [2.0 * np.asarray(body.ipos, float)]
         for end in [e for e in ends if np.linalg.norm(e) > 1e-9]:
             body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, *end],

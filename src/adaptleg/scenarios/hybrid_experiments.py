@@ -127,8 +127,9 @@ SQUAT = {
 def _run_hybrid(name: str, config: dict) -> Run:
     setup = hybrid_setup_from_config(config)
     loop = setup.loop
-    foot = foot_from_config(config, physics_from_config(config))
-    if physics_from_config(config) == "mujoco":
+    physics = physics_from_config(config)
+    foot = foot_from_config(config, physics)
+    if physics == "mujoco":
         from adaptleg.simulation.mujoco_plant import hybrid_mujoco_leg
 
         # its MuJoCo objects live in mujoco_leg until the run ends

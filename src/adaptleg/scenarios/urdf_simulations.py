@@ -220,8 +220,9 @@ class UrdfSetup:
                                     make_actuation_map(self.generated, struts, self.joints),
                                     true, *friction)  # fmt: skip
         leg_plant: object = plant
-        foot = foot_from_config(config, physics_from_config(config))
-        if physics_from_config(config) == "mujoco":
+        physics = physics_from_config(config)
+        foot = foot_from_config(config, physics)
+        if physics == "mujoco":
             leg_plant = self._on_mujoco(config, urdf, struts, true, friction, foot)
         self.loop_leg = UrdfLoopLeg(self.joints, tuple(actuator_names(struts, self.joints)),
                                     tuple(s.name for s in struts), leg_plant,
