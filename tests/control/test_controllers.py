@@ -249,9 +249,9 @@ def test_wrong_construction_is_one_line_errors():
     cases = [
         (lambda: ForcePIController(knee, period_s=1e-3), "gains are a KneeAdaptiveParams"),
         (lambda: ForcePIController(make_force_pi_params(0.6, 0.5)._replace(kp=math.nan), 1e-3),
-         r"gains.kp = nan: not allowed \(allowed: finite values\)"),
+         "ForcePIController gains.kp = nan: must be a finite number >= 0"),
         (lambda: ForcePIController(make_force_pi_params(0.6, 0.5)._replace(ki=math.inf), 1e-3),
-         "gains.ki = inf: not allowed"),
+         "gains.ki = inf: must be a finite number >= 0"),
         (lambda: SagittalAdaptiveController(
             sagittal._replace(stiffness=np.array([150.0, math.nan])), [0, 0],
             LEG.theta_star(), 1e-3), "gains.stiffness"),
@@ -321,5 +321,5 @@ def _assert_same_tree(a, b):
 def test_gains_that_cannot_be_held_are_one_line_errors():
     """A field of a kind the flat vectors cannot hold (text here) names the field."""
     gains = make_force_pi_params(0.6, 0.5)._replace(kp_slope="steep")
-    with pytest.raises(InvalidInputError, match=r"gains.kp_slope is a str"):
+    with pytest.raises(InvalidInputError, match=r"gains.kp_slope = .steep.: must be a finite"):
         ForcePIController(gains, period_s=1e-3)

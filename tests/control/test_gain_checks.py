@@ -46,3 +46,174 @@ def test_bad_initial_theta_rejected():
     with pytest.raises(InvalidInputError, match="dq0: expected 2 finite values"):
         sagittal_initial_state([0.0, 0.0], np.ones(10), dq0=[0.0, math.inf])
     assert sagittal_initial_state([0.0, 0.0], np.ones(6), theta_size=6).theta.size == 6
+
+
+# --- Gains changed after they were made: every class's rule table, on its own and in objects ---
+
+from adaptleg.control import gain_checks  # noqa: E402
+from adaptleg.control.controllers import (  # noqa: E402
+    AnklePIDController,
+    ForceADPPIController,
+    ForceMRACController,
+    ForcePIController,
+    KneeAdaptiveController,
+    SagittalAdaptiveController,
+)
+from adaptleg.control.force_adppi import make_adppi_params  # noqa: E402
+from adaptleg.control.force_mrac import make_mrac_params  # noqa: E402
+from adaptleg.control.reference_model import for_period, make_reference_params  # noqa: E402
+from adaptleg.estimation.aivsde import make_aivsde_params  # noqa: E402
+from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter  # noqa: E402
+from adaptleg.estimation.filters import make_low_pass_params  # noqa: E402
+
+LEG = SagittalLeg.thor()
+DT = 1e-3
+
+# One valid instance of each gains class with a rule table (the URDF law's is in its own tests).
+SAMPLES = {
+    "force_pi": make_force_pi_params(0.6, 0.5, kp_slope=0.01, kp_max=2.0),
+    "ankle_pid": make_ankle_pid_params(1.0, 0.5, 0.01),
+    "adppi": make_adppi_params(0.6, 0.5, -50.0, 20.0),
+    "mrac": make_mrac_params(-50.0, 50.0, 1.0, 1.0),
+    "reference": make_reference_params(10.0, 0.9, 5.0, 2),
+    "knee": make_knee_adaptive_params(LEG.parameters.knee_actuator),
+    "sagittal": make_sagittal_adaptive_params(LEG.parameters),
+    "aivsde": make_aivsde_params(),
+    "low_pass": make_low_pass_params(20.0),
+}
+
+# What breaks each kind of check (each must be refused naming its field).
+BREAKERS = {
+    gain_checks.positive: (0.0, -1.0, math.nan, math.inf, "1"),
+    gain_checks.non_negative: (-1.0, math.nan, math.inf, None),
+    gain_checks.finite: (math.nan, math.inf, None),
+    gain_checks.bound: (0.0, -1.0, math.nan),
+    gain_checks.negative: (0.0, 1.0, math.nan),
+    gain_checks.sign: (0.0, 2.0, math.nan),
+    gain_checks.flag: (1, "yes", None),
+    gain_checks.limit: (math.nan, None),
+}
+
+
+def _violations():
+    """(sample, field, bad value): each ruled field broken in each way its check refuses, and a
+    vector of a fixed size given one value too many; the other checks (a law, a part) get None."""
+    for label, gains in SAMPLES.items():
+        fields, _ = gain_checks._RULES[type(gains)]
+        for name, rule in fields.items():
+            for bad in BREAKERS.get(rule.check, (None,)):
+                yield pytest.param(label, name, bad, id=f"{label}.{name}={bad!r}")
+            if isinstance(rule.size, int) and rule.size != gain_checks.ANY_SIZE:
+                too_many = np.ones(rule.size + 1)
+                yield pytest.param(label, name, too_many, id=f"{label}.{name}:size+1")
+
+
+@pytest.mark.parametrize(("label", "name", "bad"), list(_violations()))
+def test_a_gain_broken_after_it_was_made_is_refused_naming_it(label, name, bad):
+    """``_replace`` cannot get past the rules ``make_*`` applied: one line naming the field."""
+    gains = SAMPLES[label]
+    with pytest.raises(InvalidInputError) as refused:
+        gain_checks.checked(gains._replace(**{name: bad}), "gains.")
+    message = str(refused.value)
+    assert "\n" not in message
+    assert f"gains.{name}" in message or name in message.split(":")[0], message
+
+
+def test_every_field_of_a_ruled_class_has_a_rule_or_is_derived():
+    """A field no rule names would be held to finiteness only: the derived ones (checked by
+    their class's relation against the fields they come from) are the only exceptions."""
+    derived = {"ADPPIParams": {"reference_a", "lyapunov_p"},
+               "ReferenceModelParams": {"transition"},
+               "JointSpaceAdaptiveParams": {"regressor"}}  # fmt: skip
+    for gains_class, (fields, _) in gain_checks._RULES.items():
+        unruled = set(gains_class._fields) - set(fields)
+        assert unruled == derived.get(gains_class.__name__, set()), gains_class.__name__
+
+
+@pytest.mark.parametrize("label", list(SAMPLES))
+def test_made_gains_pass_their_rules_unchanged(label):
+    """``checked`` is the identity on what ``make_*`` made (it applied the same table)."""
+    gains = SAMPLES[label]
+    again = gain_checks.checked(gains)
+    for a, b in zip(gains, again, strict=True):
+        if isinstance(a, np.ndarray):
+            assert np.array_equal(a, b) and b.dtype == float
+        elif not isinstance(a, tuple):
+            assert a == b
+
+
+def test_derived_fields_gone_stale_are_refused():
+    """A field computed from others (ADP-PI's A_r and P, a reference's transition) no longer
+    matches once those others change: refused, pointing to the make_* that computes it."""
+    adppi = SAMPLES["adppi"]
+    with pytest.raises(InvalidInputError, match="reference_a: not A_r of .4.23."):
+        gain_checks.checked(adppi._replace(kp=5.0))
+    with pytest.raises(InvalidInputError, match="lyapunov_p"):
+        gain_checks.checked(adppi._replace(lyapunov_p=-adppi.lyapunov_p))
+    reference = for_period(SAMPLES["reference"], DT)
+    gain_checks.checked(reference)  # discretized for its own period: fine
+    with pytest.raises(InvalidInputError, match="transition"):
+        gain_checks.checked(reference._replace(zeta=np.array([0.5, 0.5])))
+    with pytest.raises(InvalidInputError, match="sizes disagree"):
+        gain_checks.checked(SAMPLES["reference"]._replace(zeta=np.ones(3)))
+    with pytest.raises(InvalidInputError, match="reference: the sagittal leg's has two joints"):
+        sagittal = SAMPLES["sagittal"]
+        gain_checks.checked(sagittal._replace(reference=make_reference_params(1.0, 1.0, 1.0, 3)))
+
+
+def test_a_scalar_stands_for_every_entry_and_lists_become_float_arrays():
+    sagittal = gain_checks.checked(SAMPLES["sagittal"]._replace(stiffness=200, damping=[5, 6]))
+    assert np.array_equal(sagittal.stiffness, [200.0, 200.0])
+    assert sagittal.damping.dtype == float and np.array_equal(sagittal.damping, [5.0, 6.0])
+
+
+def test_a_class_with_no_rule_table_is_held_to_finiteness():
+    """A law of one's own: NaN refused anywhere, infinity only in a bound (``*max*``)."""
+    from typing import NamedTuple
+
+    class OwnGains(NamedTuple):
+        gain: float
+        gain_max: float
+
+    assert gain_checks.checked(OwnGains(-3.0, math.inf)) == OwnGains(-3.0, math.inf)
+    with pytest.raises(InvalidInputError, match=r"gain = nan: not allowed"):
+        gain_checks.checked(OwnGains(math.nan, 1.0))
+    with pytest.raises(InvalidInputError, match=r"gain = inf: not allowed"):
+        gain_checks.checked(OwnGains(math.inf, 1.0))
+
+
+def test_a_rule_table_must_name_real_fields():
+    from typing import NamedTuple
+
+    class Tiny(NamedTuple):
+        k: float
+
+    with pytest.raises(ValueError, match="Tiny has no field kk"):
+        gain_checks.rules_for(Tiny, {"kk": gain_checks.Rule(gain_checks.positive)})
+
+
+# Each object built from broken gains: the same rule, the object's name before the field.
+OBJECTS = [
+    (lambda g: ForcePIController(g, DT), "force_pi", "kp", -1.0),
+    (lambda g: ForcePIController(g, DT), "force_pi", "kp_max", 0.1),
+    (lambda g: ForceMRACController(g, DT), "mrac", "a_m", 1.0),
+    (lambda g: ForceADPPIController(g, DT), "adppi", "ki", 3.0),
+    (lambda g: AnklePIDController(g, DT), "ankle_pid", "current_max", -100.0),
+    (lambda g: KneeAdaptiveController(g, -0.3, (0.9, -45.0, 1.9), DT), "knee", "stiffness", -1.0),
+    (lambda g: SagittalAdaptiveController(g, [0.0, -0.1], LEG.theta_star(), DT), "sagittal",
+     "theta_max", 0.0),
+    (lambda g: SagittalAdaptiveController(g, [0.0, -0.1], LEG.theta_star(), DT), "sagittal",
+     "reference", None),
+    (lambda g: AIVSDEEstimator(g, 0.0, DT), "aivsde", "k1", -10.0),
+    (lambda g: LowPassFilter(g, DT), "low_pass", "cutoff_hz", 0.0),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("build", "label", "name", "bad"), OBJECTS,
+                         ids=[f"{o[1]}.{o[2]}" for o in OBJECTS])  # fmt: skip
+def test_objects_refuse_gains_broken_after_they_were_made(build, label, name, bad):
+    build(SAMPLES[label])  # the gains as made: accepted
+    with pytest.raises(InvalidInputError) as refused:
+        build(SAMPLES[label]._replace(**{name: bad}))
+    message = str(refused.value)
+    assert "\n" not in message and "gains." in message and name in message, message

@@ -5,6 +5,7 @@ fault hold, its refusals, and the controller object."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -148,3 +149,22 @@ def test_the_controller_object_is_the_compiled_step_and_returns_its_own_arrays()
         controller.step(np.zeros(6), np.zeros(6), np.zeros(5), np.zeros(6), np.zeros(6))
     controller.reset()
     assert np.array_equal(controller.state.theta, theta0)
+
+
+def test_gains_changed_after_they_were_made_are_held_to_the_same_rules():
+    """``_replace`` past make_joint_space_adaptive_params: the object applies its rule table."""
+    gains = _gains([0, 3, 7])
+    n = gains.stiffness.size
+    cases = [
+        (gains._replace(stiffness=np.zeros(n)), "gains.stiffness[0] = 0.0: must be a finite"),
+        (gains._replace(damping=np.ones(n + 1)), f"gains.damping: expected {n} values"),
+        (gains._replace(adaptation_gain=np.ones(2)), "gains.adaptation_gain: expected 3 values"),
+        (gains._replace(columns=np.array([0, 0, 7])), "gains.columns: expected distinct"),
+        (gains._replace(theta_max=0.0), "gains.theta_max = 0.0: must be > 0"),
+        (gains._replace(reference=None), "gains.reference = None: must be a ReferenceModelParams"),
+        (gains._replace(inertial_columns=7), "gains.inertial_columns = 7: must be 10 per body"),
+    ]  # fmt: skip
+    JointSpaceAdaptiveController(gains, np.zeros(n), np.zeros(3), DT)
+    for broken, message in cases:
+        with pytest.raises(InvalidInputError, match=re.escape(message)):
+            JointSpaceAdaptiveController(broken, np.zeros(n), np.zeros(3), DT)

@@ -21,6 +21,7 @@ import numpy as np
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
 
@@ -56,14 +57,17 @@ def make_ankle_pid_params(
 ) -> AnklePIDParams:
     """Validated PID gains for (pitch, roll); scalars apply to both axes."""
     low, high = gain_checks.output_limits("current_limits", current_limits)
-    return AnklePIDParams(
-        gain_checks.vector("kp", kp, 2, gain_checks.non_negative),
-        gain_checks.vector("ki", ki, 2, gain_checks.non_negative),
-        gain_checks.vector("kd", kd, 2, gain_checks.non_negative),
-        gain_checks.non_negative("derivative_time_constant_s", derivative_time_constant_s),
-        low,
-        high,
-    )
+    return gain_checks.checked(AnklePIDParams(kp, ki, kd, derivative_time_constant_s, low, high))
+
+
+gain_checks.rules_for(AnklePIDParams, {
+    "kp": Rule(gain_checks.non_negative, 2),
+    "ki": Rule(gain_checks.non_negative, 2),
+    "kd": Rule(gain_checks.non_negative, 2),
+    "derivative_time_constant_s": Rule(gain_checks.non_negative),
+    "current_min": Rule(gain_checks.limit),
+    "current_max": Rule(gain_checks.limit),
+}, lambda gains, where: gain_checks.ordered_limits(gains, where, "current_min", "current_max"))
 
 
 def ankle_pid_initial_state() -> AnklePIDState:

@@ -3,8 +3,9 @@
 Each owns its gains (a private copy), its state and buffers, and its period, and its ``step``
 takes the measurements by name and returns values the caller owns — never a buffer a later step
 overwrites (docs/design.md, section 4). ``state`` is a snapshot, ``reset()`` starts again. The
-gains come from each law's ``make_*_params`` (validated there; NaN, or infinity outside a bound,
-is refused here too); underneath runs the same compiled step as the simulator's loops.
+gains come from each law's ``make_*_params``, and are checked again here by the same rule table
+(``gain_checks``), so gains changed since meet the same rules; underneath runs the same compiled
+step as the simulator's loops.
 
     leg = adaptleg.SagittalLeg.thor()
     ctl = SagittalAdaptiveController(make_sagittal_adaptive_params(leg.parameters),
@@ -116,7 +117,7 @@ class SagittalAdaptiveController(SagittalLawController):
 
     def __init__(self, gains, q0, theta0, period_s: float, dq0=(0.0, 0.0)) -> None:
         def make_state():
-            size = gains.adaptation_gain.size
+            size = np.size(gains.adaptation_gain)
             return sagittal_initial_state(q0, theta0, dq0, theta_size=size)
 
         self._start(gains, make_state, period_s)

@@ -33,6 +33,7 @@ from scipy.linalg import solve_continuous_lyapunov
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.linear_discretization import zoh_2x2
 from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
@@ -103,48 +104,84 @@ def make_adppi_params(
     """
     kp, ki = gain_checks.finite("kp", kp), gain_checks.finite("ki", ki)
     a, b = gain_checks.finite("a", a), gain_checks.finite("b", b)
-    reference_a = np.array([[a - b * kp, -b * ki], [1.0, 0.0]])  # (4.23)
-    if np.any(np.linalg.eigvals(reference_a).real >= 0.0):
-        raise gain_checks.InvalidInputError(
-            f"A_r = [[a - b·kp, -b·ki], [1, 0]] = {reference_a.tolist()} is not Hurwitz "
-            "(needs a - b·kp < 0 and b·ki > 0)"
-        )
+    reference_a = _hurwitz_reference(a, b, kp, ki)
     q = np.eye(2) if q_matrix is None else np.asarray(q_matrix, dtype=float)
     if q.shape != (2, 2) or not np.allclose(q, q.T) or np.any(np.linalg.eigvalsh(q) <= 0):
         raise gain_checks.InvalidInputError("q_matrix: must be a symmetric positive definite 2x2")
-    p = solve_continuous_lyapunov(reference_a.T, -q)
-    poly = np.array(phi_poly, dtype=float).reshape(-1)
-    sines = np.array(phi_sine_rad_per_s, dtype=float).reshape(-1)
-    size = poly.size + sines.size
-    if size == 0:
-        raise gain_checks.InvalidInputError("phi: needs at least one term (phi_poly or sines)")
-    if sign_lambda not in (1.0, -1.0):
-        raise gain_checks.InvalidInputError(f"sign_lambda = {sign_lambda!r}: must be 1 or -1")
     epsilon = gain_checks.positive("bound_epsilon", bound_epsilon)
+    poly = gain_checks.vector("phi_poly", phi_poly, gain_checks.ANY_SIZE, gain_checks.finite)
+    sines = gain_checks.vector("phi_sine_rad_per_s", phi_sine_rad_per_s, gain_checks.ANY_SIZE,
+                               gain_checks.finite)  # fmt: skip
+    size = poly.size + sines.size
     low, high = gain_checks.output_limits("output_limits", output_limits)
-    return ADPPIParams(
-        a=a,
-        b=b,
-        kp=kp,
-        ki=ki,
-        sign_lambda=float(sign_lambda),
-        gamma_k=gain_checks.vector("gamma_k", gamma_k, 2, gain_checks.non_negative),
-        gamma_w=gain_checks.vector("gamma_w", gamma_w, size, gain_checks.non_negative),
-        lyapunov_p=p,
-        reference_a=reference_a,
-        phi_poly=poly,
-        phi_sine_rad_per_s=sines,
+    return gain_checks.checked(ADPPIParams(
+        a=a, b=b, kp=kp, ki=ki, sign_lambda=sign_lambda, gamma_k=gamma_k, gamma_w=gamma_w,
+        lyapunov_p=solve_continuous_lyapunov(reference_a.T, -q), reference_a=reference_a,
+        phi_poly=poly, phi_sine_rad_per_s=sines,
         k_theta_max=_bounds_to_radius("k_bounds", k_bounds, 2, epsilon),
-        w_theta_max=_bounds_to_radius("w_bounds", w_bounds, size, epsilon),
-        bound_epsilon=epsilon,
-        output_min=low,
-        output_max=high,
-    )
+        w_theta_max=_bounds_to_radius("w_bounds", w_bounds, max(size, 1), epsilon),
+        bound_epsilon=epsilon, output_min=low, output_max=high,
+    ))  # fmt: skip
+
+
+def _hurwitz_reference(a: float, b: float, kp: float, ki: float, where: str = "") -> np.ndarray:
+    """A_r of (4.23), or one line when it is not Hurwitz (no P exists)."""
+    reference_a = np.array([[a - b * kp, -b * ki], [1.0, 0.0]])
+    if np.any(np.linalg.eigvals(reference_a).real >= 0.0):
+        raise gain_checks.InvalidInputError(
+            f"{where}A_r = [[a - b·kp, -b·ki], [1, 0]] = {reference_a.tolist()} is not Hurwitz "
+            "(needs a - b·kp < 0 and b·ki > 0)"
+        )
+    return reference_a
+
+
+def _adppi_relation(gains: ADPPIParams, where: str) -> None:
+    """φ has a term; A_r is (4.23) of these a, b, k_p, k_I and Hurwitz; P solves its Lyapunov
+    equation for some Q > 0 (gains whose a, b, k_p or k_I changed after they were made don't)."""
+    if gains.phi_poly.size + gains.phi_sine_rad_per_s.size == 0:
+        raise gain_checks.InvalidInputError(
+            f"{where}phi: needs at least one term (phi_poly or phi_sine_rad_per_s)")
+    expected = _hurwitz_reference(gains.a, gains.b, gains.kp, gains.ki, where)
+    made = "make ADP-PI gains with make_adppi_params"
+    if np.shape(gains.reference_a) != (2, 2) or not np.array_equal(gains.reference_a, expected):
+        raise gain_checks.InvalidInputError(
+            f"{where}reference_a: not A_r of (4.23) for these a, b, kp, ki ({made})")
+    p = np.asarray(gains.lyapunov_p, dtype=float)
+    if p.shape != (2, 2) or not np.allclose(p, p.T) or np.any(np.linalg.eigvalsh(p) <= 0.0):
+        raise gain_checks.InvalidInputError(
+            f"{where}lyapunov_p: must be a symmetric positive definite 2x2 ({made})")
+    q = -(expected.T @ p + p @ expected)
+    if np.any(np.linalg.eigvalsh(0.5 * (q + q.T)) <= 0.0):
+        raise gain_checks.InvalidInputError(
+            f"{where}lyapunov_p: A_rᵀ·P + P·A_r is not negative definite ({made})")
+
+
+gain_checks.rules_for(ADPPIParams, {
+    "a": Rule(gain_checks.finite),
+    "b": Rule(gain_checks.finite),
+    "kp": Rule(gain_checks.finite),
+    "ki": Rule(gain_checks.finite),
+    "sign_lambda": Rule(gain_checks.sign),
+    "gamma_k": Rule(gain_checks.non_negative, 2),
+    "gamma_w": Rule(gain_checks.non_negative, lambda g: _regressor_size(g)),
+    "phi_poly": Rule(gain_checks.finite, gain_checks.ANY_SIZE),
+    "phi_sine_rad_per_s": Rule(gain_checks.finite, gain_checks.ANY_SIZE),
+    "k_theta_max": Rule(gain_checks.bound, 2),
+    "w_theta_max": Rule(gain_checks.bound, lambda g: _regressor_size(g)),
+    "bound_epsilon": Rule(gain_checks.positive),
+    "output_min": Rule(gain_checks.limit),
+    "output_max": Rule(gain_checks.limit),
+}, _adppi_relation)  # fmt: skip
+
+
+def _regressor_size(gains: ADPPIParams) -> int:
+    """p: the terms of φ (at least one, as the relation has checked)."""
+    return gains.phi_poly.size + gains.phi_sine_rad_per_s.size
 
 
 def adppi_initial_state(params: ADPPIParams, x0: float = 0.0) -> ADPPIState:
     """All gains and integrals zero (4.4.1), x_L(0) = [x(0), 0]."""
-    size = params.gamma_w.size
+    size = np.size(params.gamma_w)
     return ADPPIState(
         0.0, np.array([float(x0), 0.0]), np.zeros(2), np.zeros(size), np.zeros(size),
         np.zeros(2), np.zeros(size), 0.0, 0.0, 0,

@@ -17,6 +17,7 @@ from typing import NamedTuple
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.force_pi import DRIVE_PEAK_CURRENT_A
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.linear_discretization import zoh_1x1
 from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
@@ -52,19 +53,20 @@ def make_mrac_params(
     sign_b: float = 1.0,
     output_limits=(-DRIVE_PEAK_CURRENT_A, DRIVE_PEAK_CURRENT_A),
 ) -> MRACParams:
-    """Validated MRAC gains (4.3), (4.17)–(4.18); a_m must be < 0."""
-    a_m = gain_checks.finite("a_m", a_m)
-    if a_m >= 0.0:
-        raise gain_checks.InvalidInputError(
-            f"a_m = {a_m}: must be < 0 (4.3); see docs/design.md E9"
-        )
-    if sign_b not in (1.0, -1.0):
-        raise gain_checks.InvalidInputError(f"sign_b = {sign_b!r}: must be 1 or -1")
+    """Validated MRAC gains (4.3), (4.17)–(4.18); a_m must be < 0 (docs/design.md E9)."""
     low, high = gain_checks.output_limits("output_limits", output_limits)
-    return MRACParams(
-        a_m, gain_checks.finite("b_m", b_m), gain_checks.non_negative("gamma_x", gamma_x),
-        gain_checks.non_negative("gamma_r", gamma_r), float(sign_b), low, high,
-    )  # fmt: skip
+    return gain_checks.checked(MRACParams(a_m, b_m, gamma_x, gamma_r, sign_b, low, high))
+
+
+gain_checks.rules_for(MRACParams, {
+    "a_m": Rule(gain_checks.negative),  # a stable reference model (4.3)
+    "b_m": Rule(gain_checks.finite),
+    "gamma_x": Rule(gain_checks.non_negative),
+    "gamma_r": Rule(gain_checks.non_negative),
+    "sign_b": Rule(gain_checks.sign),
+    "output_min": Rule(gain_checks.limit),
+    "output_max": Rule(gain_checks.limit),
+}, lambda gains, where: gain_checks.ordered_limits(gains, where, "output_min", "output_max"))
 
 
 def mrac_initial_state(x0: float = 0.0, theta_x0: float = 0.0, theta_r0: float = 0.0) -> MRACState:

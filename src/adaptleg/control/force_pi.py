@@ -19,7 +19,9 @@ import math
 from typing import NamedTuple
 
 from adaptleg.compiled import kernel
+from adaptleg.config import shown
 from adaptleg.control import gain_checks
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.nonfinite import next_fault_count, valid_period
 from adaptleg.control.saturation import integration_allowed, saturate
 
@@ -62,17 +64,24 @@ def make_force_pi_params(
 ) -> ForcePIParams:
     """Validated PI gains; ``kp_slope > 0`` gives the gain-scheduled PI of (5.41)–(5.42)."""
     low, high = gain_checks.output_limits("output_limits", output_limits)
-    params = ForcePIParams(
-        kp=gain_checks.non_negative("kp", kp),
-        ki=gain_checks.non_negative("ki", ki),
-        kp_slope=gain_checks.non_negative("kp_slope", kp_slope),
-        kp_max=gain_checks.bound("kp_max", kp_max),
-        output_min=low,
-        output_max=high,
-    )
-    if params.kp_max < params.kp:
-        raise gain_checks.InvalidInputError(f"kp_max = {kp_max}: must be >= kp = {kp}")
-    return params
+    return gain_checks.checked(ForcePIParams(kp, ki, kp_slope, kp_max, low, high))
+
+
+def _force_pi_relation(gains: ForcePIParams, where: str) -> None:
+    if gains.kp_max < gains.kp:
+        raise gain_checks.InvalidInputError(f"{where}kp_max = {shown(gains.kp_max)}: must be "
+                                            f">= kp = {shown(gains.kp)}")  # fmt: skip
+    gain_checks.ordered_limits(gains, where, "output_min", "output_max")
+
+
+gain_checks.rules_for(ForcePIParams, {
+    "kp": Rule(gain_checks.non_negative),
+    "ki": Rule(gain_checks.non_negative),
+    "kp_slope": Rule(gain_checks.non_negative),
+    "kp_max": Rule(gain_checks.bound),
+    "output_min": Rule(gain_checks.limit),
+    "output_max": Rule(gain_checks.limit),
+}, _force_pi_relation)  # fmt: skip
 
 
 def force_pi_initial_state() -> ForcePIState:

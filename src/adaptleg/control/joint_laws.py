@@ -15,7 +15,9 @@ family             the step's inputs → its output
 =================  ==========================================================================
 
 Adding a law is one module (gains and state NamedTuples, an initial state, the step, its logged
-values), one ``<FAMILY>_LAWS.register(gains class, JointLaw(...))``, and a preset that makes its
+values), one ``<FAMILY>_LAWS.register(gains class, JointLaw(...))``, optionally its gains' rule
+table (``gain_checks.rules_for``; without one its gains are held to finiteness), and a preset that
+makes its
 gains and state from a scenario's configuration (``SAGITTAL_CONTROLLERS``,
 ``KNEE_CONTROLLERS``): what ``controller = "name"`` runs, and ``adaptleg compare``. The thesis's
 laws are registered this way in ``sagittal_adaptive``, ``knee_adaptive`` and

@@ -25,7 +25,9 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptleg.compiled import kernel
+from adaptleg.config import shown
 from adaptleg.control import gain_checks
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw, required_columns, theta_columns
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
@@ -104,27 +106,56 @@ def make_joint_space_adaptive_params(generated, columns, stiffness, damping, ada
     Args:
         columns: Indices into the extended regressor (10·bodies + 3·n columns), no repeats.
     """
-    n, inertial = generated.n, generated.columns
-    total = inertial + EXTRA_COLUMNS_PER_JOINT * n
-    chosen = np.asarray(columns)
+    return gain_checks.checked(JointSpaceAdaptiveParams(
+        reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, generated.n),
+        stiffness=stiffness, damping=damping, adaptation_gain=adaptation_gain,
+        theta_max=theta_max, theta_epsilon=theta_epsilon, columns=columns,
+        inertial_columns=int(generated.columns), regressor=generated.regressor,
+        coulomb_boundary_rad_per_s=coulomb_boundary_rad_per_s,
+    ))  # fmt: skip
+
+
+def _joints(gains: JointSpaceAdaptiveParams) -> int:
+    return gains.reference.omega_n_rad_per_s.size
+
+
+def _joint_space_relation(gains: JointSpaceAdaptiveParams, where: str) -> None:
+    """The adapted columns: distinct indices into the extended regressor."""
+    total = gains.inertial_columns + EXTRA_COLUMNS_PER_JOINT * _joints(gains)
+    chosen = np.asarray(gains.columns)
     if (chosen.ndim != 1 or chosen.size == 0 or not np.issubdtype(chosen.dtype, np.integer)
             or chosen.min() < 0 or chosen.max() >= total or np.unique(chosen).size != chosen.size):
-        raise InvalidInputError(f"columns: expected distinct column indices in [0, {total}) "
-                                f"(10·bodies + 3·joints), got {chosen.tolist()}")  # fmt: skip
-    return JointSpaceAdaptiveParams(
-        reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, n),
-        stiffness=gain_checks.vector("stiffness", stiffness, n),
-        damping=gain_checks.vector("damping", damping, n),
-        adaptation_gain=gain_checks.vector("adaptation_gain", adaptation_gain, chosen.size,
-                                           gain_checks.non_negative),  # fmt: skip
-        theta_max=gain_checks.bound("theta_max", theta_max),
-        theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
-        columns=chosen.astype(np.int64),
-        inertial_columns=int(inertial),
-        regressor=generated.regressor,
-        coulomb_boundary_rad_per_s=gain_checks.positive("coulomb_boundary_rad_per_s",
-                                              coulomb_boundary_rad_per_s),  # fmt: skip
-    )
+        raise InvalidInputError(f"{where}columns: expected distinct column indices in "
+                                f"[0, {total}) (10·bodies + 3·joints), got "
+                                f"{shown(chosen)}")  # fmt: skip
+
+
+def _columns(name: str, value) -> np.ndarray:
+    """Column indices as int64 (the relation checks their range)."""
+    chosen = np.asarray(value)
+    if chosen.size and not np.issubdtype(chosen.dtype, np.integer):
+        raise InvalidInputError(f"{name} = {shown(value)}: expected column indices (integers)")
+    return chosen.astype(np.int64)
+
+
+def _inertial_columns(name: str, value) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
+            or value < 0 or value % 10:
+        raise InvalidInputError(f"{name} = {shown(value)}: must be 10 per body (an int >= 0)")
+    return int(value)
+
+
+gain_checks.rules_for(JointSpaceAdaptiveParams, {
+    "reference": Rule(gain_checks.part(ReferenceModelParams)),
+    "stiffness": Rule(gain_checks.positive, _joints),
+    "damping": Rule(gain_checks.positive, _joints),
+    "adaptation_gain": Rule(gain_checks.non_negative, lambda gains: np.size(gains.columns)),
+    "theta_max": Rule(gain_checks.bound),
+    "theta_epsilon": Rule(gain_checks.positive),
+    "columns": Rule(_columns),
+    "inertial_columns": Rule(_inertial_columns),
+    "coulomb_boundary_rad_per_s": Rule(gain_checks.positive),
+}, _joint_space_relation)  # fmt: skip
 
 
 def joint_space_initial_state(params: JointSpaceAdaptiveParams, q0, theta0, dq0=None):

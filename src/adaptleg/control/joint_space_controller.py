@@ -41,6 +41,7 @@ class UrdfLawController:
         except ValueError as error:
             raise InvalidInputError(f"{type(self).__name__}: {error}") from None
         self.period_s = gain_checks.positive("period_s", period_s)
+        gains = gain_checks.checked(gains, f"{type(self).__name__} gains.")  # as made, or since
         self.gains = gains_for_period(gains, self.period_s)
         self.joints = tuple(joints)
         self.n = len(self.joints)

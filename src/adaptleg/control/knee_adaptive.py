@@ -25,6 +25,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import KNEE_LAWS, JointLaw, required_columns, theta_columns
 from adaptleg.control.nonfinite import all_finite, next_fault_count, valid_period
 from adaptleg.control.projection import projected_euler_step_into
@@ -103,19 +104,32 @@ def make_knee_adaptive_params(
     gravity_m_per_s2=9.81,
 ) -> KneeAdaptiveParams:
     """Validated gains; the defaults are the loaded-squat gains of 5.4.3."""
-    return KneeAdaptiveParams(
+    return gain_checks.checked(KneeAdaptiveParams(
         reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, 1),
-        stiffness=gain_checks.positive("stiffness", stiffness),
-        damping=gain_checks.positive("damping", damping),
-        adaptation_gain=gain_checks.vector(
-            "adaptation_gain", adaptation_gain, KNEE_THETA_SIZE, gain_checks.non_negative
-        ),
-        theta_max=gain_checks.bound("theta_max", theta_max),
-        theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
-        knee_actuator=knee_actuator,
-        use_knee_velocity_term=bool(use_knee_velocity_term),
-        gravity_m_per_s2=gain_checks.positive("gravity_m_per_s2", gravity_m_per_s2),
-    )
+        stiffness=stiffness, damping=damping, adaptation_gain=adaptation_gain,
+        theta_max=theta_max, theta_epsilon=theta_epsilon, knee_actuator=knee_actuator,
+        use_knee_velocity_term=bool(use_knee_velocity_term), gravity_m_per_s2=gravity_m_per_s2,
+    ))  # fmt: skip
+
+
+def _knee_relation(gains: KneeAdaptiveParams, where: str) -> None:
+    if gains.reference.omega_n_rad_per_s.size != 1:
+        raise gain_checks.InvalidInputError(
+            f"{where}reference: the knee's has one joint, got "
+            f"{gains.reference.omega_n_rad_per_s.size}")
+
+
+gain_checks.rules_for(KneeAdaptiveParams, {
+    "reference": Rule(gain_checks.part(ReferenceModelParams)),
+    "knee_actuator": Rule(gain_checks.part(ActuatorGeometry)),
+    "stiffness": Rule(gain_checks.positive),
+    "damping": Rule(gain_checks.positive),
+    "adaptation_gain": Rule(gain_checks.non_negative, KNEE_THETA_SIZE),
+    "theta_max": Rule(gain_checks.bound),
+    "theta_epsilon": Rule(gain_checks.positive),
+    "use_knee_velocity_term": Rule(gain_checks.flag),
+    "gravity_m_per_s2": Rule(gain_checks.positive),
+}, _knee_relation)  # fmt: skip
 
 
 def knee_initial_state(q2_0: float, theta0, dq2_0: float = 0.0) -> KneeAdaptiveState:

@@ -22,6 +22,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from adaptleg.control import gain_checks
 from adaptleg.control.joint_laws import ControllerSetup
 from adaptleg.control.knee_adaptive import knee_initial_state
 from adaptleg.models.parameters import KneeModelParameters
@@ -63,8 +64,8 @@ def thesis_knee_variant(name: str):
     def register(variant: Callable[..., tuple[np.ndarray, np.ndarray]]):
         def preset(gains, theta0, q0, model, gravity_m_per_s2) -> ControllerSetup:
             gamma, start = variant(gains.adaptation_gain, theta0, model, gravity_m_per_s2)
-            return ControllerSetup(gains._replace(adaptation_gain=np.asarray(gamma, float)),
-                                   knee_initial_state(q0, start))  # fmt: skip
+            chosen = gain_checks.checked(gains._replace(adaptation_gain=gamma))
+            return ControllerSetup(chosen, knee_initial_state(q0, start))
 
         KNEE_CONTROLLERS.register(name)(preset)
         return variant

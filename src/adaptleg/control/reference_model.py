@@ -42,13 +42,38 @@ class ReferenceModelParams(NamedTuple):
 
 def make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, n_joints: int):
     """Validated ``ReferenceModelParams``; scalars apply to every joint. No period yet."""
-    return ReferenceModelParams(
+    return gain_checks.checked(ReferenceModelParams(
         gain_checks.vector("omega_n_rad_per_s", omega_n_rad_per_s, n_joints),
         gain_checks.vector("zeta", zeta, n_joints),
         gain_checks.vector("lambda_p_per_s", lambda_p_per_s, n_joints),
         0.0,
         np.zeros((n_joints, 6)),
-    )
+    ))  # fmt: skip
+
+
+def _reference_relation(params: ReferenceModelParams, where: str) -> None:
+    """One size for every joint's tuning; a transition that is this tuning's for ``period_s``."""
+    gain_checks.same_size(params, where, ("omega_n_rad_per_s", "zeta", "lambda_p_per_s"))
+    n = params.omega_n_rad_per_s.size
+    if n == 0:
+        raise gain_checks.InvalidInputError(f"{where}omega_n_rad_per_s: needs one per joint")
+    transition = np.asarray(params.transition)
+    if params.period_s > 0.0:
+        matches = np.array_equal(transition, for_period(params, params.period_s).transition)
+    else:
+        matches = transition.shape == (n, 6)
+    if not matches:
+        raise gain_checks.InvalidInputError(
+            f"{where}transition: not this tuning's for period_s = {params.period_s} (make it "
+            "with make_reference_params and for_period)")
+
+
+gain_checks.rules_for(ReferenceModelParams, {
+    "omega_n_rad_per_s": gain_checks.Rule(gain_checks.positive, gain_checks.ANY_SIZE),
+    "zeta": gain_checks.Rule(gain_checks.positive, gain_checks.ANY_SIZE),
+    "lambda_p_per_s": gain_checks.Rule(gain_checks.positive, gain_checks.ANY_SIZE),
+    "period_s": gain_checks.Rule(gain_checks.non_negative),
+}, _reference_relation)  # fmt: skip
 
 
 def for_period(params: ReferenceModelParams, period_s: float) -> ReferenceModelParams:

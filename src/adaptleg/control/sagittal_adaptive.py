@@ -25,6 +25,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.control import gain_checks
+from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import (
     SAGITTAL_LAWS,
     JointLaw,
@@ -129,28 +130,62 @@ def make_sagittal_adaptive_params(
             ``adaptation_gain`` then has n entries.
         diagonal_inertia: Use the regressor of a diagonal mass matrix.
     """
-    law, size = FullLaw(), THETA_SIZE
-    if parameter_map is not None:
-        parameter_map = np.array(parameter_map, dtype=float)
-        if parameter_map.ndim != 2 or parameter_map.shape[0] != THETA_SIZE:
-            raise gain_checks.InvalidInputError(
-                f"parameter_map: expected shape ({THETA_SIZE}, n), got {parameter_map.shape}"
-            )
-        law, size = ReducedLaw(parameter_map), parameter_map.shape[1]
-    return SagittalAdaptiveParams(
+    law = FullLaw() if parameter_map is None else ReducedLaw(parameter_map)
+    return gain_checks.checked(SagittalAdaptiveParams(
         reference=make_reference_params(omega_n_rad_per_s, zeta, lambda_p_per_s, 2),
-        stiffness=gain_checks.vector("stiffness", stiffness, 2),
-        damping=gain_checks.vector("damping", damping, 2),
-        adaptation_gain=gain_checks.vector(
-            "adaptation_gain", adaptation_gain, size, gain_checks.non_negative
-        ),
-        theta_max=gain_checks.bound("theta_max", theta_max),
-        theta_epsilon=gain_checks.positive("theta_epsilon", theta_epsilon),
+        stiffness=stiffness, damping=damping, adaptation_gain=adaptation_gain,
+        theta_max=theta_max, theta_epsilon=theta_epsilon,
         ankle_actuator=leg_parameters.ankle_actuator,
         knee_actuator=leg_parameters.knee_actuator,
-        law=law,
-        diagonal_inertia=bool(diagonal_inertia),
-    )
+        law=law, diagonal_inertia=bool(diagonal_inertia),
+    ))  # fmt: skip
+
+
+def _theta_size(gains: SagittalAdaptiveParams) -> int:
+    """How many parameters the law adapts: 10, or the columns of a reduced law's P."""
+    if isinstance(gains.law, ReducedLaw):
+        return int(np.shape(gains.law.parameter_map)[-1]) if np.ndim(gains.law.parameter_map) else 0
+    return THETA_SIZE
+
+
+def _sagittal_relation(gains: SagittalAdaptiveParams, where: str) -> None:
+    if gains.reference.omega_n_rad_per_s.size != 2:
+        raise gain_checks.InvalidInputError(
+            f"{where}reference: the sagittal leg's has two joints, got "
+            f"{gains.reference.omega_n_rad_per_s.size}")
+
+
+def _checked_law(name: str, law):
+    """``FullLaw()``, or a ``ReducedLaw`` whose P is a finite (10, n) array, n ≥ 1."""
+    if isinstance(law, FullLaw):
+        return law
+    if not isinstance(law, ReducedLaw):
+        raise gain_checks.InvalidInputError(
+            f"{name} = {type(law).__name__}: must be FullLaw() or ReducedLaw(P)")
+    try:
+        p = np.array(law.parameter_map, dtype=float)
+    except (TypeError, ValueError):
+        p = np.zeros(0)
+    rows, cols = (p.shape[0], p.shape[-1]) if p.ndim == 2 else (0, 0)
+    if rows != THETA_SIZE or cols == 0 or not np.all(np.isfinite(p)):
+        raise gain_checks.InvalidInputError(
+            f"{name}.parameter_map: expected finite values of shape ({THETA_SIZE}, n), n >= 1, "
+            f"got shape {p.shape}")
+    return ReducedLaw(p)
+
+
+gain_checks.rules_for(SagittalAdaptiveParams, {
+    "reference": Rule(gain_checks.part(ReferenceModelParams)),
+    "ankle_actuator": Rule(gain_checks.part(ActuatorGeometry)),
+    "knee_actuator": Rule(gain_checks.part(ActuatorGeometry)),
+    "stiffness": Rule(gain_checks.positive, 2),
+    "damping": Rule(gain_checks.positive, 2),
+    "adaptation_gain": Rule(gain_checks.non_negative, _theta_size),
+    "theta_max": Rule(gain_checks.bound),
+    "theta_epsilon": Rule(gain_checks.positive),
+    "law": Rule(_checked_law),
+    "diagonal_inertia": Rule(gain_checks.flag),
+}, _sagittal_relation)  # fmt: skip
 
 
 def make_ideal_params(params: SagittalAdaptiveParams) -> SagittalAdaptiveParams:

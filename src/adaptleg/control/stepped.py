@@ -31,23 +31,6 @@ from adaptleg.errors import InvalidInputError
 snapshot = spare_state
 
 
-def _check_finite_gains(gains, path: str) -> None:
-    """NaN anywhere, or infinity outside a bound (a field named ``*max*``/``*min*``), is refused."""
-    for name, value in zip(type(gains)._fields, gains, strict=True):
-        where = f"{path}.{name}"
-        if isinstance(value, tuple) and hasattr(type(value), "_fields"):
-            _check_finite_gains(value, where)
-            continue
-        if isinstance(value, bool) or not isinstance(value, (float, int, np.ndarray)):
-            continue
-        values = np.asarray(value, dtype=float)
-        is_bound = "max" in name or "min" in name
-        if np.any(np.isnan(values)) or (not is_bound and not np.all(np.isfinite(values))):
-            allowed = "finite values or inf (no bound)" if is_bound else "finite values"
-            raise InvalidInputError(f"{where} = {shown(value)}: not allowed "
-                                    f"(allowed: {allowed})")  # fmt: skip
-
-
 class SteppedAlgorithm:
     """One controller or estimator: gains, state and buffers of a compiled step.
 
@@ -64,7 +47,8 @@ class SteppedAlgorithm:
                  example_inputs: tuple) -> None:  # fmt: skip
         """``make_state()`` builds the initial state (called once the gains are checked)."""
         self._check_gains_class(gains)
-        _check_finite_gains(gains, "gains")
+        # The rules make_*_params applied, again: gains may have changed since (``._replace``).
+        gains = gain_checks.checked(gains, f"{type(self).__name__} gains.")
         self._period_s = gain_checks.positive("period_s", period_s)
         # The object's own copy (a caller's later edit can't reach it), prepared for the period.
         prepared = self._prepared(copy.deepcopy(gains))

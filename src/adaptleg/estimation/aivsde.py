@@ -49,13 +49,16 @@ class AIVSDEState(NamedTuple):
 
 def make_aivsde_params(k1=10.0, k2=20.0, kb=5.0, alpha_r=0.1, mu=1.0) -> AIVSDEParams:
     """Validated AIVSDE tuning; the defaults are those of 5.4.2."""
-    return AIVSDEParams(
-        gain_checks.positive("k1", k1),
-        gain_checks.positive("k2", k2),
-        gain_checks.positive("kb", kb),
-        gain_checks.non_negative("alpha_r", alpha_r),
-        gain_checks.non_negative("mu", mu),
-    )
+    return gain_checks.checked(AIVSDEParams(k1, k2, kb, alpha_r, mu))
+
+
+gain_checks.rules_for(AIVSDEParams, {
+    "k1": gain_checks.Rule(gain_checks.positive),
+    "k2": gain_checks.Rule(gain_checks.positive),
+    "kb": gain_checks.Rule(gain_checks.positive),
+    "alpha_r": gain_checks.Rule(gain_checks.non_negative),
+    "mu": gain_checks.Rule(gain_checks.non_negative),
+})
 
 
 def aivsde_initial_state(r0: float, k_r0: float = 0.1) -> AIVSDEState:

@@ -37,7 +37,10 @@ class BackwardDifferenceParams(NamedTuple):
 
 def make_low_pass_params(cutoff_hz: float) -> LowPassParams:
     """Validated cutoff."""
-    return LowPassParams(gain_checks.positive("cutoff_hz", cutoff_hz))
+    return gain_checks.checked(LowPassParams(cutoff_hz))
+
+
+gain_checks.rules_for(LowPassParams, {"cutoff_hz": gain_checks.Rule(gain_checks.positive)})
 
 
 def filter_initial_state() -> FilterState:
