@@ -401,9 +401,103 @@ def test_api_refuses_with_a_one_line_error(case):
     assert "\n" not in str(info.value) and str(info.value)
 
 
+# Gains changed after they were made (``._replace``), into the object that runs them: each ruled
+# field of each gains class broken in each way its check refuses, and a fixed-size vector given
+# one value too many (issue 31). The object must refuse it in one line naming the field.
+_BREAKERS = {
+    "positive": (0.0, -1.0, math.nan, math.inf, "1"),
+    "non_negative": (-1.0, math.nan, math.inf, None),
+    "finite": (math.nan, math.inf, None),
+    "bound": (0.0, -1.0, math.nan),
+    "negative": (0.0, 1.0, math.nan),
+    "sign": (0.0, 2.0, math.nan),
+    "flag": (1, "yes", None),
+    "limit": (math.nan, None),
+}
+_DT = 1e-3
+
+
+def _gains_objects():
+    """label -> (gains as made, the object built from gains like them)."""
+    from adaptleg import SagittalLeg
+    from adaptleg.control.ankle_pid import make_ankle_pid_params
+    from adaptleg.control.force_adppi import make_adppi_params
+    from adaptleg.control.force_mrac import make_mrac_params
+    from adaptleg.control.force_pi import make_force_pi_params
+    from adaptleg.control.knee_adaptive import make_knee_adaptive_params
+    from adaptleg.control.reference_model import make_reference_params
+    from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params
+    from adaptleg.estimation.filters import make_low_pass_params
+
+    leg = SagittalLeg.thor()
+    sagittal = make_sagittal_adaptive_params(leg.parameters)
+
+    def sagittal_controller(gains):
+        return adaptleg.SagittalAdaptiveController(gains, [0.0, -0.1], leg.theta_star(), _DT)
+
+    return {
+        "force_pi": (make_force_pi_params(0.6, 0.5, kp_slope=0.01, kp_max=2.0),
+                     lambda g: adaptleg.ForcePIController(g, _DT)),
+        "ankle_pid": (make_ankle_pid_params(1.0, 0.5, 0.01),
+                      lambda g: adaptleg.AnklePIDController(g, _DT)),
+        "adppi": (make_adppi_params(0.6, 0.5, -50.0, 20.0),
+                  lambda g: adaptleg.ForceADPPIController(g, _DT)),
+        "mrac": (make_mrac_params(-50.0, 50.0, 1.0, 1.0),
+                 lambda g: adaptleg.ForceMRACController(g, _DT)),
+        "reference": (make_reference_params(10.0, 0.9, 5.0, 2),
+                      lambda g: sagittal_controller(sagittal._replace(reference=g))),
+        "knee": (make_knee_adaptive_params(leg.parameters.knee_actuator),
+                 lambda g: adaptleg.KneeAdaptiveController(g, -0.3, (0.9, -45.0, 1.9), _DT)),
+        "sagittal": (sagittal, sagittal_controller),
+        "aivsde": (_aivsde(), lambda g: adaptleg.AIVSDEEstimator(g, 0.0, _DT)),
+        "low_pass": (make_low_pass_params(20.0), lambda g: adaptleg.LowPassFilter(g, _DT)),
+    }  # fmt: skip
+
+
+def _gains_cases():
+    from adaptleg.control import gain_checks
+
+    for label, (gains, _) in _gains_objects().items():
+        fields, _ = gain_checks._RULES[type(gains)]
+        for name, rule in fields.items():
+            for bad in _BREAKERS.get(getattr(rule.check, "__name__", ""), (None,)):
+                yield f"{label}.{name}={bad!r}"
+            if isinstance(rule.size, int) and rule.size != gain_checks.ANY_SIZE:
+                yield f"{label}.{name}:size+1"
+
+
+GAINS_CASES = list(_gains_cases())
+
+
+@pytest.fixture(scope="module")
+def gains_objects():
+    return _gains_objects()
+
+
+@pytest.mark.parametrize("case", GAINS_CASES)
+def test_objects_refuse_gains_changed_after_they_were_made(case, gains_objects):
+    from adaptleg.control import gain_checks
+
+    label, rest = case.split(".", 1)
+    gains, build = gains_objects[label]
+    name = rest.split("=")[0].split(":")[0]
+    if rest.endswith(":size+1"):
+        bad = np.ones(gain_checks._RULES[type(gains)][0][name].size + 1)
+    else:
+        bad = next(b for b in _BREAKERS.get(
+            getattr(gain_checks._RULES[type(gains)][0][name].check, "__name__", ""), (None,))
+            if f"{name}={b!r}" == rest)  # fmt: skip
+    build(gains)  # as made: accepted
+    with pytest.raises(AdaptLegError) as refused:
+        build(gains._replace(**{name: bad}))
+    message = str(refused.value)
+    assert "\n" not in message and f"{name}" in message.split(":")[0], message
+
+
 def test_there_are_at_least_200_cases():
     total = len(OPTION_CASES) + len(BATCH_CASES) + len(DIVERGING) + len(API_CASES)
     assert total >= 200, total
+    assert len(GAINS_CASES) >= 200, len(GAINS_CASES)
 
 
 # --- the compiled steps: a period or a measurement that cannot be, counted as a fault ----------

@@ -69,7 +69,8 @@ from adaptleg.estimation.filters import make_low_pass_params  # noqa: E402
 LEG = SagittalLeg.thor()
 DT = 1e-3
 
-# One valid instance of each gains class with a rule table (the URDF law's is in its own tests).
+# One valid instance of each gains class with a rule table (the URDF law's is in its own tests;
+# each field broken in each way its check refuses is in tests/test_bad_inputs.py).
 SAMPLES = {
     "force_pi": make_force_pi_params(0.6, 0.5, kp_slope=0.01, kp_max=2.0),
     "ankle_pid": make_ankle_pid_params(1.0, 0.5, 0.01),
@@ -81,43 +82,6 @@ SAMPLES = {
     "aivsde": make_aivsde_params(),
     "low_pass": make_low_pass_params(20.0),
 }
-
-# What breaks each kind of check (each must be refused naming its field).
-BREAKERS = {
-    gain_checks.positive: (0.0, -1.0, math.nan, math.inf, "1"),
-    gain_checks.non_negative: (-1.0, math.nan, math.inf, None),
-    gain_checks.finite: (math.nan, math.inf, None),
-    gain_checks.bound: (0.0, -1.0, math.nan),
-    gain_checks.negative: (0.0, 1.0, math.nan),
-    gain_checks.sign: (0.0, 2.0, math.nan),
-    gain_checks.flag: (1, "yes", None),
-    gain_checks.limit: (math.nan, None),
-}
-
-
-def _violations():
-    """(sample, field, bad value): each ruled field broken in each way its check refuses, and a
-    vector of a fixed size given one value too many; the other checks (a law, a part) get None."""
-    for label, gains in SAMPLES.items():
-        fields, _ = gain_checks._RULES[type(gains)]
-        for name, rule in fields.items():
-            for bad in BREAKERS.get(rule.check, (None,)):
-                yield pytest.param(label, name, bad, id=f"{label}.{name}={bad!r}")
-            if isinstance(rule.size, int) and rule.size != gain_checks.ANY_SIZE:
-                too_many = np.ones(rule.size + 1)
-                yield pytest.param(label, name, too_many, id=f"{label}.{name}:size+1")
-
-
-@pytest.mark.parametrize(("label", "name", "bad"), list(_violations()))
-def test_a_gain_broken_after_it_was_made_is_refused_naming_it(label, name, bad):
-    """``_replace`` cannot get past the rules ``make_*`` applied: one line naming the field."""
-    gains = SAMPLES[label]
-    with pytest.raises(InvalidInputError) as refused:
-        gain_checks.checked(gains._replace(**{name: bad}), "gains.")
-    message = str(refused.value)
-    assert "\n" not in message
-    assert f"gains.{name}" in message or name in message.split(":")[0], message
-
 
 def test_every_field_of_a_ruled_class_has_a_rule_or_is_derived():
     """A field no rule names would be held to finiteness only: the derived ones (checked by

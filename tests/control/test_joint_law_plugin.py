@@ -127,3 +127,33 @@ def test_a_law_that_does_not_log_the_reference_first_is_refused():
 def test_a_gains_class_belongs_to_one_law():
     with pytest.raises(ValueError, match="JointPDGains already belongs to another sagittal law"):
         SAGITTAL_LAWS.register(JointPDGains, LAW)
+
+
+def test_gains_a_preset_makes_are_held_to_their_rules():
+    """A preset's gains pass its class's rule table before a loop runs them: finiteness for a
+    class with none, and the table once one is registered."""
+    from adaptleg.control import gain_checks
+    from adaptleg.errors import InvalidInputError
+
+    def nan_preset(config, nominal, plant, q0):
+        setup = joint_pd_preset(config, nominal, plant, q0)
+        return setup._replace(gains=setup.gains._replace(kp=np.array([math.nan, 1.0])))
+
+    def negative_preset(config, nominal, plant, q0):
+        setup = joint_pd_preset(config, nominal, plant, q0)
+        return setup._replace(gains=setup.gains._replace(kp=np.array([-5.0, 1.0])))
+
+    SAGITTAL_CONTROLLERS.register("joint-pd-nan")(nan_preset)
+    SAGITTAL_CONTROLLERS.register("joint-pd-negative")(negative_preset)
+    scenario = get_scenario("sagittal-tracking")
+    try:
+        with pytest.raises(InvalidInputError, match=r"controller 'joint-pd-nan' gains.kp = "):
+            scenario.run({**SHORT, "controller": "joint-pd-nan"})
+        scenario.run({**SHORT, "controller": "joint-pd-negative", "duration_s": 0.01})
+        gain_checks.rules_for(JointPDGains, {"kp": gain_checks.Rule(gain_checks.positive, 2)})
+        with pytest.raises(InvalidInputError, match=r"'joint-pd-negative' gains.kp\[0\] = -5.0"):
+            scenario.run({**SHORT, "controller": "joint-pd-negative"})
+    finally:
+        gain_checks._RULES.pop(JointPDGains, None)
+        SAGITTAL_CONTROLLERS._entries.pop("joint-pd-nan")
+        SAGITTAL_CONTROLLERS._entries.pop("joint-pd-negative")

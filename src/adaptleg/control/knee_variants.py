@@ -52,9 +52,11 @@ def knee_controller_setup(name: str, gains, theta0, q0: float, model,
 
     Raises:
         ConfigurationError: A controller this law does not have (the registered ones are listed).
+        InvalidInputError: Gains the preset made that break their class's rules.
     """
     preset = KNEE_CONTROLLERS.get(name)
-    return preset(gains, np.asarray(theta0, dtype=float), float(q0), model, gravity_m_per_s2)
+    setup = preset(gains, np.asarray(theta0, dtype=float), float(q0), model, gravity_m_per_s2)
+    return setup._replace(gains=gain_checks.checked(setup.gains, f"controller {name!r} gains."))
 
 
 def thesis_knee_variant(name: str):

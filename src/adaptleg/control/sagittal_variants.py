@@ -33,6 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from adaptleg.control import gain_checks
 from adaptleg.control.joint_laws import ControllerSetup
 from adaptleg.control.sagittal_adaptive import (
     make_sagittal_adaptive_params,
@@ -87,8 +88,10 @@ def controller_setup(name: str, config: dict, nominal, plant, q0) -> ControllerS
 
     Raises:
         ConfigurationError: An unknown controller (the registered ones are listed).
+        InvalidInputError: Gains the preset made that break their class's rules.
     """
-    return SAGITTAL_CONTROLLERS.get(name)(config, nominal, plant, np.asarray(q0, dtype=float))
+    setup = SAGITTAL_CONTROLLERS.get(name)(config, nominal, plant, np.asarray(q0, dtype=float))
+    return setup._replace(gains=gain_checks.checked(setup.gains, f"controller {name!r} gains."))
 
 
 def thesis_variant(name: str):
