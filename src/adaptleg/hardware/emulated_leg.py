@@ -56,6 +56,10 @@ class EmulatedLeg:
         self.wired = wired  # a wire between the boards carries each one's angle to the other
         self.period_s = setup.timing.controller_period_s
         self.plant = Plant(setup.plant, setup.x0, setup.timing.plant_dt_s, 3)
+        # Its integrator compiled (or loaded) now, before a host can connect: else the tick that
+        # answers the host's start pays for it, and a loaded machine's compile outlasts the
+        # host's reply timeout.
+        self.plant.advance(0)
         self._steps = setup.timing.controller_steps
         self._encoder = Encoder(setup.controllers.encoder_bits)
         samples = setup.timing.n_steps // self._steps + 1
