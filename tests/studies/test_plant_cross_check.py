@@ -1,16 +1,15 @@
 """The chapter-3 scenarios on adaptleg's plant and on MuJoCo's (``physics = "mujoco"``): the same
-controllers in the same compiled loop, two physics; the README's table is the study's."""
+controllers in the same compiled loop, two physics (the README's table of them is checked with
+every printed figure, in test_printed_figures)."""
 
 import importlib.util
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import adaptleg
 
-README = Path(__file__).resolve().parents[2] / "README.md"
 JOINT_SIGNALS = ("q_ankle_rad", "q_knee_rad", "dq_ankle_rad_per_s", "dq_knee_rad_per_s")
 
 
@@ -126,13 +125,6 @@ def test_plant_mujoco_is_refused_on_the_composed_engine_and_a_bad_plant_named():
         adaptleg.run("sagittal-tracking", duration_s=0.1, physics="mujoco", engine="composed")
     with pytest.raises(ConfigurationError, match="allowed: adaptleg, mujoco"):
         adaptleg.run("sagittal-tracking", duration_s=0.1, physics="bullet")
-
-
-@pytest.mark.slow
-def test_the_readmes_cross_check_table_is_the_studys():
-    from adaptleg.studies.plant_cross_check import cross_check, markdown_table
-
-    assert markdown_table(cross_check()) in README.read_text("utf-8")
 
 
 def test_adaptleg_run_physics_mujoco_writes_a_run_directory(tmp_path, capsys):

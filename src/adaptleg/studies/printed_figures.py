@@ -1,0 +1,299 @@
+"""The figures the README and the docs print, each from the run that makes it.
+
+A page marks every figure it prints with what computes it, in an HTML comment a reader does not
+see: a metric of a scenario's run, inline, or a table of ``TABLES``, on lines of its own::
+
+    at 70 lb <!-- metric: squat payload_lb=70 | knee.max_abs_position_error -->1.8<!-- /metric -->°
+    <!-- table: hardware-runs -->
+    | … |
+    <!-- /table -->
+
+A metric marker names the run (the scenario and its ``KEY=VALUE`` overrides), the metric, and how
+it is printed: a format spec (``.3g`` unless given) after a reduction of a per-push list
+(``max:``, ``min:``, ``range:`` for "a–b").
+
+``python -m adaptleg.studies.printed_figures`` recomputes every marked figure and names each one
+a page prints differently (exit 1); ``--write`` rewrites
+the pages with what the code gives, each whole or not at all. A test runs the check: a printed
+figure cannot drift from the code. Only stable digits are printed (three significant ones unless
+a marker says otherwise): the runs are seeded, but a quantized sensor turns a bit-level change of
+the arithmetic into a count, which moves a fourth digit.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import NamedTuple
+
+from adaptleg.errors import InvalidInputError
+from adaptleg.partial_output import hidden_name, partial_tag
+from adaptleg.scenarios.registry import get_scenario
+
+MARKER = re.compile(r"<!-- (metric|table): (.*?) -->(.*?)<!-- /\1 -->", re.S)
+CHECKOUT = Path(__file__).resolve().parents[3]  # of a source checkout (an editable install)
+PAGES = ("README.md", "docs/experiments.md")  # the pages with marked figures
+
+
+def _scenario_metrics(scenario: str, overrides: list[str]) -> dict:
+    return get_scenario(scenario).run(overrides).metrics
+
+
+class Runs:
+    """Each run's metrics, each run made once: ``metrics("squat payload_lb=70")``.
+
+    ``run(scenario, overrides)`` makes a run's metrics (a scenario's run, unless given).
+    """
+
+    def __init__(self, run: Callable[[str, list[str]], dict] = _scenario_metrics) -> None:
+        self._run = run
+        self._metrics: dict[str, dict] = {}
+
+    def metrics(self, run: str) -> dict:
+        if run not in self._metrics:
+            scenario, *overrides = run.split()
+            self._metrics[run] = self._run(scenario, overrides)
+        return self._metrics[run]
+
+    def value(self, run: str, metric: str):
+        metrics = self.metrics(run)
+        if metric not in metrics:
+            raise InvalidInputError(f"{run}: no metric {metric!r} (it has: {', '.join(metrics)})")
+        return metrics[metric].value
+
+
+def printed(value, how: str = ".3g") -> str:
+    """``value`` as a page prints it: ``how`` is a format spec, after ``max:``, ``min:`` or
+    ``range:`` for a list; booleans are yes / no, a minus sign is U+2212."""
+    reduction, _, spec = how.rpartition(":")
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if reduction == "range":
+        return f"{printed(min(value), spec)}–{printed(max(value), spec)}"
+    if reduction in ("max", "min"):
+        value = max(value) if reduction == "max" else min(value)
+    elif reduction:
+        raise InvalidInputError(f"{how!r}: a reduction is max:, min: or range:")
+    if isinstance(value, (list, tuple)):
+        return ", ".join(printed(v, spec) for v in value)
+    if isinstance(value, float) and math.isnan(value):
+        return "—"
+    return format(value, spec).replace("-", "−")
+
+
+def metric_figure(runs: Runs, spec: str) -> str:
+    """The figure of a ``metric:`` marker: ``RUN | METRIC [| HOW]``."""
+    parts = [part.strip() for part in spec.split("|")]
+    if len(parts) not in (2, 3) or not parts[0]:
+        raise InvalidInputError(f"metric marker {spec!r}: expected 'RUN | METRIC [| FORMAT]'")
+    return printed(runs.value(parts[0], parts[1]), parts[2] if len(parts) == 3 else ".3g")
+
+
+# --- the tables ---------------------------------------------------------------------------------
+
+
+def _markdown(header: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
+
+
+class Cell(NamedTuple):
+    """A table cell of one metric: the run's overrides beyond the row's, and the format."""
+
+    metric: str
+    how: str = ".3g"
+    unit: str = ""
+
+
+def _cells(runs: Runs, run: str, cells: tuple[Cell, ...]) -> list[str]:
+    return [printed(runs.value(run, c.metric), c.how) + c.unit for c in cells]
+
+
+def _thesis_simulations(runs: Runs) -> str:
+    rows = [
+        ("knee-sim", "5.3, Figs 5.4–5.8", (Cell("knee.max_abs_position_error", unit="°"),
+                                           Cell("knee.max_abs_velocity_error", unit=" °/s")),
+         r"max \|q − q_r\|, max \|q̇ − q̇_r\|", "±0.2°, ±0.7 °/s"),
+        ("sagittal-tracking", "3.4, Figs 3.6–3.9",
+         (Cell("ankle.max_abs_position_error", unit="°"),
+          Cell("knee.max_abs_position_error", unit="°")), r"max \|q − q_r\| ankle, knee", "±1°"),
+        *((name, figs, (Cell("ankle.peak_push_deflection", unit="°"),
+                        Cell("knee.peak_push_deflection", unit="°"),
+                        Cell("ankle.push_recovery_time", ".2f", " s"),
+                        Cell("knee.push_recovery_time", ".2f", " s")),
+           "worst push: peak deflection ankle, knee; recovery ankle, knee", thesis)
+          for name, figs, thesis in (
+              ("sagittal-regulation-push", "3.4, Figs 3.10–3.12",
+               '"yields, returns like a mass-spring-damper"'),
+              ("sagittal-tracking-push", "3.4, Figs 3.13–3.15", "same"))),
+    ]  # fmt: skip
+    table = []
+    for scenario, figures, cells, label, thesis in rows:
+        ideal = ", ".join(_cells(runs, f"{scenario} ideal=true", cells))
+        rate = ", ".join(_cells(runs, f"{scenario} ideal=false controller_rate_hz=1000", cells))
+        table.append([f"`{scenario}`", figures, label, ideal, rate, thesis])
+    return _markdown(["scenario", "thesis", "figure", "ideal (controller at the plant step)",
+                      "controller at 1 kHz", "thesis"], table)  # fmt: skip
+
+
+_FORCE_CELLS = (
+    Cell("force.rms_error_pct"), Cell("force.rms_error"), Cell("force.rms_error_counts"),
+    Cell("force.oscillation"), Cell("current.max_abs", ".2g"), Cell("current.limit_hit"),
+    Cell("force.step_at_start"),
+)  # fmt: skip
+_FORCE_RUNS = (  # scenario (figures), the switch's key and its values
+    ("stand-pi-step", "Fig 4.6", "", ()),
+    ("stand-pi-sine", "Fig 4.7", "", ()),
+    ("stand-mrac", "Figs 4.8–4.9", "trajectory", ("slow", "fast")),
+    ("stand-adppi", "Figs 4.10–4.13", "trajectory", ("slow", "fast")),
+    ("inverted-pi", "Figs 4.15–4.16", "trajectory", ("ramp", "cosine")),
+    ("inverted-adppi", "Figs 4.17–4.20", "experiment", ("1", "2")),
+)
+
+
+def _force_loops(runs: Runs) -> str:
+    rows = []
+    for scenario, figures, key, values in _FORCE_RUNS:
+        variants = [f"{scenario} {key}={v}" for v in values] or [scenario]
+        cells = [_cells(runs, run, _FORCE_CELLS) for run in variants]
+        inverted = scenario.startswith("inverted")
+        if inverted:
+            cells = [c + [printed(runs.value(run, "knee.angle_range"))]
+                     for c, run in zip(cells, variants, strict=True)]  # fmt: skip
+        joined = [" / ".join(column) for column in zip(*cells, strict=True)]
+        rows.append([f"`{scenario}` ({figures})", " / ".join(values), *joined,
+                     *([] if inverted else [""])])  # fmt: skip
+    return _markdown(["scenario", "switch", "RMS error [% p-p]", "RMS error [N]",
+                      "RMS error [filtered counts]", "> 5 Hz [N]", "max \\|i\\| [A]",
+                      "limit hit", "step at t = 0 [N]", "knee range [deg]"], rows)  # fmt: skip
+
+
+_HARDWARE_CELLS = (
+    Cell("knee.max_abs_position_error"), Cell("knee.rms_position_error"),
+    Cell("ankle.max_abs_position_error"), Cell("hip.max_abs_x_drift"), Cell("force.rms_error"),
+    Cell("current.max_abs"), Cell("current.limit_hit"), Cell("theta_final"),
+)  # fmt: skip
+
+
+def _hardware_runs(runs: Runs) -> str:
+    rows = [[f"`squat`, {lb} lb", *_cells(runs, f"squat payload_lb={lb}", _HARDWARE_CELLS), "±2°"]
+            for lb in (20, 45, 70)]  # fmt: skip
+    rows.append(["`knee-regulation` (20 lb)", *_cells(runs, "knee-regulation", _HARDWARE_CELLS),
+                 "steady state ≈ 0.2°"])  # fmt: skip
+    return _markdown(["scenario", "knee max \\|e\\| [deg]", "knee RMS e [deg]",
+                      "ankle max \\|e\\| [deg]", "hip x drift [mm]", "force RMS e [N]",
+                      "max \\|i\\| [A]", "limit hit", "θ final (N·m, N·m, kg·m²)", "thesis"],
+                     rows)  # fmt: skip
+
+
+def _lab_sensitivity(runs: Runs) -> str:
+    from adaptleg.studies.lab_sensitivity import markdown_table, sensitivity_table
+
+    return markdown_table(sensitivity_table()).rstrip("\n")
+
+
+def _plant_cross_check(runs: Runs) -> str:
+    from adaptleg.studies.plant_cross_check import cross_check, markdown_table
+
+    return markdown_table(cross_check())
+
+
+TABLES: dict[str, Callable[[Runs], str]] = {
+    "thesis-simulations": _thesis_simulations,
+    "force-loops": _force_loops,
+    "hardware-runs": _hardware_runs,
+    "lab-sensitivity": _lab_sensitivity,
+    "plant-cross-check": _plant_cross_check,
+}
+
+
+# --- the pages ------------------------------------------------------------------------------------
+
+
+class Figure(NamedTuple):
+    """A marked figure of a page: its kind, what it names, what the page prints, what the code
+    gives."""
+
+    page: str
+    kind: str
+    spec: str
+    printed: str
+    computed: str
+
+
+def markers(text: str) -> list[tuple[str, str, str]]:
+    """(kind, spec, what is printed) of each marker of a page's text, in order."""
+    return [(m.group(1), m.group(2).strip(), m.group(3)) for m in MARKER.finditer(text)]
+
+
+def _computed(runs: Runs, kind: str, spec: str) -> str:
+    if kind == "metric":
+        return metric_figure(runs, spec)
+    if spec not in TABLES:
+        raise InvalidInputError(f"table marker {spec!r}: no such table (tables: "
+                                f"{', '.join(TABLES)})")  # fmt: skip
+    return f"\n{TABLES[spec](runs)}\n"
+
+
+def figures(root: Path, pages=PAGES, runs: Runs | None = None) -> list[Figure]:
+    """Every marked figure of ``pages`` (paths under ``root``), with what the code gives."""
+    runs = runs or Runs()
+    return [Figure(page, kind, spec, shown, _computed(runs, kind, spec))
+            for page in pages for kind, spec, shown in markers((root / page).read_text("utf-8"))]
+
+
+def rewritten(text: str, runs: Runs) -> str:
+    """A page's text with each marked figure as the code gives it."""
+
+    def figure(match: re.Match) -> str:
+        kind, spec = match.group(1), match.group(2)
+        return f"<!-- {kind}: {spec} -->{_computed(runs, kind, spec.strip())}<!-- /{kind} -->"
+
+    return MARKER.sub(figure, text)
+
+
+def _replace_whole(path: Path, text: str) -> None:
+    """``path``'s text replaced by ``text`` whole or not at all (a hidden partial, renamed)."""
+    partial = path.with_name(hidden_name(path.name, partial_tag()))
+    try:
+        partial.write_text(text, encoding="utf-8")
+        os.replace(partial, path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
+def write(root: Path, pages=PAGES, runs: Runs | None = None) -> list[str]:
+    """Rewrite each page whose figures are not the code's; the pages rewritten."""
+    runs = runs or Runs()
+    changed = []
+    for page in pages:
+        text = (root / page).read_text("utf-8")
+        new = rewritten(text, runs)
+        if new != text:
+            _replace_whole(root / page, new)
+            changed.append(page)
+    return changed
+
+
+def main(argv: list[str], root: Path = CHECKOUT) -> int:
+    """Check every page's figures (exit 1 naming the stale ones), or ``--write`` them."""
+    if argv == ["--write"]:
+        for page in write(root):
+            sys.stdout.write(f"{page}: rewritten\n")
+        return 0
+    if argv:
+        sys.stderr.write("usage: python -m adaptleg.studies.printed_figures [--write]\n")
+        return 2
+    stale = [f for f in figures(root) if f.printed != f.computed]
+    for f in stale:
+        sys.stdout.write(f"{f.page}: {f.kind} {f.spec}: prints {f.printed.strip()!r}, the code "
+                         f"gives {f.computed.strip()!r}\n")  # fmt: skip
+    return 1 if stale else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
