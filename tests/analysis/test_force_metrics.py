@@ -8,7 +8,10 @@ import numpy as np
 
 from adaptleg.analysis.force_metrics import force_metrics
 from adaptleg.scenarios import get_scenario
+from adaptleg.simulation.actuator_parameters import load_actuator_description
 from adaptleg.simulation.run import Run
+
+MOTOR = load_actuator_description().motor._replace(continuous_current_a=1.0)
 
 
 def _run(limited_at_s: float) -> Run:
@@ -25,7 +28,7 @@ def _run(limited_at_s: float) -> Run:
 
 def test_counts_errors_are_the_filtered_counts_against_the_desired_ones():
     run = _run(limited_at_s=1.0)
-    metrics = force_metrics(run, start_s=0.5, continuous_current_a=1.0)
+    metrics = force_metrics(run, start_s=0.5, motor=MOTOR)
     keep = run.time_s >= 0.5
     counts = run.signal("measured_counts")[keep] - run.signal("desired_counts")[keep]
     assert metrics["force.rms_error_counts"].value == np.sqrt(np.mean(counts**2))
@@ -34,8 +37,8 @@ def test_counts_errors_are_the_filtered_counts_against_the_desired_ones():
 
 
 def test_the_current_limit_is_read_over_the_metrics_window_only():
-    before = force_metrics(_run(limited_at_s=0.1), start_s=0.5, continuous_current_a=1.0)
-    inside = force_metrics(_run(limited_at_s=1.0), start_s=0.5, continuous_current_a=1.0)
+    before = force_metrics(_run(limited_at_s=0.1), start_s=0.5, motor=MOTOR)
+    inside = force_metrics(_run(limited_at_s=1.0), start_s=0.5, motor=MOTOR)
     assert not before["current.limit_hit"].value and inside["current.limit_hit"].value
 
 

@@ -6,8 +6,9 @@ error in % of the desired force's peak-to-peak; ``force.oscillation``: the RMS o
 error above 5 Hz (FFT high-pass), the chattering the thesis saw; ``force.rms_error_counts`` and
 ``force.max_abs_error_counts`` [counts]: the same errors as the controller saw them (filtered
 counts − desired counts), like with like against Figs 4.6–4.21; ``current.max_abs`` [A],
-``current.limit_hit`` (the drive's peak limit cut the command at least once), ``current.rms``
-and ``current.continuous_exceeded`` (RMS above the drive's continuous rating); for the inverted
+``current.limit_hit`` (the drive's peak limit cut the command at least once), ``current.rms``,
+and the drive's ratings (``analysis.current_metrics``: the longest stretch above the continuous
+current, the continuous rating exceeded over the drive's peak time); for the inverted
 leg ``knee.angle_range`` [deg]. Everything from ``start_s`` on (the first samples are the loop
 starting up), the current's limit included. ``force.step_at_start`` [N]: |F_d(0) − F(0)|, the
 step a desired force that starts away from the held one (a cosine from its peak) asks for at
@@ -20,6 +21,7 @@ import math
 
 import numpy as np
 
+from adaptleg.analysis.current_metrics import current_rating_metrics
 from adaptleg.simulation.run import Metric, Run
 
 OSCILLATION_CUTOFF_HZ = 5.0
@@ -55,8 +57,9 @@ def adaptive_gain_bound_metrics(run: Run, bounds) -> dict:
     return metrics
 
 
-def force_metrics(run: Run, start_s: float, continuous_current_a: float, thesis=None) -> dict:
-    """The chapter-4 metrics of a force run (see the module docstring)."""
+def force_metrics(run: Run, start_s: float, motor, thesis=None) -> dict:
+    """The chapter-4 metrics of a force run (see the module docstring); ``motor``: the drive's
+    ``MotorDrive`` (its ratings)."""
     thesis = thesis or {}
     keep = run.time_s >= start_s
     error = run.signal("force_n")[keep] - run.signal("desired_force_n")[keep]
@@ -78,9 +81,7 @@ def force_metrics(run: Run, start_s: float, continuous_current_a: float, thesis=
         "current.max_abs": Metric(float(np.max(np.abs(current))), "A"),
         "current.limit_hit": Metric(bool(np.any(run.signal("current_limited")[keep] > 0)), ""),
         "current.rms": Metric(float(np.sqrt(np.mean(current**2))), "A"),
-        "current.continuous_exceeded": Metric(
-            bool(np.sqrt(np.mean(current**2)) > continuous_current_a), ""
-        ),
+        **current_rating_metrics(run.time_s[keep], current, motor),
     }
     for key, text in thesis.items():
         metrics[key] = metrics[key]._replace(thesis=text)

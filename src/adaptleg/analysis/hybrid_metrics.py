@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.analysis.current_metrics import current_rating_metrics
 from adaptleg.analysis.tracking_metrics import (
     joint_range_metric,
     joint_tracking_metrics,
@@ -74,14 +75,14 @@ def _force_error_by_depth(run: Run, force_error: np.ndarray, settled: np.ndarray
 
 
 def hybrid_metrics(
-    run: Run, pushes: np.ndarray, continuous_current_a: float, joint_range: JointRange, name: str
+    run: Run, pushes: np.ndarray, motor, joint_range: JointRange, name: str
 ) -> dict[str, Metric]:
     """Tracking, force, current and push metrics of a hybrid run (the hardware issue's list).
 
     Args:
         run: A run of ``simulation.hybrid_loop``.
         pushes: The push table (start, duration, F_x, F_y); empty for none.
-        continuous_current_a: The drive's continuous rating, against each current's RMS.
+        motor: The drives' ``MotorDrive`` (their ratings, ``analysis.current_metrics``).
         joint_range: The leg's range: leaving it (the leg fell) is reported, not modelled as stops.
         name: The scenario, for the thesis's figures in ``THESIS_FIGURES``.
     """
@@ -99,8 +100,7 @@ def hybrid_metrics(
     )
     metrics["current.max_abs"] = Metric(float(np.max(np.abs(currents))), "A")
     metrics["current.limit_hit"] = Metric(bool(np.any(run.signal("current_limited") > 0)), "")
-    rms = np.sqrt(np.mean(currents**2, axis=0))
-    metrics["current.continuous_exceeded"] = Metric(bool(np.any(rms > continuous_current_a)), "")
+    metrics.update(current_rating_metrics(t, currents, motor))
     metrics["theta_final"] = Metric([float(run.signal(name)[-1]) for name in run.layout.theta], "")
     e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")

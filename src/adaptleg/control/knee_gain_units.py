@@ -14,9 +14,10 @@ holds as it stands. Our decision (docs/design.md E11), for these reasons:
 * the encoders deliver degrees (or counts), and the AIVSDE's 5.4.2 values only work in such units
   (``estimation.aivsde``);
 * in radians K1 = 17 N·m/rad is below the toppling gradient of the thigh with 45 or 70 lb at the
-  hip (θ2* ≈ −77 / −107 N·m): with θ(0) the same for every payload, as the thesis ran it, the knee
-  folds before γ2 = 20 can move θ2; read in degrees, K1 = 974 N·m/rad holds it, and with K2 =
-  57 N·m·s/rad it is a sensible tuning of the J ≈ 1.7 kg·m² thigh (ω ≈ 24 rad/s, ζ ≈ 0.5);
+  hip (θ2* ≈ −77 / −107 N·m): started from the 20 lb θ(0) (the thesis does not give its
+  experiments' θ(0)), the knee folds before γ2 = 20 can move θ2; read in degrees,
+  K1 = 974 N·m/rad holds it, and with K2 = 57 N·m·s/rad it is a sensible tuning of the
+  J ≈ 1.7 kg·m² thigh (ω ≈ 24 rad/s, ζ ≈ 0.5);
 * in radians the regulation gains (K1 + K2·λ_p = 0.2 N·m/rad) would meet the 0.2° of Fig. 5.12
   with 0.008 N·m: no real screw, seal or sensor offset is that small;
 * θ3 is an inertia in kg·m² in 5.3 (θ3(0) = 1.9 kg·m²), and γ·c keeps the experiments' gains in

@@ -56,6 +56,7 @@ GRAVITY_M_PER_S2 = between(1e-3, 100.0)
 TORQUE_CONSTANT_MNM_PER_A = between(0.1, 1e5)
 ROTOR_INERTIA_G_CM2 = between(1e-3, 1e7)
 CURRENT_A = between(1e-3, 1e3)
+PEAK_TIME_S = between(1e-3, 1e4)  # how long a drive carries its peak current
 BANDWIDTH_HZ = between(1.0, 1e6, zero=True)  # 0: the current follows its command at once
 LEAD_MM = between(0.1, 100.0)
 STROKE_MM = between(0.0, 1e4)

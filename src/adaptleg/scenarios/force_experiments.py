@@ -173,7 +173,7 @@ def _run(name: str, law_name: str, inverted: bool, preset, config: dict):
     simulate = engine_from_config(name, config, simulate_force_rig, simulate_force_rig_composed)
     run = simulate(setup, timing, config["seed"])
     run.metrics.update(
-        force_metrics(run, config["metrics_start_s"], actuator.motor.continuous_current_a)
+        force_metrics(run, config["metrics_start_s"], actuator.motor)
     )
     if inverted:
         run.metrics.update(knee_angle_range(run, config["metrics_start_s"]))

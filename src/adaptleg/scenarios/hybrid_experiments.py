@@ -149,7 +149,7 @@ def _run_hybrid(name: str, config: dict) -> Run:
 def add_hybrid_metrics(run: Run, setup, name: str) -> None:
     """The metrics of a hybrid run — simulated, with the boards' C code, or a hardware log."""
     run.metrics.update(hybrid_metrics(
-        run, setup.plant.pushes, setup.actuator.motor.continuous_current_a,
+        run, setup.plant.pushes, setup.actuator.motor,
         setup.leg.joint_range, name,
     ))  # fmt: skip
     arms = setup.leg.parameters

@@ -22,6 +22,7 @@ from adaptleg.models.parameter_schema import (
     LEAD_MM,
     LOAD_CELL_CAPACITY_LB,
     MILLIVOLTS,
+    PEAK_TIME_S,
     ROTOR_INERTIA_G_CM2,
     SMOOTHING_MM_PER_S,
     STIFFNESS_N_PER_MM,
@@ -50,6 +51,7 @@ class MotorDrive(NamedTuple):
     rotor_inertia_kg_m2: float
     peak_current_a: float
     continuous_current_a: float
+    peak_time_s: float  # the drive's rating: how long it carries more than its continuous current
     current_bandwidth_hz: float
     command_sign: float
     # The PWM duty's resolution as a current step [A] (0: continuous); a lab effect, not in the
@@ -120,6 +122,7 @@ _TABLES = {
     "drive": (
         Field("peak_current_a", 1.0, CURRENT_A, "A"),
         Field("continuous_current_a", 1.0, CURRENT_A, "A"),
+        Field("peak_time_s", 1.0, PEAK_TIME_S, "s"),
         Field("current_bandwidth_hz", 1.0, BANDWIDTH_HZ, "Hz"),
         Field("command_sign", 1.0, SIGN, "-"),
     ),
