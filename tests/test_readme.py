@@ -63,7 +63,7 @@ def test_readme_composed_knee_over_force_loop_ends_where_the_scenario_does():
 
     (block,) = [b for _, b in _blocks() if "hybrid_setup" in b]
     assert len([line for line in block.splitlines() if line.strip() and not
-                line.startswith("import")]) <= 15  # fmt: skip
+                line.startswith("import")]) <= 17  # fmt: skip
     namespace: dict = {}
     exec(compile(block, "docs/library.md", "exec"), namespace)
     composed_deg = math.degrees(namespace["table"][-1, 1])

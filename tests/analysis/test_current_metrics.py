@@ -15,7 +15,7 @@ T = np.arange(0.0, 20.0, DT)
 
 
 def _metrics(currents):
-    metrics = current_rating_metrics(T, np.asarray(currents), MOTOR)
+    metrics = current_rating_metrics(T, np.asarray(currents), MOTOR, np.zeros(T.size))
     return (metrics["current.longest_above_continuous_s"].value,
             metrics["current.continuous_exceeded"].value)  # fmt: skip
 

@@ -22,6 +22,7 @@ def _run(limited_at_s: float) -> Run:
         "force_n": force, "desired_force_n": desired,
         "measured_counts": 2048 + 0.7 * force + 0.5, "desired_counts": 2048 + 0.7 * desired,
         "current_a": np.sin(t), "current_limited": (np.abs(t - limited_at_s) < 1e-4) * 1.0,
+        "current_folded_back": np.zeros_like(t),
     }  # fmt: skip
     return Run("synthetic", t, signals, {k: "" for k in signals}, {})
 

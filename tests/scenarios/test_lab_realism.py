@@ -46,11 +46,11 @@ def test_the_pwm_resolution_rounds_the_current_to_its_steps():
     step = 0.024
     stepped = motor._replace(command_step_a=step)
     for command in np.linspace(-11.9, 11.9, 101):
-        current, limited = drive_current(command, stepped)
+        current, limited = drive_current(command, stepped, 0.0)
         assert not limited
         assert abs(current / step - round(current / step)) < 1e-9  # a whole number of steps
         assert abs(current - command) <= step / 2 + 1e-12
-        assert drive_current(command, motor) == (command, False)  # no step: unchanged
+        assert drive_current(command, motor, 0.0) == (command, False)  # no step: unchanged
 
 
 def test_the_pwm_pickup_sampled_at_1_khz_is_its_alias():

@@ -90,9 +90,9 @@ def test_friction_magnitudes(actuator):
 def test_current_limit_is_enforced_and_reported(actuator):
     """The drive's ±12 A peak cuts larger commands and says so; the sign is applied first."""
     m = actuator.motor
-    assert drive_current(5.0, m) == (-5.0, False)  # command_sign = −1
-    assert drive_current(20.0, m) == (-12.0, True)
-    assert drive_current(-30.0, m) == (12.0, True)
+    assert drive_current(5.0, m, 0.0) == (-5.0, False)  # command_sign = −1
+    assert drive_current(20.0, m, 0.0) == (-12.0, True)
+    assert drive_current(-30.0, m, 0.0) == (12.0, True)
 
 
 def test_nut_balance(actuator):

@@ -7,6 +7,8 @@ rating allows, as the drive's I²t protection counts it: ∫(i² − I_c²) dt o
 (I_p² − I_c²)·t_p, the heat of the peak current held for the peak time — where the drive folds
 back to I_c. Any stretch: a sliding window of every length, so that neither a whole run's RMS
 (which hid 3.5 s at 10 A between light stretches) nor a window of fixed length decides it.
+``current.foldback_time_s`` [s]: how long a drive that folds back (a lab effect) had its limit
+at I_c, from the loop's ``current_folded_back`` signal.
 """
 
 from __future__ import annotations
@@ -35,9 +37,11 @@ def _heat_exceeds(current: np.ndarray, dt_s: float, motor) -> bool:
     return largest > allowed
 
 
-def current_rating_metrics(time_s: np.ndarray, currents: np.ndarray, motor) -> dict[str, Metric]:
-    """The two rating metrics (module docstring) of ``currents`` (samples × drives, or one
-    drive's samples) at ``time_s`` [s], against ``motor``'s ratings (a ``MotorDrive``)."""
+def current_rating_metrics(time_s: np.ndarray, currents: np.ndarray, motor,
+                           folded_back: np.ndarray) -> dict[str, Metric]:  # fmt: skip
+    """The rating metrics (module docstring) of ``currents`` (samples × drives, or one drive's
+    samples) at ``time_s`` [s], against ``motor``'s ratings (a ``MotorDrive``); ``folded_back``:
+    the samples at which a drive's limit was folded back (> 0)."""
     columns = currents.reshape(len(time_s), -1)
     dt_s = float(np.median(np.diff(time_s))) if len(time_s) > 1 else 0.0
     limit = motor.continuous_current_a
@@ -46,4 +50,5 @@ def current_rating_metrics(time_s: np.ndarray, currents: np.ndarray, motor) -> d
     return {
         "current.longest_above_continuous_s": Metric(longest, "s"),
         "current.continuous_exceeded": Metric(exceeded, ""),
+        "current.foldback_time_s": Metric(float(np.count_nonzero(folded_back > 0)) * dt_s, "s"),
     }

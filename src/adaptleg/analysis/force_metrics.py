@@ -81,7 +81,8 @@ def force_metrics(run: Run, start_s: float, motor, thesis=None) -> dict:
         "current.max_abs": Metric(float(np.max(np.abs(current))), "A"),
         "current.limit_hit": Metric(bool(np.any(run.signal("current_limited")[keep] > 0)), ""),
         "current.rms": Metric(float(np.sqrt(np.mean(current**2))), "A"),
-        **current_rating_metrics(run.time_s[keep], current, motor),
+        **current_rating_metrics(run.time_s[keep], current, motor,
+                                 run.signal("current_folded_back")[keep]),
     }
     for key, text in thesis.items():
         metrics[key] = metrics[key]._replace(thesis=text)

@@ -28,7 +28,7 @@ from adaptleg.simulation.hybrid_loop import COLUMNS as HYBRID_COLUMNS
 from adaptleg.simulation.hybrid_loop import THETA_NAMES
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
-from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.linear_actuator import Drives
 from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.plant import Plant
 from adaptleg.simulation.run import Run, RunLayout, run_from_log
@@ -90,6 +90,7 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
     wn, zeta = c.knee.reference.omega_n_rad_per_s[0], c.knee.reference.zeta[0]
     every = setup.knee_steps // setup.timing.controller_steps
     signals = HybridSignals()
+    drives = Drives((p.knee_motor, p.ankle_motor, p.ankle_motor), fast)
     held = (float(setup.x0[1]), 0.0, 0.0)  # the knee's (q_r, q̇_r, t) at its last sample
     held_r = 0.0  # and its r (5.10)
 
@@ -113,15 +114,18 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
             signals.qd_ankle_rad = c.squat_slope * readings[1]
             mixed = ankle.step(np.array([readings[0], readings[2]]),
                                np.array([signals.qd_ankle_rad, 0.0]))  # fmt: skip
-            ankle_1, hit_1 = drive_current(mixed[1], p.ankle_motor)  # the thesis's actuator 1
-            ankle_2, hit_2 = drive_current(mixed[0], p.ankle_motor)
+            # the thesis's actuator 1 is mixed[1]; the knee's current is the board's
+            currents = drives.currents((knee_current, mixed[1], mixed[0]), from_board=(0,))
+            board_limited = board.limited
         else:
             counts = [round(encoder.counts(r)) for r in readings]
             ankle_1, ankle_2, hit_1 = c_ankle.currents(counts[0], counts[2], counts[1])
-            hit_2 = False
+            currents = drives.currents((knee_current, ankle_1, ankle_2), from_board=(0, 1, 2))
+            board_limited = board.limited or hit_1
             signals.qd_ankle_rad = c_ankle.board.desired_pitch
-        signals.currents_a = (knee_current, ankle_1, ankle_2)
-        signals.limited = 1.0 if (board.limited or hit_1 or hit_2) else 0.0
+        signals.currents_a = currents
+        signals.limited = 1.0 if (board_limited or drives.limited) else 0.0
+        signals.folded_back = 1.0 if drives.folded_back else 0.0
         ankle_faults = ankle.fault_count if c_ankle is None else c_ankle.board.pid.fault_count
         signals.fault_count = float(max(board.knee.fault_count, board.force.fault_count,
                                         ankle_faults))  # fmt: skip

@@ -23,6 +23,7 @@ from adaptleg.link.messages import MODES
 from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
 from adaptleg.simulation.encoder import Encoder
 from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
+from adaptleg.simulation.linear_actuator import Drives
 from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.plant import Plant
 
@@ -61,6 +62,8 @@ class EmulatedLeg:
         # host's reply timeout.
         self.plant.advance(0)
         self._steps = setup.timing.controller_steps
+        self._drives = Drives((setup.plant.knee_motor, setup.plant.ankle_motor,
+                               setup.plant.ankle_motor), self.period_s)  # fmt: skip
         self._encoder = Encoder(setup.controllers.encoder_bits)
         samples = setup.timing.n_steps // self._steps + 1
         self._load_cell = LoadCellADC(setup.controllers.load_cell, samples, config["seed"])
@@ -100,6 +103,7 @@ class EmulatedLeg:
         self.pins.load_cell_adc = adc
 
     def _currents(self) -> tuple[float, float, float]:
+        """What the boards' PWM duties and directions ask of the drives [A]."""
         p, pins = self.setup.plant, self.pins
         knee = pins.drive_duty * p.knee_motor.peak_current_a * (1.0 if pins.drive_forward else -1.0)
         ankle = [pins.ankle_duty[k] * p.ankle_motor.peak_current_a
@@ -123,7 +127,7 @@ class EmulatedLeg:
             self.release()  # in the tick the knee's run starts: its first currents act
         if self.held:
             return
-        self.plant.actuation = self._currents()
+        self.plant.actuation = self._drives.currents(self._currents(), from_board=(0, 1, 2))
         self.plant.advance(self._steps)
         self.ticks += 1
 

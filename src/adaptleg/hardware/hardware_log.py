@@ -127,6 +127,7 @@ class HardwareLog:
             "force_knee_n": fast["force_n"], "desired_force_knee_n": fast["set_point_n"],
             "current_knee_a": currents[0], "current_ankle_1_a": currents[1],
             "current_ankle_2_a": currents[2], "current_limited": float(limited),
+            "current_folded_back": 0.0,  # the drives' own state: the boards do not report it
             "hip_x_m": hip_position_entries(q1, q2, s.plant.leg)[0],
             "hip_force_x_n": hip_force_at(s.plant.pushes, t)[0],
             "theta_1": slow["theta_1"], "theta_2": slow["theta_2"], "theta_3": slow["theta_3"],

@@ -97,7 +97,7 @@ LEG_TRAJECTORIES = {
 
 # The lab effects each setup has a place for: the stand's rod end is fixed (no knee, no clamp).
 STAND_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "drive_bandwidth",
-                 "pwm_resolution", "screw_friction", "mount_damping")  # fmt: skip
+                 "drive_foldback", "pwm_resolution", "screw_friction", "mount_damping")  # fmt: skip
 LEG_EFFECTS = (*STAND_EFFECTS, "knee_backlash", "knee_friction", "clamp_compliance")
 
 

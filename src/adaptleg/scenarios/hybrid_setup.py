@@ -41,7 +41,7 @@ from adaptleg.simulation.actuator_parameters import (
 )
 from adaptleg.simulation.hybrid_loop import HybridControllers, HybridLoopSetup, HybridStates
 from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
-from adaptleg.simulation.linear_actuator import drive_current, stretch_holding
+from adaptleg.simulation.linear_actuator import Drives, stretch_holding
 from adaptleg.simulation.pushes import push_table
 from adaptleg.simulation.sensors import counts_from_force
 from adaptleg.simulation.timing import Timing, make_timing, steps_per_rate
@@ -91,13 +91,13 @@ class HybridSetup(NamedTuple):
         """The load-cell calibration: the count a force reads [counts] (the PI's unit)."""
         return float(counts_from_force(force_n, self.controllers.load_cell))
 
-    def drive_currents(self, knee_command_a: float, ankle_mixed_a) -> tuple[float, float, float]:
-        """The plant's actuation from the knee PI's command and the ankle PID's mixed (5.37)
-        currents: each drive's sign and peak limit applied (knee, ankle 1, ankle 2) [A]."""
-        knee_motor, ankle_motor = self.plant.knee_motor, self.plant.ankle_motor
-        return (drive_current(knee_command_a, knee_motor)[0],
-                drive_current(ankle_mixed_a[1], ankle_motor)[0],  # the thesis's actuator 1:
-                drive_current(ankle_mixed_a[0], ankle_motor)[0])  # the −offset one  # fmt: skip
+    def drives(self) -> Drives:
+        """The knee's drive and the ankle's two for a loop of one's own, sampled at the force
+        loop's period: ``drives.currents((knee PI command, mixed[1], mixed[0]))`` is the
+        plant's actuation (knee, ankle 1, ankle 2) [A] — each drive's sign and limit applied;
+        the thesis's actuator 1 is the second of the (5.37) mixing's currents."""
+        motors = self.plant.knee_motor, self.plant.ankle_motor, self.plant.ankle_motor
+        return Drives(motors, self.timing.controller_period_s)
 
 
 def hybrid_setup_from_config(config: dict) -> HybridSetup:
@@ -198,8 +198,8 @@ def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float):
 
 # The lab effects the hybrid leg has a place for (all but the inverted leg's clamp).
 HYBRID_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "drive_bandwidth",
-                  "pwm_resolution", "screw_friction", "mount_damping", "knee_backlash",
-                  "knee_friction")  # fmt: skip
+                  "drive_foldback", "pwm_resolution", "screw_friction", "mount_damping",
+                  "knee_backlash", "knee_friction")  # fmt: skip
 
 
 def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):

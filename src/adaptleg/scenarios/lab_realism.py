@@ -2,7 +2,8 @@
 
 ``realism = "lab"`` adds what the real bench had (``data/lab_realism.toml``, every value assumed
 and reasoned there; docs/design.md D20): load-cell noise sampled without an anti-aliasing filter,
-mains and PWM pickup, the drive's current-loop lag and PWM resolution, play and friction in the
+mains and PWM pickup, the drive's current-loop lag, PWM resolution and peak-current fold-back,
+play and friction in the
 knee, the ball screw's friction, the printed mounts' lighter damping, and the inverted leg's
 clamp. ``lab.effects`` lists some of them (empty: all), one at a time for the
 sensitivity table; ``lab.profile_file`` a lab's own profile. ``ideal`` changes nothing: every
@@ -48,6 +49,7 @@ _EFFECT_FIELDS = {
         Field("pickup_hz", 1.0, POSITIVE, "Hz"),
     ),
     "drive_bandwidth": (Field("current_bandwidth_hz", 1.0, POSITIVE, "Hz"),),
+    "drive_foldback": (),  # a switch: the drive's ratings are the actuator file's
     "pwm_resolution": (Field("current_step_ma", 1e-3, NON_NEGATIVE, "mA"),),
     "knee_backlash": (Field("play_mm", 1e-3, NON_NEGATIVE, "mm"),),
     "knee_friction": (
@@ -90,6 +92,8 @@ class Realism(NamedTuple):
             motor = motor._replace(current_bandwidth_hz=self.values["drive_bandwidth"][0])
         if self.has("pwm_resolution"):
             motor = motor._replace(command_step_a=self.values["pwm_resolution"][0])
+        if self.has("drive_foldback"):
+            motor = motor._replace(foldback=True)
         screw = actuator.transmission
         if self.has("screw_friction"):
             screw = screw._replace(coulomb_n=self.values["screw_friction"][0])

@@ -57,6 +57,9 @@ class MotorDrive(NamedTuple):
     # The PWM duty's resolution as a current step [A] (0: continuous); a lab effect, not in the
     # actuator file (``scenarios.lab_realism``).
     command_step_a: float = 0.0
+    # Whether the drive enforces its peak time, folding its limit back to the continuous current
+    # (``linear_actuator.drive_limit_a``); a lab effect: the ideal bench's drive never does.
+    foldback: bool = False
 
 
 class Transmission(NamedTuple):
@@ -193,7 +196,7 @@ def load_actuator_description(path: str | Path | None = None) -> ActuatorDescrip
     return ActuatorDescription(
         name=name.strip(),
         source=source,
-        motor=MotorDrive(*motor, *drive),
+        motor=MotorDrive(motor[0], motor[1], drive[0], drive[1], drive[2], drive[3], drive[4]),
         transmission=Transmission(*screw, *friction, *compliance),
         load_cell=LoadCellChain(
             volts_per_newton, limit, reference, levels, cell[6], cell[7], cell[8], cell[9], cell[0]

@@ -49,7 +49,7 @@ from adaptleg.simulation.hybrid_plant import actuator_forces_and_torques
 from adaptleg.simulation.hybrid_signals import HybridSignals, hybrid_log
 from adaptleg.simulation.knee_loop import KneeLoopSetup
 from adaptleg.simulation.knee_loop import columns_of as knee_columns_of
-from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.linear_actuator import Drives
 from adaptleg.simulation.load_cell import LoadCellADC
 from adaptleg.simulation.logger import Logger
 from adaptleg.simulation.plant import Plant
@@ -127,6 +127,7 @@ def simulate_force_rig_composed(setup: ForceLoopSetup, timing: Timing, seed: int
     load_cell = LoadCellADC(setup.load_cell, timing.controller_rows, seed)
     low_pass = LowPassFilter(setup.low_pass, period)
     spare = spare_state(state)
+    drive = Drives((rig.motor,), period)
     row: list[float] = []  # force_loop.COLUMNS, then the law's logged values
 
     def control(t: float) -> None:
@@ -138,9 +139,10 @@ def simulate_force_rig_composed(setup: ForceLoopSetup, timing: Timing, seed: int
         desired = load_cell.counts_of(target)
         u, new = force_law_sample(gains, state, measured, desired, period, spare)
         state, spare = new, state
-        command, limited = drive_current(u, rig.motor)
+        (command,) = drive.currents((u,))
         current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
-        row[:] = [force, target, measured, desired, u, current, 1.0 if limited else 0.0, x[2],
+        row[:] = [force, target, measured, desired, u, current, 1.0 if drive.limited else 0.0,
+                  1.0 if drive.folded_back else 0.0, x[2],
                   *force_law_values(gains, state)]  # fmt: skip
         plant.actuation = (command,)
 
@@ -213,6 +215,8 @@ class _Fig59Loops:
         self.estimators = [AIVSDEEstimator(ctl.estimator, s.x0, fast, s.k_r)
                            for s in (states.ankle_rate, states.knee_rate)]  # fmt: skip
         self.low_pass = LowPassFilter(ctl.force_filter, fast)
+        motors = plant.dynamics.knee_motor, plant.dynamics.ankle_motor, plant.dynamics.ankle_motor
+        self.drives = Drives(motors, fast)
         self.encoder = Encoder(ctl.encoder_bits)  # one model for the three joints' encoders
         # the knee's last sample: its desired q_d, q̇_d, q̈_d and time
         self.held: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
@@ -250,11 +254,10 @@ class _Fig59Loops:
         s.qd_ankle_rad = self.ctl.squat_slope * self.angles[1]
         mixed = self.ankle.step(np.array([self.angles[0], self.angles[2]]),
                                 np.array([s.qd_ankle_rad, 0.0]))  # fmt: skip
-        drives = (drive_current(u_knee, p.knee_motor),
-                  drive_current(mixed[1], p.ankle_motor),  # the thesis's actuator 1: −offset
-                  drive_current(mixed[0], p.ankle_motor))  # fmt: skip
-        s.currents_a = tuple(current for current, _ in drives)
-        s.limited = 1.0 if any(hit for _, hit in drives) else 0.0
+        # the thesis's actuator 1 is the one at −offset: mixed[1]
+        s.currents_a = self.drives.currents((u_knee, mixed[1], mixed[0]))
+        s.limited = 1.0 if self.drives.limited else 0.0
+        s.folded_back = 1.0 if self.drives.folded_back else 0.0
         s.fault_count = float(max(self.knee.fault_count, self.force.fault_count,
                                   self.ankle.fault_count))  # fmt: skip
         s.hip_x_m = hip_position_entries(x[0], x[1], p.leg)[0]

@@ -19,7 +19,7 @@ from adaptleg.control.force_laws import FORCE_CONTROLLERS, force_law_logged, for
 from adaptleg.estimation.filters import filter_initial_state, low_pass_step
 from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step
 from adaptleg.simulation.force_trajectory import desired_force
-from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.linear_actuator import drive_current, drive_folded_back, drive_heat_a2_s
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, sensor_noise
 from adaptleg.simulation.timing import Timing
@@ -33,6 +33,7 @@ COLUMNS = (
     ("controller_output_a", "A"),
     ("current_a", "A"),
     ("current_limited", "-"),
+    ("current_folded_back", "-"),
     ("q_knee_rad", "rad"),
 )
 
@@ -63,6 +64,7 @@ def force_loop(
     command = 0.0
     u = 0.0
     limited = False
+    heat = 0.0  # the drive's I²t counter [A²·s] (``linear_actuator.drive_heat_a2_s``)
     period = dt * controller_steps
     row = 0
     # Due steps counted up, not k % steps (why: the ``adaptleg.simulation`` docstring).
@@ -82,7 +84,9 @@ def force_loop(
             store_into(buffers, 1 - newest, new)
             newest = 1 - newest
             logged = force_law_logged(gains, buffer_of(buffers, newest))
-            command, limited = drive_current(u, rig.motor)
+            folded = drive_folded_back(heat, rig.motor)
+            command, limited = drive_current(u, rig.motor, heat)
+            heat = drive_heat_a2_s(heat, command, rig.motor, period)
             current = x[4] if rig.motor.current_bandwidth_hz > 0.0 else command
             log[row, 0] = t
             log[row, 1] = force
@@ -92,9 +96,10 @@ def force_loop(
             log[row, 5] = u
             log[row, 6] = current
             log[row, 7] = 1.0 if limited else 0.0
-            log[row, 8] = x[2]
+            log[row, 8] = 1.0 if folded else 0.0
+            log[row, 9] = x[2]
             for j in range(len(logged)):
-                log[row, 9 + j] = logged[j]  # after the time and the 8 COLUMNS
+                log[row, 10 + j] = logged[j]  # after the time and the 9 COLUMNS
             row += 1
         if k < n_steps:
             rig_step(rig, x, (command,), t, dt)

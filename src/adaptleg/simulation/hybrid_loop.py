@@ -42,7 +42,11 @@ from adaptleg.models.sagittal_dynamics import hip_position_entries
 from adaptleg.simulation.actuator_parameters import LoadCellChain
 from adaptleg.simulation.hybrid_plant import HybridPlant, actuator_forces_and_torques
 from adaptleg.simulation.law_on_plant import LawOnPlantLoops
-from adaptleg.simulation.linear_actuator import drive_current
+from adaptleg.simulation.linear_actuator import (
+    drive_current,
+    drive_folded_back,
+    drive_heat_a2_s,
+)
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, fused_run
 from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading, sensor_noise
@@ -81,7 +85,8 @@ LOOP_COLUMNS = (
     ("dqr_knee_rad_per_s", "rad/s"), ("qd_knee_rad", "rad"), ("qd_ankle_rad", "rad"),
     ("force_knee_n", "N"),
     ("desired_force_knee_n", "N"), ("current_knee_a", "A"), ("current_ankle_1_a", "A"),
-    ("current_ankle_2_a", "A"), ("current_limited", "-"), ("hip_x_m", "m"), ("hip_force_x_n", "N"),
+    ("current_ankle_2_a", "A"), ("current_limited", "-"), ("current_folded_back", "-"),
+    ("hip_x_m", "m"), ("hip_force_x_n", "N"),
 )  # fmt: skip
 FAULT_COLUMN = ("fault_count", "-")
 REQUIRED_SIZE = len(required_columns(KNEE_JOINTS))
@@ -132,6 +137,7 @@ def hybrid_loop(
     knee_newest, ankle_newest = 0, 0  # which buffer of each pair holds the newest state
     x = x0.copy()
     currents = np.zeros(3)
+    heat = np.zeros(3)  # each drive's I²t counter [A²·s] (``linear_actuator.drive_heat_a2_s``)
     force = np.zeros(2)
     zero2 = np.zeros(2)
     q_meas = np.zeros(2)
@@ -195,11 +201,17 @@ def hybrid_loop(
             )  # fmt: skip
             store_into(ankle_pair, 1 - ankle_newest, new_ankle)
             ankle_newest = 1 - ankle_newest
-            currents[0], hit0 = drive_current(u_knee, plant.knee_motor)
+            currents[0], hit0 = drive_current(u_knee, plant.knee_motor, heat[0])
             # The thesis's actuator 1 is the one at −offset here (the roll sign of (5.37)).
-            currents[1], hit1 = drive_current(ankle_currents[1], plant.ankle_motor)
-            currents[2], hit2 = drive_current(ankle_currents[0], plant.ankle_motor)
+            currents[1], hit1 = drive_current(ankle_currents[1], plant.ankle_motor, heat[1])
+            currents[2], hit2 = drive_current(ankle_currents[0], plant.ankle_motor, heat[2])
             limited = hit0 or hit1 or hit2
+            folded = (drive_folded_back(heat[0], plant.knee_motor)
+                      or drive_folded_back(heat[1], plant.ankle_motor)
+                      or drive_folded_back(heat[2], plant.ankle_motor))  # fmt: skip
+            heat[0] = drive_heat_a2_s(heat[0], currents[0], plant.knee_motor, fast_period)
+            heat[1] = drive_heat_a2_s(heat[1], currents[1], plant.ankle_motor, fast_period)
+            heat[2] = drive_heat_a2_s(heat[2], currents[2], plant.ankle_motor, fast_period)
             faults = max(buffer_of(knee_pair, knee_newest).fault_count, pi_state.fault_count,
                          buffer_of(ankle_pair, ankle_newest).fault_count)  # fmt: skip
             hip_x, _ = hip_position_entries(x[0], x[1], plant.leg)
@@ -208,7 +220,7 @@ def hybrid_loop(
                 x[0], x[1], x[2], x[3], x[4], q2, dq2, reference_position, reference_velocity, qd,
                 q_desired_ankle[0], knee_force, desired_force,
                 currents[0], currents[1], currents[2],
-                1.0 if limited else 0.0, hip_x, force[0],
+                1.0 if limited else 0.0, 1.0 if folded else 0.0, hip_x, force[0],
             )  # fmt: skip
             log[row, 0] = t
             for j in range(len(values)):

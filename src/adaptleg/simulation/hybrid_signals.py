@@ -29,6 +29,7 @@ class HybridSignals:
     set_point_n: float = 0.0  # the knee law's force, the force loop's set point
     currents_a: tuple[float, float, float] = (0.0, 0.0, 0.0)  # knee, ankle 1, ankle 2
     limited: float = 0.0  # 1.0 when a drive limited its current
+    folded_back: float = 0.0  # 1.0 when a drive's limit was folded back to its continuous current
     hip_x_m: float = 0.0
     law_values: tuple[float, ...] = (0.0, 0.0, 0.0)  # the knee law's own (θ of the thesis's)
     fault_count: float = 0.0  # the largest of the loops' consecutive faults
@@ -44,7 +45,7 @@ def hybrid_log(plant: Plant, signals: HybridSignals, period_s: float,
         x, s = plant.state, signals
         return [x[0], x[1], x[2], x[3], x[4], s.q_knee_measured_rad, s.dq_knee_estimate_rad_per_s,
                 s.reference[0], s.reference[1], s.qd_knee_rad, s.qd_ankle_rad, s.force_knee_n,
-                s.set_point_n, *s.currents_a, s.limited, s.hip_x_m,
+                s.set_point_n, *s.currents_a, s.limited, s.folded_back, s.hip_x_m,
                 hip_force_at(pushes, plant.time_s)[0], *s.law_values, s.fault_count]  # fmt: skip
 
     return Logger.of_rows(columns, period_s, row)

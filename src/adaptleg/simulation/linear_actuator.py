@@ -1,6 +1,6 @@
 """The linear actuator as a simulation plant: drive, motor, ball screw, friction, compliance.
 
-    i = clip(command_sign·u, ±i_peak)        drive in current mode (instantaneous, or first order
+    i = clip(command_sign·u, ±i_limit)       drive in current mode (instantaneous, or first order
                                               di/dt = (i_cmd − i)·2π·f_bw when f_bw > 0)
     F_screw = 2π·η·k_t/lead · i               motor torque through the ball screw
     m_r·s̈ = F_screw − F_friction(ṡ) − F       nut on the screw, m_r = J_rotor·(2π/lead)²
@@ -9,7 +9,9 @@
     F = k·(δ ∓ b/2) + c·δ̇ beyond ±b/2, else 0  the same with play b (backlash, a lab effect)
 
 F is what the load cell measures and what pushes on the joint (τ = f_m(q)·F, (3.7)). The drive's
-peak limit is enforced and every step that hits it is reported (``drive_current``).
+limit is enforced and every step that hits it is reported (``drive_current``): its peak current,
+folded back to its continuous current once its I²t counter has used up its peak time, when the
+drive does that (a lab effect; docs/design.md D22).
 
 The Coulomb term is smoothed with the algebraic sigmoid x/√(1 + x²) rather than tanh x: the same
 shape (within 0.5 % of F_c beyond 10·v_s; v_s is itself an assumed value) at a quarter of the cost.
@@ -20,16 +22,43 @@ of the run (0.122 s against 0.092 s for the 70 lb squat).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from adaptleg.compiled import kernel
 
 
 @kernel
-def drive_current(command_a, motor):
-    """(current command after the sign and the peak limit [A], True at the limit: cut by it, or
-    a command that stopped there, as an anti-windup PI's does)."""
+def drive_limit_a(heat_a2_s, motor):
+    """The drive's current limit [A]: its peak current, or, once its I²t counter has reached the
+    heat of the peak held for the peak time, (I_p² − I_c²)·t_p, its continuous current — when
+    it folds back (``motor.foldback``; docs/design.md D22)."""
+    allowed = (motor.peak_current_a**2 - motor.continuous_current_a**2) * motor.peak_time_s
+    if motor.foldback and heat_a2_s >= allowed:
+        return motor.continuous_current_a
+    return motor.peak_current_a
+
+
+@kernel
+def drive_folded_back(heat_a2_s, motor):
+    """Whether the drive's limit is folded back to its continuous current (``drive_limit_a``)."""
+    return drive_limit_a(heat_a2_s, motor) < motor.peak_current_a
+
+
+@kernel
+def drive_heat_a2_s(heat_a2_s, current_a, motor, dt_s):
+    """The drive's I²t counter after ``dt_s`` at ``current_a``: max(0, H + (i² − I_c²)·dt)
+    [A²·s]; it drains while the current is under the continuous one."""
+    heat = heat_a2_s + (current_a * current_a - motor.continuous_current_a**2) * dt_s
+    return heat if heat > 0.0 else 0.0
+
+
+@kernel
+def drive_current(command_a, motor, heat_a2_s):
+    """(current command after the sign and the drive's limit [A], True at the limit: cut by it,
+    or a command that stopped there, as an anti-windup PI's does); ``heat_a2_s``: the drive's
+    I²t counter (``drive_heat_a2_s``), which sets the limit (``drive_limit_a``)."""
     current = motor.command_sign * command_a
-    limit = motor.peak_current_a
+    limit = drive_limit_a(heat_a2_s, motor)
     if current >= limit:
         return limit, True
     if current <= -limit:
@@ -103,3 +132,40 @@ def nut_acceleration(current_a, nut_velocity, load_force, force_per_amp, mass_kg
     """s̈ = (F_screw − F_friction − F) / m_r [m/s²]."""
     screw = force_per_amp * current_a
     return (screw - friction_force(nut_velocity, transmission) - load_force) / mass_kg
+
+
+class Drives:
+    """Drives sampled by a loop written in Python (the composed loops, the boards' C code in the
+    loop, the emulated leg): each one's I²t counter between samples, as the compiled loops carry
+    it, so that their currents are the same to the bit.
+
+    Args:
+        motors: Each drive's ``MotorDrive``; period_s: the time between samples [s].
+    """
+
+    def __init__(self, motors, period_s: float) -> None:
+        self.motors = tuple(motors)
+        self.period_s = period_s
+        self.heat_a2_s = [0.0] * len(self.motors)
+        self.limited = False  # at the last sample: a drive's limit cut its current
+        self.folded_back = False  # at the last sample: a drive's limit was its continuous one
+
+    def currents(self, commands_a, from_board=()) -> Any:
+        """Each drive's current for ``commands_a`` [A]: a controller's command (the drive's sign,
+        then its limit: ``drive_current``), or, for the drives listed in ``from_board``, a
+        board's current, which has its sign and peak already (the limit folded back can cut
+        it)."""
+        out = []
+        self.limited = self.folded_back = False
+        for k, (command, motor) in enumerate(zip(commands_a, self.motors, strict=True)):
+            heat = self.heat_a2_s[k]
+            self.folded_back |= drive_folded_back(heat, motor)
+            if k not in from_board:
+                current, hit = drive_current(command, motor, heat)
+            else:
+                limit = drive_limit_a(heat, motor)
+                current, hit = max(-limit, min(limit, command)), abs(command) > limit
+            self.limited |= bool(hit)
+            self.heat_a2_s[k] = drive_heat_a2_s(heat, current, motor, self.period_s)
+            out.append(float(current))
+        return tuple(out)  # one per drive (the hybrid leg's three: a 3-tuple)
