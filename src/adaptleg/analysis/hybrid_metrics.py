@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptleg.analysis.current_metrics import current_rating_metrics
+from adaptleg.analysis.squat_depth import force_error_by_depth
 from adaptleg.analysis.tracking_metrics import (
     joint_range_metric,
     joint_tracking_metrics,
@@ -58,22 +59,6 @@ def _high_pass(signal: np.ndarray, rate_hz: float) -> np.ndarray:
     return sosfiltfilt(sos, signal)
 
 
-def _force_error_by_depth(run: Run, force_error: np.ndarray, settled: np.ndarray) -> dict:
-    """Where the knee's force errors are (5.4.4: "largest at the deepest points of the squats"):
-    ``force.max_abs_error_deep`` and ``_shallow`` [N], over the samples whose desired knee angle
-    is in the deeper or the shallower half of its range; none without a range of 1° or more or
-    without settled samples in both halves."""
-    desired = run.signal("qd_knee_rad")
-    if np.ptp(desired) < np.radians(1.0):
-        return {}
-    deep = desired < 0.5 * (desired.min() + desired.max())  # flexion is negative
-    if not (np.any(deep & settled) and np.any(~deep & settled)):
-        return {}  # a run too short to reach both halves after its start-up
-    largest = {name: float(np.max(np.abs(force_error[part & settled])))
-               for name, part in (("deep", deep), ("shallow", ~deep))}  # fmt: skip
-    return {f"force.max_abs_error_{name}": Metric(value, "N") for name, value in largest.items()}
-
-
 def hybrid_metrics(
     run: Run, pushes: np.ndarray, motor, joint_range: JointRange, name: str
 ) -> dict[str, Metric]:
@@ -107,7 +92,7 @@ def hybrid_metrics(
     e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
     metrics.update(_oscillation_metrics(run, e, settled))
-    metrics.update(_force_error_by_depth(run, force_error, settled))
+    metrics.update(force_error_by_depth(run, force_error, settled))
     if len(pushes):
         metrics.update(push_metrics(run, "knee", pushes))
     metrics.update(joint_range_metric(run, joint_range))

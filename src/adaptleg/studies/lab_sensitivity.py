@@ -51,10 +51,12 @@ OBSERVATIONS = (
                 "knee.position_oscillation_p2p", "° p-p"),
     Observation("squat 20 lb: velocity vibrates (Fig. 5.21)", "squat", ("payload_lb=20",),
                 "knee.velocity_oscillation", "°/s"),
-    Observation("squat 20 lb: force error at the deepest points", "squat", ("payload_lb=20",),
-                "force.max_abs_error_deep", "N"),
-    Observation("... against the shallow half of the squat", "squat", ("payload_lb=20",),
-                "force.max_abs_error_shallow", "N"),
+    Observation("squat 20 lb: force error largest at the deepest points (RMS, bottom third)",
+                "squat", ("payload_lb=20",), "force.rms_error_bottom", "N"),
+    Observation("... against the top third", "squat", ("payload_lb=20",),
+                "force.rms_error_top", "N"),
+    Observation("... largest error moving out of the bottom (Fig. 5.20): its time after it",
+                "squat", ("payload_lb=20",), "force.largest_error_from_bottom_s", "s"),
 )  # fmt: skip
 
 IDEAL, LAB = "ideal", "lab"
