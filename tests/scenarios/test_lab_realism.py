@@ -201,3 +201,25 @@ def test_the_hybrid_legs_drives_lag_their_commands_and_start_holding_the_leg():
     rates = hybrid_derivative(setup.plant, x, holding, 0.0)
     assert rates[12] == pytest.approx(-0.5 * 2.0 * math.pi * bandwidth)
     assert rates[13] == rates[14] == 0.0
+
+
+def test_the_payload_protocol_starts_the_knee_law_from_the_trials_own_theta_star():
+    """``knee.theta0 = "payload"``: θ(0) is θ* (5.19)–(5.21) of the CAD thigh with the run's
+    payload, written out here from the thigh's numbers; ``cad`` is the configuration's
+    ``initial.theta`` whatever the payload."""
+    from adaptleg.models.parameter_file import load_leg_description
+    from adaptleg.models.payload import KG_PER_LB
+    from adaptleg.models.sagittal_leg import SagittalLeg
+    from adaptleg.scenarios.hybrid_setup import hybrid_setup_from_config
+
+    squat = get_scenario("squat")
+    for lb in (20.0, 70.0):
+        thigh = SagittalLeg(load_leg_description(), lb * KG_PER_LB).parameters.thigh
+        g = 9.81
+        weight = thigh.mass_kg * g
+        about_knee = thigh.inertia_kg_m2 + thigh.mass_kg * (thigh.com_x_m**2 + thigh.com_y_m**2)
+        expected = [weight * thigh.com_x_m, -weight * thigh.com_y_m, about_knee]
+        setup = hybrid_setup_from_config(squat.check({"payload_lb": lb, "knee.theta0": "payload"}))
+        np.testing.assert_allclose(setup.states.knee.theta, expected, rtol=1e-12)
+        cad = hybrid_setup_from_config(squat.check({"payload_lb": lb}))
+        np.testing.assert_array_equal(cad.states.knee.theta, [-0.77, -40.35, 1.69])

@@ -62,7 +62,8 @@ COMMON = {
     "payload_lb": 20.0,
     "squat": False,
     "initial.q2_deg": 0.0,
-    "initial.theta": [-0.77, -40.35, 1.69],
+    "initial.theta": [-0.77, -40.35, 1.69],  # θ* of the CAD thigh with 20 lb
+    "knee.theta0": "cad",  # start from initial.theta, or "payload": θ* with the run's payload
     "trajectory.offset_deg": 0.0,
     "trajectory.amplitude_deg": 0.0,
     "trajectory.omega_rad_per_s": 0.0,

@@ -17,7 +17,7 @@ from adaptleg.control.ankle_pid import AnklePIDState, ankle_pid_initial_state, m
 from adaptleg.control.force_pi import ForcePIState, force_pi_initial_state, make_force_pi_params
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
 from adaptleg.control.knee_gain_units import THETA3_READINGS, knee_gains_from_degree_units
-from adaptleg.control.knee_variants import knee_controller_setup
+from adaptleg.control.knee_variants import knee_controller_setup, knee_theta_star
 from adaptleg.control.reference_model import gains_for_period
 from adaptleg.errors import ConfigurationError
 from adaptleg.estimation.aivsde import aivsde_initial_state, make_aivsde_params
@@ -114,7 +114,8 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
     timing = make_timing(config["duration_s"], config["plant_rate_hz"],
                          config["force_rate_hz"], config["force_rate_hz"])  # fmt: skip
     knee_steps = timing.controller_steps * _force_periods_per_knee_period(config)
-    controllers, knee_state = _controllers(config, leg, actuator, q0[1])
+    theta0 = _knee_theta0(config, SagittalLeg(drawn, config["payload_lb"] * KG_PER_LB))
+    controllers, knee_state = _controllers(config, leg, actuator, q0[1], theta0)
     knee_gains = gains_for_period(controllers.knee, timing.plant_dt_s * knee_steps)
     controllers = controllers._replace(knee=knee_gains)
     pi_state = force_pi_initial_state()._replace(
@@ -136,6 +137,25 @@ def hybrid_setup_from_config(config: dict) -> HybridSetup:
                        leg)  # fmt: skip
 
 
+# Where a trial's adaptation starts (the thesis gives no θ(0) for its experiments: a protocol of
+# ours, docs/design.md D23): the configuration's ``initial.theta`` (by default θ* of the CAD thigh
+# with 20 lb, for every payload), or θ* of the CAD thigh with the trial's own payload.
+THETA0_PROTOCOLS = ("cad", "payload")
+
+
+def _knee_theta0(config: dict, nominal: SagittalLeg):
+    """θ(0) of the knee law by ``knee.theta0`` (``THETA0_PROTOCOLS``); ``nominal``: the CAD leg
+    with the run's payload (what the controller knows of it)."""
+    protocol = config["knee.theta0"]
+    if protocol not in THETA0_PROTOCOLS:
+        raise ConfigurationError(f"knee.theta0 = {protocol!r} (allowed: "
+                                 f"{', '.join(THETA0_PROTOCOLS)})")  # fmt: skip
+    if protocol == "cad":
+        return config["initial.theta"]
+    p = nominal.parameters
+    return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
+
+
 def _force_periods_per_knee_period(config: dict) -> int:
     return steps_per_rate("knee_rate_hz", config["knee_rate_hz"], config["force_rate_hz"],
                           "the force-loop rate force_rate_hz =")  # fmt: skip
@@ -149,7 +169,7 @@ def _theta_bound(theta_max: float) -> float:
     return theta_max if theta_max > 0.0 else math.inf
 
 
-def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float):
+def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float, theta0):
     """The gains of every loop and the sensor models, and the knee law's initial state (the
     knee's gains and state are those of the configuration's ``controller``)."""
     p = leg.parameters
@@ -170,8 +190,8 @@ def _controllers(config: dict, leg: SagittalLeg, actuator, q2_0: float):
         lambda_p_per_s=config["knee.lambda_p_per_s"], gravity_m_per_s2=p.gravity_m_per_s2,
         theta_max=_theta_bound(config["knee.theta_max"]),
     )  # fmt: skip
-    knee = knee_controller_setup(config["controller"], thesis_knee, config["initial.theta"],
-                                 q2_0, knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
+    knee = knee_controller_setup(config["controller"], thesis_knee, theta0, q2_0,
+                                 knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
     controllers = HybridControllers(
         knee=knee.gains,
         force=make_force_pi_params(

@@ -190,6 +190,24 @@ def _hardware_runs(runs: Runs) -> str:
                      rows)  # fmt: skip
 
 
+def _theta0_protocols(runs: Runs) -> str:
+    """The squats under each start of the knee's adaptation (``knee.theta0``), ideal and lab:
+    the knee's largest error and the force error's RMS by depth (``analysis.squat_depth``)."""
+    rows = []
+    for protocol in ("cad", "payload"):
+        for lb in (20, 45, 70):
+            cells = []
+            for realism in ("ideal", "lab"):
+                run = f"squat payload_lb={lb} knee.theta0={protocol} realism={realism}"
+                cells.append(printed(runs.value(run, "knee.max_abs_position_error")))
+                cells.append(" / ".join(printed(runs.value(run, f"force.rms_error_{part}"))
+                                        for part in ("top", "mid", "bottom")))  # fmt: skip
+            rows.append([f"`{protocol}`", f"{lb} lb", *cells])
+    return _markdown(["knee.theta0", "payload", "knee max \\|e\\| [deg], ideal",
+                      "force RMS e top / mid / bottom [N], ideal", "knee max \\|e\\| [deg], lab",
+                      "force RMS e top / mid / bottom [N], lab"], rows)  # fmt: skip
+
+
 def _lab_sensitivity(runs: Runs) -> str:
     from adaptleg.studies.lab_sensitivity import markdown_table, sensitivity_table
 
@@ -206,6 +224,7 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "thesis-simulations": _thesis_simulations,
     "force-loops": _force_loops,
     "hardware-runs": _hardware_runs,
+    "theta0-protocols": _theta0_protocols,
     "lab-sensitivity": _lab_sensitivity,
     "plant-cross-check": _plant_cross_check,
 }
