@@ -62,6 +62,7 @@ HARDWARE = {  # 5.4: short, the push scenario with one push inside the run
     "knee-regulation": {"duration_s": 0.4},
     "knee-regulation-push": {"duration_s": 0.4, "pushes.starts_s": [0.1],
                              "pushes.directions": ["+x"], "pushes.duration_s": 0.2},
+    "squat-session": {"duration_s": 0.4, "session.payloads_lb": [20.0, 70.0]},
 }  # fmt: skip
 
 

@@ -125,7 +125,8 @@ SQUAT = {
 }
 
 
-def _run_hybrid(name: str, config: dict) -> Run:
+def run_hybrid(name: str, config: dict) -> Run:
+    """A run of the hybrid scenario ``name`` (its resolved ``config``), with its metrics."""
     setup = hybrid_setup_from_config(config)
     loop = setup.loop
     physics = physics_from_config(config)
@@ -163,7 +164,7 @@ HYBRID_SCENARIOS = ("knee-regulation", "knee-regulation-push", "squat")
 
 
 def _register(name: str, description: str, thesis: str, defaults: dict, success=()) -> None:
-    runner = functools.partial(_run_hybrid, name)
+    runner = functools.partial(run_hybrid, name)
     register(
         Scenario(name, description, thesis, defaults, runner, tuple(success), KNEE_CONTROLLERS,
                  lab_effects=HYBRID_EFFECTS)  # fmt: skip
