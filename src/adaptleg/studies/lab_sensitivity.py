@@ -45,6 +45,9 @@ OBSERVATIONS = (
                 "knee.max_abs_position_error", "°"),
     Observation("squat 70 lb: within ±2°, like 20 lb (Fig. 5.31)", "squat", ("payload_lb=70",),
                 "knee.max_abs_position_error", "°"),
+    *(Observation(f"... {lb} lb started from its own θ* (knee.theta0 = payload)", "squat",
+                  (f"payload_lb={lb}", "knee.theta0=payload"), "knee.max_abs_position_error", "°")
+      for lb in (20, 45, 70)),
     Observation("squat 70 lb: oscillation visible in position", "squat", ("payload_lb=70",),
                 "knee.position_oscillation_p2p", "° p-p"),
     Observation("squat 20 lb: not visible in position", "squat", ("payload_lb=20",),
