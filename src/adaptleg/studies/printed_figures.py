@@ -36,7 +36,7 @@ from adaptleg.scenarios.registry import get_scenario
 
 MARKER = re.compile(r"<!-- (metric|table): (.*?) -->(.*?)<!-- /\1 -->", re.S)
 CHECKOUT = Path(__file__).resolve().parents[3]  # of a source checkout (an editable install)
-PAGES = ("README.md", "docs/experiments.md")  # the pages with marked figures
+PAGES = ("README.md", "docs/experiments.md", "docs/hardware.md")  # with marked figures
 
 
 def _scenario_metrics(scenario: str, overrides: list[str]) -> dict:
