@@ -1,4 +1,5 @@
-"""Invalid gains are refused at construction with one line naming the gain."""
+"""Invalid gains are refused in one line naming the gain: by make_*_params, and by the objects
+when gains were changed after they were made (each gains class's rule table, gain_checks)."""
 
 import math
 
@@ -6,10 +7,25 @@ import numpy as np
 import pytest
 
 from adaptleg import InvalidInputError, SagittalLeg
+from adaptleg.control import gain_checks
 from adaptleg.control.ankle_pid import make_ankle_pid_params
+from adaptleg.control.controllers import (
+    AnklePIDController,
+    ForceADPPIController,
+    ForceMRACController,
+    ForcePIController,
+    KneeAdaptiveController,
+    SagittalAdaptiveController,
+)
+from adaptleg.control.force_adppi import make_adppi_params
+from adaptleg.control.force_mrac import make_mrac_params
 from adaptleg.control.force_pi import make_force_pi_params
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
+from adaptleg.control.reference_model import for_period, make_reference_params
 from adaptleg.control.sagittal_adaptive import make_sagittal_adaptive_params, sagittal_initial_state
+from adaptleg.estimation.aivsde import make_aivsde_params
+from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter
+from adaptleg.estimation.filters import make_low_pass_params
 
 
 @pytest.mark.parametrize(
@@ -49,22 +65,6 @@ def test_bad_initial_theta_rejected():
 
 
 # --- Gains changed after they were made: every class's rule table, on its own and in objects ---
-
-from adaptleg.control import gain_checks  # noqa: E402
-from adaptleg.control.controllers import (  # noqa: E402
-    AnklePIDController,
-    ForceADPPIController,
-    ForceMRACController,
-    ForcePIController,
-    KneeAdaptiveController,
-    SagittalAdaptiveController,
-)
-from adaptleg.control.force_adppi import make_adppi_params  # noqa: E402
-from adaptleg.control.force_mrac import make_mrac_params  # noqa: E402
-from adaptleg.control.reference_model import for_period, make_reference_params  # noqa: E402
-from adaptleg.estimation.aivsde import make_aivsde_params  # noqa: E402
-from adaptleg.estimation.estimators import AIVSDEEstimator, LowPassFilter  # noqa: E402
-from adaptleg.estimation.filters import make_low_pass_params  # noqa: E402
 
 LEG = SagittalLeg.thor()
 DT = 1e-3
