@@ -118,3 +118,27 @@ def test_drive_bandwidth_is_first_order(actuator):
     assert lagging[1] == pytest.approx(rig.force_per_amp * 1.0 / rig.mass_kg)
     instant = rig_derivative(rig, x, command, 0.0)
     assert instant[1] == pytest.approx(rig.force_per_amp * 3.0 / rig.mass_kg)
+
+
+def test_a_load_friction_gives_the_ball_screws_two_efficiencies(actuator):
+    """The lab's screw loss μ·|F|·sign(v), μ = 1/η − 1: at steady speed a nut driving a load F
+    needs F·(1 + μ) from the motor (efficiency 1/(1 + μ) = η), a load backdriving it passes
+    on F·(1 − μ) (≈ 2 − 1/η); it always opposes the motion, and 0 leaves the nut as it was."""
+    from adaptleg.simulation.linear_actuator import load_friction_force, nut_acceleration
+
+    eta = actuator.transmission.efficiency
+    t = actuator.transmission._replace(coulomb_n=0.0, viscous_n_s_per_m=0.0, efficiency=1.0,
+                                       load_friction_fraction=1.0 / eta - 1.0)  # fmt: skip
+    v = 1000.0 * t.smoothing_velocity_m_per_s  # the smoothed sign within 1e-6 of 1
+    load = 700.0
+    driving = load + load_friction_force(v, load, t)  # motor force for no acceleration
+    assert load / driving == pytest.approx(eta, rel=1e-5)
+    backdriven = load + load_friction_force(-v, load, t)  # the load pushing the nut back
+    assert backdriven / load == pytest.approx(2.0 - 1.0 / eta, rel=1e-5)
+    for velocity in (-0.1, -1e-4, 0.0, 1e-4, 0.1):
+        for f in (-700.0, 0.0, 300.0):
+            assert load_friction_force(velocity, f, t) * velocity >= 0.0
+    ideal = actuator.transmission
+    assert ideal.load_friction_fraction == 0.0
+    assert nut_acceleration(2.0, 0.01, 300.0, 1e3, 30.0, ideal) == (
+        (1e3 * 2.0 - friction_force(0.01, ideal) - 300.0) / 30.0)

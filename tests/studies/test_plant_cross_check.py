@@ -186,6 +186,12 @@ def test_lab_effects_mujoco_has_no_model_of_are_refused_in_one_line():
 
     with pytest.raises(ConfigurationError, match="knee_backlash has no MuJoCo model"):
         adaptleg.run("squat", duration_s=0.1, physics="mujoco", realism="lab")
+    with pytest.raises(ConfigurationError, match="screw_friction has no MuJoCo model here "
+                                                 r"\(its loss grows with the screw's load\)"):
+        adaptleg.run("squat", duration_s=0.1, physics="mujoco", realism="lab",
+                     **{"lab.effects": ["screw_friction"]})
+    adaptleg.run("squat", duration_s=0.1, physics="mujoco", realism="lab",
+                 **{"lab.effects": ["mount_damping", "pwm_resolution"]})  # what it has, it runs
 
 
 def test_a_foot_standing_on_the_ground_stays_where_the_fixed_foot_is():

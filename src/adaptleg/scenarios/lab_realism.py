@@ -96,7 +96,9 @@ class Realism(NamedTuple):
             motor = motor._replace(foldback=True)
         screw = actuator.transmission
         if self.has("screw_friction"):
-            screw = screw._replace(coulomb_n=self.values["screw_friction"][0])
+            # the efficiency becomes a friction that follows the load (``load_friction_force``)
+            screw = screw._replace(coulomb_n=self.values["screw_friction"][0], efficiency=1.0,
+                                   load_friction_fraction=1.0 / screw.efficiency - 1.0)
         if self.has("mount_damping"):
             screw = screw._replace(damping_n_s_per_m=self.values["mount_damping"][0])
         return dataclasses.replace(actuator, load_cell=cell, motor=motor, transmission=screw)

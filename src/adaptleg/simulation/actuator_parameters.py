@@ -72,6 +72,9 @@ class Transmission(NamedTuple):
     smoothing_velocity_m_per_s: float
     stiffness_n_per_m: float
     damping_n_s_per_m: float
+    # The screw's loss as a friction that grows with its load, μ·|F| (0: the efficiency above
+    # scales the motor's force instead); a lab effect (``scenarios.lab_realism``), not in the file.
+    load_friction_fraction: float = 0.0
 
 
 class LoadCellChain(NamedTuple):

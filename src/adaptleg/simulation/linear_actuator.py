@@ -5,6 +5,7 @@
     F_screw = 2π·η·k_t/lead · i               motor torque through the ball screw
     m_r·s̈ = F_screw − F_friction(ṡ) − F       nut on the screw, m_r = J_rotor·(2π/lead)²
     F_friction = F_c·ṡ/√(ṡ² + v_s²) + b·ṡ      Coulomb (smoothed, for fixed-step RK4) + viscous
+               (+ μ·|F|·ṡ/√(ṡ² + v_s²))       the screw's loss growing with its load (lab; η = 1)
     F = k·δ + c·δ̇                             series compliance; δ = nut position − rod end
     F = k·(δ ∓ b/2) + c·δ̇ beyond ±b/2, else 0  the same with play b (backlash, a lab effect)
 
@@ -128,10 +129,25 @@ def stretch_holding(force_n: float, transmission, play_m: float = 0.0) -> float:
 
 
 @kernel
+def load_friction_force(velocity_m_per_s, load_force_n, transmission):
+    """The ball screw's loss that grows with its load: μ·|F|·v/√(v² + v_s²) [N], against the
+    nut's motion (μ = ``load_friction_fraction``). With it, a screw driving its load passes on
+    1/(1 + μ) of the motor's force and one driven by its load 1 − μ of the load's: the driving
+    and backdriving efficiencies of a ball screw, η and ≈ 2 − 1/η, from one μ = 1/η − 1."""
+    v, v_s = velocity_m_per_s, transmission.smoothing_velocity_m_per_s
+    sign = v / math.sqrt(v * v + v_s * v_s)
+    return transmission.load_friction_fraction * abs(load_force_n) * sign
+
+
+@kernel
 def nut_acceleration(current_a, nut_velocity, load_force, force_per_amp, mass_kg, transmission):
-    """s̈ = (F_screw − F_friction − F) / m_r [m/s²]."""
+    """s̈ = (F_screw − F_friction − F) / m_r [m/s²]; F_friction grows with the load F when the
+    screw's loss is a friction (a lab effect), else it is the nut's own."""
     screw = force_per_amp * current_a
-    return (screw - friction_force(nut_velocity, transmission) - load_force) / mass_kg
+    friction = friction_force(nut_velocity, transmission)
+    if transmission.load_friction_fraction > 0.0:
+        friction += load_friction_force(nut_velocity, load_force, transmission)
+    return (screw - friction - load_force) / mass_kg
 
 
 class Drives:

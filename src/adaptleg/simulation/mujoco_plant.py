@@ -189,7 +189,7 @@ class MujocoHybridPlant(NamedTuple):
 
 
 # The hybrid plant's lab effects that MuJoCo's hybrid leg has no model of, by the field that
-# holds each (the others, sensor noise, pickup, PWM steps, screw friction, mount damping, it runs).
+# holds each (the others, sensor noise, pickup, PWM steps, mount damping, it runs).
 _NO_MUJOCO_MODEL = (("knee_backlash", "knee_play_m"), ("knee_friction", "knee_friction_n_m"))
 
 
@@ -206,11 +206,14 @@ def hybrid_mujoco_leg(plant, x0: np.ndarray, dt_s: float, payload_kg: float = 0.
     for effect, field in _NO_MUJOCO_MODEL:
         if getattr(plant, field) > 0.0:
             raise ConfigurationError(f"physics = mujoco: the lab effect {effect} has no MuJoCo "
-                                     "model here (allowed: the sensor, PWM, screw-friction and "
-                                     "mount effects)")  # fmt: skip
+                                     "model here (allowed: the sensor, PWM and mount "
+                                     "effects)")  # fmt: skip
     if max(plant.knee_motor.current_bandwidth_hz, plant.ankle_motor.current_bandwidth_hz) > 0.0:
         raise ConfigurationError("physics = mujoco: the lab effect drive_bandwidth has no MuJoCo "
                                  "model here (the currents follow their commands at once)")
+    if plant.transmission.load_friction_fraction > 0.0:
+        raise ConfigurationError("physics = mujoco: the lab effect screw_friction has no MuJoCo "
+                                 "model here (its loss grows with the screw's load)")
     t = plant.transmission
     rests = (plant.knee_rod_length_0_m, *plant.ankle_rod_length_0_m)
     struts = tuple(NutOnSpring(float(rest), t.stiffness_n_per_m, t.damping_n_s_per_m,
