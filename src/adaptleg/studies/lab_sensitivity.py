@@ -12,6 +12,7 @@ import math
 from collections.abc import Callable, Iterable
 from typing import NamedTuple
 
+from adaptleg.scenarios.hybrid_setup import THETA0_PROTOCOLS
 from adaptleg.scenarios.lab_realism import LAB_EFFECTS
 from adaptleg.scenarios.registry import get_scenario
 
@@ -26,6 +27,21 @@ class Observation(NamedTuple):
     unit: str
 
 
+# What the thesis saw in its squats: (what, payload [lb], the metric that measures it, unit).
+SQUAT_OBSERVATIONS = (
+    ("within ±2° (Fig. 5.20)", 20, "knee.max_abs_position_error", "°"),
+    ("within ±2°, like 20 lb (Fig. 5.26)", 45, "knee.max_abs_position_error", "°"),
+    ("within ±2°, like 20 lb (Fig. 5.31)", 70, "knee.max_abs_position_error", "°"),
+    ("oscillation visible in position", 70, "knee.position_oscillation_p2p", "° p-p"),
+    ("not visible in position", 20, "knee.position_oscillation_p2p", "° p-p"),
+    ("velocity vibrates (Fig. 5.21)", 20, "knee.velocity_oscillation", "°/s"),
+    ("force error largest at the deepest points (RMS, bottom third)", 20,
+     "force.rms_error_bottom", "N"),
+    ("... against the top third", 20, "force.rms_error_top", "N"),
+    ("largest force error moving out of the bottom (Fig. 5.20): its time after it", 20,
+     "force.largest_error_from_bottom_s", "s"),
+)
+
 OBSERVATIONS = (
     Observation("MRAC oscillates on the stand (Figs 4.8-4.9)", "stand-mrac", (),
                 "force.oscillation", "N"),
@@ -39,27 +55,10 @@ OBSERVATIONS = (
                 "adppi.k_hat_2_peak_of_bound", "of bound"),
     Observation("regulation steady-state error ≈ 0.2° (Fig. 5.12)", "knee-regulation", (),
                 "knee.steady_state_error", "°"),
-    Observation("squat 20 lb: within ±2° (Fig. 5.20)", "squat", ("payload_lb=20",),
-                "knee.max_abs_position_error", "°"),
-    Observation("squat 45 lb: within ±2°, like 20 lb (Fig. 5.26)", "squat", ("payload_lb=45",),
-                "knee.max_abs_position_error", "°"),
-    Observation("squat 70 lb: within ±2°, like 20 lb (Fig. 5.31)", "squat", ("payload_lb=70",),
-                "knee.max_abs_position_error", "°"),
-    *(Observation(f"... {lb} lb started from its own θ* (knee.theta0 = payload)", "squat",
-                  (f"payload_lb={lb}", "knee.theta0=payload"), "knee.max_abs_position_error", "°")
-      for lb in (20, 45, 70)),
-    Observation("squat 70 lb: oscillation visible in position", "squat", ("payload_lb=70",),
-                "knee.position_oscillation_p2p", "° p-p"),
-    Observation("squat 20 lb: not visible in position", "squat", ("payload_lb=20",),
-                "knee.position_oscillation_p2p", "° p-p"),
-    Observation("squat 20 lb: velocity vibrates (Fig. 5.21)", "squat", ("payload_lb=20",),
-                "knee.velocity_oscillation", "°/s"),
-    Observation("squat 20 lb: force error largest at the deepest points (RMS, bottom third)",
-                "squat", ("payload_lb=20",), "force.rms_error_bottom", "N"),
-    Observation("... against the top third", "squat", ("payload_lb=20",),
-                "force.rms_error_top", "N"),
-    Observation("... largest error moving out of the bottom (Fig. 5.20): its time after it",
-                "squat", ("payload_lb=20",), "force.largest_error_from_bottom_s", "s"),
+    # the squats, under each start of the knee's adaptation (``knee.theta0``, docs/design.md D23)
+    *(Observation(f"squat {lb} lb, θ(0) {protocol}: {text}", "squat",
+                  (f"payload_lb={lb}", f"knee.theta0={protocol}"), metric, unit)
+      for protocol in THETA0_PROTOCOLS for text, lb, metric, unit in SQUAT_OBSERVATIONS),
 )  # fmt: skip
 
 IDEAL, LAB = "ideal", "lab"
