@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptleg.simulation.linear_actuator import drive_rated_heat_a2_s
 from adaptleg.simulation.run import Metric
 
 
@@ -33,8 +34,7 @@ def _heat_exceeds(current: np.ndarray, dt_s: float, motor) -> bool:
     excess = (current * current - motor.continuous_current_a**2) * dt_s
     sums = np.concatenate(([0.0], np.cumsum(excess)))
     largest = float(np.max(sums[1:] - np.minimum.accumulate(sums[:-1])))
-    allowed = (motor.peak_current_a**2 - motor.continuous_current_a**2) * motor.peak_time_s
-    return largest > allowed
+    return largest > drive_rated_heat_a2_s(motor)
 
 
 def current_rating_metrics(time_s: np.ndarray, currents: np.ndarray, motor,

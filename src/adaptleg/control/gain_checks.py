@@ -186,17 +186,11 @@ def _ruled(name: str, value, rule: Rule, gains):
 
 
 def same_size(gains, where: str, names: tuple[str, ...]) -> None:
-    """One line unless the vectors ``names`` of ``gains`` (dotted paths) have one size."""
-    sizes = {name: np.size(_field(gains, name)) for name in names}
+    """One line unless the vector fields ``names`` of ``gains`` have one size."""
+    sizes = {name: np.size(getattr(gains, name)) for name in names}
     if len(set(sizes.values())) > 1:
         listed = ", ".join(f"{where}{name}: {size}" for name, size in sizes.items())
         raise InvalidInputError(f"sizes disagree ({listed}): each must have one per joint")
-
-
-def _field(gains, path: str):
-    for part in path.split("."):
-        gains = getattr(gains, part)
-    return gains
 
 
 def ordered_limits(gains, where: str, low: str, high: str) -> None:

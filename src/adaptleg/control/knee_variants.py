@@ -66,8 +66,9 @@ def thesis_knee_variant(name: str):
     def register(variant: Callable[..., tuple[np.ndarray, np.ndarray]]):
         def preset(gains, theta0, q0, model, gravity_m_per_s2) -> ControllerSetup:
             gamma, start = variant(gains.adaptation_gain, theta0, model, gravity_m_per_s2)
-            chosen = gain_checks.checked(gains._replace(adaptation_gain=gamma))
-            return ControllerSetup(chosen, knee_initial_state(q0, start))
+            # (its gains are checked with every preset's: ``knee_controller_setup``)
+            return ControllerSetup(gains._replace(adaptation_gain=gamma),
+                                   knee_initial_state(q0, start))  # fmt: skip
 
         KNEE_CONTROLLERS.register(name)(preset)
         return variant

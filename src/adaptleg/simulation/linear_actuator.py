@@ -29,12 +29,18 @@ from adaptleg.compiled import kernel
 
 
 @kernel
+def drive_rated_heat_a2_s(motor):
+    """The heat above the continuous current its rating allows: the peak held for the peak time,
+    (I_p² − I_c²)·t_p [A²·s] (docs/design.md D22)."""
+    return (motor.peak_current_a**2 - motor.continuous_current_a**2) * motor.peak_time_s
+
+
+@kernel
 def drive_limit_a(heat_a2_s, motor):
     """The drive's current limit [A]: its peak current, or, once its I²t counter has reached the
-    heat of the peak held for the peak time, (I_p² − I_c²)·t_p, its continuous current — when
-    it folds back (``motor.foldback``; docs/design.md D22)."""
-    allowed = (motor.peak_current_a**2 - motor.continuous_current_a**2) * motor.peak_time_s
-    if motor.foldback and heat_a2_s >= allowed:
+    rated heat (``drive_rated_heat_a2_s``), its continuous current — when it folds back
+    (``motor.foldback``; docs/design.md D22)."""
+    if motor.foldback and heat_a2_s >= drive_rated_heat_a2_s(motor):
         return motor.continuous_current_a
     return motor.peak_current_a
 

@@ -102,7 +102,8 @@ def _markdown(header: list[str], rows: list[list[str]]) -> str:
 
 
 class Cell(NamedTuple):
-    """A table cell of one metric: the run's overrides beyond the row's, and the format."""
+    """A table cell: the row's run's ``metric``, printed with ``how`` (``printed``), and
+    ``unit`` after it."""
 
     metric: str
     how: str = ".3g"
