@@ -23,3 +23,19 @@ def test_a_run_shorter_than_the_cutoffs_period_has_no_oscillation_metric(duratio
 def test_a_run_of_a_cutoffs_period_has_it():
     run = adaptleg.run("squat", duration_s=0.5)
     assert np.isfinite(run.metrics["knee.position_oscillation_p2p"].value)
+
+
+def test_the_adapted_parameters_peak_and_move_as_their_signals_do():
+    """θ's final value, peak magnitude and largest move from θ(0) (a fraction of |θ(0)|), each
+    against the logged θ signals; a knee pushed off its set point moves θ, a still one less."""
+    run = adaptleg.run("knee-regulation-push", duration_s=8.0)
+    theta = np.column_stack([run.signals[name] for name in run.layout.theta])
+    metrics = {k: np.asarray(run.metrics[k].value)
+               for k in ("theta_final", "theta_peak_abs", "theta_largest_change")}
+    np.testing.assert_array_equal(metrics["theta_final"], theta[-1])
+    np.testing.assert_array_equal(metrics["theta_peak_abs"], np.abs(theta).max(axis=0))
+    moved = np.abs(theta - theta[0]).max(axis=0) / np.abs(theta[0])
+    np.testing.assert_allclose(metrics["theta_largest_change"], moved, rtol=1e-15)
+    assert np.all(metrics["theta_peak_abs"] >= np.abs(theta[0]))
+    still = adaptleg.run("knee-regulation", duration_s=8.0).metrics["theta_largest_change"].value
+    assert still[2] < metrics["theta_largest_change"][2]  # the pushes move θ3

@@ -154,14 +154,9 @@ def test_the_scenarios_refuse_a_missing_pinocchio_in_one_line(monkeypatch):
 def test_a_public_leg_from_example_robot_data_tracks_too():
     """Talos's left leg (hanging from its pelvis, rotary motors: no sidecar), the same law and
     gains: the generated path is not THOR's alone."""
-    from adaptleg.models.urdf_leg import example_robot_data_urdf
+    from adaptleg.studies.robustness_tables import talos_tracking_overrides
 
-    urdf = example_robot_data_urdf("talos_data/robots/talos_reduced.urdf")
-    joints = ",".join(f'"leg_left_{i}_joint"' for i in range(1, 7))
-    overrides = [f"urdf_file={urdf}", f"joints=[{joints}]",
-                 "trajectory.offset_deg=[0,0,-20,40,-20,0]",
-                 "trajectory.amplitude_deg=[10,5,-15,20,-10,5]",
-                 "initial.q_deg=[2,2,-23,45,-23,2]"]  # fmt: skip
+    overrides = talos_tracking_overrides()  # as docs/robustness.md runs it
     adaptive = get_scenario("urdf-tracking").run(overrides)
     fixed = get_scenario("urdf-tracking").run([*overrides, "controller=fixed"])
     assert "struts.left_stroke" not in adaptive.metrics  # no struts

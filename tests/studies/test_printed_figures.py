@@ -11,7 +11,8 @@ import pytest
 from adaptleg.errors import InvalidInputError
 from adaptleg.scenarios.registry import get_scenario
 from adaptleg.studies import printed_figures
-from adaptleg.studies.printed_figures import PAGES, TABLES, Runs, markers, printed
+from adaptleg.studies.figure_format import printed
+from adaptleg.studies.printed_figures import FIGURES, PAGES, TABLES, Runs, markers
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -37,7 +38,8 @@ def test_printed_formats_as_the_pages_do():
     assert printed(True) == "yes" and printed(False) == "no"
     assert printed(0.26, ".0%") == "26%"
     assert printed(math.nan) == "—"
-    with pytest.raises(InvalidInputError, match="a reduction is max:, min: or range:"):
+    assert printed([1.0, -2.5, 3.25], "[1]:.2f") == "−2.50"  # one element of a list
+    with pytest.raises(InvalidInputError, match="a reduction is max:, min:, range: or \\[i\\]:"):
         printed([1.0], "mean:.3g")
 
 
@@ -67,6 +69,42 @@ def test_a_table_marker_holds_its_table_on_lines_of_its_own(tmp_path, monkeypatc
         "x\n<!-- table: tiny -->\n| a |\n|---|\n| 1 |\n<!-- /table -->\ny\n")
 
 
+def test_a_figure_marker_prints_its_groups_figure_and_a_bad_one_is_one_line(tmp_path,
+                                                                           monkeypatch):
+    made = []
+    monkeypatch.setitem(FIGURES, "example", lambda runs: runs.computed(
+        "example", lambda: made.append(1) or {"final": "−3.99", "peak": "−4.6"}))
+    (tmp_path / "page.md").write_text("at <!-- figure: example | final -->0<!-- /figure -->°, "
+                                      "peak <!-- figure: example | peak -->0<!-- /figure -->°")
+    printed_figures.write(tmp_path, ["page.md"], _stand_in({}))
+    assert (tmp_path / "page.md").read_text() == (
+        "at <!-- figure: example | final -->−3.99<!-- /figure -->°, "
+        "peak <!-- figure: example | peak -->−4.6<!-- /figure -->°")
+    assert made == [1]  # the group computed once for both of its figures
+    for spec, says in [("nope | final", "no group 'nope'"), ("example | x", "example has final")]:
+        with pytest.raises(InvalidInputError, match=says):
+            printed_figures.named_figure(_stand_in({}), spec)
+
+
+def test_a_run_named_by_a_tuple_keeps_an_override_with_a_space_whole():
+    seen = []
+    runs = Runs(lambda scenario, overrides: seen.append((scenario, overrides)) or
+                {"x": _Metric(1.0)})  # fmt: skip
+    assert runs.value(("urdf-tracking", "urdf_file=/a b/leg.urdf"), "x") == 1.0
+    assert runs.value(("urdf-tracking", "urdf_file=/a b/leg.urdf"), "x") == 1.0  # made once
+    assert seen == [("urdf-tracking", ["urdf_file=/a b/leg.urdf"])]
+
+
+def test_a_comparison_is_made_once_for_every_table_that_reads_it():
+    runs = Runs()
+    first = runs.comparison("squat", 2, 1, vary={"payload_lb": "uniform(20, 30)"},
+                            fixed={"duration_s": 0.2}, controllers=["pd"])  # fmt: skip
+    again = runs.comparison("squat", 2, 1, vary={"payload_lb": "uniform(20, 30)"},
+                            fixed={"duration_s": 0.2}, controllers=["pd"])  # fmt: skip
+    assert again is first and list(first) == ["pd"]
+    assert all(20 <= v["payload_lb"] <= 30 for v in first["pd"].variants)
+
+
 def test_a_bad_marker_is_one_line(tmp_path):
     runs = _stand_in({"squat": {"knee.rms_position_error": 0.1}})
     for spec, says in [("squat", "expected 'RUN | METRIC"),
@@ -90,11 +128,16 @@ def test_every_marker_of_the_pages_names_a_run_that_can_be_made_and_every_table_
                 assert spec in TABLES, spec
                 used.add(spec)
                 continue
+            if kind == "figure":
+                group, name = (part.strip() for part in spec.split("|"))
+                assert group in FIGURES and name, spec
+                used.add(group)
+                continue
             run, metric, *how = (part.strip() for part in spec.split("|"))
             scenario, *overrides = run.split()
             get_scenario(scenario).check(overrides)  # raises on a bad override
             assert metric and len(how) <= 1, spec
-    assert used == set(TABLES)
+    assert used == set(TABLES) | set(FIGURES)
 
 
 @pytest.mark.slow

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptleg.analysis.current_metrics import current_rating_metrics
@@ -59,6 +61,18 @@ def _high_pass(signal: np.ndarray, rate_hz: float) -> np.ndarray:
     return sosfiltfilt(sos, signal)
 
 
+def _theta_metrics(run: Run) -> dict[str, Metric]:
+    """Each adapted parameter's final value, its largest magnitude, and how far it moved from
+    its start as a fraction of that start (NaN for a start of 0), in θ's order."""
+    theta = [run.signal(name) for name in run.layout.theta]
+    moved = [float(np.max(np.abs(v - v[0])) / abs(v[0])) if v[0] else math.nan for v in theta]
+    return {
+        "theta_final": Metric([float(v[-1]) for v in theta], ""),
+        "theta_peak_abs": Metric([float(np.max(np.abs(v))) for v in theta], ""),
+        "theta_largest_change": Metric(moved, "fraction of |θ(0)|"),
+    }
+
+
 def hybrid_metrics(
     run: Run, pushes: np.ndarray, motor, joint_range: JointRange, name: str
 ) -> dict[str, Metric]:
@@ -88,7 +102,7 @@ def hybrid_metrics(
     # (a hardware log written before the drives' fold-back was logged has no such column)
     folded = run.signals.get("current_folded_back", np.zeros(t.size))
     metrics.update(current_rating_metrics(t, currents, motor, folded))
-    metrics["theta_final"] = Metric([float(run.signal(name)[-1]) for name in run.layout.theta], "")
+    metrics.update(_theta_metrics(run))
     e = np.degrees(run.signal("q_knee_rad") - run.signal("qr_knee_rad"))
     metrics["knee.steady_state_error"] = Metric(float(np.mean(np.abs(e[t >= t[-1] - 2.0]))), "deg")
     metrics.update(_oscillation_metrics(run, e, settled))

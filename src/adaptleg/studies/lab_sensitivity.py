@@ -15,6 +15,7 @@ from typing import NamedTuple
 from adaptleg.scenarios.hybrid_setup import THETA0_PROTOCOLS
 from adaptleg.scenarios.lab_realism import LAB_EFFECTS
 from adaptleg.scenarios.registry import get_scenario
+from adaptleg.studies.figure_format import to_markdown
 
 
 class Observation(NamedTuple):
@@ -103,11 +104,9 @@ def sensitivity_table(
 def markdown_table(rows: list[tuple[Observation, dict[str, float]]]) -> str:
     """The table as Markdown: one row per observation, its unit, one column per realism."""
     columns = list(rows[0][1]) if rows else []
-    header = ["observation", "scenario", "unit", *columns]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    table = []
     for observation, values in rows:
         scenario = " ".join((observation.scenario, *observation.overrides))
         cells = ["" if math.isnan(values[c]) else f"{values[c]:.3g}" for c in columns]
-        lines.append("| " + " | ".join([observation.text, scenario, observation.unit, *cells])
-                     + " |")  # fmt: skip
-    return "\n".join(lines) + "\n"
+        table.append([observation.text, scenario, observation.unit, *cells])
+    return to_markdown(["observation", "scenario", "unit", *columns], table) + "\n"

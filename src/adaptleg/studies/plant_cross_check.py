@@ -14,6 +14,7 @@ import sys
 from typing import NamedTuple
 
 from adaptleg.scenarios.registry import get_scenario
+from adaptleg.studies.figure_format import to_markdown
 
 PLANTS = ("adaptleg", "mujoco")
 
@@ -90,14 +91,14 @@ def cross_check(overrides: tuple[str, ...] = ()) -> list[tuple[Check, float, flo
 def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
     """The README's table: values to three significant digits, the relative difference to one
     (below 1e-6: the two agree to the rounding of their RK4s)."""
-    lines = ["| scenario | metric | adaptleg's plant | MuJoCo | difference |",
-             "|---|---|---|---|---|"]  # fmt: skip
+    table = []
     for check, ours, theirs in rows:
         difference = abs(theirs - ours) / max(abs(ours), 1e-300)
         shown = "< 1e-6" if difference < 1e-6 else f"{difference:.0e}"
-        lines.append(f"| `{check.run_name}` | {check.label} | {ours:.3g}{check.unit} | "
-                     f"{theirs:.3g}{check.unit} | {shown} |")  # fmt: skip
-    return "\n".join(lines)
+        table.append([f"`{check.run_name}`", check.label, f"{ours:.3g}{check.unit}",
+                      f"{theirs:.3g}{check.unit}", shown])  # fmt: skip
+    return to_markdown(["scenario", "metric", "adaptleg's plant", "MuJoCo", "difference"],
+                       table)  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -1,20 +1,22 @@
 """The figures the README and the docs print, each from the run that makes it.
 
 A page marks every figure it prints with what computes it, in an HTML comment a reader does not
-see: a metric of a scenario's run, inline, or a table of ``TABLES``, on lines of its own::
+see: a metric of a scenario's run, inline; a table of ``TABLES``, on lines of its own; or a
+figure of ``FIGURES`` that no run's metrics hold (a page's own example run), inline::
 
     at 70 lb <!-- metric: squat payload_lb=70 | knee.max_abs_position_error -->1.8<!-- /metric -->°
     <!-- table: hardware-runs -->
     | … |
     <!-- /table -->
+    ends at <!-- figure: library-composed | composed-at-5s -->−3.994<!-- /figure -->°
 
 A metric marker names the run (the scenario and its ``KEY=VALUE`` overrides), the metric, and how
 it is printed: a format spec (``.3g`` unless given) after a reduction of a per-push list
-(``max:``, ``min:``, ``range:`` for "a–b").
+(``max:``, ``min:``, ``range:`` for "a–b", ``[i]:`` for its i-th element).
 
 ``python -m adaptleg.studies.printed_figures`` recomputes every marked figure and names each one
-a page prints differently (exit 1); ``--write`` rewrites
-the pages with what the code gives, each whole or not at all. A test runs the check: a printed
+a page prints differently (exit 1); ``--write`` rewrites the pages with what the code gives,
+each whole or not at all. A test runs the check: a printed
 figure cannot drift from the code. Only stable digits are printed (three significant ones unless
 a marker says otherwise): the runs are seeded, but a quantized sensor turns a bit-level change of
 the arithmetic into a count, which moves a fourth digit.
@@ -22,7 +24,6 @@ the arithmetic into a count, which moves a fourth digit.
 
 from __future__ import annotations
 
-import math
 import os
 import re
 import sys
@@ -33,10 +34,13 @@ from typing import NamedTuple
 from adaptleg.errors import InvalidInputError
 from adaptleg.partial_output import hidden_name, partial_tag
 from adaptleg.scenarios.registry import get_scenario
+from adaptleg.studies import robustness_tables
+from adaptleg.studies.figure_format import printed, to_markdown
 
-MARKER = re.compile(r"<!-- (metric|table): (.*?) -->(.*?)<!-- /\1 -->", re.S)
+MARKER = re.compile(r"<!-- (metric|table|figure): (.*?) -->(.*?)<!-- /\1 -->", re.S)
 CHECKOUT = Path(__file__).resolve().parents[3]  # of a source checkout (an editable install)
-PAGES = ("README.md", "docs/experiments.md", "docs/hardware.md")  # with marked figures
+PAGES = ("README.md", "docs/experiments.md", "docs/hardware.md", "docs/robustness.md",
+         "docs/library.md", "docs/design.md")  # the pages with marked figures
 
 
 def _scenario_metrics(scenario: str, overrides: list[str]) -> dict:
@@ -44,45 +48,51 @@ def _scenario_metrics(scenario: str, overrides: list[str]) -> dict:
 
 
 class Runs:
-    """Each run's metrics, each run made once: ``metrics("squat payload_lb=70")``.
+    """Each run's metrics and each comparison, each made once.
 
-    ``run(scenario, overrides)`` makes a run's metrics (a scenario's run, unless given).
+    A run is named as a marker names it, ``"squat payload_lb=70"``, or as a tuple of the
+    scenario and its overrides (an override with a space in it: a path). ``run(scenario,
+    overrides)`` makes a run's metrics (a scenario's run, unless given).
     """
 
     def __init__(self, run: Callable[[str, list[str]], dict] = _scenario_metrics) -> None:
         self._run = run
-        self._metrics: dict[str, dict] = {}
+        self._metrics: dict[tuple[str, ...], dict] = {}
+        self._comparisons: dict[tuple, dict] = {}
+        self._computed: dict[str, dict[str, str]] = {}
 
-    def metrics(self, run: str) -> dict:
-        if run not in self._metrics:
-            scenario, *overrides = run.split()
-            self._metrics[run] = self._run(scenario, overrides)
-        return self._metrics[run]
+    def metrics(self, run: str | tuple[str, ...]) -> dict:
+        key = tuple(run.split()) if isinstance(run, str) else run
+        if key not in self._metrics:
+            self._metrics[key] = self._run(key[0], list(key[1:]))
+        return self._metrics[key]
 
-    def value(self, run: str, metric: str):
+    def value(self, run: str | tuple[str, ...], metric: str):
         metrics = self.metrics(run)
         if metric not in metrics:
             raise InvalidInputError(f"{run}: no metric {metric!r} (it has: {', '.join(metrics)})")
         return metrics[metric].value
 
+    def comparison(self, scenario: str, samples: int, seed: int, vary: dict | None = None,
+                   fixed: dict | None = None, controllers: list[str] | None = None) -> dict:
+        """``studies.controller_comparison``'s sweeps, one per controller, made once; ``vary``
+        maps a key to a distribution as ``--vary`` writes it (``"uniform(0, 1)"``)."""
+        from adaptleg.studies.controller_comparison import compare_controllers
+        from adaptleg.studies.distributions import parse_distribution
 
-def printed(value, how: str = ".3g") -> str:
-    """``value`` as a page prints it: ``how`` is a format spec, after ``max:``, ``min:`` or
-    ``range:`` for a list; booleans are yes / no, a minus sign is U+2212."""
-    reduction, _, spec = how.rpartition(":")
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if reduction == "range":
-        return f"{printed(min(value), spec)}–{printed(max(value), spec)}"
-    if reduction in ("max", "min"):
-        value = max(value) if reduction == "max" else min(value)
-    elif reduction:
-        raise InvalidInputError(f"{how!r}: a reduction is max:, min: or range:")
-    if isinstance(value, (list, tuple)):
-        return ", ".join(printed(v, spec) for v in value)
-    if isinstance(value, float) and math.isnan(value):
-        return "—"
-    return format(value, spec).replace("-", "−")
+        key = (scenario, samples, seed, *sorted((vary or {}).items()),
+               *sorted((fixed or {}).items()), tuple(controllers or ()))  # fmt: skip
+        if key not in self._comparisons:
+            drawn = {k: parse_distribution(k, text) for k, text in (vary or {}).items()}
+            self._comparisons[key] = compare_controllers(scenario, samples, seed, controllers,
+                                                         drawn, fixed)  # fmt: skip
+        return self._comparisons[key]
+
+    def computed(self, name: str, compute: Callable[[], dict[str, str]]) -> dict[str, str]:
+        """``compute()``'s printed figures, made once for every marker that names ``name``."""
+        if name not in self._computed:
+            self._computed[name] = compute()
+        return self._computed[name]
 
 
 def metric_figure(runs: Runs, spec: str) -> str:
@@ -94,11 +104,6 @@ def metric_figure(runs: Runs, spec: str) -> str:
 
 
 # --- the tables ---------------------------------------------------------------------------------
-
-
-def _markdown(header: list[str], rows: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
 
 
 class Cell(NamedTuple):
@@ -137,8 +142,8 @@ def _thesis_simulations(runs: Runs) -> str:
         ideal = ", ".join(_cells(runs, f"{scenario} ideal=true", cells))
         rate = ", ".join(_cells(runs, f"{scenario} ideal=false controller_rate_hz=1000", cells))
         table.append([f"`{scenario}`", figures, label, ideal, rate, thesis])
-    return _markdown(["scenario", "thesis", "figure", "ideal (controller at the plant step)",
-                      "controller at 1 kHz", "thesis"], table)  # fmt: skip
+    return to_markdown(["scenario", "thesis", "figure", "ideal (controller at the plant step)",
+                       "controller at 1 kHz", "thesis"], table)  # fmt: skip
 
 
 _FORCE_CELLS = (
@@ -168,9 +173,9 @@ def _force_loops(runs: Runs) -> str:
         joined = [" / ".join(column) for column in zip(*cells, strict=True)]
         rows.append([f"`{scenario}` ({figures})", " / ".join(values), *joined,
                      *([] if inverted else [""])])  # fmt: skip
-    return _markdown(["scenario", "switch", "RMS error [% p-p]", "RMS error [N]",
-                      "RMS error [filtered counts]", "> 5 Hz [N]", "max \\|i\\| [A]",
-                      "limit hit", "step at t = 0 [N]", "knee range [deg]"], rows)  # fmt: skip
+    return to_markdown(["scenario", "switch", "RMS error [% p-p]", "RMS error [N]",
+                       "RMS error [filtered counts]", "> 5 Hz [N]", "max \\|i\\| [A]",
+                       "limit hit", "step at t = 0 [N]", "knee range [deg]"], rows)  # fmt: skip
 
 
 _HARDWARE_CELLS = (
@@ -185,10 +190,10 @@ def _hardware_runs(runs: Runs) -> str:
             for lb in (20, 45, 70)]  # fmt: skip
     rows.append(["`knee-regulation` (20 lb)", *_cells(runs, "knee-regulation", _HARDWARE_CELLS),
                  "steady state ≈ 0.2°"])  # fmt: skip
-    return _markdown(["scenario", "knee max \\|e\\| [deg]", "knee RMS e [deg]",
-                      "ankle max \\|e\\| [deg]", "hip x drift [mm]", "force RMS e [N]",
-                      "max \\|i\\| [A]", "limit hit", "θ final (N·m, N·m, kg·m²)", "thesis"],
-                     rows)  # fmt: skip
+    return to_markdown(["scenario", "knee max \\|e\\| [deg]", "knee RMS e [deg]",
+                       "ankle max \\|e\\| [deg]", "hip x drift [mm]", "force RMS e [N]",
+                       "max \\|i\\| [A]", "limit hit", "θ final (N·m, N·m, kg·m²)", "thesis"],
+                       rows)  # fmt: skip
 
 
 def _theta0_protocols(runs: Runs) -> str:
@@ -204,9 +209,36 @@ def _theta0_protocols(runs: Runs) -> str:
                 cells.append(" / ".join(printed(runs.value(run, f"force.rms_error_{part}"))
                                         for part in ("top", "mid", "bottom")))  # fmt: skip
             rows.append([f"`{protocol}`", f"{lb} lb", *cells])
-    return _markdown(["knee.theta0", "payload", "knee max \\|e\\| [deg], ideal",
-                      "force RMS e top / mid / bottom [N], ideal", "knee max \\|e\\| [deg], lab",
-                      "force RMS e top / mid / bottom [N], lab"], rows)  # fmt: skip
+    return to_markdown(["knee.theta0", "payload", "knee max \\|e\\| [deg], ideal",
+                       "force RMS e top / mid / bottom [N], ideal", "knee max \\|e\\| [deg], lab",
+                       "force RMS e top / mid / bottom [N], lab"], rows)  # fmt: skip
+
+
+_THETA3_RUNS = (  # the run (its overrides) and how the table names it
+    *((f"squat payload_lb={lb}", f"`squat`, {lb} lb") for lb in (20, 45, 70)),
+    ("knee-regulation", "`knee-regulation`"),
+    ("knee-regulation-push", "`knee-regulation-push`"),
+    *((f"knee-regulation-push knee.theta_max={bound}", f"`knee-regulation-push`, θ_max = {bound}")
+      for bound in (60, 160)),
+)  # fmt: skip
+
+
+def _theta3_reading(runs: Runs) -> str:
+    """The knee's θ3 with q̇_rv read in rad/s² (ours) against the all-degree reading
+    (``knee.theta3_reading = deg``): θ3's peak, how far it moves, and the knee's errors."""
+    rows = []
+    for run, name in _THETA3_RUNS:
+        ours, degrees = run, f"{run} knee.theta3_reading=deg"
+
+        def both(metric: str, how: str = ".3g", of=(ours, degrees)) -> str:
+            return " / ".join(printed(runs.value(r, metric), how) for r in of)
+
+        rows.append([name, both("theta_peak_abs", "[2]:.3g"),
+                     printed(runs.value(ours, "theta_largest_change"), "[2]:.1%"),
+                     both("knee.max_abs_position_error"), both("knee.steady_state_error")])
+    return to_markdown(["run", "θ3 peak [kg·m²], ours / all-degree",
+                        "θ3's largest move from θ3(0), ours", "knee max \\|e\\| [deg]",
+                        "knee mean \\|e\\|, last 2 s [deg]"], rows)  # fmt: skip
 
 
 def _lab_sensitivity(runs: Runs) -> str:
@@ -228,6 +260,10 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "theta0-protocols": _theta0_protocols,
     "lab-sensitivity": _lab_sensitivity,
     "plant-cross-check": _plant_cross_check,
+    "theta3-reading": _theta3_reading,
+    "squat-comparison": robustness_tables.squat_comparison,
+    "sagittal-comparison": robustness_tables.sagittal_comparison,
+    "urdf-legs": robustness_tables.urdf_legs,
 }
 
 
@@ -250,9 +286,33 @@ def markers(text: str) -> list[tuple[str, str, str]]:
     return [(m.group(1), m.group(2).strip(), m.group(3)) for m in MARKER.finditer(text)]
 
 
+def _library_composed(runs: Runs) -> dict[str, str]:
+    from adaptleg.studies.library_example import composed_figures
+
+    return runs.computed("library-composed", lambda: composed_figures(CHECKOUT / "docs/library.md"))
+
+
+# Figures a run's metrics do not hold: ``FIGURES[group](runs)`` gives each of a group's printed.
+FIGURES: dict[str, Callable[[Runs], dict[str, str]]] = {"library-composed": _library_composed}
+
+
+def named_figure(runs: Runs, spec: str) -> str:
+    """The figure of a ``figure:`` marker: ``GROUP | NAME`` of ``FIGURES``."""
+    group, _, name = (part.strip() for part in spec.partition("|"))
+    if group not in FIGURES:
+        raise InvalidInputError(f"figure marker {spec!r}: no group {group!r} (groups: "
+                                f"{', '.join(FIGURES)})")  # fmt: skip
+    shown = FIGURES[group](runs)
+    if name not in shown:
+        raise InvalidInputError(f"figure marker {spec!r}: {group} has {', '.join(shown)}")
+    return shown[name]
+
+
 def _computed(runs: Runs, kind: str, spec: str) -> str:
     if kind == "metric":
         return metric_figure(runs, spec)
+    if kind == "figure":
+        return named_figure(runs, spec)
     if spec not in TABLES:
         raise InvalidInputError(f"table marker {spec!r}: no such table (tables: "
                                 f"{', '.join(TABLES)})")  # fmt: skip
