@@ -34,6 +34,7 @@ def telemetry() -> list[tuple[str, str, dict]]:
             patch.setattr(HardwareLog, "add", recording)
             host = Host(emulator.streams["knee"], emulator.streams["ankle"], "squat", config)
             assert host.run(1.0).ended == "completed"
+            assert host.emulated  # (its silence may last longer: EMULATED_LINK_TIMEOUT_S)
     finally:
         emulator.kill()
     return taken

@@ -39,6 +39,11 @@ HEARTBEAT_PERIOD_S = 0.02  # well inside the boards' 100 ms timeout
 # lock-step, faster than the wall clock, paces on them (the relays pace it otherwise).
 HEARTBEAT_EVERY_POSITIONS = 10
 REPLY_TIMEOUT_S = 2.0
+# A board unheard for this long is a link lost: a board answers every tick. An emulator shares
+# the host's machine, and a loaded machine can leave its process unscheduled for seconds (a
+# test run beside another starved it 2 s), which no wire to a board does: it gets longer.
+LINK_TIMEOUT_S = 2.0
+EMULATED_LINK_TIMEOUT_S = 10.0
 RESEND_AFTER_S = 0.05  # a command whose ack has not come is sent again (a lossy link)
 # The stop is sent again until both boards ack it, for at most a reply's timeout: on a loaded
 # machine an ack can take longer than a few tenths to be read (0.3 s left boards to their
@@ -88,6 +93,7 @@ class Host:
         self._pending: dict[tuple[str, int | str], dict] = {}  # replies by request
         self._last_tick = {"knee": -1, "ankle": -1}
         self._last_heard = {"knee": time.monotonic(), "ankle": time.monotonic()}
+        self.emulated = False  # (the knee board's answer to the emulation query, on connect)
         self._knee_positions = 0
         self.notices: list[str] = []  # lines for the user that are not faults
 
@@ -154,6 +160,7 @@ class Host:
     def _check_emulated_leg(self) -> None:
         """An emulator's leg must be the run's (``leg_identity``); a board emulates none."""
         emulated = self._request("knee", "emulation", unknown_ok=True)
+        self.emulated = bool(emulated)
         if not emulated:
             return
         payload_kg, crc = leg_identity(self.setup, self.config)
@@ -240,9 +247,12 @@ class Host:
                         self.links[board].repeat("stop", sequence)
 
     def run(self, duration_s: float, progress: Callable[[float], None] | None = None,
-            link_timeout_s: float = 2.0,
+            link_timeout_s: float | None = None,
             on_interrupt: Callable[[], None] | None = None) -> HardwareRun:
         """Run for ``duration_s`` of the boards' time; the log as a run, however it ended.
+
+        A board unheard for ``link_timeout_s`` ends it "link lost" (default: ``LINK_TIMEOUT_S``,
+        ``EMULATED_LINK_TIMEOUT_S`` when the leg is an emulator's).
 
         ``on_interrupt`` is called first when a KeyboardInterrupt ends the run (the command
         line's ``interrupts.handled``: the boards' stop and the log's save must not be cut
@@ -252,6 +262,8 @@ class Host:
         last_beat = 0.0
         try:
             self.connect()
+            if link_timeout_s is None:
+                link_timeout_s = EMULATED_LINK_TIMEOUT_S if self.emulated else LINK_TIMEOUT_S
             self.start()
             window = (time.monotonic(), self._last_tick["knee"])
             while self._last_tick["knee"] < samples - 1:
