@@ -181,3 +181,54 @@ def test_an_interrupt_is_reported_on_a_line_of_its_own(monkeypatch, capsys):
     monkeypatch.setattr(cli_main, "_command_list", cut_short)
     assert main(["list"]) == EXIT_INTERRUPTED
     assert capsys.readouterr().err.splitlines()[-1] == "adaptleg: interrupted (nothing written)"
+
+
+def test_model_json_has_what_a_board_needs_and_its_cubic_is_the_moment_arm(capsys):
+    """--json: the moment arms' cubic coefficients, the joint ranges and the singular angles;
+    the cubic evaluated over the range is (3.8)'s moment arm within the fit error it reports."""
+    import json
+
+    import numpy as np
+
+    from adaptleg.models.actuator_geometry import moment_arm
+    from adaptleg.models.sagittal_leg import SagittalLeg
+
+    assert main(["model", "--json", "--payload-kg", "9"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["payload_kg"] == 9.0
+    params = SagittalLeg.thor().parameters
+    for joint, geometry in (("knee", params.knee_actuator), ("ankle", params.ankle_actuator)):
+        j = summary[joint]
+        low, high = np.radians(j["range_deg"])
+        q = np.linspace(low, high, 501)
+        gap_mm = 1e3 * np.abs(np.polyval(j["cubic_fit_coefficients"], q) - moment_arm(q, geometry))
+        assert gap_mm.max() <= j["cubic_fit_max_error_mm"] * (1 + 1e-9)
+        assert len(j["singular_angles_deg"]) == 2
+        assert all(not low <= np.radians(z) <= high for z in j["singular_angles_deg"])
+    assert summary["sagittal"]["knee_actuator"]["x1_m"] == params.knee_actuator.x1_m
+
+
+def test_model_template_loads_as_thors_leg_and_names_every_key(tmp_path, capsys):
+    from adaptleg.models.leg_file_guide import leg_file_keys
+    from adaptleg.models.parameter_file import load_leg_description
+
+    assert main(["model", "--template"]) == 0
+    template = capsys.readouterr().out
+    (tmp_path / "my_leg.toml").write_text(template, encoding="utf-8")
+    mine = load_leg_description(tmp_path / "my_leg.toml")
+    thor = load_leg_description()
+    for field in ("name", "sagittal", "joint_range", "knee_model", "ankle_lateral", "assumed"):
+        assert getattr(mine, field) == getattr(thor, field), field
+    for key in leg_file_keys():  # each key with its meaning and what it allows
+        assert key.meaning in template and key.allowed in template, key.name
+    assert main(["model", "--leg", str(tmp_path / "my_leg.toml")]) == 0
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["model", "--template", "--leg", "x.toml"], "--template takes no other option (given: --leg)"),
+    (["model", "--json", "--urdf", "x.urdf"], "--json goes with a leg file"),
+])  # fmt: skip
+def test_model_options_that_do_not_go_together_are_one_line(argv, says, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and len(err.splitlines()) == 1

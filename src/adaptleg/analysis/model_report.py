@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -74,6 +75,23 @@ def summarize_model(leg: SagittalLeg) -> dict:
             "max_error_deg": math.degrees(squat.max_abs_error_rad),
         },
     }
+
+
+def _plain(value):
+    """A summary value as JSON has it: a NamedTuple an object of its fields, a tuple a list."""
+    if hasattr(value, "_asdict"):
+        return {k: _plain(v) for k, v in value._asdict().items()}
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def model_json(summary: dict) -> str:
+    """The summary as JSON (``adaptleg model --json``): SI values unless a key names its unit;
+    ``cubic_fit_coefficients`` highest power first, q in rad, f_m in m."""
+    return json.dumps(_plain(summary), indent=2, allow_nan=False)
 
 
 def _tuple_lines(title: str, values, section: str, assumed: tuple[str, ...]) -> list[str]:

@@ -47,12 +47,16 @@ def _non_negative(text: str) -> int:
 
 
 def _command_model(args: argparse.Namespace) -> int:
-    from adaptleg.analysis.model_report import format_model_report, summarize_model
+    from adaptleg.analysis.model_report import format_model_report, model_json, summarize_model
     from adaptleg.models.sagittal_leg import SagittalLeg
 
     if args.float32 and args.emit_c is None:  # it would change nothing
         raise AdaptLegError("--float32 goes with --emit-c DIR (the generated C's precision)")
+    if args.template:
+        return _print_template(args)
     if args.urdf is not None:
+        if args.json:
+            raise AdaptLegError("--json goes with a leg file (--leg FILE or THOR's), not --urdf")
         return _model_from_urdf(args)
     if args.actuators is not None or args.joints is not None or args.emit_c is not None:
         raise AdaptLegError("--actuators, --joints and --emit-c go with --urdf FILE")
@@ -66,9 +70,28 @@ def _command_model(args: argparse.Namespace) -> int:
 
         mjcf = write_mjcf(sagittal_spec(leg.parameters, payload_kg=leg.payload_kg),
                           Path(args.mjcf))  # fmt: skip
-    print(format_model_report(summarize_model(leg)))
-    if mjcf is not None:
+    if args.json:
+        print(model_json(summarize_model(leg)))
+    else:
+        print(format_model_report(summarize_model(leg)))
+    if mjcf is not None and not args.json:  # (the JSON alone on stdout)
         print(f"\nMuJoCo model (MJCF): {mjcf}  (view: python -m mujoco.viewer --mjcf {mjcf})")
+    return 0
+
+
+def _print_template(args: argparse.Namespace) -> int:
+    """A commented leg file on stdout; with any other option, what it would ignore is named."""
+    from adaptleg.models.leg_file_guide import leg_file_template
+
+    others = [flag for flag, given in (("--leg", args.leg), ("--urdf", args.urdf),
+                                       ("--payload-kg", args.payload_kg), ("--json", args.json),
+                                       ("--mjcf", args.mjcf), ("--emit-c", args.emit_c),
+                                       ("--actuators", args.actuators),
+                                       ("--joints", args.joints)) if given]  # fmt: skip
+    if others:
+        raise AdaptLegError(f"--template takes no other option (given: {', '.join(others)}); "
+                            "redirect it to a file: adaptleg model --template > my_leg.toml")
+    sys.stdout.write(leg_file_template())
     return 0
 
 
@@ -334,6 +357,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="with --emit-c: in float, for a board's single-precision FPU")
     model.add_argument("--mjcf", metavar="FILE",
                        help="write the leg as a MuJoCo model to FILE (needs adaptleg[mujoco])")
+    model.add_argument("--json", action="store_true",
+                       help="the summary as JSON: the numbers a controller or a board needs")
+    model.add_argument("--template", action="store_true",
+                       help="print a commented leg file (THOR's values) to start yours from")
     model.set_defaults(handler=_command_model)
 
     render = commands.add_parser(

@@ -107,7 +107,7 @@ def parse_leg_description(document: dict[str, Any], source: str) -> LegDescripti
     reject_unknown(document, expected, source, prefix="")
     for key in (*_TOP_LEVEL, *_SECTIONS):
         if key not in document:
-            raise ParameterFileError(source, key, "missing", _describe_top(key))
+            raise ParameterFileError(source, key, "missing", top_level_allowed(key))
     name = document["name"]
     if not isinstance(name, str) or not name.strip():
         raise ParameterFileError(source, "name", f"got {name!r}", "a non-empty string")
@@ -137,7 +137,8 @@ def parse_leg_description(document: dict[str, Any], source: str) -> LegDescripti
     )
 
 
-def _describe_top(key: str) -> str:
+def top_level_allowed(key: str) -> str:
+    """What a top-level key of a leg file may be (a section: the table of its keys)."""
     if key == "name":
         return "a non-empty string"
     if key == "gravity_m_per_s2":
@@ -151,7 +152,7 @@ def _assumed(value: Any, source: str) -> tuple[str, ...]:
     known = {f"{s}.{f.key}" for s, (_, fields) in _SECTIONS.items() for f in fields}
     known |= {"gravity_m_per_s2"}
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        raise ParameterFileError(source, "assumed", f"got {value!r}", _describe_top("assumed"))
+        raise ParameterFileError(source, "assumed", f"got {value!r}", top_level_allowed("assumed"))
     for entry in value:
         if entry not in known:
             raise ParameterFileError(
@@ -186,6 +187,14 @@ def _check_joint_range(joint_range: JointRange, sagittal: SagittalParameters, so
                 f"the actuator length reaches 0 inside {shown}",
                 "attachment points that never coincide",
             )
+
+
+def leg_file_sections() -> dict[str, tuple[Field, ...]]:
+    """Each section of a leg file and its keys' fields (unit, range), in the file's order."""
+    return {name: fields for name, (_, fields) in _SECTIONS.items()}
+
+
+TOP_LEVEL_KEYS = _TOP_LEVEL
 
 
 def section_keys(section: str) -> tuple[str, ...]:

@@ -39,8 +39,8 @@ from adaptleg.studies.figure_format import printed, to_markdown
 
 MARKER = re.compile(r"<!-- (metric|table|figure): (.*?) -->(.*?)<!-- /\1 -->", re.S)
 CHECKOUT = Path(__file__).resolve().parents[3]  # of a source checkout (an editable install)
-PAGES = ("README.md", "docs/experiments.md", "docs/hardware.md", "docs/robustness.md",
-         "docs/library.md", "docs/design.md")  # the pages with marked figures
+PAGES = ("docs/physics.md", "docs/experiments.md", "docs/hardware.md", "docs/robustness.md",
+         "docs/library.md", "docs/design.md", "docs/leg-file.md")  # the pages with markers
 
 
 def _scenario_metrics(scenario: str, overrides: list[str]) -> dict:
@@ -253,6 +253,18 @@ def _plant_cross_check(runs: Runs) -> str:
     return markdown_table(cross_check())
 
 
+def _leg_file_keys(runs: Runs) -> str:
+    """Every key of a leg file (``models.leg_file_guide``): unit, range, meaning, THOR's value."""
+    from adaptleg.models.leg_file_guide import leg_file_keys
+
+    def shown(value) -> str:
+        return f"{len(value)} keys" if isinstance(value, list) else f"`{value}`"
+
+    return to_markdown(["key", "unit", "allowed", "what it is", "THOR"],
+                       [[f"`{k.name}`", k.unit, k.allowed, k.meaning, shown(k.thor_value)]
+                        for k in leg_file_keys()])  # fmt: skip
+
+
 TABLES: dict[str, Callable[[Runs], str]] = {
     "thesis-simulations": _thesis_simulations,
     "force-loops": _force_loops,
@@ -261,6 +273,7 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "lab-sensitivity": _lab_sensitivity,
     "plant-cross-check": _plant_cross_check,
     "theta3-reading": _theta3_reading,
+    "leg-file-keys": _leg_file_keys,
     "squat-comparison": robustness_tables.squat_comparison,
     "sagittal-comparison": robustness_tables.sagittal_comparison,
     "urdf-legs": robustness_tables.urdf_legs,
