@@ -12,7 +12,10 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 # The pages a user reads: the README (at most 10 KB, the newcomer's) and the docs it points to.
 PAGES = [README, *(ROOT / "docs" / f"{name}.md" for name in
-                   ("library", "experiments", "robustness", "hardware", "speed", "layout"))]
+                   ("getting-started", "tutorials/simulate-thor", "tutorials/your-own-leg",
+                    "tutorials/compare-controllers", "tutorials/sweep-variations",
+                    "tutorials/real-leg", "leg-file", "library", "experiments", "robustness",
+                    "physics", "hardware", "design", "protocol", "speed", "layout"))]
 
 
 def _blocks() -> list[tuple[Path, str]]:
@@ -25,7 +28,8 @@ def test_the_readme_is_a_newcomers_page():
     text = README.read_text("utf-8")
     assert len(text.encode()) <= 10_000
     for page in PAGES[1:]:
-        assert f"(docs/{page.name})" in text and page.is_file(), page.name
+        link = page.relative_to(ROOT).as_posix()
+        assert f"({link})" in text and page.is_file(), link
 
 
 def test_readme_python_blocks_run(tmp_path, monkeypatch, capsys):
@@ -71,3 +75,73 @@ def test_readme_composed_knee_over_force_loop_ends_where_the_scenario_does():
     scenario_deg = math.degrees(scenario.signals["q_knee_rad"][-1])
     assert abs(composed_deg - -4.0) < 0.05
     assert abs(composed_deg - scenario_deg) < 0.05
+
+
+# Pages whose ```bash blocks run as printed (from a scratch directory beside the checkout's src/):
+# the tutorials and the leg file's. The other pages' commands are full-size runs; their command
+# lines are parsed (below), not run.
+RUNNABLE_SHELL_PAGES = ("getting-started", "tutorials/simulate-thor", "tutorials/your-own-leg",
+                        "tutorials/compare-controllers", "tutorials/sweep-variations",
+                        "tutorials/real-leg", "leg-file")
+
+
+def _shell_blocks(page: Path) -> list[str]:
+    return re.findall(r"```(?:bash|text)\n(.*?)```", page.read_text("utf-8"), flags=re.S)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", RUNNABLE_SHELL_PAGES)
+def test_a_tutorials_shell_blocks_run_as_printed(name, tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    page = ROOT / "docs" / f"{name}.md"
+    blocks = re.findall(r"```bash\n(.*?)```", page.read_text("utf-8"), flags=re.S)
+    assert blocks, page
+    (tmp_path / "src").symlink_to(ROOT / "src")  # the checkout's paths, as the page names them
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    for block in blocks:
+        if "pip install" in block or "pytest" in block:
+            continue  # the install and the tests themselves: what .ci/run runs
+        done = subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=tmp_path, env=env,
+                              capture_output=True, text=True, check=False,
+                              timeout=900)  # fmt: skip
+        assert done.returncode == 0, f"{page.name}:\n{block}\n{done.stderr[-2000:]}"
+
+
+def _command_lines(page: Path) -> list[str]:
+    """Every ``adaptleg ...`` command of a page's shell blocks, continuation lines joined, up to
+    a redirection, a pipe, ``&`` or a comment."""
+    lines = []
+    for block in _shell_blocks(page):
+        for line in block.replace("\\\n", " ").splitlines():
+            command = re.split(r"\s(?:>|\||&|#)", line.strip() + " ")[0].strip()
+            for prefix in (".venv/bin/adaptleg ", "adaptleg "):
+                if command.startswith(prefix):
+                    lines.append(command[len(prefix):])
+    return lines
+
+
+def test_every_command_line_the_pages_print_is_one_adaptleg_accepts():
+    """Each page's ``adaptleg`` commands parse with adaptleg's own parser (an option renamed or
+    removed fails here), and name a scenario that exists where they name one."""
+    import shlex
+
+    from adaptleg.cli.commands import build_parser
+    from adaptleg.scenarios.registry import get_scenario
+
+    parser = build_parser()
+    checked = 0
+    for page in PAGES:
+        for line in _command_lines(page):
+            argv = shlex.split(line)
+            try:
+                args = parser.parse_args(argv)
+            except SystemExit:
+                pytest.fail(f"{page.name}: adaptleg {line}")
+            name = getattr(args, "name", None)
+            if name and args.command in ("run", "sweep", "compare", "emulate", "show"):
+                get_scenario(name)
+            checked += 1
+    assert checked >= 30

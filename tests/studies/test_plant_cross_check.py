@@ -1,5 +1,5 @@
 """The chapter-3 scenarios on adaptleg's plant and on MuJoCo's (``physics = "mujoco"``): the same
-controllers in the same compiled loop, two physics (the README's table of them is checked with
+controllers in the same compiled loop, two physics (docs/physics.md's table of them is checked with
 every printed figure, in test_printed_figures)."""
 
 import importlib.util

@@ -166,6 +166,6 @@ def ankle_actuator_terms(i, q_pitch, q_roll, geometry, offsets):
 
 @kernel
 def ankle_force_to_torque_matrix(q_pitch, q_roll, geometry, offsets):
-    """M(q) with [τ_pitch, τ_roll] = M·[f_1, f_2] [m]: column i: actuator i at unit force."""
+    """M(q) with [τ_pitch, τ_roll] = M·[f_1, f_2], in m: column i: actuator i at unit force."""
     unit = ankle_torques_jacobian(q_pitch, q_roll, np.ones(2), geometry, offsets)
     return unit.T.copy()

@@ -237,7 +237,7 @@ def forward_dynamics(q, dq, u, hip_force, p):
 
     Args:
         q, dq: Joint angles [rad] and velocities [rad/s], shape (2,).
-        u: Actuator forces [f1 ankle (sum of both), f2 knee] [N], shape (2,).
+        u: Actuator forces [N]: f1 ankle (sum of both), f2 knee; shape (2,).
         hip_force: Force on the hip in world coordinates [N], shape (2,) (zeros for none).
         p: ``SagittalParameters``.
     """

@@ -13,7 +13,7 @@ absolute angle is φ + q, J·(q̈ + φ̈) = τ + (gravity torque at φ + q) − 
 torque between shin and thigh; the clamp's translation is not modelled).
 
 State x = [s, ṡ, q, q̇, i, φ, φ̇] (nut position, its rate, knee angle, rate, drive current, the
-clamp's rotation, its rate); actuation u = [the current command, signed and limited] [A].
+clamp's rotation, its rate); actuation u = [the current command, signed and limited], in A.
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def load_force(x, rig):
 
 @kernel(inline="always")
 def rig_derivative(rig, x, u, t):
-    """ẋ of the setup for a held current command u[0] [A] (already signed and limited)."""
+    """ẋ of the setup for a held current command u[0], in A (already signed and limited)."""
     current_command = u[0]
     bandwidth = rig.motor.current_bandwidth_hz
     current = x[4] if bandwidth > 0.0 else current_command

@@ -1,6 +1,6 @@
 """The knee of 5.3 with the shin fixed, as a plant: the thigh on the knee, driven by F_A.
 
-State x = [φ, φ̇] (q1 ≡ 0, so φ = q2 [rad, rad/s]); actuation u = [F_A] [N]. The dynamics are
+State x = [φ, φ̇] in rad, rad/s (q1 ≡ 0, so φ = q2); actuation u = [F_A] in N. The dynamics are
 (5.7) with v_K = 0 (``knee_model.fixed_knee_angular_acceleration``).
 """
 
@@ -26,7 +26,7 @@ class FixedShinKnee(NamedTuple):
 
 @kernel(inline="always")
 def fixed_shin_knee_derivative(plant, x, u, t):
-    """(φ̇, φ̈) of (5.7) with v_K = 0 for F_A = u[0] [N]."""
+    """(φ̇, φ̈) of (5.7) with v_K = 0 for F_A = u[0], in N."""
     acceleration = fixed_knee_angular_acceleration(
         x[0], x[0], u[0], plant.model, plant.geometry, plant.gravity_m_per_s2
     )

@@ -158,7 +158,7 @@ def mujoco_urdf_step(plant, x, u, dt):
 
 @kernel(inline="always")
 def mujoco_knee_step(plant, x, u, t, dt):
-    """One step of MuJoCo's fixed-shin knee with the strut's force u[0] [N]: x = [φ, φ̇]."""
+    """One step of MuJoCo's fixed-shin knee with the strut's force u[0], in N: x = [φ, φ̇]."""
     plant.ctrl[0] = u[0]
     mj_step(plant.model, plant.data)
     x[0], x[1] = plant.qpos[0], plant.qvel[0]

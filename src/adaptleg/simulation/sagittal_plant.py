@@ -1,6 +1,6 @@
 """The sagittal 2-DOF leg of chapter 3 as a plant, pushed at the hip.
 
-State x = [q1, q2, q̇1, q̇2] [rad, rad/s]; actuation u = [u_ankle, u_knee], the actuator forces
+State x = [q1, q2, q̇1, q̇2] in rad, rad/s; actuation u = [u_ankle, u_knee], the actuator forces
 [N] (τ = B(q)·u, (3.13)). The dynamics are (3.14)–(3.16) with the hip force of (3.81): the pushes
 (``pushes.push_table`` rows) are part of the plant, a function of time.
 """

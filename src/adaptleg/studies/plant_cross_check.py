@@ -4,8 +4,8 @@ Every figure adaptleg reports comes from its own plant, derived from the same th
 controllers; the same runs on MuJoCo (``physics = "mujoco"``: ``simulation.mujoco_plant``, the
 leg built from the same parameters but moved by MuJoCo's algorithms) check that plant. Each row:
 a scenario's thesis metric on both plants and their relative difference.
-``python -m adaptleg.studies.plant_cross_check`` prints the table the README shows (a test
-checks that the README's is this one).
+``python -m adaptleg.studies.plant_cross_check`` prints the table docs/physics.md shows (a test
+checks that the page's is this one).
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def cross_check(overrides: tuple[str, ...] = ()) -> list[tuple[Check, float, flo
 
 
 def markdown_table(rows: list[tuple[Check, float, float]]) -> str:
-    """The README's table: values to three significant digits, the relative difference to one
+    """The cross-check table: values to three significant digits, the relative difference to one
     (below 1e-6: the two agree to the rounding of their RK4s)."""
     table = []
     for check, ours, theirs in rows:
