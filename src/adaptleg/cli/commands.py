@@ -165,6 +165,45 @@ def _command_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _realisms(text: str) -> tuple[str, ...]:
+    """argparse type of --realism: a comma-separated list of ideal and lab."""
+    from adaptleg.studies.report import REALISMS
+
+    chosen = tuple(part.strip() for part in text.split(",") if part.strip())
+    unknown = [r for r in chosen if r not in REALISMS]
+    if not chosen or unknown:
+        raise argparse.ArgumentTypeError(f"{text!r}: allowed a comma-separated list of "
+                                         f"{', '.join(REALISMS)}")  # fmt: skip
+    return tuple(dict.fromkeys(chosen))
+
+
+def _command_report(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from adaptleg.simulation.run_directory import claimed_directory
+    from adaptleg.studies.report import build_report, planned_sections
+    from adaptleg.studies.report_html import write_report
+
+    with claimed_directory(args.out, "report") as out:  # claimed before hours of runs
+        steps = len(planned_sections(args.realism)) + (1 if args.quick else 3)
+        with tqdm(total=steps, desc="report", unit="step", file=sys.stderr) as bar:
+            begun: list[str] = []
+
+            def progress(label: str) -> None:  # before each step: the one before is done
+                if begun:
+                    bar.update(1)
+                begun.append(label)
+                bar.set_postfix_str(label)
+
+            report = build_report(args.realism, args.quick, progress)
+            bar.update(steps - bar.n)
+        path = write_report(report, out)
+    failed = [f"{s.scenario} ({s.realism})" for s in report.sections if s.passed is False]
+    print(f"report: {path}  ({len(report.sections)} sections; "
+          f"{len(failed)} miss the thesis's criterion{': ' + ', '.join(failed) if failed else ''})")
+    return 0
+
+
 def _command_list(args: argparse.Namespace) -> int:
     from adaptleg.scenarios import get_scenario, scenario_names
 
@@ -362,6 +401,16 @@ def build_parser() -> argparse.ArgumentParser:
     model.add_argument("--template", action="store_true",
                        help="print a commented leg file (THOR's values) to start yours from")
     model.set_defaults(handler=_command_model)
+
+    report = commands.add_parser(
+        "report", help="one HTML page that reproduces the thesis: every scenario, judged and drawn")
+    report.add_argument("--out", metavar="DIR",
+                        help="report directory (default: runs/report-TIME); report.html in it")
+    report.add_argument("--realism", type=_realisms, default=("ideal",), metavar="R[,R]",
+                        help="ideal, lab or both (ideal,lab): lab where a scenario has it")
+    report.add_argument("--quick", action="store_true",
+                        help="a few seconds of each run; no sensitivity table or cross-check")
+    report.set_defaults(handler=_command_report)
 
     render = commands.add_parser(
         "render", help="a run's leg moving, through MuJoCo's renderer (needs adaptleg[mujoco])")
