@@ -46,9 +46,22 @@ def comparison_figure(results, path: Path) -> None:
     )
     for setup, controller, run in results:
         axis = axes[setups.index(setup), controllers.index(controller)]
-        axis.plot(run.time_s, run.signal("desired_force_n"), ":", label="desired")
-        axis.plot(run.time_s, run.signal("force_n"), lw=0.8, label="load cell")
-        axis.set_title(f"{controller} on the {setup}", fontsize=10)
+        desired, force = run.signal("desired_force_n"), run.signal("force_n")
+        axis.plot(run.time_s, desired, ":", label="desired")
+        axis.plot(run.time_s, force, lw=0.8, label="load cell")
+        title = f"{controller} on the {setup}"
+        # The y-range of the run after its start-up (the metrics' window): a step at t = 0 of
+        # hundreds of newtons would set it otherwise, and flatten what the loop then does.
+        start_s = float(run.config.get("metrics_start_s", 0.5))
+        settled = run.time_s >= min(start_s, run.time_s[-1])
+        low = min(desired[settled].min(), force[settled].min())
+        high = max(desired[settled].max(), force[settled].max())
+        pad = 0.1 * max(high - low, 1.0)
+        axis.set_ylim(low - pad, high + pad)
+        peak = float(np.max(np.abs(force[~settled]))) if (~settled).any() else 0.0
+        if peak > max(abs(low), abs(high)) + pad:
+            title += f"\n(start-up peak {peak:.0f} N off the scale)"
+        axis.set_title(title, fontsize=10)
         axis.set_ylabel("force [N]")
     for axis in axes[-1]:
         axis.set_xlabel("time [s]")

@@ -40,9 +40,12 @@ def required_columns(joints) -> tuple[tuple[str, str], ...]:
     return tuple((name.format(j=j), unit) for name, unit in REQUIRED_PER_JOINT for j in joints)
 
 
-def theta_columns(size: int) -> tuple[tuple[str, str], ...]:
-    """``theta_1`` … of ``size`` adapted parameters (the names the figures plot)."""
-    return tuple((f"theta_{i + 1}", "") for i in range(size))
+def theta_columns(size: int, units: tuple[str, ...] = ()) -> tuple[tuple[str, str], ...]:
+    """``theta_1`` … of ``size`` adapted parameters (the names the figures plot), each with its
+    unit (none given: a law whose parameters' units differ from leg to leg)."""
+    if units and len(units) != size:
+        raise ValueError(f"{len(units)} units for {size} adapted parameters")
+    return tuple((f"theta_{i + 1}", units[i] if units else "") for i in range(size))
 
 
 class JointLaw(NamedTuple):

@@ -41,6 +41,7 @@ from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.parameters import ActuatorGeometry
 
 KNEE_THETA_SIZE = 3
+KNEE_THETA_UNITS = ("N·m", "N·m", "kg·m²")  # θ* = (F_g·l_cm2x, −F_g·l_cm2y, J), (5.19)-(5.21)
 
 
 class KneeAdaptiveParams(NamedTuple):
@@ -228,7 +229,7 @@ def knee_reference_between(params, used, qd, dqd, ddqd, elapsed):
 
 def knee_logged_columns(joints, state) -> tuple[tuple[str, str], ...]:
     """The reference, τ_d, θ."""
-    return required_columns(joints) + theta_columns(KNEE_THETA_SIZE)
+    return required_columns(joints) + theta_columns(KNEE_THETA_SIZE, KNEE_THETA_UNITS)
 
 
 KNEE_LAWS.register(KneeAdaptiveParams, JointLaw(

@@ -50,11 +50,14 @@ from adaptleg.control.sagittal_law import (
 from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import (
+    THETA_LABELS,
     THETA_SIZE,
     diagonal_inertia_regressor_of_into,
     regressor_of_into,
 )
 from adaptleg.models.sagittal_dynamics import joint_trig
+
+THETA_UNITS = tuple(unit for _, _, unit in THETA_LABELS)  # of (3.55)'s θ, in its order
 
 
 class SagittalAdaptiveParams(NamedTuple):
@@ -335,7 +338,7 @@ def sagittal_logged_into(params, used, state, out):
 
 def sagittal_logged_columns(joints, state) -> tuple[tuple[str, str], ...]:
     """The reference, the torques, θ in the thesis's 10 parameters."""
-    return required_columns(joints) + theta_columns(THETA_SIZE)
+    return required_columns(joints) + theta_columns(THETA_SIZE, THETA_UNITS)
 
 
 SAGITTAL_LAWS.register(SagittalAdaptiveParams, JointLaw(

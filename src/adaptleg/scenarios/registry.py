@@ -97,6 +97,7 @@ class Scenario:
         if "run.diverged" not in run.metrics:  # a runner that knows the actuators checks more
             run.metrics.update(divergence_metrics(run))
         run.draw_figures = draw_figures
+        run.success = self.success
         _record_the_log_rate_that_ran(run)
         return run
 

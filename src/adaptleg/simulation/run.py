@@ -60,6 +60,8 @@ class Run:
             reports: no set-up, metrics, I/O or plotting).
         draw_figures: ``draw_figures(run, directory)`` writes the run's PNG figures; set by the
             layer that knows them (the scenarios), so this layer never imports the figures.
+        success: The thesis's criterion the scenario judges the run by, (metric, bound) pairs
+            (its figures draw a bound as a band); set by the scenarios too.
     """
 
     scenario: str
@@ -71,6 +73,7 @@ class Run:
     layout: RunLayout = field(default_factory=RunLayout)
     kernel_s: float = float("nan")
     draw_figures: Callable[[Run, Path], Any] | None = field(default=None, repr=False)
+    success: tuple[tuple[str, float], ...] = ()
 
     def save(self, directory: str | Path, plots: bool = True) -> Path:
         """Write the run directory, atomically; ``directory`` must not exist yet.
