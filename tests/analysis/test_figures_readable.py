@@ -67,3 +67,27 @@ def test_every_figure_of_every_scenario_reads(name):
         bottom = [a for a in figure.axes if a.get_lines()][-1]
         assert UNIT.search(bottom.get_xlabel()), f"{name}/{filename}: no x label with a unit"
         plt.close(figure)
+
+
+def test_theta_panels_draw_the_simulated_legs_own_theta_star():
+    """knee-sim's θ* is (5.19)-(5.21) of its knee model (F_g·l_cm2x, −F_g·l_cm2y, J), computed
+    here from the leg file's numbers; sagittal-tracking's is the plant's (3.55); the figure
+    draws each as a line at that value."""
+    import adaptleg
+    from adaptleg.analysis.figures import adaptive_parameters
+    from adaptleg.models.parameter_file import load_leg_description
+
+    knee = load_leg_description().knee_model
+    weight = 9.81 * knee.mass_kg
+    run = get_scenario("knee-sim").run(["duration_s=0.5"])
+    np.testing.assert_allclose(run.layout.theta_true,
+                               [weight * knee.com_x_m, -weight * knee.com_y_m,
+                                knee.inertia_kg_m2], rtol=1e-12)  # fmt: skip
+    tracking = get_scenario("sagittal-tracking").run(["duration_s=0.5"])
+    np.testing.assert_allclose(tracking.layout.theta_true,
+                               adaptleg.SagittalLeg.thor().theta_star(), rtol=1e-12)
+    figure = adaptive_parameters(run)
+    drawn = [line.get_ydata()[0] for axis in figure.axes for line in axis.get_lines()
+             if line.get_label() == "θ* of the leg"]  # fmt: skip
+    np.testing.assert_allclose(drawn, run.layout.theta_true)
+    plt.close(figure)

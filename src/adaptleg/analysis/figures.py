@@ -91,15 +91,20 @@ def _push_marks(axis, run: Run) -> None:
 
 
 def position_tracking(run: Run):
-    """q, q_r and q_d of each joint [deg] (Figs 3.6, 5.4), and beneath each, q − q_d and q − q_r
-    on an axis of their own: on the angles' scale the three curves lie on one another."""
+    """q, q_r and q_d of each joint [deg] (Figs 3.6, 5.4, 5.19; the hybrid leg's ankle too), and
+    beneath each, q − q_d and q − q_r on an axis of their own: on the angles' scale the three
+    curves lie on one another."""
     joints = run.layout.joints
+    if run.layout.family == "hybrid" and "q_ankle_rad" in run.signals:  # its ankle PID's joint
+        joints = (*joints, "ankle")
     figure, axes = plt.subplots(2 * len(joints), 1, figsize=(8, 4.6 * len(joints)),
                                 sharex=True, squeeze=False,
                                 gridspec_kw={"height_ratios": [2, 1] * len(joints)})  # fmt: skip
     for row, joint in enumerate(joints):
         angles, errors = axes[2 * row, 0], axes[2 * row + 1, 0]
-        q, qr, qd = (np.degrees(run.signal(f"{name}_{joint}_rad")) for name in ("q", "qr", "qd"))
+        q, qd = (np.degrees(run.signal(f"{name}_{joint}_rad")) for name in ("q", "qd"))
+        # (a joint under a PID, the hybrid leg's ankle, has no reference model: q_r = q_d)
+        qr = np.degrees(run.signals.get(f"qr_{joint}_rad", np.radians(qd)))
         # A regulation's reference is its set point: one curve, named as both.
         one_reference = bool(np.max(np.abs(qr - qd)) < 1e-9)
         if one_reference:
@@ -148,13 +153,18 @@ def tracking_errors(run: Run):
 
 
 def adaptive_parameters(run: Run):
-    """Each θ_i over time (Figs 3.8, 5.7)."""
+    """Each θ_i over time (Figs 3.8, 5.7), beside the simulated leg's own θ*_i where the run
+    knows it: adaptation need not reach it (the reference need not excite every parameter)."""
     names = run.layout.theta
     figure, axes = plt.subplots(
         len(names), 1, figsize=(8, 1.4 * len(names) + 1), sharex=True, squeeze=False
     )
-    for axis, name in zip(axes[:, 0], names):
-        axis.plot(run.time_s, run.signal(name))
+    true = run.layout.theta_true
+    for index, (axis, name) in enumerate(zip(axes[:, 0], names)):
+        axis.plot(run.time_s, run.signal(name), label="θ̂, adapted")
+        if true:
+            axis.axhline(true[index], color="k", linestyle=":", lw=1, label="θ* of the leg")
+            axis.legend(loc="upper right", fontsize="small")
         _push_marks(axis, run)
         unit = run.units.get(name, "-")
         label = name.replace("theta_", "θ")

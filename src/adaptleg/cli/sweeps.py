@@ -80,6 +80,7 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
         compare_controllers,
         comparison_markdown,
         comparison_rows,
+        comparison_units,
         write_controller_comparison,
     )
     from adaptleg.studies.sweep import draw_variants, sweep_distributions
@@ -114,7 +115,7 @@ def compare_scenario(args: argparse.Namespace, out: Path) -> int:
             args.name, args.samples, args.seed or 0, controllers, vary, fixed, args.workers,
             progress=bar.update,
         )  # fmt: skip
-    print(comparison_markdown(comparison_rows(sweeps)))
+    print(comparison_markdown(comparison_rows(sweeps), comparison_units(sweeps)))
     print(f"comparison: {write_controller_comparison(sweeps, out)}")
     return 0
 

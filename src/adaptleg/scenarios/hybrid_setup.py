@@ -156,6 +156,14 @@ def _knee_theta0(config: dict, nominal: SagittalLeg):
     return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
 
 
+def plant_knee_theta_star(config: dict) -> np.ndarray:
+    """θ* of (5.19)–(5.21) of the simulated leg's thigh with its payload (as printed, drawn by
+    the ``plant.*`` keys): what the knee law's θ estimates."""
+    drawn = load_leg_description(config["leg_file"] or None)
+    p = SagittalLeg(plant_description(config, drawn), config["payload_lb"] * KG_PER_LB).parameters
+    return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
+
+
 def _force_periods_per_knee_period(config: dict) -> int:
     return steps_per_rate("knee_rate_hz", config["knee_rate_hz"], config["force_rate_hz"],
                           "the force-loop rate force_rate_hz =")  # fmt: skip

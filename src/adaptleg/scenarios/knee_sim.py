@@ -8,13 +8,14 @@ q_d = 20°·cos(0.5·t) for 20 s; the plant is (5.7) with v_K = 0 and the 5.3 va
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.tracking_metrics import force_and_theta_metrics, joint_tracking_metrics
 from adaptleg.control.knee_adaptive import make_knee_adaptive_params
-from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup
+from adaptleg.control.knee_variants import KNEE_CONTROLLERS, knee_controller_setup, knee_theta_star
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
@@ -84,6 +85,8 @@ def run_knee_sim(config: dict):
                           trajectory)  # fmt: skip
     simulate = engine_from_config(NAME, config, simulate_knee, simulate_knee_composed)
     run = simulate(setup, timing)
+    true = knee_theta_star(leg.knee_model, gravity)  # (5.19)-(5.21) of the simulated knee
+    run.layout = dataclasses.replace(run.layout, theta_true=tuple(map(float, true)))
     run.metrics.update(joint_tracking_metrics(run, "knee", THESIS))
     for key, (bound, unit) in BOUNDS.items():
         metric = run.metrics[key]

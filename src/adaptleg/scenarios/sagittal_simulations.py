@@ -105,7 +105,10 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
         leg_plant = mujoco_leg.plant  # its MuJoCo objects live in mujoco_leg until the end
     setup = SagittalLoopSetup(leg_plant, gains, state, q0, trajectory_from_config(config))
     simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)
-    return simulate(setup, timing)
+    run = simulate(setup, timing)
+    if len(run.layout.theta) == len(plant.theta_star()):  # θ of (3.55): the plant's own θ*
+        run.layout = dataclasses.replace(run.layout, theta_true=tuple(plant.theta_star()))
+    return run
 
 
 def _runner(name: str, with_pushes: bool, thesis: dict):

@@ -27,6 +27,8 @@ class RunLayout:
         theta: The signal names of the adaptive parameters θ.
         pushes: Rows (start [s], duration [s], F_x [N], F_y [N]) of the hip pushes, if any.
         force_controller: The force controller of a ``"force"`` run (its registry name).
+        theta_true: The simulated leg's own θ*, where the law's θ estimates it (the figures
+            draw it beside θ); empty where the run does not know it.
     """
 
     family: str = "joints"
@@ -34,6 +36,7 @@ class RunLayout:
     theta: tuple[str, ...] = ()
     pushes: np.ndarray | None = None
     force_controller: str | None = None
+    theta_true: tuple[float, ...] = ()
 
 
 class Metric(NamedTuple):

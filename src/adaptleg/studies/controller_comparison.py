@@ -88,10 +88,18 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def comparison_markdown(rows: list[dict[str, Any]]) -> str:
-    """The rows as a Markdown table (success rate in %)."""
+def comparison_markdown(rows: list[dict[str, Any]], units: dict[str, str] | None = None) -> str:
+    """The rows as a Markdown table (success rate in %), each metric's unit in its header."""
     keys = list(dict.fromkeys(k for row in rows for k in row))
-    header = [k.replace("success_rate", "success [%]") for k in keys]
+    units = units or {}
+
+    def header_of(key: str) -> str:
+        if key == "success_rate":
+            return "success [%]"
+        metric, _, statistic = key.rpartition(" ")
+        return f"{metric} {statistic} [{units[metric]}]" if units.get(metric) else key
+
+    header = [header_of(k) for k in keys]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(keys)]
     for row in rows:
         cells = []
@@ -104,9 +112,43 @@ def comparison_markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def comparison_units(sweeps: dict[str, Sweep]) -> dict[str, str]:
+    """Each metric's unit (the sweeps share them)."""
+    return dict(next(iter(sweeps.values())).units) if sweeps else {}
+
+
+def comparison_bars(sweeps: dict[str, Sweep], path: Path) -> None:
+    """Per judged error, a bar per controller at its median, its whiskers the 5th to 95th
+    percentile of the draws, the bound drawn: the controllers side by side, with their spread."""
+    from adaptleg.analysis.figures import plt, save_figure
+    from adaptleg.analysis.metric_labels import metric_label
+
+    first = next(iter(sweeps.values()))
+    keys = [k for k, _ in first.criterion if isinstance(first.metrics[0].get(k), float)]
+    figure, axes = plt.subplots(1, len(keys), figsize=(5.5 * len(keys), 3.8), squeeze=False)
+    names = list(sweeps)
+    for axis, key in zip(axes[0], keys):
+        spread = []
+        for sweep in sweeps.values():
+            values = np.array([np.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
+            values = values[np.isfinite(values)]
+            spread.append(np.percentile(values, [5, 50, 95]) if values.size else [np.nan] * 3)
+        low, median, high = np.array(spread).T
+        axis.bar(names, median, yerr=[median - low, high - median], capsize=4,
+                 color="tab:blue", alpha=0.8, label="median, 5th-95th percentile")  # fmt: skip
+        axis.axhline(dict(first.criterion)[key], color="k", linestyle="--", label="bound")
+        axis.set_ylabel(metric_label(key, first.units.get(key, "")))
+        axis.set_xlabel("controller [-]")
+        axis.tick_params(axis="x", labelrotation=30)
+        axis.legend(loc="upper right", fontsize="small")
+    figure.suptitle(f"{first.scenario}: {first.samples} samples per controller, seed {first.seed}")
+    save_figure(figure, path)
+
+
 def comparison_figure(sweeps: dict[str, Sweep], path: Path) -> None:
     """Empirical CDF of each judged error, one line per controller."""
     from adaptleg.analysis.figures import plt, save_figure
+    from adaptleg.analysis.metric_labels import metric_label
 
     first = next(iter(sweeps.values()))
     keys = [k for k, _ in first.criterion if isinstance(first.metrics[0].get(k), float)]
@@ -119,7 +161,7 @@ def comparison_figure(sweeps: dict[str, Sweep], path: Path) -> None:
                       where="post", label=controller)  # fmt: skip
         axis.axvline(dict(first.criterion)[key], color="k", linestyle="--", label="bound")
         axis.set_xscale("log")
-        axis.set_xlabel(f"{key} [{first.units.get(key, '')}]")
+        axis.set_xlabel(metric_label(key, first.units.get(key, "")))
         axis.set_ylabel("fraction of samples ≤ x")
         axis.legend(loc="lower right", fontsize=8)
     figure.suptitle(f"{first.scenario}: {first.samples} samples per controller, seed {first.seed}")
@@ -128,7 +170,8 @@ def comparison_figure(sweeps: dict[str, Sweep], path: Path) -> None:
 
 def write_controller_comparison(sweeps: dict[str, Sweep], directory: str | Path) -> Path:
     """comparison.csv / .parquet (a row per controller), comparison.md, samples.parquet (a row
-    per controller and sample), summary.json and comparison.png, written atomically."""
+    per controller and sample), summary.json, comparison.png (CDFs) and comparison_bars.png
+    (medians and spread), written atomically."""
     rows = comparison_rows(sweeps)
     table = pa.Table.from_pylist(rows)
     samples = []
@@ -140,9 +183,11 @@ def write_controller_comparison(sweeps: dict[str, Sweep], directory: str | Path)
     with atomic_directory(directory) as partial:
         pq.write_table(table, partial / "comparison.parquet")
         pa_csv.write_csv(table, partial / "comparison.csv")
-        (partial / "comparison.md").write_text(comparison_markdown(rows) + "\n")
+        (partial / "comparison.md").write_text(comparison_markdown(rows, comparison_units(sweeps))
+                                               + "\n")  # fmt: skip
         pq.write_table(pa.Table.from_pylist(samples), partial / "samples.parquet")
         summaries = {c: sweep_summary(s) for c, s in sweeps.items()}
         (partial / "summary.json").write_text(json.dumps(summaries, indent=2) + "\n")
         comparison_figure(sweeps, partial / "comparison.png")
+        comparison_bars(sweeps, partial / "comparison_bars.png")
     return Path(directory)
