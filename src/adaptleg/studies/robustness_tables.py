@@ -18,7 +18,7 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.studies.figure_format import printed, to_markdown
 
 if TYPE_CHECKING:
-    from adaptleg.studies.printed_figures import Runs
+    from adaptleg.studies.figure_runs import Runs
     from adaptleg.studies.sweep import Sweep
 
 SAMPLES, SEED = 200, 1  # draws per controller, and their seed
