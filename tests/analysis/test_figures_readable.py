@@ -91,3 +91,12 @@ def test_theta_panels_draw_the_simulated_legs_own_theta_star():
              if line.get_label() == "θ* of the leg"]  # fmt: skip
     np.testing.assert_allclose(drawn, run.layout.theta_true)
     plt.close(figure)
+
+
+def test_a_pis_gains_panel_names_its_fixed_gains_beside_its_integral():
+    from adaptleg.analysis.figures import force_loop_gains
+
+    run = get_scenario("stand-pi-step").run(["duration_s=0.5", "gains.kp=0.25"])
+    figure = force_loop_gains(run)
+    assert "kp = 0.25" in figure.axes[0].get_title() and "ki = 0.4" in figure.axes[0].get_title()
+    plt.close(figure)

@@ -223,6 +223,9 @@ def current_and_angle(run: Run):
     return figure
 
 
+FIXED_GAIN_KEYS = ("gains.kp", "gains.ki", "gains.kp_slope")  # a PI's (5.41), (4.1)-(4.2)
+
+
 def force_loop_gains(run: Run):
     """The force controller's adaptive gains (or the PI's integral) over time (Figs 4.11, 4.18):
     the values its ``force_laws`` entry declares it logs."""
@@ -233,6 +236,10 @@ def force_loop_gains(run: Run):
     for axis, (name, unit, label) in zip(axes[:, 0], logged):
         axis.plot(run.time_s, run.signal(name))
         axis.set_ylabel(label if "[" in label else f"{label} [{unit or '-'}]")
+    fixed = [f"{key.split('.')[-1]} = {run.config[key]:g}" for key in FIXED_GAIN_KEYS
+             if key in run.config]  # fmt: skip
+    if fixed:  # a PI adapts nothing: its gains, beside the integral it logs
+        axes[0, 0].set_title("its fixed gains: " + ", ".join(fixed), fontsize="small")
     axes[-1, 0].set_xlabel("time [s]")
     return figure
 
