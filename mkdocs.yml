@@ -50,6 +50,7 @@ nav:
       - The thesis reproduced: experiments.md
       - Robustness and URDF legs: robustness.md
       - A second physics, MuJoCo: physics.md
+      - "Data out: MATLAB, Foxglove, CSV": data-out.md
       - Hardware: hardware.md
   - Design:
       - Design document: design.md

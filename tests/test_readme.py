@@ -15,7 +15,7 @@ PAGES = [README, *(ROOT / "docs" / f"{name}.md" for name in
                    ("getting-started", "tutorials/simulate-thor", "tutorials/your-own-leg",
                     "tutorials/compare-controllers", "tutorials/sweep-variations",
                     "tutorials/real-leg", "leg-file", "library", "experiments", "robustness",
-                    "physics", "hardware", "design", "protocol", "speed", "layout"))]
+                    "physics", "data-out", "hardware", "design", "protocol", "speed", "layout"))]
 
 
 def _blocks() -> list[tuple[Path, str]]:
@@ -82,7 +82,7 @@ def test_readme_composed_knee_over_force_loop_ends_where_the_scenario_does():
 # lines are parsed (below), not run.
 RUNNABLE_SHELL_PAGES = ("getting-started", "tutorials/simulate-thor", "tutorials/your-own-leg",
                         "tutorials/compare-controllers", "tutorials/sweep-variations",
-                        "tutorials/real-leg", "leg-file")
+                        "tutorials/real-leg", "leg-file", "data-out")
 
 
 def _shell_blocks(page: Path) -> list[str]:

@@ -204,6 +204,13 @@ def _command_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_export(args: argparse.Namespace) -> int:
+    from adaptleg.export import export
+
+    print(f"wrote {export(args.run_dir, args.format, args.out)}")
+    return 0
+
+
 def _command_list(args: argparse.Namespace) -> int:
     from adaptleg.scenarios import get_scenario, scenario_names
 
@@ -411,6 +418,15 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--quick", action="store_true",
                         help="a few seconds of each run; no sensitivity table or cross-check")
     report.set_defaults(handler=_command_report)
+
+    exported = commands.add_parser(
+        "export", help="a run's (or a sweep's) data as MATLAB .mat, MCAP for Foxglove, or CSV")
+    exported.add_argument("run_dir", metavar="DIR", help="a run, sweep or comparison directory")
+    exported.add_argument("--format", required=True, choices=("mat", "mcap", "csv"),
+                          help="mat (MATLAB v5 struct), mcap (Foxglove), csv (a units row)")
+    exported.add_argument("--out", metavar="FILE",
+                          help="the file to write (default: DIR/signals.FORMAT or samples.FORMAT)")
+    exported.set_defaults(handler=_command_export)
 
     render = commands.add_parser(
         "render", help="a run's leg moving, through MuJoCo's renderer (needs adaptleg[mujoco])")

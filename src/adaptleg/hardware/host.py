@@ -304,6 +304,7 @@ class Host:
             ended = "link lossy"
         run.metrics["hardware.ended"] = Metric(ended, "")
         run.metrics["hardware.faults"] = Metric(len(self.log.faults), "faults")
+        run.metrics["hardware.fault_list"] = Metric([fault_line(f) for f in self.log.faults], "")
         return HardwareRun(run, ended, self.log.faults)
 
     def _link_loss(self, run: Run) -> float:
