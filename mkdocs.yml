@@ -20,6 +20,8 @@ markdown_extensions:
   - toc: {permalink: true}
   - pymdownx.superfences
   - pymdownx.snippets: {base_path: ["."], check_paths: true}
+hooks:
+  - docs_hooks/example_report.py  # example-report.html: adaptleg report --quick, generated
 plugins:
   - search
   - mkdocstrings:
