@@ -8,8 +8,8 @@ import math
 def _format_value(value) -> str:
     if isinstance(value, float):
         return "inf" if math.isinf(value) else f"{value:.4g}"
-    if isinstance(value, list):
-        return "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
+    if isinstance(value, list):  # (θ's numbers, or a hardware run's fault lines)
+        return "[" + ", ".join(_format_value(v) for v in value) + "]"
     return str(value)
 
 
