@@ -102,9 +102,10 @@ def position_tracking(run: Run):
                                 gridspec_kw={"height_ratios": [2, 1] * len(joints)})  # fmt: skip
     for row, joint in enumerate(joints):
         angles, errors = axes[2 * row, 0], axes[2 * row + 1, 0]
-        q, qd = (np.degrees(run.signal(f"{name}_{joint}_rad")) for name in ("q", "qd"))
         # (a joint under a PID, the hybrid leg's ankle, has no reference model: q_r = q_d)
-        qr = np.degrees(run.signals.get(f"qr_{joint}_rad", np.radians(qd)))
+        qd_rad = run.signal(f"qd_{joint}_rad")
+        q, qd = np.degrees(run.signal(f"q_{joint}_rad")), np.degrees(qd_rad)
+        qr = np.degrees(run.signals.get(f"qr_{joint}_rad", qd_rad))
         # A regulation's reference is its set point: one curve, named as both.
         one_reference = bool(np.max(np.abs(qr - qd)) < 1e-9)
         if one_reference:

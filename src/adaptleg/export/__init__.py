@@ -24,9 +24,10 @@ def export(directory: str | Path, fmt: str, out: str | Path | None = None) -> Pa
     files = read_run_files(directory)
     name = "signals" if files.kind == "run" else "samples"
     target = Path(out) if out is not None else Path(directory) / f"{name}.{fmt}"
-    writer = {"mat": write_mat, "mcap": write_mcap, "csv": write_csv}[fmt]
     if fmt == "mcap" and files.kind != "run":
-        writer(files, target)  # (its one-line refusal, before a file is made)
+        raise AdaptLegError("--format mcap: a sweep's samples are no time series (export them "
+                            "as csv or mat)")  # fmt: skip
+    writer = {"mat": write_mat, "mcap": write_mcap, "csv": write_csv}[fmt]
     with new_file(target, "--out") as partial:
         writer(files, partial)
     return target

@@ -22,7 +22,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from adaptleg.errors import AdaptLegError
 from adaptleg.export.run_files import RunFiles
 
 GROUPS = (  # channel, the signal-name prefixes it carries (first match wins)
@@ -51,9 +50,7 @@ def _finite(value):
 
 
 def write_mcap(files: RunFiles, path: Path) -> None:
-    if files.kind != "run":
-        raise AdaptLegError("--format mcap: a sweep's samples are no time series (export them "
-                            "as csv or mat)")  # fmt: skip
+    """A run's files (``kind`` "run": a time series) as an MCAP file at ``path``."""
     import foxglove
     import tomli_w
     from foxglove.channels import LogChannel

@@ -39,11 +39,7 @@ from adaptleg.scenarios.engines import (
     physics_from_config,
 )
 from adaptleg.scenarios.foot import FOOT_DEFAULTS, foot_from_config, foot_metrics
-from adaptleg.scenarios.hybrid_setup import (
-    HYBRID_EFFECTS,
-    hybrid_setup_from_config,
-    plant_knee_theta_star,
-)
+from adaptleg.scenarios.hybrid_setup import HYBRID_EFFECTS, hybrid_setup_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS
 from adaptleg.scenarios.plant_variation import PLANT_VARIATION_DEFAULTS
 from adaptleg.scenarios.registry import Scenario, register
@@ -145,8 +141,8 @@ def run_hybrid(name: str, config: dict) -> Run:
         loop = loop._replace(physics=mujoco_leg.plant)
     simulate = engine_from_config(name, config, simulate_hybrid, simulate_hybrid_composed)
     run = simulate(loop, setup.timing, config["seed"])
-    run.layout = dataclasses.replace(run.layout, theta_true=tuple(
-        float(v) for v in plant_knee_theta_star(config)))
+    run.layout = dataclasses.replace(run.layout, theta_true=tuple(map(float,
+                                                                      setup.knee_theta_true)))
     add_hybrid_metrics(run, setup, name)
     if foot is not None:
         run.metrics.update(foot_metrics(mujoco_leg))

@@ -71,6 +71,13 @@ class HybridSetup(NamedTuple):
                                self.trajectory, self.knee_steps)  # fmt: skip
 
     @property
+    def knee_theta_true(self) -> np.ndarray:
+        """θ* of (5.19)–(5.21) of the simulated leg's thigh with its payload (as printed, drawn
+        by the ``plant.*`` keys): what the knee law's θ estimates."""
+        p = self.leg.parameters
+        return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
+
+    @property
     def knee_period_s(self) -> float:
         """The knee controller's period [s]."""
         return self.timing.plant_dt_s * self.knee_steps
@@ -153,14 +160,6 @@ def _knee_theta0(config: dict, nominal: SagittalLeg):
     if protocol == "cad":
         return config["initial.theta"]
     p = nominal.parameters
-    return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
-
-
-def plant_knee_theta_star(config: dict) -> np.ndarray:
-    """θ* of (5.19)–(5.21) of the simulated leg's thigh with its payload (as printed, drawn by
-    the ``plant.*`` keys): what the knee law's θ estimates."""
-    drawn = load_leg_description(config["leg_file"] or None)
-    p = SagittalLeg(plant_description(config, drawn), config["payload_lb"] * KG_PER_LB).parameters
     return knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2)
 
 

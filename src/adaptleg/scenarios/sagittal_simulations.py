@@ -106,8 +106,9 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
     setup = SagittalLoopSetup(leg_plant, gains, state, q0, trajectory_from_config(config))
     simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)
     run = simulate(setup, timing)
-    if len(run.layout.theta) == len(plant.theta_star()):  # θ of (3.55): the plant's own θ*
-        run.layout = dataclasses.replace(run.layout, theta_true=tuple(plant.theta_star()))
+    true = plant.theta_star()
+    if len(run.layout.theta) == len(true):  # θ of (3.55): the plant's own θ*
+        run.layout = dataclasses.replace(run.layout, theta_true=tuple(map(float, true)))
     return run
 
 

@@ -21,7 +21,7 @@ import pyarrow.parquet as pq
 
 from adaptleg.errors import ConfigurationError
 from adaptleg.simulation.run_directory import atomic_directory
-from adaptleg.studies.sweep import Sweep, run_sweep, sweep_summary
+from adaptleg.studies.sweep import Sweep, metric_values, run_sweep, sweep_summary
 
 EFFORT_METRICS = ("current.max_abs", "max_abs_actuator_force")  # hybrid / sagittal scenarios
 
@@ -130,7 +130,7 @@ def comparison_bars(sweeps: dict[str, Sweep], path: Path) -> None:
     for axis, key in zip(axes[0], keys):
         spread = []
         for sweep in sweeps.values():
-            values = np.array([np.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
+            values = metric_values(sweep, key)
             values = values[np.isfinite(values)]
             spread.append(np.percentile(values, [5, 50, 95]) if values.size else [np.nan] * 3)
         low, median, high = np.array(spread).T
@@ -155,7 +155,7 @@ def comparison_figure(sweeps: dict[str, Sweep], path: Path) -> None:
     figure, axes = plt.subplots(1, len(keys), figsize=(5.5 * len(keys), 3.8), squeeze=False)
     for axis, key in zip(axes[0], keys):
         for controller, sweep in sweeps.items():
-            values = np.sort([float(m[key]) for m in sweep.metrics])
+            values = np.sort(metric_values(sweep, key))
             values = values[np.isfinite(values)]
             axis.step(values, np.arange(1, values.size + 1) / max(values.size, 1),
                       where="post", label=controller)  # fmt: skip

@@ -16,6 +16,7 @@ import numpy as np
 
 from adaptleg.models.payload import KG_PER_LB
 from adaptleg.studies.figure_format import printed, to_markdown
+from adaptleg.studies.sweep import metric_values
 
 if TYPE_CHECKING:
     from adaptleg.studies.figure_runs import Runs
@@ -29,13 +30,8 @@ def _success(sweep: Sweep) -> str:
     return f"{100 * sum(judged) / len(judged):.1f} %"
 
 
-def _values(sweep: Sweep, metric: str) -> np.ndarray:
-    """A metric over the draws (a diverged draw's NaN kept: it is the worst)."""
-    return np.array([np.nan if m[metric] is None else float(m[metric]) for m in sweep.metrics])
-
-
 def _median_worst(sweep: Sweep, metric: str) -> str:
-    values = _values(sweep, metric)
+    values = metric_values(sweep, metric)  # (a diverged draw's NaN is the worst)
     worst = np.inf if np.isnan(values).any() else float(np.max(values))
     return f"{printed(float(np.nanmedian(values)), '.2g')} / {printed(worst, '.2g')}"
 

@@ -161,6 +161,12 @@ def run_sweep(
     )  # fmt: skip
 
 
+def metric_values(sweep: Sweep, key: str) -> np.ndarray:
+    """``key`` over the samples as floats; a diverged sample's value, which comes back from its
+    worker as None, is NaN."""
+    return np.array([math.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
+
+
 def _is_number(value: Any) -> bool:
     return isinstance(value, (bool, int, float))
 
@@ -186,7 +192,7 @@ def sweep_summary(sweep: Sweep) -> dict[str, Any]:
         if not _is_number(first):
             continue
         # (a diverged sample's NaN metrics come back from its worker as None)
-        values = np.array([math.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
+        values = metric_values(sweep, key)
         finite = values[np.isfinite(values)]
         entry: dict[str, Any] = {"unit": sweep.units.get(key, "")}
         if finite.size:

@@ -9,7 +9,7 @@ import numpy as np
 
 from adaptleg.analysis.figures import plt, save_figure
 from adaptleg.analysis.metric_labels import metric_label
-from adaptleg.studies.sweep import Sweep
+from adaptleg.studies.sweep import Sweep, metric_values
 
 
 def figure_metrics(sweep: Sweep) -> list[str]:
@@ -21,7 +21,7 @@ def figure_metrics(sweep: Sweep) -> list[str]:
 
 def metric_distribution(sweep: Sweep, key: str, path: Path) -> None:
     """Histogram and empirical CDF of ``key`` over the samples, with its bound if it has one."""
-    values = np.sort([float(m[key]) for m in sweep.metrics])
+    values = np.sort(metric_values(sweep, key))
     values = values[np.isfinite(values)]
     bound = dict(sweep.criterion).get(key)
     label = metric_label(key, sweep.units.get(key, ""))
@@ -61,7 +61,7 @@ def metric_against_draws(sweep: Sweep, key: str, path: Path) -> None:
     rows = -(-len(drawn) // columns)
     figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows), sharey=True,
                                 squeeze=False)  # fmt: skip
-    values = np.array([np.nan if m[key] is None else float(m[key]) for m in sweep.metrics])
+    values = metric_values(sweep, key)
     failed = np.array([p is False for p in sweep.passed])
     bound = dict(sweep.criterion).get(key)
     for axis, draw_key in zip(axes.flat, drawn):
