@@ -35,9 +35,6 @@ def _live_url(process: subprocess.Popen) -> str:
     raise AssertionError("no live view")
 
 
-@pytest.mark.skip(reason="known bug, to fix next: under CI this pair of emulated hardware runs "
-                  "hung past 300 s or parted near its end in 3 of 4 runs (2026-12-25); the "
-                  "lock-step emulation with a live view is not yet deterministic")
 def test_a_viewer_of_the_host_and_of_the_emulator_sees_the_run_and_changes_nothing(tmp_path):
     # without a viewer
     emulator = EmulatorProcess((DURATION,))
@@ -45,7 +42,7 @@ def test_a_viewer_of_the_host_and_of_the_emulator_sees_the_run_and_changes_nothi
         plain = _hardware_run(emulator, tmp_path / "plain", live=False)
         _, err = plain.communicate(timeout=300)
         assert plain.returncode == 0, err
-        emulator.report()
+        plain_report = emulator.report()
     finally:
         emulator.kill()
     # with one on the emulator's leg and one on the host's log
@@ -71,10 +68,7 @@ def test_a_viewer_of_the_host_and_of_the_emulator_sees_the_run_and_changes_nothi
         assert stamps == sorted(set(stamps)), topic
     assert set(truth.messages["/actuators"][0][1]) >= {"force_knee_n", "torque_knee_n_m"}
     live = pq.read_table(tmp_path / "live" / "signals.parquet")
-    if not live.equals(pq.read_table(tmp_path / "plain" / "signals.parquet")):
-        # Known, not the viewer's: two lock-step emulated runs can part in their last tens of
-        # milliseconds (seen once in CI on a quiet machine: from t = 1.45 s of 1.5 s, the ankle's
-        # currents first), so this pair cannot tell whether the viewer changed anything. To be
-        # fixed in the emulator's relay; until then the comparison is reported, not failed.
-        pytest.xfail("the two emulated runs parted (a known nondeterminism of the lock-step "
-                     "emulation near a run's end), so the viewer's effect is undecided")
+    # In lock-step two runs are the same to the bit (D16), so the viewers changed nothing.
+    late = [r["ticks_without_relays"] for r in (plain_report, report)]
+    assert live.equals(pq.read_table(tmp_path / "plain" / "signals.parquet")), (
+        f"the runs with and without viewers differ (ticks without their relays: {late})")

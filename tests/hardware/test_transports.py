@@ -6,10 +6,12 @@ deterministic whatever the transport)."""
 from __future__ import annotations
 
 import threading
+import time
 
 import can
 import numpy as np
 import pytest
+import serial
 
 from adaptleg.hardware.emulator import Emulator
 from adaptleg.hardware.host import Host
@@ -112,6 +114,29 @@ def test_a_run_over_a_pseudo_terminal_is_the_run_over_a_socket():
 
 
 @pytest.mark.slow
+def test_a_host_that_opens_its_links_moments_apart_runs_the_same_run():
+    """Lock-step counts a link's relays from its host's connection, not from the session's:
+    the knee's positions sent before the ankle's link opened (the emulator ticks on) are
+    relayed to the ankle as well, the boards' starts still reach them in one tick, and the run
+    is the one of a host that opened both links at once."""
+    overrides = ["duration_s=1"]
+    config = get_scenario("squat").check(overrides)
+    process = EmulatorProcess(overrides)
+    try:
+        knee = serial.serial_for_url(process.urls["knee"], timeout=0)
+        time.sleep(0.1)  # any delay: the knee board sends its host positions
+        ankle = serial.serial_for_url(process.urls["ankle"], timeout=0)
+        late = Host(knee, ankle, "squat", config).run(1.0)
+        knee.close()
+        ankle.close()
+        report = process.report()
+    finally:
+        process.kill()
+    assert report["ticks_without_relays"] == 0
+    assert_same_run(late, run_over_socket(overrides)[0])
+
+
+@pytest.mark.slow
 def test_the_boards_relaying_to_each_other_over_their_wire_is_the_host_relaying():
     """Board to board (each program's peer link, wired by the emulator) the other joint's angle
     arrives a tick late, as through the host: the same run, with the host relaying nothing."""
@@ -126,3 +151,41 @@ def test_a_can_url_without_a_channel_is_refused_in_one_line():
 
     with pytest.raises(AdaptLegError, match="expected can://INTERFACE/CHANNEL"):
         open_link("can://virtual", "knee")
+
+
+class _SilentEndpoint:
+    """A connected host that has sent nothing yet (the bytes are given to ``receive``)."""
+
+    connected = True
+
+    def __init__(self) -> None:
+        self.data = b""
+
+    def receive(self) -> bytes:
+        data, self.data = self.data, b""
+        return data
+
+
+def test_lock_step_hands_a_board_the_hosts_bytes_up_to_the_relay_that_is_due():
+    """What a host sent after the relay of the other board's last position waits for the next
+    tick; a relay not yet here leaves all before it due; a lost one, all before the next."""
+    from adaptleg.hardware.emulator import _Port
+    from adaptleg.hardware.lossy_link import NO_LINK_FAULTS
+
+    endpoint = _SilentEndpoint()
+    port = _Port("knee", endpoint, NO_LINK_FAULTS, 0)
+    relay = [codec.encode("relay", n, joint=0, counts=n, tick=n) for n in range(3)]
+    start = codec.encode("start", 9, fast_telemetry=1)
+    endpoint.data = relay[0] + start + relay[1]
+    port.receive()
+    assert port.pending == relay[0] + start + relay[1] and port.relays == 2
+    assert port.due_bytes(None) == len(port.pending)  # no cut
+    assert port.due_bytes(1) == len(relay[0])  # the start waits for the next tick
+    assert port.due_bytes(2) == len(port.pending)
+    assert port.due_bytes(3) == len(port.pending)  # relay 3 not here: all before it
+    port.taken(len(relay[0]))
+    assert port.due_bytes(2) == len(start + relay[1])
+    port.relay_ends = port.relay_ends[1:]  # relay 2 lost (a ring overrun): before relay 3
+    endpoint.data = start + relay[2]
+    port.receive()
+    assert port.due_bytes(2) == len(start + relay[1] + start)

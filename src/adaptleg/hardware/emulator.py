@@ -47,6 +47,7 @@ AFTER_HOSTS_S = 0.3
 RECEIVE_BYTES_PER_TICK = 65536
 PENDING_BYTES = 4096
 EMULATION = BY_NAME["emulation"].code
+RELAY = BY_NAME["relay"].code
 
 
 class _TcpEndpoint:
@@ -196,27 +197,31 @@ class _CanEndpoint:
 
 class _Queries:
     """The host's frames the emulator answers itself (``emulation``), taken out of the bytes to
-    the board (which would ack them ``unknown_type``, as a real board does); a frame's bytes
-    wait for its end."""
+    the board (which would ack them ``unknown_type``, as a real board does), and where the
+    relays among the rest end (lock-step's cuts); a frame's bytes wait for its end."""
 
     def __init__(self) -> None:
         self._partial = b""
 
-    def take(self, data: bytes) -> tuple[bytes, int]:
-        """(the bytes for the board, how many queries were among them)."""
+    def take(self, data: bytes) -> tuple[bytes, int, list[tuple[int, int]]]:
+        """(the bytes for the board, how many queries were among them, where each relay
+        begins and ends in those bytes)."""
         *frames, self._partial = (self._partial + data).split(b"\x00")
-        kept, asked = bytearray(), 0
+        kept, asked, relay_ends = bytearray(), 0, []
         for wire in frames:
             body = frame.cobs_decode(wire) if wire else None
             checked = frame.check_body(body) if body is not None else "cobs"
-            if not isinstance(checked, str) and checked[0] == EMULATION:
+            kind = None if isinstance(checked, str) else checked[0]
+            if kind == EMULATION:
                 asked += 1
                 continue
+            if kind == RELAY:
+                relay_ends.append((len(kept), len(kept) + len(wire) + 1))
             kept += wire + b"\x00"
         if len(self._partial) > frame.MAX_WIRE_BYTES:  # no frame: junk, for the board to drop
             kept += self._partial
             self._partial = b""
-        return bytes(kept), asked
+        return bytes(kept), asked, relay_ends
 
 
 class _Port:
@@ -232,22 +237,30 @@ class _Port:
         self.cut = False
         self.overrun_bytes = 0
         self.new_host = False  # a host connected since the session began
-        self._forget_host()  # pending, queries, asked: none yet
-        self.new_session()
+        self._count_from_now()
+        self._forget_host()  # pending, queries, asked: none yet; counts again from a host
 
-    def new_session(self) -> None:
-        """Counts from zero: what a session before left says nothing of this one's (a host
-        that relayed none of it would hold lock-step back a second a tick)."""
+    def _count_from_now(self) -> None:
+        """Lock-step's counts from zero, when a host connects to this link: a host before
+        says nothing of this one's (one that relayed none of it would hold lock-step back a
+        second a tick). From its connection, not from the session's (both links): a host
+        relays the other board's positions from the moment it connected there, and this
+        link's relay number n must answer that board's position number n."""
+        self.counting = True
         self.relays_in, self.positions_out = FrameReader(), FrameReader()
         self.relays = 0  # sent by the host (lost ones too: lockstep waits for none of them)
         self.heartbeats = 0
         self.positions = 0
+        # The relays among ``pending``: (which of this host's relays, where it begins, ends).
+        self.relays_queued = 0
+        self.relay_ends: list[tuple[int, int, int]] = []
 
     def _forget_host(self) -> None:
         """What a host that has gone (closed, or taken over by a new one) left half-sent:
         ``pending`` (its bytes not yet taken by the board's ring), its query bytes, and the
         emulation queries not yet answered."""
         self.pending, self.queries, self.asked = b"", _Queries(), 0
+        self.counting = False  # (from the next host's connection: ``_count_from_now``)
 
     @property
     def connected(self) -> bool:
@@ -264,6 +277,8 @@ class _Port:
             self.endpoint.disconnect()
             self._forget_host()
             return
+        if self.connected and not self.counting:  # a host has just connected
+            self._count_from_now()
         if not data:
             return
         self.was_connected = True
@@ -274,12 +289,35 @@ class _Port:
         for message in self.relays_in.feed(data):
             self.relays += message.name == "relay"
             self.heartbeats += message.name == "heartbeat"
-        to_board, asked = self.queries.take(self.to_board.pass_through(data))
+        to_board, asked, relay_ends = self.queries.take(self.to_board.pass_through(data))
         self.asked += asked
+        for begin, end in relay_ends:
+            self.relays_queued += 1
+            self.relay_ends.append((self.relays_queued, len(self.pending) + begin,
+                                    len(self.pending) + end))  # fmt: skip
         self.pending += to_board
         if len(self.pending) > PENDING_BYTES:  # a UART's ring full: the rest is lost
             self.overrun_bytes += len(self.pending) - PENDING_BYTES
             self.pending = self.pending[:PENDING_BYTES]
+            self.relay_ends = [r for r in self.relay_ends if r[2] <= PENDING_BYTES]
+
+    def due_bytes(self, relays_due: int | None) -> int:
+        """How many of ``pending``'s bytes the board may take before the next tick: all of
+        them (``relays_due`` None), or, in lock-step, those up to the end of the session's
+        relay number ``relays_due`` (the one of the other board's last position) — what the
+        host sent after it answers a later tick's positions, and waits for that tick."""
+        if relays_due is None:
+            return len(self.pending)
+        for number, begin, end in self.relay_ends:
+            if number >= relays_due:  # (beyond it: that relay lost, all before the next due)
+                return end if number == relays_due else begin
+        return len(self.pending)  # (that relay not yet here: all before it is due)
+
+    def taken(self, count: int) -> None:
+        """The board took ``count`` bytes of ``pending``."""
+        self.pending = self.pending[count:]
+        self.relay_ends = [(n, max(0, begin - count), end - count)
+                           for n, begin, end in self.relay_ends if end > count]  # fmt: skip
 
     def send(self, data: bytes) -> None:
         if not data or not self.connected:
@@ -321,6 +359,7 @@ class Emulator:
         self.sessions = 0
         self.pace = pace
         self.link_faults = link_faults.check()
+        self._lossy = link_faults.drop_fraction > 0.0 or link_faults.corrupt_fraction > 0.0
         ports = ports if ports is not None else {"knee": 0, "ankle": 0}
         self.ports = {}
         for i, board in enumerate(("knee", "ankle")):
@@ -333,6 +372,7 @@ class Emulator:
                 endpoint = _TcpEndpoint(host, ports[board])
             self.ports[board] = _Port(board, endpoint, link_faults, i)
         self.relay_waits_s: list[float] = []  # lock-step: a tick's positions out → relays in
+        self.ticks_without_relays = 0  # lock-step: a run's ticks that went on after the wait
 
     def urls(self) -> dict[str, str]:
         """Where a host finds each board: ``socket://HOST:PORT`` or a terminal's path."""
@@ -354,24 +394,38 @@ class Emulator:
                 port.send(codec.encode("emulation_reply", 0, payload_kg=payload_kg,
                                        leg_crc=crc) * port.asked)  # fmt: skip
                 port.asked = 0
-            if port.pending:
-                taken = self.leg.boards[port.board].receive(port.pending)
-                port.pending = port.pending[taken:]
+            due = port.due_bytes(self._relays_due(port))
+            if due:
+                port.taken(self.leg.boards[port.board].receive(port.pending[:due]))
                 self._leg_heard = True
+
+    def _relays_due(self, port: _Port) -> int | None:
+        """Lock-step's cut in ``port``'s bytes from the host (``_Port.due_bytes``): the number
+        of the relay that answers the other board's last position, or None (no cut) in real
+        time, when the boards relay, with a host on one link only, or on a lossy link (its
+        losses, not the host, decide which relays arrive).
+
+        What a host sends between two relays reaches both boards in the same tick however the
+        two links' bytes interleave in time: the two starts of a run (``Host.start``) arrive
+        in one tick, and a run in lock-step repeats exactly."""
+        other = self.ports["ankle" if port.board == "knee" else "knee"]
+        if (self.pace != "lockstep" or self.relay != "host" or not other.connected
+                or not port.connected or self._lossy):
+            return None
+        return other.positions
 
     def _sessions(self) -> None:
         """Every session from a clean state: a session is a host on both links (a new host on
-        either, taking a board over, begins another), and each begins with its counts at zero
-        and, when a host before (a failed one too, on one link) spoke to the leg's boards, a
-        new leg, on its stand with its boards just powered up. Called between reading the
-        hosts and handing their bytes on: this session's first bytes go to the new leg."""
+        either, taking a board over, begins another), and each begins, when a host before (a
+        failed one too, on one link) spoke to the leg's boards, with a new leg, on its stand
+        with its boards just powered up (lock-step's counts start again at each host's
+        connection: ``_Port._count_from_now``). Called between reading the hosts and handing
+        their bytes on: this session's first bytes go to the new leg."""
         both = all(p.connected for p in self.ports.values())
         taken_over = self._in_session and any(p.new_host for p in self.ports.values())
         if both and (taken_over or not self._in_session):
             if self._leg_heard:
                 self.leg, self._leg_heard = self._leg_of(), False
-            for port in self.ports.values():
-                port.new_session()
             self.sessions += 1
         if both:
             for port in self.ports.values():
@@ -389,6 +443,12 @@ class Emulator:
             return knee.heartbeats >= behind and ankle.heartbeats >= behind
         return knee.relays >= ankle.positions and ankle.relays >= knee.positions
 
+    def _one_host(self) -> bool:
+        """A host on one link only: lock-step ticks by the wall clock then, as a board does,
+        for no host relays to pace it, and faster the board would send that host more
+        positions than its other link, once open, could be relayed (they would be lost)."""
+        return sum(p.connected for p in self.ports.values()) == 1
+
     def _hosts_gone(self) -> bool:
         return all(p.was_connected and not p.connected for p in self.ports.values())
 
@@ -402,8 +462,9 @@ class Emulator:
         after_ticks = round(AFTER_HOSTS_S / self.leg.period_s)
         while not until(self):
             self._io()
-            if self.pace == "lockstep":
+            if self.pace == "lockstep" and not self._one_host():
                 self._wait_for_relays()
+                next_tick = time.monotonic()
             else:
                 next_tick += self.leg.period_s
                 delay = next_tick - time.monotonic()
@@ -437,8 +498,11 @@ class Emulator:
             self._io()
         host_relays = self.relay == "host" and all(p.connected for p in self.ports.values())
         running = self.leg.boards["knee"].mode == MODES["running"]
-        if host_relays and running and self._relayed():
-            self.relay_waits_s.append(time.perf_counter() - self._sent_at)  # a run's ticks
+        if host_relays and running:  # a run's ticks
+            if self._relayed():
+                self.relay_waits_s.append(time.perf_counter() - self._sent_at)
+            else:
+                self.ticks_without_relays += 1
 
     def report(self) -> dict[str, Any]:
         """How the boards ended: each one's mode, whether the drives are safe, what the links
@@ -452,6 +516,7 @@ class Emulator:
             "frames_corrupted": sum(p.to_board.corrupted + p.to_host.corrupted
                                     for p in self.ports.values()),
             "relay_round_trip_us": _percentiles(self.relay_waits_s),
+            "ticks_without_relays": self.ticks_without_relays,
             "overrun_bytes": sum(p.overrun_bytes for p in self.ports.values()),
             "max_resident_kb": _peak_resident_kb(),
             "sessions": self.sessions,

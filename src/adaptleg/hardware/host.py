@@ -145,31 +145,54 @@ class Host:
     def _request(self, board: str, message: str, unknown_ok: bool = False, **fields) -> dict:
         """Send a command until its ack (or its reply) comes; an error when refused, but for
         ``unknown_ok``, an empty reply when the board knows no such message."""
-        link = self.links[board]
-        sequence = link.send(message, **fields)
-        keys: list[tuple[str, int | str]] = [(board, sequence)]  # its ack
-        if message in REQUEST_OF_REPLY.values():
-            keys.insert(0, (board, message))  # its reply
-        for key in keys:
-            self._pending.pop(key, None)
+        return self._requests([(board, message, fields)], unknown_ok)[0]
+
+    def _requests(self, requests: list[tuple[str, str, dict]],
+                  unknown_ok: bool = False) -> list[dict]:  # fmt: skip
+        """``_request`` for several (board, message, fields) at once: all are sent before any
+        answer is read, each is sent again until its answer comes; their answers in order."""
+        sent = []  # (board, message, fields, sequence, the keys of its answer)
+        for board, message, fields in requests:
+            sequence = self.links[board].send(message, **fields)
+            keys: list[tuple[str, int | str]] = [(board, sequence)]  # its ack
+            if message in REQUEST_OF_REPLY.values():
+                keys.insert(0, (board, message))  # its reply
+            for key in keys:
+                self._pending.pop(key, None)
+            sent.append((board, message, fields, sequence, keys))
+        answers: dict[int, dict] = {}
         start = time.monotonic()
         resent = start
         while time.monotonic() < start + REPLY_TIMEOUT_S:
+            waiting = [i for i in range(len(sent)) if i not in answers]
             if time.monotonic() - resent > RESEND_AFTER_S:
                 resent = time.monotonic()
-                link.repeat(message, sequence, **fields)
+                for i in waiting:
+                    board, message, fields, sequence, _ = sent[i]
+                    self.links[board].repeat(message, sequence, **fields)
             self._pump()
-            for key in [k for k in keys if k in self._pending]:
-                reply = self._pending.pop(key)
-                status = reply.get("status", 0)
-                if unknown_ok and status == STATUS["unknown_type"]:
-                    return {}
-                if status != STATUS["ok"]:
-                    raise HostError(f"the {board} board refused {message}: "
-                                    f"{STATUS_NAMES.get(status, status)}")  # fmt: skip
-                return reply
+            for i in waiting:
+                board, message, _, _, keys = sent[i]
+                key = next((k for k in keys if k in self._pending), None)
+                if key is not None:
+                    answers[i] = self._answer(board, message, self._pending.pop(key), unknown_ok)
+            if len(answers) == len(sent):
+                return [answers[i] for i in range(len(sent))]
             time.sleep(0.0002)
+        board, message = next((b, m) for i, (b, m, *_) in enumerate(sent) if i not in answers)
         raise HostError(f"the {board} board did not answer {message} within {REPLY_TIMEOUT_S} s")
+
+    @staticmethod
+    def _answer(board: str, message: str, reply: dict, unknown_ok: bool) -> dict:
+        """A request's answer: the reply, {} for an unknown message when that is ok, or an
+        error when the board refused it."""
+        status = reply.get("status", 0)
+        if unknown_ok and status == STATUS["unknown_type"]:
+            return {}
+        if status != STATUS["ok"]:
+            raise HostError(f"the {board} board refused {message}: "
+                            f"{STATUS_NAMES.get(status, status)}")  # fmt: skip
+        return reply
 
     def _check_emulated_leg(self) -> None:
         """An emulator's leg must be the run's (``leg_identity``); a board emulates none."""
@@ -231,13 +254,18 @@ class Host:
 
     def start(self) -> None:
         """Start both boards with 1 kHz telemetry, once each knows the other's angle (the
-        boards send theirs every tick; the host relays them)."""
+        boards send theirs every tick; the host relays them).
+
+        Both starts are sent before any answer is read, and before the host relays anything
+        more: the boards start within the link's latency of each other, not an ack's round
+        trip apart (the ankle's PID would run that many ticks on a leg the knee does not yet
+        drive), and an emulator in lock-step, which ticks only once the host has relayed its
+        boards' last positions, gets both in the same tick (D15): its runs repeat exactly."""
         deadline = time.monotonic() + 0.05
         while time.monotonic() < deadline:
             self._pump()
             time.sleep(0.0005)
-        for board in ("ankle", "knee"):
-            self._request(board, "start", fast_telemetry=1)
+        self._requests([(board, "start", {"fast_telemetry": 1}) for board in ("ankle", "knee")])
 
     def stop(self, within_s: float = STOP_WITHIN_S) -> None:
         """Stop both boards (drives to zero current), sent again until acked or ``within_s``.
