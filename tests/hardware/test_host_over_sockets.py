@@ -248,6 +248,8 @@ def test_a_host_whose_boards_make_no_progress_ends_the_run_stalled(monkeypatch):
     # (the knee's play: a lab effect that leaves the boards' start as it is, unlike the screw's
     # friction, whose holding current the board's configuration would refuse first)
     (("realism=lab", 'lab.effects=["knee_backlash"]'), "the emulator's leg is not this run's"),
+    # (its load cell's reading: an anti-aliasing filter the emulated leg's chain has not)
+    (("conditioning.analog_order=1",), "the emulator's leg is not this run's"),
 ])  # fmt: skip
 def test_a_run_of_another_leg_than_the_emulators_is_refused_in_one_line(overrides, says):
     """The emulator says what leg it emulates (its payload and a CRC of its plant and start):

@@ -77,6 +77,25 @@ def test_composed_hardware_loops_reproduce_the_fused_loop_to_the_bit(name, reali
     _assert_same_run(scenario.run(settings), scenario.run({**settings, "engine": "composed"}))
 
 
+CONDITIONED = {"realism": "lab", "conditioning.analog_order": 2,
+               "conditioning.analog_cutoff_hz": 700.0, "conditioning.oversampling": 8}
+
+
+@pytest.mark.parametrize("name", ["stand-mrac", "inverted-adppi", "squat"])
+def test_a_conditioned_load_cell_reads_alike_in_the_fused_and_composed_loops(name):
+    """The analog filter and the oversampled conversions (``signal_conditioning``) in both
+    loops: every signal and metric equal, the filter's state and every conversion's noise."""
+    settings = {**(HARDWARE.get(name) or {"duration_s": 0.8, "metrics_start_s": 0.5}),
+                **CONDITIONED}  # fmt: skip
+    scenario = get_scenario(name)
+    fused = scenario.run(settings)
+    _assert_same_run(fused, scenario.run({**settings, "engine": "composed"}))
+    plain = scenario.run({**settings, "conditioning.analog_order": 0,
+                          "conditioning.oversampling": 1})  # fmt: skip
+    counts = "current_knee_a" if name == "squat" else "measured_counts"
+    assert not np.array_equal(fused.signals[counts], plain.signals[counts])  # it did condition
+
+
 URDF = {  # legs from a URDF (the urdf extra): the n-joint law with strut forces
     "urdf-tracking": {"duration_s": 0.1, "plant.variation_percent": 30.0},
     "urdf-squat": {"duration_s": 0.1},

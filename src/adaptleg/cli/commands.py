@@ -1,5 +1,5 @@
-"""adaptleg's commands: model, list, show, run, compare, sweep, bench, lab-sensitivity, emulate,
-hardware, warmup.
+"""adaptleg's commands: model, list, show, run, compare, sweep, bench, lab-sensitivity,
+conditioning-study, emulate, hardware, warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from adaptleg import __version__
@@ -404,15 +405,27 @@ def _command_bench(args: argparse.Namespace) -> int:
 def _command_lab_sensitivity(args: argparse.Namespace) -> int:
     from adaptleg.studies.lab_sensitivity import markdown_table, sensitivity_table
 
+    return _print_table(args.out, lambda show: markdown_table(sensitivity_table(progress=show)))
+
+
+def _command_conditioning_study(args: argparse.Namespace) -> int:
+    from adaptleg.studies.conditioning_study import conditioning_study, markdown_table
+
+    return _print_table(args.out, lambda show: markdown_table(conditioning_study(progress=show)))
+
+
+def _print_table(out: str | None, table: Callable[[Callable[[str], None]], str]) -> int:
+    """A study's Markdown table (``table(progress)``) on stdout, or written to ``out``."""
+
     def show(label: str) -> None:
         print(f"running {label}", file=sys.stderr, flush=True)
 
-    if args.out is None:
-        print(markdown_table(sensitivity_table(progress=show)), end="")
+    if out is None:
+        print(table(show), end="")
         return 0
-    with new_file(args.out, "--out") as partial:  # refused before minutes of runs, not after
-        partial.write_text(markdown_table(sensitivity_table(progress=show)), "utf-8")
-    print(f"wrote {args.out}")
+    with new_file(out, "--out") as partial:  # refused before minutes of runs, not after
+        partial.write_text(table(show), "utf-8")
+    print(f"wrote {out}")
     return 0
 
 
@@ -565,6 +578,12 @@ def build_parser() -> argparse.ArgumentParser:
         "lab-sensitivity", help="which lab effect explains which hardware observation (table)")
     lab.add_argument("--out", metavar="FILE", help="write the Markdown table to FILE")
     lab.set_defaults(handler=_command_lab_sensitivity)
+
+    conditioning = commands.add_parser(
+        "conditioning-study", help="the load cell's anti-aliasing filter and oversampling, "
+        "measured under the lab profile (table)")  # fmt: skip
+    conditioning.add_argument("--out", metavar="FILE", help="write the Markdown table to FILE")
+    conditioning.set_defaults(handler=_command_conditioning_study)
 
     from adaptleg.cli.hardware import add_commands
 

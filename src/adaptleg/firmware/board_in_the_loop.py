@@ -85,7 +85,7 @@ def _simulate(setup: HybridSetup, config, plant: Plant, tick, board, pins, encod
     fast = setup.timing.controller_period_s
     ankle = AnklePIDController(c.ankle, fast, state=setup.ankle_state)
     load_cell = LoadCellADC(c.load_cell, setup.timing.n_steps // setup.timing.controller_steps + 1,
-                            config["seed"])  # fmt: skip
+                            config["seed"], fast)  # fmt: skip
     p = setup.plant
     wn, zeta = c.knee.reference.omega_n_rad_per_s[0], c.knee.reference.zeta[0]
     every = setup.knee_steps // setup.timing.controller_steps

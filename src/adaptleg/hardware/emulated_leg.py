@@ -73,7 +73,8 @@ class EmulatedLeg:
                                setup.plant.ankle_motor), self.period_s)  # fmt: skip
         self._encoder = Encoder(setup.controllers.encoder_bits)
         samples = setup.timing.n_steps // self._steps + 1
-        self._load_cell = LoadCellADC(setup.controllers.load_cell, samples, config["seed"])
+        self._load_cell = LoadCellADC(setup.controllers.load_cell, samples, config["seed"],
+                                      self.period_s)  # fmt: skip
         self._adc_top = int(setup.controllers.load_cell.adc_levels) - 1
         self._stuck_counts: int | None = None
         self._was_reset = False

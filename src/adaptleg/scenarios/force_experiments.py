@@ -23,6 +23,7 @@ ADP-PI), ``trajectory=ramp|cosine`` (inverted PI), ``experiment=1|2`` (inverted 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -39,6 +40,7 @@ from adaptleg.models.actuator_geometry import actuator_length
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.models.payload import thigh_with_hip_payload
+from adaptleg.scenarios.conditioning_options import CONDITIONING_DEFAULTS, conditioned_chain
 from adaptleg.scenarios.engines import ENGINE_DEFAULTS, engine_from_config
 from adaptleg.scenarios.lab_realism import REALISM_DEFAULTS, realism_from_config
 from adaptleg.scenarios.registry import Scenario, register
@@ -67,6 +69,7 @@ RIG_DEFAULTS = {
     "metrics_start_s": 0.5,
     **ENGINE_DEFAULTS,  # or engine = "composed" (scenarios.engines): the same run, composed
     **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
+    **CONDITIONING_DEFAULTS,  # the load cell's analog filter, oversampling (conditioning_options)
 }
 INVERTED = {"leg_file": "", "payload_kg": 5.0, "joint_damping_n_m_s": 1.0}
 
@@ -106,6 +109,8 @@ def build_force_rig(config: dict, inverted: bool, command_sign: float):
     with its realism's effects."""
     realism = realism_from_config(config, LEG_EFFECTS if inverted else STAND_EFFECTS)
     actuator = realism.actuator(load_actuator_description(config["actuator_file"] or None))
+    actuator = dataclasses.replace(actuator, load_cell=conditioned_chain(config,
+                                                                         actuator.load_cell))
     motor = actuator.motor._replace(command_sign=command_sign)
     transmission = actuator.transmission
     leg = load_leg_description(config.get("leg_file") or None)

@@ -32,6 +32,7 @@ import math
 from adaptleg.analysis.divergence import divergence_metrics
 from adaptleg.analysis.hybrid_metrics import hybrid_metrics
 from adaptleg.control.knee_variants import KNEE_CONTROLLERS
+from adaptleg.scenarios.conditioning_options import CONDITIONING_DEFAULTS
 from adaptleg.scenarios.engines import (
     ENGINE_DEFAULTS,
     PHYSICS_DEFAULTS,
@@ -60,6 +61,7 @@ COMMON = {
     **ENGINE_DEFAULTS,  # or engine = "composed" (scenarios.engines): the same run, composed
     **PHYSICS_DEFAULTS,  # or physics = "mujoco": the same leg on MuJoCo's physics
     **REALISM_DEFAULTS,  # or realism = "lab" (scenarios.lab_realism)
+    **CONDITIONING_DEFAULTS,  # the load cell's analog filter, oversampling (conditioning_options)
     "payload_lb": 20.0,
     "squat": False,
     "initial.q2_deg": 0.0,

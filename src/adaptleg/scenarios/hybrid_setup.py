@@ -8,6 +8,7 @@ fused and the composed loops run, and what a user composing a loop of their own 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import NamedTuple
 
@@ -30,6 +31,7 @@ from adaptleg.models.payload import KG_PER_LB
 from adaptleg.models.sagittal_dynamics import gravity_vector, mass_matrix
 from adaptleg.models.sagittal_leg import SagittalLeg
 from adaptleg.models.squat_kinematics import fit_squat_line
+from adaptleg.scenarios.conditioning_options import conditioned_chain
 from adaptleg.scenarios.lab_realism import realism_from_config
 from adaptleg.scenarios.plant_variation import plant_description
 from adaptleg.scenarios.start_checks import check_start
@@ -232,6 +234,8 @@ HYBRID_EFFECTS = ("load_cell_noise", "mains_pickup", "pwm_pickup", "drive_bandwi
 def _plant(config: dict, leg: SagittalLeg, q0: np.ndarray):
     realism = realism_from_config(config, HYBRID_EFFECTS)
     actuator = realism.actuator(load_actuator_description(config["actuator_file"] or None))
+    actuator = dataclasses.replace(actuator, load_cell=conditioned_chain(config,
+                                                                         actuator.load_cell))
     transmission = actuator.transmission
     p = leg.parameters
     # Toppling stiffness sideways: m·g·h = −∂G1/∂q1 at upright (the sagittal analogue).

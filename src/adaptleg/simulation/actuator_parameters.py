@@ -90,6 +90,8 @@ class LoadCellChain(NamedTuple):
             anti-aliasing filter (it aliases to |pickup_hz − n·sampling rate|).
         filter_cutoff_hz: Software single-pole low-pass on the counts (5.4.4).
         capacity_n: Rated capacity [N].
+        analog_order, analog_cutoff_hz, oversampling, noise_bandwidth_hz: The conditioning
+            before the ADC (``signal_conditioning``): none by default, as on the thesis's bench.
     """
 
     volts_per_newton: float
@@ -105,6 +107,13 @@ class LoadCellChain(NamedTuple):
     # a lab effect, not in the actuator file (``scenarios.lab_realism``).
     pickup_v: float = 0.0
     pickup_hz: float = 20_000.0
+    # The conditioning before the ADC (``signal_conditioning``, docs/design.md D29): an analog
+    # anti-aliasing filter of order 0 (none), 1 or 2 at its −3 dB cutoff, conversions averaged
+    # per control period, and the band of the amplifier's broadband noise they meet.
+    analog_order: int = 0
+    analog_cutoff_hz: float = 200.0
+    oversampling: int = 1
+    noise_bandwidth_hz: float = 5000.0
 
 
 @dataclass(frozen=True)

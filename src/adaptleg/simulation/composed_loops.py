@@ -124,7 +124,7 @@ def simulate_force_rig_composed(setup: ForceLoopSetup, timing: Timing, seed: int
     period = timing.controller_period_s
     rig, gains, trajectory, state = setup.rig, setup.gains, setup.trajectory, setup.state
     plant = Plant(rig, setup.x0, timing.plant_dt_s, 1)
-    load_cell = LoadCellADC(setup.load_cell, timing.controller_rows, seed)
+    load_cell = LoadCellADC(setup.load_cell, timing.controller_rows, seed, period)
     low_pass = LowPassFilter(setup.low_pass, period)
     spare = spare_state(state)
     drive = Drives((rig.motor,), period)
@@ -161,7 +161,7 @@ def simulate_hybrid_composed(setup: HybridLoopSetup, timing: Timing, seed: int =
     ctl, states = setup.controllers, setup.states
     plant = Plant(setup.plant, setup.x0, timing.plant_dt_s, 3)
     loops = _Fig59Loops(plant, ctl, states, setup.trajectory, fast, slow,
-                        LoadCellADC(ctl.load_cell, timing.controller_rows, seed))  # fmt: skip
+                        LoadCellADC(ctl.load_cell, timing.controller_rows, seed, fast))  # fmt: skip
     tasks = [Task(fast, loops.sense), Task(slow, loops.knee_sample), Task(fast, loops.act)]
     columns = hybrid_columns_of(loops.knee.law, states.knee)
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),

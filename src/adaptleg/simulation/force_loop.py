@@ -21,7 +21,13 @@ from adaptleg.simulation.force_rig import ForceRig, load_force, rig_step
 from adaptleg.simulation.force_trajectory import desired_force
 from adaptleg.simulation.linear_actuator import drive_current, drive_folded_back, drive_heat_a2_s
 from adaptleg.simulation.run import Run, RunLayout, fused_run
-from adaptleg.simulation.sensors import adc_counts, counts_from_force, sensor_noise
+from adaptleg.simulation.sensors import counts_from_force
+from adaptleg.simulation.signal_conditioning import (
+    conditioned_counts,
+    conditioned_noise,
+    conditioning_params,
+    initial_state,
+)
 from adaptleg.simulation.timing import Timing
 
 # What every run logs; each force law then declares its own logged values (``force_laws``).
@@ -47,6 +53,8 @@ def force_loop(
     gains,
     buffers,
     trajectory,
+    conditioning,
+    reading,
     noise_v,
     x0,
     dt,
@@ -74,7 +82,7 @@ def force_loop(
         if k == next_control and row < log.shape[0]:
             next_control += controller_steps
             force = load_force(x, rig)
-            raw = adc_counts(force, noise_v[row], t, chain)
+            raw = conditioned_counts(conditioning, reading, force, noise_v[row], t, chain)
             measured, filter_state = low_pass_step(filter_params, filter_state, raw, period,
                                                    filter_state)  # fmt: skip
             target = desired_force(trajectory, t)
@@ -138,10 +146,12 @@ def simulate_force_rig(setup: ForceLoopSetup, timing: Timing, seed: int = 0) -> 
     draws the load cell's noise."""
 
     def arguments() -> tuple:
-        noise = sensor_noise(timing.controller_rows, setup.load_cell.noise_v_rms, seed)
-        return (setup.rig, setup.load_cell, setup.low_pass, filter_initial_state(), setup.gains,
-                buffer_pair(setup.state), setup.trajectory, noise, np.asarray(setup.x0, float),
-                timing.plant_dt_s, timing.controller_steps, timing.n_steps)  # fmt: skip
+        chain, period = setup.load_cell, timing.controller_period_s
+        noise = conditioned_noise(chain, timing.controller_rows, period, seed)
+        return (setup.rig, chain, setup.low_pass, filter_initial_state(), setup.gains,
+                buffer_pair(setup.state), setup.trajectory, conditioning_params(chain, period),
+                initial_state(), noise, np.asarray(setup.x0, float), timing.plant_dt_s,
+                timing.controller_steps, timing.n_steps)  # fmt: skip
 
     layout = RunLayout("force", force_controller=setup.law_name)
     return fused_run(force_loop, arguments, setup.columns, timing.controller_rows, layout)

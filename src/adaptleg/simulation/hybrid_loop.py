@@ -49,7 +49,13 @@ from adaptleg.simulation.linear_actuator import (
 )
 from adaptleg.simulation.pushes import hip_force_into
 from adaptleg.simulation.run import Run, RunLayout, fused_run
-from adaptleg.simulation.sensors import adc_counts, counts_from_force, encoder_reading, sensor_noise
+from adaptleg.simulation.sensors import counts_from_force, encoder_reading
+from adaptleg.simulation.signal_conditioning import (
+    conditioned_counts,
+    conditioned_noise,
+    conditioning_params,
+    initial_state,
+)
 from adaptleg.simulation.timing import Timing
 from adaptleg.simulation.trajectory import desired_at
 
@@ -120,6 +126,8 @@ def hybrid_loop(
     fast_steps,
     slow_steps,
     n_steps,
+    conditioning,
+    reading,
     noise_v,
     logged,
     log,
@@ -183,7 +191,8 @@ def hybrid_loop(
                 t - held[3],
             )  # fmt: skip
             knee_force = actuator_forces_and_torques(x, plant)[0]
-            counts = adc_counts(knee_force, noise_v[row], t, ctl.load_cell)
+            counts = conditioned_counts(conditioning, reading, knee_force, noise_v[row], t,
+                                        ctl.load_cell)  # fmt: skip
             measured, filt = low_pass_step(ctl.force_filter, filt, counts, fast_period, filt)
             u_knee, pi_state = force_pi_step(
                 ctl.force,
@@ -272,12 +281,13 @@ def simulate_hybrid(setup: HybridLoopSetup, timing: Timing, seed: int = 0) -> Ru
     physics = setup.plant if setup.physics is None else setup.physics
 
     def arguments() -> tuple:
-        noise = sensor_noise(timing.controller_rows, ctl.load_cell.noise_v_rms, seed)
+        chain, period = ctl.load_cell, timing.controller_period_s
+        noise = conditioned_noise(chain, timing.controller_rows, period, seed)
         logged = np.zeros(len(law_columns(law, KNEE_JOINTS, states.knee)))
         pairs = (buffer_pair(states.knee), buffer_pair(states.ankle))
         return (setup.plant, physics, ctl, states, pairs, setup.x0, setup.trajectory,
                 timing.plant_dt_s, timing.controller_steps, setup.knee_steps, timing.n_steps,
-                noise, logged)  # fmt: skip
+                conditioning_params(chain, period), initial_state(), noise, logged)  # fmt: skip
 
     layout = RunLayout("hybrid", joints=KNEE_JOINTS, theta=theta_names(columns),
                        pushes=setup.plant.pushes)  # fmt: skip

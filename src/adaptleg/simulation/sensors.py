@@ -45,6 +45,13 @@ def adc_counts(force_n, noise_v, t, chain):
     volts += chain.tone_v * math.sin(2.0 * math.pi * chain.tone_hz * t)
     if chain.pickup_v > 0.0:  # the drive's PWM, aliased by sampling without a filter
         volts += chain.pickup_v * math.sin(2.0 * math.pi * chain.pickup_hz * t)
+    return counts_of_volts(volts, chain)
+
+
+@kernel
+def counts_of_volts(volts, chain):
+    """One conversion (a whole count) of the amplifier's output ``volts`` [V]: clipped at its
+    limit, mapped onto the ADC's range."""
     volts = min(max(volts, -chain.amplifier_limit_v), chain.amplifier_limit_v)
     adc_volts = 0.5 * chain.adc_reference_v * (1.0 + volts / chain.amplifier_limit_v)
     count = math.floor(adc_volts / chain.adc_reference_v * chain.adc_levels)

@@ -196,6 +196,12 @@ def _lab_sensitivity(runs: Runs) -> str:
     return markdown_table(sensitivity_table()).rstrip("\n")
 
 
+def _conditioning_study(runs: Runs) -> str:
+    from adaptleg.studies.conditioning_study import conditioning_study, markdown_table
+
+    return markdown_table(conditioning_study()).rstrip("\n")
+
+
 def _plant_cross_check(runs: Runs) -> str:
     from adaptleg.studies.plant_cross_check import cross_check, markdown_table
 
@@ -220,6 +226,7 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "hardware-runs": _hardware_runs,
     "theta0-protocols": _theta0_protocols,
     "lab-sensitivity": _lab_sensitivity,
+    "conditioning-study": _conditioning_study,
     "plant-cross-check": _plant_cross_check,
     "theta3-reading": _theta3_reading,
     "leg-file-keys": _leg_file_keys,
