@@ -201,3 +201,42 @@ def test_a_law_registered_from_a_users_module_is_part_of_the_loop_compiled_for_i
     _replace(law, "return (state[0], 2.0 * state[0])", "return (state[0], 3.0 * state[0])")
     _replace(law, '2.0 * run.signals["output_a"]', '3.0 * run.signals["output_a"]')
     assert _run(script, cache, tmp_path) == ["ok", "0"]
+
+
+
+
+@pytest.mark.parametrize("ours", [True, False], ids=["ours", "numba's"])
+def test_two_processes_saving_overloads_at_once_never_swap_their_code(tmp_path, ours):
+    """numba names an overload's data file by the first number free in the index it read and
+    saves the index before the data: two test workers compiling two overloads of one kernel
+    at once both took ``.1``, and the index named one overload's file holding the other's code
+    (run on the wrong types: a segmentation fault in CI). Ours names a file by its overload's
+    key and writes it before the index: a race costs at most a compile, never the wrong code.
+    The race here: the second process saves its overload entirely, from the index as it read
+    it before the first saved, between the first's index and data writes."""
+    from numba.core.caching import IndexDataCacheFile
+
+    from adaptleg.compiled.cache import _IndexFile
+
+    kind = _IndexFile if ours else IndexDataCacheFile
+
+    def index_file():
+        return kind(str(tmp_path), "kernel-1.py311", ("stamp", "digest"))
+
+    first, second = index_file(), index_file()
+    stale = second._load_index()
+    second._load_index = lambda: dict(stale)
+    write = first._save_data
+
+    def first_writes_its_code(name, data):
+        second.save(("int64",), "code for int64")
+        write(name, data)
+
+    first._save_data = first_writes_its_code
+    first.save(("float64",), "code for float64")
+    reader = index_file()
+    loaded = [reader.load(key) for key in (("float64",), ("int64",))]
+    if ours:
+        assert loaded in (["code for float64", "code for int64"], [None, "code for int64"])
+    else:
+        assert loaded == [None, "code for float64"]  # the int64 overload runs float64's code

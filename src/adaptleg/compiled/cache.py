@@ -168,19 +168,35 @@ def _signature_files(types) -> set[str]:
     return files
 
 
-class _IndexOfMovedTypes(IndexDataCacheFile):
-    """numba's index file, read as empty (stale) when it names a type that no longer exists.
+class _IndexFile(IndexDataCacheFile):
+    """numba's index of a function's compiled overloads, safe against two processes and against
+    types that moved.
 
-    The index pickles its overloads' signatures, and numba unpickles them before it compares
-    the freshness stamp: a NamedTuple class renamed or removed (a law's state merged into
-    another's) made every later call of a loop that had compiled for it raise AttributeError
-    from inside numba instead of compiling again."""
+    * Two processes (a test run's workers) that compile different overloads of one function at
+      once: numba names an overload's data file by the first number free in the index it read,
+      and saves the index before the data, so both took ``.2`` and one's index entry ended up
+      naming the other's machine code, which a later call ran on the wrong argument types (a
+      segmentation fault in CI). Here a data file is named by a digest of its overload's key,
+      and written before the index names it: a lost index entry (the other writer's index
+      saved last) costs a compile, never the wrong code.
+    * The index pickles its overloads' signatures, and numba unpickles them before it compares
+      the freshness stamp: a NamedTuple class renamed or removed (a law's state merged into
+      another's) made every later call of a loop that had compiled for it raise AttributeError
+      from inside numba. Such an index is read as empty (stale)."""
 
     def _load_index(self):
         try:
             return super()._load_index()
         except (AttributeError, ImportError, pickle.UnpicklingError, EOFError, TypeError):
             return {}
+
+    def save(self, key, data):
+        base = self._index_name.removesuffix(".nbi")
+        name = f"{base}.{hashlib.sha256(pickle.dumps(key)).hexdigest()[:24]}.nbc"
+        self._save_data(name, data)
+        overloads = self._load_index()  # (as it is now: another process may have added to it)
+        overloads[key] = name
+        self._save_index(overloads)
 
 
 class KernelCache(FunctionCache):
@@ -189,7 +205,7 @@ class KernelCache(FunctionCache):
     def __init__(self, py_func) -> None:
         super().__init__(py_func)
         stamp = (self._impl.locator.get_source_stamp(), source_digest(inspect.getfile(py_func)))
-        self._cache_file = _IndexOfMovedTypes(
+        self._cache_file = _IndexFile(
             cache_path=self._cache_path, filename_base=self._impl.filename_base,
             source_stamp=stamp,
         )  # fmt: skip
