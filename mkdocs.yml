@@ -68,6 +68,7 @@ nav:
       - scenarios: reference/scenarios.md
       - analysis: reference/analysis.md
       - studies: reference/studies.md
+      - identification: reference/identification.md
       - firmware: reference/firmware.md
       - link: reference/link.md
       - hardware: reference/hardware.md

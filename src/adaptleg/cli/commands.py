@@ -1,5 +1,5 @@
 """adaptleg's commands: model, list, show, run, compare, sweep, bench, lab-sensitivity,
-conditioning-study, emulate, hardware, warmup.
+conditioning-study, emulate, hardware, excite, warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.
@@ -586,8 +586,10 @@ def build_parser() -> argparse.ArgumentParser:
     conditioning.set_defaults(handler=_command_conditioning_study)
 
     from adaptleg.cli.hardware import add_commands
+    from adaptleg.cli.identification import add_commands as add_identification
 
     add_commands(commands)
+    add_identification(commands)
 
     warmup = commands.add_parser("warmup", help="compile every kernel ahead (once per install)")
     warmup.set_defaults(handler=_command_warmup)

@@ -202,6 +202,16 @@ def _conditioning_study(runs: Runs) -> str:
     return markdown_table(conditioning_study()).rstrip("\n")
 
 
+def _excitation(runs: Runs) -> str:
+    from adaptleg.identification.excitation_table import HARMONICS, PERIOD_S, excitation_rows
+    from adaptleg.scenarios.registry import get_scenario
+
+    rows = excitation_rows(lambda name: get_scenario(name).check([]))
+    return to_markdown(["leg", "base parameters",
+                        f"`adaptleg excite` ({HARMONICS} harmonics, {PERIOD_S:g} s)",
+                        "its scenario's sinusoids"], rows)  # fmt: skip
+
+
 def _plant_cross_check(runs: Runs) -> str:
     from adaptleg.studies.plant_cross_check import cross_check, markdown_table
 
@@ -227,6 +237,7 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "theta0-protocols": _theta0_protocols,
     "lab-sensitivity": _lab_sensitivity,
     "conditioning-study": _conditioning_study,
+    "excitation": _excitation,
     "plant-cross-check": _plant_cross_check,
     "theta3-reading": _theta3_reading,
     "leg-file-keys": _leg_file_keys,

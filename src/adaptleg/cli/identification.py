@@ -1,0 +1,68 @@
+"""``adaptleg excite``: an exciting trajectory for identifying a leg (``identification``)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from adaptleg.errors import AdaptLegError
+from adaptleg.partial_output import new_file
+
+DEFAULT_PERIOD_S = 10.0
+DEFAULT_HARMONICS = 3
+# A shipped leg's scenario, whose sinusoids the excitation is compared with.
+SCENARIO_OF_LEG = {"thor_6dof": "urdf-tracking", "thor_sagittal": "urdf-sagittal-tracking"}
+
+
+def command_excite(args: argparse.Namespace) -> int:
+    from adaptleg.identification.excitation import design_excitation, shown_condition
+    from adaptleg.identification.excitation_table import sinusoids_condition
+    from adaptleg.identification.trajectory_file import trajectory_text
+    from adaptleg.identification.urdf_identification import urdf_identification
+    from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+
+    if args.harmonics < 1 or not (math.isfinite(args.duration_s) and args.duration_s > 0):
+        raise AdaptLegError(f"--harmonics {args.harmonics}, --duration-s {args.duration_s:g}: "
+                            "allowed at least 1 harmonic over a period above 0 s")  # fmt: skip
+    shipped = args.leg in SCENARIO_OF_LEG
+    path = shipped_leg(f"{args.leg}.urdf") if shipped else Path(args.leg)
+    leg = UrdfLeg.from_urdf(path, args.joints.split(",") if args.joints else None)
+    out = Path(args.out or f"{leg.name}-excitation.toml")
+    with new_file(out, "--out") as partial:  # refused before the design, not after
+        identification = urdf_identification(leg)
+        found = design_excitation(identification.regressor, identification.base,
+                                  identification.cad, identification.limits, args.duration_s,
+                                  args.harmonics, seed=args.seed)  # fmt: skip
+        partial.write_text(trajectory_text(found.trajectory, leg.joint_names,
+                                           args.leg if shipped else str(path),
+                                           found.condition_number), "utf-8")  # fmt: skip
+    print(f"{leg.name}: {identification.base.count} base parameters (joints "
+          f"{', '.join(leg.joint_names)}); a Fourier series of {args.harmonics} harmonics "
+          f"over {args.duration_s:g} s")  # fmt: skip
+    print(f"condition number of the stacked base regressor: {found.condition_number:.4g}"
+          + ("" if found.converged else " (the optimizer stopped short of converging)"))
+    if shipped and not args.joints:
+        from adaptleg.scenarios import get_scenario
+
+        name = SCENARIO_OF_LEG[args.leg]
+        thesis_like = sinusoids_condition(identification, get_scenario(name).check([]))
+        print(f"{name}'s sinusoids: {shown_condition(thesis_like)}")
+    print(f"wrote {out}")
+    return 0
+
+
+def add_commands(commands) -> None:
+    excite = commands.add_parser(
+        "excite", help="design an exciting trajectory to identify a leg (Fourier series)")
+    excite.add_argument("leg", metavar="LEG",
+                        help=f"a shipped leg ({', '.join(SCENARIO_OF_LEG)}) or a URDF file")
+    excite.add_argument("--duration-s", type=float, default=DEFAULT_PERIOD_S, metavar="T",
+                        help=f"the period [s] (default {DEFAULT_PERIOD_S:g})")
+    excite.add_argument("--harmonics", type=int, default=DEFAULT_HARMONICS, metavar="N",
+                        help=f"harmonics per joint (default {DEFAULT_HARMONICS})")
+    excite.add_argument("--joints", metavar="A,B,…", help="the joints left free (default all)")
+    excite.add_argument("--seed", type=int, default=0, help="the optimizer's starts")
+    excite.add_argument("--out", metavar="FILE",
+                        help="the trajectory file (default LEG-excitation.toml)")
+    excite.set_defaults(handler=command_excite)

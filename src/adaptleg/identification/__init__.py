@@ -1,0 +1,1 @@
+"""Identifying a leg from its logs: exciting trajectories (``excitation``)."""

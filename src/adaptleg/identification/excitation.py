@@ -1,0 +1,187 @@
+"""Exciting trajectories for identifying a leg: a finite Fourier series per joint (Swevers,
+Ganseman, Tükel, De Schutter and Van Brussel, "Optimal robot excitation and identification",
+IEEE Trans. Robot. Autom. 13(5), 1997, eq. (5)):
+
+    q_i(t) = q_i,0 + Σ_l [ a_i,l/(ω_f·l)·sin(ω_f·l·t) − b_i,l/(ω_f·l)·cos(ω_f·l·t) ],  ω_f = 2π/T
+
+periodic in T (so a log can be averaged over periods, and it starts and ends alike), its
+velocity and acceleration in closed form. The coefficients minimize the condition number of
+the base regressor stacked over the period's samples (what a least-squares fit's error grows
+with), within the joints' position and velocity limits and the torques the leg's CAD
+parameters ask (its effort limits), at every sample: ``design_excitation`` (scipy's SLSQP,
+the best of a few seeded starts).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+import scipy.optimize
+
+from adaptleg.errors import AdaptLegError
+from adaptleg.models.base_parameters import BaseParameters
+
+SAMPLES_PER_PERIOD = 60  # where the limits and the condition number are checked
+LIMIT_MARGIN = 0.9  # of each position half-range, velocity and effort limit: the tracking's room
+
+
+class FourierTrajectory(NamedTuple):
+    """Per joint: its centre [rad] and the series' coefficients a, b [rad/s], each of shape
+    (joints, harmonics)."""
+
+    period_s: float
+    offsets_rad: np.ndarray
+    sine: np.ndarray
+    cosine: np.ndarray
+
+    @property
+    def harmonics(self) -> int:
+        return self.sine.shape[1]
+
+    def at(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈), each (len(t), joints), at the times ``t_s``."""
+        w = 2.0 * math.pi / self.period_s
+        ls = np.arange(1, self.harmonics + 1)
+        phase = np.outer(np.asarray(t_s, float), w * ls)  # (samples, harmonics)
+        sin, cos = np.sin(phase), np.cos(phase)
+        q = self.offsets_rad + (sin / (w * ls)) @ self.sine.T - (cos / (w * ls)) @ self.cosine.T
+        dq = cos @ self.sine.T + sin @ self.cosine.T
+        ddq = -(sin * (w * ls)) @ self.sine.T + (cos * (w * ls)) @ self.cosine.T
+        return q, dq, ddq
+
+
+class LegLimits(NamedTuple):
+    """What a trajectory must stay within, per joint."""
+
+    lower_rad: np.ndarray
+    upper_rad: np.ndarray
+    velocity_rad_per_s: np.ndarray
+    effort: np.ndarray  # [N·m] (or N)
+
+
+class Excitation(NamedTuple):
+    """A designed trajectory and what it achieves."""
+
+    trajectory: FourierTrajectory
+    condition_number: float
+    converged: bool
+
+
+def sample_times(period_s: float, samples: int = SAMPLES_PER_PERIOD) -> np.ndarray:
+    """``samples`` instants evenly over one period (its end is its start)."""
+    return np.arange(samples) * (period_s / samples)
+
+
+def stacked_base_regressor(regressor: Callable, base: BaseParameters, q: np.ndarray,
+                           dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:  # fmt: skip
+    """The base regressor Y_b(q, q̇, q̈) at each sample, stacked (samples·joints, base)."""
+    return np.vstack([base.regressor(regressor(q[k], dq[k], ddq[k])) for k in range(len(q))])
+
+
+def condition_number(stacked: np.ndarray) -> float:
+    """σ_max/σ_min of the stacked regressor (∞ when it is rank deficient)."""
+    singular = np.linalg.svd(stacked, compute_uv=False)
+    return float(singular[0] / singular[-1]) if singular[-1] > 0.0 else math.inf
+
+
+def design_excitation(regressor: Callable, base: BaseParameters, cad: np.ndarray,
+                      limits: LegLimits, period_s: float, harmonics: int, seed: int = 0,
+                      starts: int = 2, samples: int = SAMPLES_PER_PERIOD) -> Excitation:
+    """The Fourier trajectory of ``harmonics`` per joint and period ``period_s`` whose stacked
+    base regressor is best conditioned, within ``limits`` (``LIMIT_MARGIN`` of them) at every
+    sample. ``regressor(q, q̇, q̈)`` is the leg's identification regressor (its columns those
+    ``base`` folds), ``cad`` its parameters as drawn (the torques the limits bound).
+
+    Raises:
+        AdaptLegError: A period or harmonics count out of range, or no start met the limits.
+    """
+    if not (math.isfinite(period_s) and period_s > 0.0) or harmonics < 1:
+        raise AdaptLegError(f"an excitation of period {period_s!r} s and {harmonics!r} "
+                            "harmonics (allowed: a period above 0 s, at least 1 harmonic)")
+    n = len(limits.lower_rad)
+    t = sample_times(period_s, samples)
+    centre = 0.5 * (limits.lower_rad + limits.upper_rad)
+    half = 0.5 * (limits.upper_rad - limits.lower_rad) * LIMIT_MARGIN
+
+    def unpack(x: np.ndarray) -> FourierTrajectory:
+        a, b = x[: n * harmonics], x[n * harmonics:2 * n * harmonics]
+        return FourierTrajectory(period_s, centre + x[2 * n * harmonics:] * half,
+                                 a.reshape(n, harmonics), b.reshape(n, harmonics))  # fmt: skip
+
+    memo: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def evaluated(x: np.ndarray):
+        """(q, q̇, the stacked full regressor, τ of the CAD leg) at the samples, once per x: the
+        cost and the limits read the same (the regressor is most of a step's time)."""
+        key = x.tobytes()
+        if key not in memo:
+            memo.clear()
+            q, dq, ddq = unpack(x).at(t)
+            full = np.stack([regressor(q[k], dq[k], ddq[k]) for k in range(len(t))])
+            memo[key] = (q, dq, full, full @ cad)
+        return memo[key]
+
+    def cost(x: np.ndarray) -> float:
+        full = evaluated(x)[2]
+        return math.log(condition_number(base.regressor(full).reshape(-1, base.count)))
+
+    def margins(x: np.ndarray) -> np.ndarray:
+        """Each sample's room to each limit, as a fraction of it (≥ 0 where within)."""
+        q, dq, _, tau = evaluated(x)
+        room = [1.0 - np.abs(q - centre) / (0.5 * (limits.upper_rad - limits.lower_rad)),
+                1.0 - np.abs(dq) / limits.velocity_rad_per_s,
+                1.0 - np.abs(tau) / limits.effort]  # fmt: skip
+        return np.concatenate([r.ravel() for r in room]) - (1.0 - LIMIT_MARGIN)
+
+    rng = np.random.default_rng(seed)
+    best: Excitation | None = None
+    for _ in range(starts):
+        x0 = _feasible_start(rng, n, harmonics, period_s, half, limits)
+        result = scipy.optimize.minimize(cost, x0, method="SLSQP",
+                                         constraints=[{"type": "ineq", "fun": margins}],
+                                         options={"maxiter": 200, "ftol": 1e-6})  # fmt: skip
+        if np.min(margins(result.x)) < -1e-6:
+            continue  # (left the limits: not a trajectory the leg can run)
+        found = Excitation(unpack(result.x), math.exp(result.fun), bool(result.success))
+        if best is None or found.condition_number < best.condition_number:
+            best = found
+    if best is None:
+        raise AdaptLegError(f"no excitation of {harmonics} harmonics over {period_s:g} s stays "
+                            "within the leg's limits (allowed: fewer harmonics, a longer "
+                            "period)")  # fmt: skip
+    return best
+
+
+def _feasible_start(rng: np.random.Generator, n: int, harmonics: int, period_s: float,
+                    half: np.ndarray, limits: LegLimits) -> np.ndarray:  # fmt: skip
+    """Small random coefficients about the range's centre: each joint's swing a fifth of its
+    room, its speed well within its limit."""
+    w = 2.0 * math.pi / period_s
+    ls = np.arange(1, harmonics + 1)
+    swing = 0.2 * np.minimum(half[:, None] * w * ls / harmonics,
+                             0.2 * limits.velocity_rad_per_s[:, None] / harmonics)  # fmt: skip
+    a = rng.uniform(-1.0, 1.0, (n, harmonics)) * swing
+    b = rng.uniform(-1.0, 1.0, (n, harmonics)) * swing
+    return np.concatenate([a.ravel(), b.ravel(), np.zeros(n)])
+
+
+def sinusoid_states(offsets_rad, amplitudes_rad, omegas_rad_per_s, phases_rad,
+                    t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """(q, q̇, q̈) of a sine per joint, offset + amplitude·sin(ω·t + φ): the trajectories the
+    thesis and the URDF scenarios track, for the comparison."""
+    phase = np.outer(np.asarray(t_s, float), omegas_rad_per_s) + np.asarray(phases_rad)
+    amplitude, omega = np.asarray(amplitudes_rad), np.asarray(omegas_rad_per_s)
+    return (np.asarray(offsets_rad) + amplitude * np.sin(phase),
+            amplitude * omega * np.cos(phase), -amplitude * omega**2 * np.sin(phase))
+
+
+RANK_DEFICIENT = 1e12  # a condition number past this: some base parameter is not excited at all
+
+
+def shown_condition(value: float) -> str:
+    """A condition number as the docs print it: two digits, or past ``RANK_DEFICIENT`` what
+    it means (its digits are rounding's: σ_min is at the machine's precision)."""
+    return "rank deficient" if value > RANK_DEFICIENT else f"{float(f'{value:.2g}'):g}"

@@ -1,0 +1,50 @@
+"""The docs' comparison of exciting trajectories (robustness.md, "Identifying a leg"): for
+each shipped URDF leg, the condition number of its stacked base regressor along the trajectory
+``adaptleg excite`` designs and along its scenario's sinusoids."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptleg.identification.excitation import (
+    condition_number,
+    design_excitation,
+    sample_times,
+    shown_condition,
+    sinusoid_states,
+    stacked_base_regressor,
+)
+from adaptleg.identification.urdf_identification import urdf_identification
+
+PERIOD_S, HARMONICS = 10.0, 3  # ``adaptleg excite``'s defaults
+LEGS = (("thor_sagittal.urdf", "urdf-sagittal-tracking"), ("thor_6dof.urdf", "urdf-tracking"))
+
+
+def sinusoids_condition(identification, config: dict) -> float:
+    """The condition number of the base regressor stacked along a URDF scenario's sinusoids
+    (its ``trajectory.*``), 400 samples over its ``duration_s``."""
+    t = sample_times(float(config["duration_s"]), 400)
+    sines = sinusoid_states(np.radians(config["trajectory.offset_deg"]),
+                            np.radians(config["trajectory.amplitude_deg"]),
+                            config["trajectory.omega_rad_per_s"],
+                            config["trajectory.phase_rad"], t)  # fmt: skip
+    return condition_number(stacked_base_regressor(identification.regressor,
+                                                   identification.base, *sines))  # fmt: skip
+
+
+def excitation_rows(scenario_config) -> list[list[str]]:
+    """[leg, base parameters, designed, the scenario's sinusoids] per shipped leg;
+    ``scenario_config(name)`` is a scenario's resolved configuration."""
+    from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+
+    rows = []
+    for file, scenario in LEGS:
+        identification = urdf_identification(UrdfLeg.from_urdf(shipped_leg(file)))
+        designed = design_excitation(identification.regressor, identification.base,
+                                     identification.cad, identification.limits, PERIOD_S,
+                                     HARMONICS)  # fmt: skip
+        thesis_like = sinusoids_condition(identification, scenario_config(scenario))
+        rows.append([f"`{file}`", str(identification.base.count),
+                     shown_condition(designed.condition_number),
+                     f"{shown_condition(thesis_like)} (`{scenario}`)"])  # fmt: skip
+    return rows

@@ -1,0 +1,116 @@
+"""Exciting trajectories: the Fourier series' closed forms, a design on THOR's sagittal URDF
+that holds the leg's limits between its samples too and beats the scenario's sinusoids by
+orders of magnitude, its file, and the command's errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+from adaptleg.cli import main
+from adaptleg.errors import AdaptLegError
+from adaptleg.identification.excitation import (
+    LIMIT_MARGIN,
+    FourierTrajectory,
+    condition_number,
+    design_excitation,
+    sample_times,
+    sinusoid_states,
+    stacked_base_regressor,
+)
+from adaptleg.identification.trajectory_file import read_trajectory, trajectory_text
+
+pytest.importorskip("pinocchio")
+
+from adaptleg.identification.urdf_identification import urdf_identification  # noqa: E402
+from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def sagittal():
+    return urdf_identification(UrdfLeg.from_urdf(shipped_leg("thor_sagittal.urdf")))
+
+
+@pytest.fixture(scope="module")
+def designed(sagittal):
+    return design_excitation(sagittal.regressor, sagittal.base, sagittal.cad, sagittal.limits,
+                             8.0, 2)  # fmt: skip
+
+
+def test_the_series_velocity_and_acceleration_are_its_derivatives_and_it_is_periodic():
+    rng = np.random.default_rng(4)
+    trajectory = FourierTrajectory(5.0, rng.normal(size=3), rng.normal(size=(3, 4)),
+                                   rng.normal(size=(3, 4)))  # fmt: skip
+    t, h = np.linspace(0.0, 5.0, 201), 1e-5
+    q, dq, ddq = trajectory.at(t)
+    np.testing.assert_allclose(dq, (trajectory.at(t + h)[0] - trajectory.at(t - h)[0]) / (2 * h),
+                               rtol=1e-6, atol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(ddq, (trajectory.at(t + h)[1] - trajectory.at(t - h)[1]) / (2 * h),
+                               rtol=1e-6, atol=1e-5)  # fmt: skip
+    np.testing.assert_allclose(q[0], q[-1], atol=1e-12)  # q(0) = q(T)
+
+
+def test_a_design_holds_the_legs_limits_between_its_samples_too(sagittal, designed):
+    limits, cad = sagittal.limits, sagittal.cad
+    t = np.linspace(0.0, designed.trajectory.period_s, 4001)
+    q, dq, ddq = designed.trajectory.at(t)
+    tau = np.array([sagittal.regressor(q[k], dq[k], ddq[k]) @ cad for k in range(len(t))])
+    centre = (limits.upper_rad + limits.lower_rad) / 2
+    half = (limits.upper_rad - limits.lower_rad) / 2
+    assert np.all(np.abs(q - centre) <= half)
+    assert np.all(np.abs(dq) <= limits.velocity_rad_per_s)
+    assert np.all(np.abs(tau) <= limits.effort)
+    # and at its samples within the margin it was designed to
+    qs, dqs, _ = designed.trajectory.at(sample_times(designed.trajectory.period_s))
+    assert np.all(np.abs(qs - centre) <= LIMIT_MARGIN * half + 1e-6)
+    assert np.all(np.abs(dqs) <= LIMIT_MARGIN * limits.velocity_rad_per_s + 1e-6)
+
+
+def test_it_identifies_every_base_parameter_where_the_scenarios_sinusoids_cannot(sagittal,
+                                                                                 designed):
+    t = sample_times(designed.trajectory.period_s)
+    stacked = stacked_base_regressor(sagittal.regressor, sagittal.base, *designed.trajectory.at(t))
+    assert np.linalg.matrix_rank(stacked) == sagittal.base.count == 11
+    assert condition_number(stacked) == pytest.approx(designed.condition_number, rel=1e-9)
+    assert designed.condition_number < 1e3
+    # urdf-sagittal-tracking: ankle −20° and knee 30° sines at 1 rad/s, in phase
+    sines = sinusoid_states([0.0, 0.0], np.radians([-20.0, 30.0]), [1.0, 1.0], [0.0, 0.0],
+                            sample_times(20.0, 400))  # fmt: skip
+    thesis_like = condition_number(stacked_base_regressor(sagittal.regressor, sagittal.base,
+                                                          *sines))  # fmt: skip
+    assert thesis_like > 1e6 * designed.condition_number
+
+
+def test_the_trajectory_file_reads_back_to_the_bit_and_a_bad_one_is_one_line(tmp_path, designed):
+    path = tmp_path / "excite.toml"
+    path.write_text(trajectory_text(designed.trajectory, ("ankle_pitch", "knee_pitch"),
+                                    "thor_sagittal", designed.condition_number))  # fmt: skip
+    trajectory, joints = read_trajectory(path)
+    assert joints == ("ankle_pitch", "knee_pitch")
+    for read, written in zip(trajectory, designed.trajectory, strict=True):
+        np.testing.assert_array_equal(read, written)
+    for old, new in (('format = "fourier"', 'format = "spline"'),
+                     ("period_s = 8.0", "period_s = -1.0"),
+                     ('    "knee_pitch",\n', "")):
+        bad = tmp_path / "bad.toml"
+        bad.write_text(path.read_text().replace(old, new, 1))
+        with pytest.raises(AdaptLegError) as error:
+            read_trajectory(bad)
+        assert "\n" not in str(error.value)
+
+
+def test_the_command_writes_the_file_and_refuses_what_it_cannot_design(tmp_path, capsys):
+    out = tmp_path / "sagittal.toml"
+    assert main(["excite", "thor_sagittal", "--duration-s", "8", "--harmonics", "2",
+                 "--out", str(out)]) == 0  # fmt: skip
+    printed = capsys.readouterr().out
+    assert "11 base parameters" in printed and "urdf-sagittal-tracking's sinusoids" in printed
+    assert read_trajectory(out)[1] == ("ankle_pitch", "knee_pitch")
+    assert main(["excite", "thor_sagittal", "--out", str(out)]) == 2  # exists
+    assert main(["excite", "thor_sagittal", "--harmonics", "0", "--out",
+                 str(tmp_path / "x.toml")]) == 2  # fmt: skip
+    assert main(["excite", str(tmp_path / "no.urdf"), "--out", str(tmp_path / "y.toml")]) == 2
+    errors = capsys.readouterr().err.strip().splitlines()
+    assert len(errors) == 3 and all(line.startswith("adaptleg: error:") for line in errors)
+    assert not (tmp_path / "x.toml").exists() and not (tmp_path / "y.toml").exists()
+    assert math.isfinite(read_trajectory(out)[0].period_s)
