@@ -1,6 +1,6 @@
-"""Exciting trajectories: the Fourier series' closed forms, a design on THOR's sagittal URDF
-that holds the leg's limits between its samples too and beats the scenario's sinusoids by
-orders of magnitude, its file, and the command's errors."""
+"""Exciting trajectories: a design on THOR's sagittal URDF that holds the leg's limits between
+its samples too and beats the scenario's sinusoids by orders of magnitude, its file, a run
+that tracks it, and the command's errors."""
 
 import math
 
@@ -11,14 +11,13 @@ from adaptleg.cli import main
 from adaptleg.errors import AdaptLegError
 from adaptleg.identification.excitation import (
     LIMIT_MARGIN,
-    FourierTrajectory,
     condition_number,
     design_excitation,
     sample_times,
     sinusoid_states,
     stacked_base_regressor,
 )
-from adaptleg.identification.trajectory_file import read_trajectory, trajectory_text
+from adaptleg.simulation.trajectory_file import read_trajectory, trajectory_text
 
 pytest.importorskip("pinocchio")
 
@@ -35,19 +34,6 @@ def sagittal():
 def designed(sagittal):
     return design_excitation(sagittal.regressor, sagittal.base, sagittal.cad, sagittal.limits,
                              8.0, 2)  # fmt: skip
-
-
-def test_the_series_velocity_and_acceleration_are_its_derivatives_and_it_is_periodic():
-    rng = np.random.default_rng(4)
-    trajectory = FourierTrajectory(5.0, rng.normal(size=3), rng.normal(size=(3, 4)),
-                                   rng.normal(size=(3, 4)))  # fmt: skip
-    t, h = np.linspace(0.0, 5.0, 201), 1e-5
-    q, dq, ddq = trajectory.at(t)
-    np.testing.assert_allclose(dq, (trajectory.at(t + h)[0] - trajectory.at(t - h)[0]) / (2 * h),
-                               rtol=1e-6, atol=1e-6)  # fmt: skip
-    np.testing.assert_allclose(ddq, (trajectory.at(t + h)[1] - trajectory.at(t - h)[1]) / (2 * h),
-                               rtol=1e-6, atol=1e-5)  # fmt: skip
-    np.testing.assert_allclose(q[0], q[-1], atol=1e-12)  # q(0) = q(T)
 
 
 def test_a_design_holds_the_legs_limits_between_its_samples_too(sagittal, designed):
@@ -114,3 +100,25 @@ def test_the_command_writes_the_file_and_refuses_what_it_cannot_design(tmp_path,
     assert len(errors) == 3 and all(line.startswith("adaptleg: error:") for line in errors)
     assert not (tmp_path / "x.toml").exists() and not (tmp_path / "y.toml").exists()
     assert math.isfinite(read_trajectory(out)[0].period_s)
+
+
+def test_a_urdf_run_tracks_the_file_alike_fused_and_composed(tmp_path, designed):
+    """``trajectory.file`` on a URDF scenario: the reference the run logs is the file's series,
+    the leg tracks it within the scenario's degree, fused and composed to the bit; a file
+    for other joints is refused in one line."""
+    from adaptleg.scenarios import get_scenario
+
+    path = tmp_path / "excite.toml"
+    path.write_text(trajectory_text(designed.trajectory, ("ankle_pitch", "knee_pitch"),
+                                    "thor_sagittal", designed.condition_number))  # fmt: skip
+    settings = {"trajectory.file": str(path), "duration_s": 4.0}
+    scenario = get_scenario("urdf-sagittal-tracking")
+    fused = scenario.run(settings)
+    composed = scenario.run({**settings, "engine": "composed"})
+    q, _, _ = designed.trajectory.at(fused.time_s)
+    np.testing.assert_allclose(fused.signals["qd_knee_pitch_rad"], q[:, 1], atol=1e-12)
+    assert fused.metrics["tracking.max_abs_position_error"].value < 1.0
+    for name, values in fused.signals.items():
+        np.testing.assert_array_equal(values, composed.signals[name], err_msg=name)
+    with pytest.raises(AdaptLegError, match="drives joints ankle_pitch, knee_pitch, this run's"):
+        get_scenario("urdf-tracking").run({"trajectory.file": str(path), "duration_s": 0.1})

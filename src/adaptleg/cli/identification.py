@@ -18,9 +18,9 @@ SCENARIO_OF_LEG = {"thor_6dof": "urdf-tracking", "thor_sagittal": "urdf-sagittal
 def command_excite(args: argparse.Namespace) -> int:
     from adaptleg.identification.excitation import design_excitation, shown_condition
     from adaptleg.identification.excitation_table import sinusoids_condition
-    from adaptleg.identification.trajectory_file import trajectory_text
     from adaptleg.identification.urdf_identification import urdf_identification
     from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+    from adaptleg.simulation.trajectory_file import trajectory_text
 
     if args.harmonics < 1 or not (math.isfinite(args.duration_s) and args.duration_s > 0):
         raise AdaptLegError(f"--harmonics {args.harmonics}, --duration-s {args.duration_s:g}: "

@@ -1,15 +1,10 @@
-"""Exciting trajectories for identifying a leg: a finite Fourier series per joint (Swevers,
-Ganseman, Tükel, De Schutter and Van Brussel, "Optimal robot excitation and identification",
-IEEE Trans. Robot. Autom. 13(5), 1997, eq. (5)):
-
-    q_i(t) = q_i,0 + Σ_l [ a_i,l/(ω_f·l)·sin(ω_f·l·t) − b_i,l/(ω_f·l)·cos(ω_f·l·t) ],  ω_f = 2π/T
-
-periodic in T (so a log can be averaged over periods, and it starts and ends alike), its
-velocity and acceleration in closed form. The coefficients minimize the condition number of
-the base regressor stacked over the period's samples (what a least-squares fit's error grows
-with), within the joints' position and velocity limits and the torques the leg's CAD
-parameters ask (its effort limits), at every sample: ``design_excitation`` (scipy's SLSQP,
-the best of a few seeded starts).
+"""Exciting trajectories for identifying a leg: a finite Fourier series per joint
+(``simulation.trajectory.FourierTrajectory``, Swevers et al. 1997, eq. (5)), periodic in T (so
+a log can be averaged over periods, and it starts and ends alike). The coefficients minimize
+the condition number of the base regressor stacked over the period's samples (what a
+least-squares fit's error grows with), within the joints' position and velocity limits and
+the torques the leg's CAD parameters ask (its effort limits), at every sample:
+``design_excitation`` (scipy's SLSQP, the best of a few seeded starts).
 """
 
 from __future__ import annotations
@@ -23,34 +18,10 @@ import scipy.optimize
 
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.base_parameters import BaseParameters
+from adaptleg.simulation.trajectory import FourierTrajectory
 
 SAMPLES_PER_PERIOD = 60  # where the limits and the condition number are checked
 LIMIT_MARGIN = 0.9  # of each position half-range, velocity and effort limit: the tracking's room
-
-
-class FourierTrajectory(NamedTuple):
-    """Per joint: its centre [rad] and the series' coefficients a, b [rad/s], each of shape
-    (joints, harmonics)."""
-
-    period_s: float
-    offsets_rad: np.ndarray
-    sine: np.ndarray
-    cosine: np.ndarray
-
-    @property
-    def harmonics(self) -> int:
-        return self.sine.shape[1]
-
-    def at(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(q, q̇, q̈), each (len(t), joints), at the times ``t_s``."""
-        w = 2.0 * math.pi / self.period_s
-        ls = np.arange(1, self.harmonics + 1)
-        phase = np.outer(np.asarray(t_s, float), w * ls)  # (samples, harmonics)
-        sin, cos = np.sin(phase), np.cos(phase)
-        q = self.offsets_rad + (sin / (w * ls)) @ self.sine.T - (cos / (w * ls)) @ self.cosine.T
-        dq = cos @ self.sine.T + sin @ self.cosine.T
-        ddq = -(sin * (w * ls)) @ self.sine.T + (cos * (w * ls)) @ self.cosine.T
-        return q, dq, ddq
 
 
 class LegLimits(NamedTuple):

@@ -146,6 +146,9 @@ SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip 
     "trajectory.omega_rad_per_s": _six(1, 1, 1, 1, 1.3, 0.7),
     "trajectory.phase_rad": _six(0, 0, 0, 0, 0, 0),
     "trajectory.offset_deg": _six(0, 0, -25, 0, 0, 0),  # the knee bent: -45° to -5°
+    # A trajectory file of ``adaptleg excite`` instead of the sines above (empty: the sines):
+    # its joints must be the run's.
+    "trajectory.file": "",
 }
 _KNEE_PEAK = SQUAT_DEPTH_DEG  # the cosine's amplitude; offsets make each joint start at 0
 SQUAT = {
@@ -390,10 +393,25 @@ def _metrics(run: Run, setup: UrdfSetup) -> dict:
     return metrics
 
 
+def _trajectory(config: dict, joints: tuple[str, ...]):
+    """The run's desired trajectory: its sines, or its file's series for the same joints."""
+    if config["trajectory.file"]:
+        from adaptleg.simulation.trajectory_file import read_trajectory
+
+        trajectory, its_joints = read_trajectory(config["trajectory.file"])
+        if its_joints != joints:
+            raise ConfigurationError(
+                f"trajectory.file {config['trajectory.file']}: drives joints "
+                f"{', '.join(its_joints)}, this run's are {', '.join(joints)} (allowed: a file "
+                "of adaptleg excite for the run's leg and joints)")  # fmt: skip
+        return trajectory
+    return trajectory_from_config(config)
+
+
 def _runner(name: str):
     def run(config: dict) -> Run:
         setup = UrdfSetup(config, DEFAULT_LEGS[name])
-        trajectory = trajectory_from_config(config)
+        trajectory = _trajectory(config, setup.joints)
         loop = UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
                              np.radians(config["initial.q_deg"]), trajectory)
         simulate = engine_from_config(name, config, simulate_urdf, simulate_urdf_composed)

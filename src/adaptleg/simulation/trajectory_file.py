@@ -12,7 +12,7 @@ import tomli_w
 
 from adaptleg.config import parse_toml, tomllib
 from adaptleg.errors import AdaptLegError
-from adaptleg.identification.excitation import FourierTrajectory
+from adaptleg.simulation.trajectory import FourierTrajectory
 
 FORMAT = "fourier"
 
