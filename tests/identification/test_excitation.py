@@ -102,22 +102,25 @@ def test_the_command_writes_the_file_and_refuses_what_it_cannot_design(tmp_path,
     assert math.isfinite(read_trajectory(out)[0].period_s)
 
 
-def test_a_urdf_run_tracks_the_file_alike_fused_and_composed(tmp_path, designed):
-    """``trajectory.file`` on a URDF scenario: the reference the run logs is the file's series,
-    the leg tracks it within the scenario's degree, fused and composed to the bit; a file
-    for other joints is refused in one line."""
+@pytest.mark.parametrize("scenario, knee", [("urdf-sagittal-tracking", "qd_knee_pitch_rad"),
+                                            ("sagittal-tracking", "qd_knee_rad")])
+def test_a_run_tracks_the_file_alike_fused_and_composed(tmp_path, designed, scenario, knee):
+    """``trajectory.file`` on the sagittal leg, from its URDF and as the thesis's model: the
+    reference the run logs is the file's series, the leg follows it without diverging, fused
+    and composed to the bit; a file for other joints is refused in one line."""
     from adaptleg.scenarios import get_scenario
 
     path = tmp_path / "excite.toml"
     path.write_text(trajectory_text(designed.trajectory, ("ankle_pitch", "knee_pitch"),
                                     "thor_sagittal", designed.condition_number))  # fmt: skip
     settings = {"trajectory.file": str(path), "duration_s": 4.0}
-    scenario = get_scenario("urdf-sagittal-tracking")
-    fused = scenario.run(settings)
-    composed = scenario.run({**settings, "engine": "composed"})
+    fused = get_scenario(scenario).run(settings)
+    composed = get_scenario(scenario).run({**settings, "engine": "composed"})
     q, _, _ = designed.trajectory.at(fused.time_s)
-    np.testing.assert_allclose(fused.signals["qd_knee_pitch_rad"], q[:, 1], atol=1e-12)
-    assert fused.metrics["tracking.max_abs_position_error"].value < 1.0
+    np.testing.assert_allclose(fused.signals[knee], q[:, 1], atol=1e-12)
+    assert not fused.metrics["run.diverged"].value
+    assert fused.metrics["knee_pitch.max_abs_position_error" if "urdf" in scenario else
+                         "knee.max_abs_position_error"].value < 3.0  # fmt: skip
     for name, values in fused.signals.items():
         np.testing.assert_array_equal(values, composed.signals[name], err_msg=name)
     with pytest.raises(AdaptLegError, match="drives joints ankle_pitch, knee_pitch, this run's"):

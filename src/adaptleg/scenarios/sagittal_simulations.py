@@ -45,12 +45,16 @@ from adaptleg.simulation.sagittal_plant import SagittalLegPlant
 
 if TYPE_CHECKING:
     from adaptleg.simulation.mujoco_plant import MujocoLegPlant
-from adaptleg.simulation.trajectory import trajectory_from_config
+from adaptleg.simulation.trajectory_file import configured_trajectory
 
 TRACKING_THESIS = {f"{j}.max_abs_position_error": "within ±1° (Fig. 3.7)" for j in JOINTS}
 # A tracking run succeeds within ±1° at both joints. (Not leg.left_joint_range: the thesis's
 # 30° knee sinusoid reaches THOR's +30° limit, so a run that tracks it may graze past it.)
 TRACKING_SUCCESS = tuple((f"{j}.max_abs_position_error", 1.0) for j in JOINTS)
+
+# The leg's joints as its URDF (thor_sagittal.urdf, the same angles) names them: a trajectory
+# file of ``adaptleg excite thor_sagittal`` drives these.
+URDF_JOINT_NAMES = ("ankle_pitch", "knee_pitch")
 
 COMMON = {
     **RATE_DEFAULTS,
@@ -73,6 +77,7 @@ COMMON = {
     "trajectory.omega_rad_per_s": [1.0, 1.0],
     "trajectory.phase_rad": [0.0, 0.0],
     "trajectory.offset_deg": [0.0, 0.0],
+    "trajectory.file": "",  # a file of adaptleg excite thor_sagittal instead (empty: the sines)
     "pushes.magnitude_n": 100.0,
     "pushes.duration_s": 0.25,
     "pushes.starts_s": [2.0, 6.0, 10.0, 14.0],
@@ -103,7 +108,8 @@ def _simulate(name: str, config: dict, pushes: np.ndarray, drawn):
         mujoco_leg = sagittal_mujoco_leg(plant.parameters, pushes, q0, plant.payload_kg,
                                          timing.plant_dt_s)  # fmt: skip
         leg_plant = mujoco_leg.plant  # its MuJoCo objects live in mujoco_leg until the end
-    setup = SagittalLoopSetup(leg_plant, gains, state, q0, trajectory_from_config(config))
+    setup = SagittalLoopSetup(leg_plant, gains, state, q0,
+                              configured_trajectory(config, URDF_JOINT_NAMES))  # fmt: skip
     simulate = engine_from_config(name, config, simulate_sagittal, simulate_sagittal_composed)
     run = simulate(setup, timing)
     true = plant.theta_star()

@@ -67,7 +67,7 @@ from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
 from adaptleg.simulation.composed_loops import simulate_urdf_composed
 from adaptleg.simulation.run import Metric, Run
-from adaptleg.simulation.trajectory import trajectory_from_config
+from adaptleg.simulation.trajectory_file import configured_trajectory
 from adaptleg.simulation.urdf_leg_plant import make_urdf_leg_plant
 from adaptleg.simulation.urdf_loop import UrdfLoopLeg, UrdfLoopSetup, simulate_urdf
 
@@ -393,25 +393,10 @@ def _metrics(run: Run, setup: UrdfSetup) -> dict:
     return metrics
 
 
-def _trajectory(config: dict, joints: tuple[str, ...]):
-    """The run's desired trajectory: its sines, or its file's series for the same joints."""
-    if config["trajectory.file"]:
-        from adaptleg.simulation.trajectory_file import read_trajectory
-
-        trajectory, its_joints = read_trajectory(config["trajectory.file"])
-        if its_joints != joints:
-            raise ConfigurationError(
-                f"trajectory.file {config['trajectory.file']}: drives joints "
-                f"{', '.join(its_joints)}, this run's are {', '.join(joints)} (allowed: a file "
-                "of adaptleg excite for the run's leg and joints)")  # fmt: skip
-        return trajectory
-    return trajectory_from_config(config)
-
-
 def _runner(name: str):
     def run(config: dict) -> Run:
         setup = UrdfSetup(config, DEFAULT_LEGS[name])
-        trajectory = _trajectory(config, setup.joints)
+        trajectory = configured_trajectory(config, setup.joints)
         loop = UrdfLoopSetup(setup.loop_leg, setup.gains, setup.state,
                              np.radians(config["initial.q_deg"]), trajectory)
         simulate = engine_from_config(name, config, simulate_urdf, simulate_urdf_composed)

@@ -11,8 +11,8 @@ import numpy as np
 import tomli_w
 
 from adaptleg.config import parse_toml, tomllib
-from adaptleg.errors import AdaptLegError
-from adaptleg.simulation.trajectory import FourierTrajectory
+from adaptleg.errors import AdaptLegError, ConfigurationError
+from adaptleg.simulation.trajectory import FourierTrajectory, SineTrajectory, trajectory_from_config
 
 FORMAT = "fourier"
 
@@ -69,3 +69,22 @@ def read_trajectory(path: str | Path) -> tuple[FourierTrajectory, tuple[str, ...
     if not (np.all(np.isfinite(values)) and period > 0.0 and math.isfinite(period)):
         raise AdaptLegError(f"{path}: its numbers must be finite and its period above 0 s")
     return FourierTrajectory(period, offsets, sine, cosine), joints
+
+
+def configured_trajectory(config: dict,
+                          joints: tuple[str, ...]) -> SineTrajectory | FourierTrajectory:
+    """A run's desired trajectory: its ``trajectory.*`` sines, or the series of the file its
+    ``trajectory.file`` names, which must drive ``joints`` (the run's, by their URDF names).
+
+    Raises:
+        AdaptLegError: The file is unreadable or not a trajectory, or it drives other joints.
+    """
+    if not config.get("trajectory.file"):
+        return trajectory_from_config(config)
+    trajectory, its_joints = read_trajectory(config["trajectory.file"])
+    if its_joints != joints:
+        raise ConfigurationError(
+            f"trajectory.file {config['trajectory.file']}: drives joints "
+            f"{', '.join(its_joints)}, this run's are {', '.join(joints)} (allowed: a file of "
+            "adaptleg excite for the run's leg and joints)")  # fmt: skip
+    return trajectory
