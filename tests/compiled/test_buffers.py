@@ -7,7 +7,7 @@ import pytest
 from numba import njit
 
 from adaptleg import SagittalLeg
-from adaptleg.compiled import buffer_of, buffer_pair, spare_state, store_into
+from adaptleg.compiled import buffer_of, buffer_pair, copy_arrays_into, spare_state, store_into
 from adaptleg.control.sagittal_adaptive import (
     make_sagittal_adaptive_params,
     sagittal_adaptive_step,
@@ -124,3 +124,26 @@ def test_a_state_that_is_not_a_named_tuple_is_refused_in_one_line():
     with pytest.raises(TypeError, match="a law's state is a NamedTuple .* not a tuple"):
         buffer_pair((0.0,))
 
+
+@njit(cache=True)
+def _copy_compiled(state, spare):
+    copy_arrays_into(state, spare)
+
+
+@pytest.mark.parametrize("copy", [copy_arrays_into, _copy_compiled], ids=["python", "compiled"])
+def test_copying_arrays_fills_every_array_of_the_spare_and_no_scalar(copy):
+    """A law's hold on a fault: every array of the spare becomes the state's (in its own
+    memory), its scalars stay its own."""
+    _, state = _state()
+    state = state._replace(fault_count=5)
+    spare = spare_state(state)
+    for value in spare:
+        if isinstance(value, np.ndarray):
+            value[...] = np.nan
+    spare = spare._replace(fault_count=2)
+    copy(state, spare)
+    assert spare.fault_count == 2
+    for name, value in zip(state._fields, state, strict=True):
+        if isinstance(value, np.ndarray):
+            np.testing.assert_array_equal(getattr(spare, name), value)
+            assert not np.shares_memory(getattr(spare, name), value)

@@ -9,6 +9,7 @@ what each piece is for):
 * ``KernelCache`` (``cache``): the on-disk cache, fresh while every file a kernel reaches is;
 * ``borrowed``: non-owning array views for the loops (no reference counting);
 * ``spare_state``, ``buffer_pair``, ``buffer_of``, ``store_into``: the double buffers of a state;
+  ``copy_arrays_into``: a state's arrays copied into its spare (a law's hold on a fault);
 * ``FlatLayout``, ``flatten``, ``unflatten``, ``flat_step``: gains and state as flat vectors, and
   the compiled wrapper through which a controller object steps its law; ``flat_function``: a
   law's other kernels run on those vectors;
@@ -20,7 +21,13 @@ what each piece is for):
 """
 
 from adaptleg.compiled.borrowed import borrowed
-from adaptleg.compiled.buffers import buffer_of, buffer_pair, spare_state, store_into
+from adaptleg.compiled.buffers import (
+    buffer_of,
+    buffer_pair,
+    copy_arrays_into,
+    spare_state,
+    store_into,
+)
 from adaptleg.compiled.cache import KernelCache
 from adaptleg.compiled.flat import FlatLayout, Leaf, flatten, unflatten
 from adaptleg.compiled.flat_step import flat_function, flat_step
@@ -50,6 +57,7 @@ __all__ = [
     "compile_notice",
     "compiled_entry",
     "compiled_function",
+    "copy_arrays_into",
     "compiled_overload",
     "flat_function",
     "flat_step",

@@ -60,6 +60,15 @@ def store_into(pair, index, new):
     raise NotImplementedError("called from compiled code only")
 
 
+def copy_arrays_into(state, spare):
+    """Copy every array of ``state`` into ``spare``'s arrays, leaving its scalars alone: how a
+    law holds on a fault (the spare, which the step returns, then holds the state it was
+    given). One form for every law's state (compiled form below, generated from its fields)."""
+    for value, into in zip(state, spare, strict=True):
+        if isinstance(value, np.ndarray):
+            into[...] = value
+
+
 def _generated(name: str, arguments: str, body: list[str], state_class):
     namespace = {"state_class": state_class, "same_data": same_data,
                  "NOT_THE_SPARES": NOT_THE_SPARES}  # fmt: skip
@@ -90,3 +99,13 @@ def _store_into(pair, index, new):
             body += [f"if not same_data(new[{i}], pair[{i}][index]):",
                      "    raise ValueError(NOT_THE_SPARES)"]  # fmt: skip
     return _generated("impl", "pair, index, new", body or ["pass"], state_class)
+
+
+@compiled_overload(copy_arrays_into)
+def _copy_arrays_into(state, spare):
+    state_class = getattr(state, "instance_class", None)
+    if state_class is None or getattr(spare, "instance_class", None) is not state_class:
+        return None
+    arrays = [i for i, field_type in enumerate(state.types) if getattr(field_type, "ndim", 0)]
+    body = [f"spare[{i}][...] = state[{i}]" for i in arrays]
+    return _generated("impl", "state, spare", body or ["pass"], state_class)

@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw
@@ -96,17 +96,6 @@ def joint_space_dcal_initial_state(params: JointSpaceDcalParams, q0, theta0, dq0
                                fault_count=0)  # fmt: skip
 
 
-@kernel
-def _hold_into(state, spare):
-    spare.reference[:] = state.reference
-    spare.theta[:] = state.theta
-    spare.regressor[:] = state.regressor
-    spare.velocity_reference[:] = state.velocity_reference
-    spare.errors[:] = state.errors
-    spare.adaptation_rate[:] = state.adaptation_rate
-    spare.torques[:] = state.torques
-    spare.reference_point[:] = state.reference_point
-
 
 @kernel
 def joint_space_dcal_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
@@ -139,7 +128,7 @@ def joint_space_dcal_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     finite = finite and math.isfinite(np.sum(tau) + np.sum(spare.theta))
     faults = 0
     if not finite:
-        _hold_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = JointSpaceDcalState(spare.reference, spare.theta, spare.regressor,
                               spare.velocity_reference, spare.errors, spare.adaptation_rate,

@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw
@@ -115,16 +115,6 @@ def reduced_regressor(generated, q, dqrv, gravity: bool = True) -> np.ndarray:
     return rows
 
 
-@kernel
-def _hold_into(state, spare):
-    spare.reference[:] = state.reference
-    spare.theta[:] = state.theta
-    spare.regressor[:] = state.regressor
-    spare.velocity_reference[:] = state.velocity_reference
-    spare.errors[:] = state.errors
-    spare.adaptation_rate[:] = state.adaptation_rate
-    spare.torques[:] = state.torques
-
 
 @kernel
 def _reduced_regressor_into(params, q, dqrv, spare):
@@ -165,7 +155,7 @@ def joint_space_reduced_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     finite = finite and math.isfinite(np.sum(tau) + np.sum(spare.theta))
     faults = 0
     if not finite:
-        _hold_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = JointSpaceReducedState(spare.reference, spare.theta, spare.regressor,
                                  spare.velocity_reference, spare.errors, spare.adaptation_rate,

@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import URDF_LAWS, JointLaw
@@ -127,15 +127,6 @@ def joint_space_structure_initial_state(params: JointSpaceStructureParams, q0, p
         np.zeros(2 * n), np.zeros(structure_size(n)), np.zeros(n), 0)  # fmt: skip
 
 
-@kernel
-def _hold_into(state, spare):
-    spare.reference[:] = state.reference
-    spare.theta[:] = state.theta
-    spare.velocity_reference[:] = state.velocity_reference
-    spare.errors[:] = state.errors
-    spare.adaptation_rate[:] = state.adaptation_rate
-    spare.torques[:] = state.torques
-
 
 @kernel
 def joint_space_structure_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
@@ -174,7 +165,7 @@ def joint_space_structure_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     finite = finite and math.isfinite(np.sum(tau) + np.sum(spare.theta))
     faults = 0
     if not finite:
-        _hold_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = JointSpaceStructureState(spare.reference, spare.theta, spare.velocity_reference,
                                    spare.errors, spare.adaptation_rate, spare.torques, faults)

@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import (
@@ -256,19 +256,6 @@ def with_fault_count(buffers, fault_count):
     )
 
 
-@kernel
-def hold_state_into(state, spare):
-    """Copy the state's arrays into the spare buffers unchanged (holding on a fault; DCAL's,
-    whose state is this one, too)."""
-    spare.reference[:] = state.reference
-    spare.theta[:] = state.theta
-    spare.regressor[:] = state.regressor
-    spare.velocity_reference[:] = state.velocity_reference
-    spare.errors[:] = state.errors
-    spare.adaptation_rate[:] = state.adaptation_rate
-    spare.forces[:] = state.forces
-    spare.torques[:] = state.torques
-
 
 @kernel(inline="always")
 def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
@@ -319,7 +306,7 @@ def sagittal_adaptive_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     # (One sum, not a test per entry: a sum is non-finite when any term is.)
     finite = finite and math.isfinite(spare.forces[0] + spare.forces[1] + np.sum(spare.theta))
     if not finite:  # hold: the last output, θ and the references frozen, one more fault
-        hold_state_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = with_fault_count(spare, faults)
     return new.forces, new

@@ -33,7 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import SAGITTAL_LAWS, JointLaw, required_columns, theta_columns
@@ -247,20 +247,6 @@ def _servo_acceleration(params, j, qd, dqd, ddqd, reference, errors):
     return ddqr - params.velocity_gain[j] * de - params.position_gain[j] * e
 
 
-@kernel
-def _hold_into(state, spare):
-    """Copy the state's arrays into the spare buffers unchanged (holding on a fault)."""
-    spare.reference[:] = state.reference
-    spare.theta[:] = state.theta
-    spare.regressor[:] = state.regressor
-    spare.velocity_reference[:] = state.velocity_reference
-    spare.errors[:] = state.errors
-    spare.acceleration[:] = state.acceleration
-    spare.adaptation_rate[:] = state.adaptation_rate
-    spare.forces[:] = state.forces
-    spare.torques[:] = state.torques
-
-
 @kernel(inline="always")
 def sagittal_craig_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     """One sample of Craig et al.'s law: returns (forces u [N], new state). Allocation-free;
@@ -317,7 +303,7 @@ def sagittal_craig_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     finite = finite and math.isfinite(spare.forces[0] + spare.forces[1] + np.sum(spare.theta)
                                       + spare.acceleration[1, 0] + spare.acceleration[1, 1])
     if not finite:
-        _hold_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = SagittalCraigState(spare.reference, spare.theta, spare.regressor,
                              spare.velocity_reference, spare.errors, spare.acceleration,

@@ -32,7 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from adaptleg.compiled import kernel
+from adaptleg.compiled import copy_arrays_into, kernel
 from adaptleg.control import gain_checks
 from adaptleg.control.gain_checks import Rule
 from adaptleg.control.joint_laws import SAGITTAL_LAWS, JointLaw, required_columns, theta_columns
@@ -44,7 +44,7 @@ from adaptleg.control.reference_model import (
     reference_acceleration,
     tracking_errors_into,
 )
-from adaptleg.control.sagittal_adaptive import THETA_UNITS, hold_state_into, with_fault_count
+from adaptleg.control.sagittal_adaptive import THETA_UNITS, with_fault_count
 from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
 from adaptleg.models.regressor import THETA_SIZE, regressor_of_into
@@ -147,7 +147,7 @@ def sagittal_dcal_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
     faults = 0
     finite = finite and math.isfinite(spare.forces[0] + spare.forces[1] + np.sum(spare.theta))
     if not finite:
-        hold_state_into(state, spare)
+        copy_arrays_into(state, spare)
         faults = next_fault_count(state.fault_count, False)
     new = with_fault_count(spare, faults)
     return new.forces, new
