@@ -3,9 +3,16 @@
 import numpy as np
 import pytest
 from hypothesis import given
+from hypothesis import strategies as st
 
 from adaptleg import SagittalLeg
-from adaptleg.models.regressor import THETA_LABELS, THETA_SIZE, regressor, regressor_into
+from adaptleg.models.regressor import (
+    THETA_LABELS,
+    THETA_SIZE,
+    inertia_of_theta,
+    regressor,
+    regressor_into,
+)
 
 from conftest import finite, joint_angles, joint_rates, vector2
 
@@ -54,3 +61,18 @@ def test_regressor_into_fills_in_place():
 def test_labels_cover_theta():
     """Every θ entry has a symbol, meaning and unit."""
     assert len(THETA_LABELS) == THETA_SIZE == 10
+
+
+@given(q=joint_angles, dqrv=vector2(-20, 20), theta=st.lists(finite(-5, 5), min_size=4, max_size=4))
+def test_the_inertia_of_any_theta_is_the_one_its_regressor_applies(q, dqrv, theta):
+    """W_Drv (3.43)·θ_D = D̂(q)·q̇_rv for any θ's inertia entries (the M̂ a law divides by),
+    and at θ* it is D(q) of (3.18)–(3.20)."""
+    s2, c2 = np.sin(q[1]), np.cos(q[1])
+    d11, d12, d22 = inertia_of_theta(s2, c2, *theta)
+    w = regressor(q, np.zeros(2), np.zeros(2), dqrv)
+    np.testing.assert_allclose(w[:, :4] @ np.array(theta), [[d11, d12], [d12, d22]] @ dqrv,
+                               rtol=1e-12, atol=1e-12 * (1 + np.abs(w[:, :4]).sum()))  # fmt: skip
+    leg = SagittalLeg.thor()
+    at_truth = inertia_of_theta(s2, c2, *leg.theta_star()[:4])
+    truth = leg.mass_matrix(q)
+    np.testing.assert_allclose(at_truth, [truth[0, 0], truth[0, 1], truth[1, 1]], rtol=1e-12)

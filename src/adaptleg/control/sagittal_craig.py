@@ -48,7 +48,7 @@ from adaptleg.control.reference_model import (
 from adaptleg.control.sagittal_adaptive import THETA_UNITS, sagittal_initial_state
 from adaptleg.models.actuator_geometry import moment_arm_of
 from adaptleg.models.parameters import ActuatorGeometry
-from adaptleg.models.regressor import THETA_SIZE, regressor_of_into
+from adaptleg.models.regressor import THETA_SIZE, inertia_of_theta, regressor_of_into
 from adaptleg.models.sagittal_dynamics import joint_trig
 
 # The acceleration estimate's low-pass: 20 Hz, ten times the slowest pole of the thesis's
@@ -273,13 +273,10 @@ def sagittal_craig_step(params, state, q, dq, qd, dqd, ddqd, dt, spare):
         for k in range(THETA_SIZE):
             total += w[j, k] * _estimate(params, k, state.theta)
         spare.torques[j] = total
-    # M̂(q) from the estimates' inertia entries (W_Drv (3.43): D11 = θ1 + θ2·s2 + θ3·c2,
-    # D12 = θ4 + (θ2·s2 + θ3·c2)/2, D22 = θ4)
     s2, c2 = trig[2], trig[3]
-    coupling = _estimate(params, 1, state.theta) * s2 + _estimate(params, 2, state.theta) * c2
-    d22 = _estimate(params, 3, state.theta)
-    d11 = _estimate(params, 0, state.theta) + coupling
-    d12 = d22 + 0.5 * coupling
+    d11, d12, d22 = inertia_of_theta(  # M̂(q): the estimates' inertia entries
+        s2, c2, _estimate(params, 0, state.theta), _estimate(params, 1, state.theta),
+        _estimate(params, 2, state.theta), _estimate(params, 3, state.theta))  # fmt: skip
     det = d11 * d22 - d12 * d12
     invertible = d11 > 0.0 and det >= params.min_inertia_det
     ev = errors[2:]

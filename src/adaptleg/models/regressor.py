@@ -80,6 +80,16 @@ def regressor_of_into(out, trig, dq, qrv, dqrv):
     out[1, 9] = c12
 
 
+@kernel(inline="always")
+def inertia_of_theta(s2, c2, theta_d1, theta_d2, theta_d3, theta_d4):
+    """(D11, D12 = D21, D22) [kg·m²] that W_Drv (3.43) applies for θ's inertia entries (any θ,
+    not only θ*): D11 = θ_D1 + θ_D2·sin q2 + θ_D3·cos q2, D12 = θ_D4 + (θ_D2·sin q2 +
+    θ_D3·cos q2)/2, D22 = θ_D4, so that W_Drv·θ_D = D·q̇_rv. The mass matrix an estimate
+    stands for (a law that divides by M̂)."""
+    coupling = theta_d2 * s2 + theta_d3 * c2
+    return theta_d1 + coupling, theta_d4 + 0.5 * coupling, theta_d4
+
+
 @kernel
 def diagonal_inertia_regressor_into(out, q, dq, qrv, dqrv):
     """W of (3.54) for a model whose mass matrix is diag(D11, D22) (chapter 6, after Horowitz
