@@ -13,6 +13,7 @@ drives' PWM pickup, the broadband noise it leaves. ``adaptleg conditioning-study
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from typing import NamedTuple
@@ -32,9 +33,11 @@ PERIOD_S = 1e-3  # the force loops' and the boards' 1 kHz
 NOISE_SAMPLES = 20_000
 
 
+@functools.cache
 def mount_resonance_hz() -> float:
     """The nut on the load cell and the printed mounts: the actuator's series stiffness on the
-    rotor's reflected mass (1000 N/mm on 33 kg: 28 Hz), where a lag costs the force loop."""
+    rotor's reflected mass (1000 N/mm on 33 kg: 28 Hz), where a lag costs the force loop. Read
+    from the actuator's description once (every column asks for it)."""
     actuator = load_actuator_description()
     mass = reflected_mass(actuator.motor, actuator.transmission)
     return math.sqrt(actuator.transmission.stiffness_n_per_m / mass) / (2 * math.pi)
