@@ -1,5 +1,5 @@
 """adaptleg's commands: model, list, show, run, compare, sweep, bench, lab-sensitivity,
-conditioning-study, emulate, hardware, excite, warmup.
+conditioning-study, emulate, hardware, excite, identify, warmup.
 
 A thin layer over the library: each command is a library call. User errors (``AdaptLegError``)
 print one line on stderr and exit with code 2, having written nothing.

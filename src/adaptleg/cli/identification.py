@@ -1,4 +1,5 @@
-"""``adaptleg excite``: an exciting trajectory for identifying a leg (``identification``)."""
+"""``adaptleg excite``: an exciting trajectory for identifying a leg; ``adaptleg identify``: the
+leg identified from a run's log (``identification``)."""
 
 from __future__ import annotations
 
@@ -52,6 +53,62 @@ def command_excite(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_identify(args: argparse.Namespace) -> int:
+    from adaptleg.identification.joint_log import read_joint_log
+    from adaptleg.identification.log_identification import (
+        identification_file,
+        identify_log,
+        prediction_rms,
+    )
+
+    log = read_joint_log(args.run_dir)
+    validation = read_joint_log(args.validate) if args.validate else None
+    out = Path(args.out or f"{log.leg.name}-identified.toml")
+    with new_file(out, "--out") as partial:
+        identified = identify_log(log, args.method, args.cutoff_hz)
+        checked = prediction_rms(identified, validation) if validation is not None else None
+        partial.write_text(identification_file(identified, str(args.run_dir)), "utf-8")
+    for line in identification_report(identified, checked, args.validate):
+        print(line)
+    print(f"wrote {out}")
+    return 0
+
+
+def identification_report(identified, checked, validation_dir) -> list[str]:
+    """What ``adaptleg identify`` prints: the filter, the table, the check, the validation."""
+    from adaptleg.studies.figure_format import to_markdown
+
+    fit, motion = identified.fit, identified.motion
+    lines = [f"{len(identified.joints)} joints ({', '.join(identified.joints)}); "
+             f"{len(fit.values)} base parameters from {fit.rows} equations "
+             f"({fit.method}, condition number {fit.condition_number:.3g})",
+             f"filter: zero-phase Butterworth at {motion.cutoff_hz:.3g} Hz (the trajectory's "
+             f"bandwidth {identified.bandwidth_hz:.3g} Hz × 10), every {motion.decimation}th "
+             "sample kept", ""]  # fmt: skip
+    header = ["base parameter (leading column)", "identified", "σ", "σ/|value|", "CAD"]
+    if identified.truth is not None:
+        header.append("simulated plant")
+    rows = []
+    for i, name in enumerate(identified.names):
+        relative = fit.relative_std[i]
+        row = [name, f"{fit.values[i]:.6g}", f"{fit.std[i]:.2g}",
+               f"{100 * relative:.2g} %" if math.isfinite(relative) else "-",
+               f"{identified.cad[i]:.6g}"]  # fmt: skip
+        if identified.truth is not None:
+            row.append(f"{identified.truth[i]:.6g}")
+        rows.append(row)
+    lines += [to_markdown(header, rows), ""]
+    lines.append("full parameters nearest the CAD: " + (
+        "physically consistent" if not identified.violations
+        else "not physically consistent: " + "; ".join(identified.violations)))
+    if checked is not None:
+        error, size = checked
+        lines.append(f"validation on {validation_dir}: torque RMS error " + ", ".join(
+            f"{j} {e:.3g} N·m ({100 * e / s:.2g} % of {s:.3g})"
+            for j, e, s in zip(identified.joints, error, size, strict=True)))
+    return lines
+
+
 def add_commands(commands) -> None:
     excite = commands.add_parser(
         "excite", help="design an exciting trajectory to identify a leg (Fourier series)")
@@ -66,3 +123,17 @@ def add_commands(commands) -> None:
     excite.add_argument("--out", metavar="FILE",
                         help="the trajectory file (default LEG-excitation.toml)")
     excite.set_defaults(handler=command_excite)
+
+    identify = commands.add_parser(
+        "identify", help="identify a leg's base parameters from a run's log (least squares)")
+    identify.add_argument("run_dir", metavar="RUN_DIR",
+                          help="a run of a URDF leg (its angles and strut forces or torques)")
+    identify.add_argument("--method", default="wls", choices=("ols", "wls"),
+                          help="ordinary, or each joint weighted by its noise (default wls)")
+    identify.add_argument("--cutoff-hz", type=float, metavar="F",
+                          help="the low-pass's cutoff (default 10 × the trajectory's bandwidth)")
+    identify.add_argument("--validate", metavar="RUN_DIR",
+                          help="a second run of the leg: the identified model's torque error")
+    identify.add_argument("--out", metavar="FILE",
+                          help="the identification file (default LEG-identified.toml)")
+    identify.set_defaults(handler=command_identify)

@@ -125,6 +125,9 @@ SIX_JOINTS = {  # thor_6dof.urdf: ankle roll, ankle pitch, knee, hip pitch, hip 
     "parameters": "base",
     "law.friction_columns": "none",  # or "viscous" (rotor inertia, viscous) or "coulomb" (+ it)
     "initial.theta_fraction": 0.5,
+    # A file of ``adaptleg identify`` to start θ from instead of theta_fraction·θ*_CAD (its
+    # joints the run's; empty: the fraction):
+    "law.theta0_file": "",
     "initial.q_deg": _six(-2, -4, -31, 2, 2, -3),  # 2-6° off the reference's start
     "gains.stiffness": _six(300, 300, 150, 100, 100, 20),
     "gains.damping": _six(30, 30, 15, 10, 10, 2),
@@ -209,16 +212,29 @@ def _leg_files(config: dict, default: str) -> tuple[Path, Path | None]:
     return urdf, sidecar if sidecar.exists() else None
 
 
+def plant_parameters(config: dict, leg) -> tuple[np.ndarray, list[np.ndarray]]:
+    """(π, [rotor inertias, viscous, Coulomb]) of the leg a run with ``config`` simulates: the
+    drawn leg's bodies varied by ``plant.variation_percent``, the payload added, the
+    ``plant.*`` friction."""
+    varied = printing_variation(leg.inertial_parameters(),
+                                config["plant.variation_percent"] / 100.0, config["plant.seed"])
+    true = with_point_mass(leg, varied, config["payload.link"], config["payload_kg"],
+                           np.asarray(config["payload.point_mm"]) / 1e3)  # fmt: skip
+    friction = [np.asarray(config[f"plant.{k}"], dtype=float)
+                for k in ("rotor_inertia_kg_m2", "viscous_n_m_s_per_rad", "coulomb_n_m")]
+    return true, friction
+
+
+def extended_parameters(inertial: np.ndarray, rotor, viscous, coulomb) -> np.ndarray:
+    """π followed by each joint's (rotor inertia, viscous, Coulomb): the extended columns'."""
+    return np.concatenate([inertial, np.column_stack([rotor, viscous, coulomb]).ravel()])
+
+
 def _check_per_joint(config: dict, joints: tuple[str, ...]) -> None:
     for key in PER_JOINT_KEYS:
         if len(config[key]) != len(joints):
             raise ConfigurationError(f"{key}: expected {len(joints)} values, one per joint "
                                      f"({', '.join(joints)}), got {len(config[key])}")
-
-
-def _extended(inertial: np.ndarray, rotor, viscous, coulomb) -> np.ndarray:
-    """π followed by each joint's (rotor inertia, viscous, Coulomb): the extended columns'."""
-    return np.concatenate([inertial, np.column_stack([rotor, viscous, coulomb]).ravel()])
 
 
 def _stacked(leg, generated, law: str, rng: np.random.Generator) -> np.ndarray:
@@ -257,12 +273,7 @@ class UrdfSetup:
             StrutKinematics(self.leg, struts)  # checks the struts' joints and links
         self.generated = GeneratedLeg(self.leg, struts)
         drawn = self.leg.inertial_parameters()
-        varied = printing_variation(drawn, config["plant.variation_percent"] / 100.0,
-                                    config["plant.seed"])  # fmt: skip
-        true = with_point_mass(self.leg, varied, config["payload.link"], config["payload_kg"],
-                               np.asarray(config["payload.point_mm"]) / 1e3)  # fmt: skip
-        friction = [np.asarray(config[f"plant.{k}"], dtype=float)
-                    for k in ("rotor_inertia_kg_m2", "viscous_n_m_s_per_rad", "coulomb_n_m")]
+        true, friction = plant_parameters(config, self.leg)
         # Two maps: the plant's and the controller's, each with its own scratch arrays.
         plant = make_urdf_leg_plant(self.generated,
                                     make_actuation_map(self.generated, struts, self.joints),
@@ -280,16 +291,36 @@ class UrdfSetup:
         stacked = stacked_regressor(lambda rng: _stacked(self.leg, self.generated, law, rng),
                                     NORMALIZING_STATES)  # fmt: skip
         self.theta_star_cad, self.theta_star_true, self.columns = self._parameter_set(
-            config, stacked, _extended(drawn, zeros, zeros, zeros), _extended(true, *friction))
+            config, stacked, extended_parameters(drawn, zeros, zeros, zeros),
+            extended_parameters(true, *friction))
+        identified = self._identified(config)
+        self.theta_identified = None if identified is None else self._parameter_set(
+            config, stacked, extended_parameters(drawn, zeros, zeros, zeros), identified)[1]
         if law == "structure-only":  # φ: the leg's M, C = 0 and g at q(0), as drawn and true
             q0 = np.radians(config["initial.q_deg"])
             self.theta_star_cad, self.theta_star_true = (
                 structure_vector(*self._mass_and_gravity(q0, pi)) for pi in (drawn, true))
+            if identified is not None:
+                self.theta_identified = structure_vector(
+                    *self._mass_and_gravity(q0, identified[: drawn.size]))
             self.columns = np.arange(structure_size(self.leg.n))
         # E‖Y_j‖² over the stacked states (n rows each), for Γ_j = γ / E‖Y_j‖²
         energy = np.mean(stacked.reshape(-1, self.leg.n, stacked.shape[1]) ** 2,
                          axis=(0, 1)) * self.leg.n  # fmt: skip
         self.gains, self.state = self._gains(config, energy[self.columns])
+
+    def _identified(self, config) -> np.ndarray | None:
+        """The full parameters of ``law.theta0_file`` (None when it is empty)."""
+        if not config["law.theta0_file"]:
+            return None
+        if self.controller.fraction is not None:
+            raise ConfigurationError(f"law.theta0_file with controller = "
+                                     f"{config['controller']!r}, which starts from θ*_CAD "
+                                     "(allowed: a controller that starts from "
+                                     "initial.theta_fraction, e.g. fixed or adaptive)")  # fmt: skip
+        from adaptleg.models.identified_file import read_full_parameters
+
+        return read_full_parameters(config["law.theta0_file"], self.joints)
 
     def _on_mujoco(self, config, urdf, struts, true: np.ndarray, friction, foot) -> object:
         """The leg on MuJoCo's physics (kept alive by this setup): the same π, rotor inertias
@@ -339,13 +370,14 @@ class UrdfSetup:
 
     def _gains(self, config, energy: np.ndarray):
         law, adaptive, fraction = self.controller
-        if law == "structure-only":
-            fraction = config["initial.theta_fraction"] if fraction is None else fraction
-            return self._structure_gains(config, fraction * self.theta_star_cad)
-        gamma = config["gains.adaptation_gain"] / np.maximum(energy, 1e-12) if adaptive else (
-            np.zeros(self.columns.size))
         fraction = config["initial.theta_fraction"] if fraction is None else fraction
         theta0 = fraction * self.theta_star_cad
+        if self.theta_identified is not None:
+            theta0 = self.theta_identified
+        if law == "structure-only":
+            return self._structure_gains(config, theta0)
+        gamma = config["gains.adaptation_gain"] / np.maximum(energy, 1e-12) if adaptive else (
+            np.zeros(self.columns.size))
         gains = make_joint_space_adaptive_params(
             self.generated, self.columns, config["gains.stiffness"], config["gains.damping"],
             gamma, config["gains.omega_n_rad_per_s"], config["gains.zeta"],

@@ -1,0 +1,73 @@
+"""The file of an identified leg (``adaptleg identify`` writes it; ``law.theta0_file`` reads
+it): its base parameters with their standard deviations, and the full parameters nearest the
+CAD with those base parameters, in the identification regressor's columns
+(``identification_columns``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import tomli_w
+
+from adaptleg.config import parse_toml, tomllib
+from adaptleg.errors import AdaptLegError
+from adaptleg.models.urdf_leg import BODY_PARAMETER_NAMES
+
+FORMAT = "identified"
+EXTRA_NAMES = ("rotor_inertia", "viscous", "coulomb")  # each joint's, after the bodies'
+
+
+def identification_columns(joints: tuple[str, ...]) -> list[str]:
+    """The identification regressor's columns: each body's (named by its joint) 10 inertial
+    parameters, then each joint's 3 extras."""
+    return ([f"{j}.{p}" for j in joints for p in BODY_PARAMETER_NAMES]
+            + [f"{j}.{e}" for j in joints for e in EXTRA_NAMES])  # fmt: skip
+
+
+def identified_text(joints: tuple[str, ...], summary: dict, base: list[tuple[str, float, float]],
+                    full: np.ndarray, violations: list[str]) -> str:  # fmt: skip
+    """The file's text: ``summary`` (source, method, cutoff…), the base parameters as
+    (name, value, σ), the full parameters and what makes them unphysical."""
+    document = {
+        "format": FORMAT,
+        **summary,
+        "joints": list(joints),
+        "base": [{"name": name, "value": float(v), "std": float(s)} for name, v, s in base],
+        "full": {"names": identification_columns(joints), "values": [float(v) for v in full],
+                 "violations": list(violations)},
+    }  # fmt: skip
+    header = ("# A leg identified from a log (adaptleg identify): its base parameters (each "
+              "named by its leading\n# column, with its standard deviation), and the full "
+              "parameters nearest the CAD with those\n# base parameters (what a scenario "
+              "starts from: law.theta0_file).\n")
+    return header + tomli_w.dumps(document)
+
+
+def read_full_parameters(path: str | Path, joints: tuple[str, ...]) -> np.ndarray:
+    """The full parameters of an identification file, for a leg of ``joints``.
+
+    Raises:
+        AdaptLegError: unreadable, not an identification, or of other joints.
+    """
+    path = Path(path)
+    try:
+        document = parse_toml(path.read_text("utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        raise AdaptLegError(f"{path}: cannot read the identified parameters ({error})") from None
+    if document.get("format") != FORMAT:
+        raise AdaptLegError(f"{path}: format = {document.get('format')!r} (allowed: "
+                            f"{FORMAT!r}, a file of adaptleg identify)")  # fmt: skip
+    try:
+        found = tuple(str(j) for j in document["joints"])
+        values = np.asarray(document["full"]["values"], dtype=float)
+    except (KeyError, TypeError, ValueError) as error:
+        raise AdaptLegError(f"{path}: not a file of adaptleg identify ({error})") from None
+    if found != tuple(joints):
+        raise AdaptLegError(f"{path}: identified joints {', '.join(found)}, not the run's "
+                            f"{', '.join(joints)}")  # fmt: skip
+    size = len(identification_columns(found))
+    if values.shape != (size,) or not np.all(np.isfinite(values)):
+        raise AdaptLegError(f"{path}: full.values must be {size} finite numbers (10 per body, "
+                            "3 per joint)")  # fmt: skip
+    return values

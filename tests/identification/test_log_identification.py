@@ -1,0 +1,189 @@
+"""Identifying a leg from a log: exact data give the base parameters back to 1e-6; a simulated
+closed-loop run of a leg printed 30 % off its CAD gives that leg back, not the CAD; with the
+lab's sensor noise added the truth lies within ±3σ; the physical check; the file a run starts
+from; the command's errors."""
+
+import numpy as np
+import pytest
+
+from adaptleg.cli import main
+from adaptleg.errors import AdaptLegError
+from adaptleg.identification.least_squares import (
+    filtered_motion,
+    fit_base_parameters,
+    trajectory_bandwidth_hz,
+)
+from adaptleg.simulation.sensors import encoder_reading
+
+pytest.importorskip("pinocchio")
+
+from adaptleg.identification.excitation import design_excitation  # noqa: E402
+from adaptleg.identification.joint_log import JointLog, read_joint_log  # noqa: E402
+from adaptleg.identification.log_identification import (  # noqa: E402
+    identify_log,
+    prediction_rms,
+    stacked_rows,
+)
+from adaptleg.identification.physical_consistency import (  # noqa: E402
+    nearest_full_parameters,
+    pseudo_inertia,
+    violations,
+)
+from adaptleg.identification.urdf_identification import urdf_identification  # noqa: E402
+from adaptleg.models.identified_file import read_full_parameters  # noqa: E402
+from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg  # noqa: E402
+from adaptleg.simulation.trajectory_file import trajectory_text  # noqa: E402
+
+JOINTS = ("ankle_pitch", "knee_pitch")
+RATE_HZ = 1000.0
+ENCODER_BITS = 15  # the Gurley A19's
+LOAD_CELL_NOISE_N = 1.4  # the lab profile's 5 mV RMS (1 count), in newtons
+
+
+@pytest.fixture(scope="module")
+def sagittal():
+    return urdf_identification(UrdfLeg.from_urdf(shipped_leg("thor_sagittal.urdf")))
+
+
+@pytest.fixture(scope="module")
+def designed(sagittal):
+    return design_excitation(sagittal.regressor, sagittal.base, sagittal.cad, sagittal.limits,
+                             10.0, 3)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def varied_run(tmp_path_factory, designed):
+    """urdf-sagittal-tracking on the designed file, its leg printed ±30 % off the CAD, 20 s."""
+    from adaptleg.scenarios import get_scenario
+
+    root = tmp_path_factory.mktemp("identify")
+    path = root / "excite.toml"
+    path.write_text(trajectory_text(designed.trajectory, JOINTS, "thor_sagittal",
+                                    designed.condition_number))  # fmt: skip
+    run = get_scenario("urdf-sagittal-tracking").run({
+        "trajectory.file": str(path), "duration_s": 20.0, "controller": "ideal",
+        "plant.variation_percent": 30.0, "plant.seed": 3})  # fmt: skip
+    return run.save(root / "run", plots=False)
+
+
+def test_exact_data_give_the_base_parameters_back_to_1e_6(sagittal, designed):
+    """Angles sampled from the series and torques from the inverse dynamics of a leg with
+    viscous friction and rotor inertias: filtered, differentiated and fitted, every base
+    parameter comes back to 1e-6 of the vector's size, by both methods."""
+    time = np.arange(0.0, 20.0, 1.0 / RATE_HZ)
+    q, dq, ddq = designed.trajectory.at(time)
+    full = sagittal.cad.copy()
+    full[-6:] = (0.01, 0.5, 0.0, 0.02, 0.8, 0.0)  # (rotor, viscous, Coulomb) per joint
+    torque = np.array([sagittal.regressor(*state) @ full for state in zip(q, dq, ddq)])
+    truth = sagittal.base.of(full)
+    bandwidth = trajectory_bandwidth_hz(time, q)
+    assert bandwidth == pytest.approx(0.3, abs=0.01)  # the third harmonic of a 10 s period
+    motion = filtered_motion(time, q, torque, 10 * bandwidth)
+    for method in ("ols", "wls"):
+        fit = fit_base_parameters(stacked_rows(sagittal, motion), motion.torque, method)
+        assert np.max(np.abs(fit.values - truth)) < 1e-6 * np.linalg.norm(truth), method
+
+
+def test_a_run_of_a_leg_printed_30_percent_off_identifies_that_leg(varied_run):
+    """The closed loop at 1 kHz, noise-free: the plant's base parameters to 2e-3 (what its
+    sampling allows: docs/design.md D30), where the CAD is ≥ 10 % away; the full parameters
+    nearest the CAD are physical; the fitted model predicts the log's torques to 1 %."""
+    log = read_joint_log(varied_run)
+    identified = identify_log(log, "wls")
+    truth, cad = identified.truth, identified.cad
+    assert truth is not None
+    assert np.linalg.norm(identified.fit.values - truth) < 2e-3 * np.linalg.norm(truth)
+    assert np.linalg.norm(cad - truth) > 0.1 * np.linalg.norm(truth)
+    assert identified.violations == []
+    assert identified.motion.cutoff_hz == pytest.approx(3.0, abs=0.1)
+    error, size = prediction_rms(identified, log)
+    assert np.all(error < 0.01 * size)
+
+
+def _noisy(log: JointLog, rng: np.random.Generator) -> JointLog:
+    """The log as the lab's sensors read it: the 15-bit encoders' steps, and the load cells'
+    noise through the moment arms (each strut drives one joint here)."""
+    from adaptleg.models.strut_actuators import StrutKinematics, load_struts
+    from adaptleg.scenarios.urdf_simulations import run_leg_files
+
+    _, actuators = run_leg_files(log.config, log.scenario)
+    kinematics = StrutKinematics(log.leg, load_struts(actuators))
+    q = np.vectorize(lambda v: encoder_reading(v, ENCODER_BITS))(log.q_rad)
+    torque = log.torque_n_m.copy()
+    for k in range(len(q)):
+        _, arms = kinematics.lengths_and_moment_arms(q[k])
+        torque[k] += arms.T @ rng.normal(0.0, LOAD_CELL_NOISE_N, size=arms.shape[0])
+    return log._replace(q_rad=q, torque_n_m=torque)
+
+
+def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(varied_run):
+    """Over 8 noise draws, ≥ 95 % of the base parameters lie within ±3σ of the plant's, the σ
+    being what each fit reports."""
+    log = read_joint_log(varied_run)
+    rng = np.random.default_rng(7)
+    inside = []
+    for _ in range(8):
+        identified = identify_log(_noisy(log, rng), "wls")
+        z = np.abs(identified.fit.values - identified.truth) / identified.fit.std
+        inside.extend(z <= 3.0)
+    assert np.mean(inside) >= 0.95
+
+
+def test_the_nearest_full_parameters_have_the_base_ones_and_the_cad_is_physical(sagittal):
+    """A·π = π_b exactly; the CAD's bodies have positive definite pseudo-inertias; a body
+    whose inertia breaks the triangle inequality, a negative mass and a negative viscous
+    coefficient are each named."""
+    rng = np.random.default_rng(0)
+    target = sagittal.base.of(sagittal.cad) * (1 + 0.05 * rng.standard_normal(sagittal.base.count))
+    full = nearest_full_parameters(sagittal.base, target, sagittal.cad, 2)
+    np.testing.assert_allclose(sagittal.base.of(full), target, rtol=1e-10, atol=1e-12)
+    for b in range(2):
+        assert np.linalg.eigvalsh(pseudo_inertia(sagittal.cad[10 * b:10 * b + 10]))[0] > 0
+    assert violations(sagittal.cad, JOINTS) == []
+    broken = sagittal.cad.copy()
+    broken[10 + 9] = 10 * (broken[10 + 4] + broken[10 + 6])  # Izz > Ixx + Iyy
+    broken[0] = -1.0
+    broken[-2] = -0.5  # the knee's viscous
+    found = violations(broken, JOINTS)
+    assert len(found) == 3
+    assert "mass" in found[0] and "pseudo-inertia" in found[1] and "viscous" in found[2]
+
+
+def test_a_run_started_from_the_identified_file_starts_at_the_plants_theta(tmp_path,
+                                                                            varied_run):
+    """``law.theta0_file``: θ(0) is the plant's to 2e-3 where the CAD fraction is far; a file
+    of other joints and one for the ideal controller are refused in one line."""
+    from adaptleg.scenarios import get_scenario
+
+    out = tmp_path / "leg.toml"
+    assert main(["identify", str(varied_run), "--out", str(out)]) == 0
+    assert read_full_parameters(out, JOINTS).shape == (26,)
+    settings = {"plant.variation_percent": 30.0, "plant.seed": 3, "duration_s": 0.01,
+                "controller": "fixed"}  # fmt: skip
+    from_file = get_scenario("urdf-sagittal-tracking").run(
+        {**settings, "law.theta0_file": str(out)})
+    from_cad = get_scenario("urdf-sagittal-tracking").run(settings)
+    assert from_file.metrics["theta.distance_to_true"].value < 2e-3
+    assert from_cad.metrics["theta.distance_to_true"].value > 0.3
+    with pytest.raises(AdaptLegError, match="not the run's"):
+        read_full_parameters(out, ("ankle_pitch",))
+    with pytest.raises(AdaptLegError, match="starts from θ\\*_CAD"):
+        get_scenario("urdf-sagittal-tracking").run(
+            {**settings, "controller": "ideal", "law.theta0_file": str(out)})
+
+
+def test_the_command_prints_its_table_validates_and_refuses_in_one_line(tmp_path, capsys,
+                                                                         varied_run):
+    out = tmp_path / "id.toml"
+    assert main(["identify", str(varied_run), "--method", "ols", "--validate",
+                 str(varied_run), "--out", str(out)]) == 0  # fmt: skip
+    printed = capsys.readouterr().out
+    assert "11 base parameters" in printed and "validation on" in printed
+    assert "physically consistent" in printed
+    assert main(["identify", str(varied_run), "--out", str(out)]) == 2  # exists
+    assert main(["identify", str(tmp_path), "--out", str(tmp_path / "a.toml")]) == 2
+    assert main(["identify", str(varied_run), "--cutoff-hz", "900",
+                 "--out", str(tmp_path / "b.toml")]) == 2  # fmt: skip
+    errors = capsys.readouterr().err.strip().splitlines()
+    assert len(errors) == 3 and all(line.startswith("adaptleg: error:") for line in errors)
+    assert not (tmp_path / "a.toml").exists() and not (tmp_path / "b.toml").exists()
