@@ -13,12 +13,13 @@ from __future__ import annotations
 import difflib
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import tomli_w
 
-from adaptleg.errors import ConfigurationError
+from adaptleg.errors import AdaptLegError, ConfigurationError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -35,6 +36,23 @@ def parse_toml(text: str) -> dict:
         return tomllib.loads(text.removeprefix("\ufeff"))
     except RecursionError:
         raise tomllib.TOMLDecodeError("arrays or tables nested too deeply") from None
+
+
+def read_command_file(path: Path, format_name: str, what: str, writer: str) -> dict:
+    """The TOML document of a file one of adaptleg's commands wrote: its ``format`` must be
+    ``format_name`` (``what`` it holds, the ``writer`` command, for the error).
+
+    Raises:
+        AdaptLegError: unreadable, not TOML, or of another format (one line).
+    """
+    try:
+        document = parse_toml(path.read_text("utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        raise AdaptLegError(f"{path}: cannot read the {what} ({error})") from None
+    if document.get("format") != format_name:
+        raise AdaptLegError(f"{path}: format = {document.get('format')!r} (allowed: "
+                            f"{format_name!r}, a file of {writer})")  # fmt: skip
+    return document
 
 
 def parse_value(text: str) -> Any:

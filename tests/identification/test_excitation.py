@@ -21,13 +21,6 @@ from adaptleg.simulation.trajectory_file import read_trajectory, trajectory_text
 
 pytest.importorskip("pinocchio")
 
-from adaptleg.identification.urdf_identification import urdf_identification  # noqa: E402
-from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg  # noqa: E402
-
-
-@pytest.fixture(scope="module")
-def sagittal():
-    return urdf_identification(UrdfLeg.from_urdf(shipped_leg("thor_sagittal.urdf")))
 
 
 @pytest.fixture(scope="module")

@@ -29,20 +29,13 @@ from adaptleg.identification.physical_consistency import (  # noqa: E402
     pseudo_inertia,
     violations,
 )
-from adaptleg.identification.urdf_identification import urdf_identification  # noqa: E402
 from adaptleg.models.identified_file import read_full_parameters  # noqa: E402
-from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg  # noqa: E402
 from adaptleg.simulation.trajectory_file import trajectory_text  # noqa: E402
 
 JOINTS = ("ankle_pitch", "knee_pitch")
 RATE_HZ = 1000.0
 ENCODER_BITS = 15  # the Gurley A19's
 LOAD_CELL_NOISE_N = 1.4  # the lab profile's 5 mV RMS (1 count), in newtons
-
-
-@pytest.fixture(scope="module")
-def sagittal():
-    return urdf_identification(UrdfLeg.from_urdf(shipped_leg("thor_sagittal.urdf")))
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
-from adaptleg.config import parse_toml, tomllib
+from adaptleg.config import read_command_file
 from adaptleg.errors import AdaptLegError
 from adaptleg.models.urdf_leg import BODY_PARAMETER_NAMES
 
@@ -51,13 +51,7 @@ def read_full_parameters(path: str | Path, joints: tuple[str, ...]) -> np.ndarra
         AdaptLegError: unreadable, not an identification, or of other joints.
     """
     path = Path(path)
-    try:
-        document = parse_toml(path.read_text("utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise AdaptLegError(f"{path}: cannot read the identified parameters ({error})") from None
-    if document.get("format") != FORMAT:
-        raise AdaptLegError(f"{path}: format = {document.get('format')!r} (allowed: "
-                            f"{FORMAT!r}, a file of adaptleg identify)")  # fmt: skip
+    document = read_command_file(path, FORMAT, "identified parameters", "adaptleg identify")
     try:
         found = tuple(str(j) for j in document["joints"])
         values = np.asarray(document["full"]["values"], dtype=float)

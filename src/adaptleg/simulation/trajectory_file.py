@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
-from adaptleg.config import parse_toml, tomllib
+from adaptleg.config import read_command_file
 from adaptleg.errors import AdaptLegError, ConfigurationError
 from adaptleg.simulation.trajectory import FourierTrajectory, SineTrajectory, trajectory_from_config
 
@@ -45,13 +45,7 @@ def read_trajectory(path: str | Path) -> tuple[FourierTrajectory, tuple[str, ...
         AdaptLegError: The file is unreadable, not TOML, or not such a trajectory.
     """
     path = Path(path)
-    try:
-        document = parse_toml(path.read_text("utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise AdaptLegError(f"{path}: cannot read the trajectory ({error})") from None
-    if document.get("format") != FORMAT:
-        raise AdaptLegError(f"{path}: format = {document.get('format')!r} (allowed: "
-                            f"{FORMAT!r}, a file of adaptleg excite)")  # fmt: skip
+    document = read_command_file(path, FORMAT, "trajectory", "adaptleg excite")
     try:
         joints = tuple(str(j) for j in document["joints"])
         period = float(document["period_s"])
