@@ -25,7 +25,8 @@ from adaptleg.identification.log_identification import (  # noqa: E402
     stacked_rows,
 )
 from adaptleg.identification.physical_consistency import (  # noqa: E402
-    nearest_full_parameters,
+    body_parameters,
+    physical_parameters,
     pseudo_inertia,
     violations,
 )
@@ -79,16 +80,16 @@ def test_exact_data_give_the_base_parameters_back_to_1e_6(sagittal, designed):
 
 def test_a_run_of_a_leg_printed_30_percent_off_identifies_that_leg(varied_run):
     """The closed loop at 1 kHz, noise-free: the plant's base parameters to 2e-3 (what its
-    sampling allows: docs/design.md D30), where the CAD is ≥ 10 % away; the full parameters
-    nearest the CAD are physical; the fitted model predicts the log's torques to 1 %."""
+    sampling allows: docs/design.md D30), where the CAD is ≥ 10 % away; a physical leg lies
+    within 3σ of them; the fitted model predicts the log's torques to 1 %."""
     log = read_joint_log(varied_run)
     identified = identify_log(log, "wls")
     truth, cad = identified.truth, identified.cad
     assert truth is not None
     assert np.linalg.norm(identified.fit.values - truth) < 2e-3 * np.linalg.norm(truth)
     assert np.linalg.norm(cad - truth) > 0.1 * np.linalg.norm(truth)
-    assert identified.violations == []
-    assert identified.motion.cutoff_hz == pytest.approx(3.0, abs=0.1)
+    assert identified.consistent and violations(identified.physical.full, JOINTS) == []
+    assert identified.motion.cutoff_hz >= 3.0  # 10 × the reference's third harmonic at least
     error, size = prediction_rms(identified, log)
     assert np.all(error < 0.01 * size)
 
@@ -122,24 +123,39 @@ def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(varied_run):
     assert np.mean(inside) >= 0.95
 
 
-def test_the_nearest_full_parameters_have_the_base_ones_and_the_cad_is_physical(sagittal):
-    """A·π = π_b exactly; the CAD's bodies have positive definite pseudo-inertias; a body
-    whose inertia breaks the triangle inequality, a negative mass and a negative viscous
-    coefficient are each named."""
-    rng = np.random.default_rng(0)
-    target = sagittal.base.of(sagittal.cad) * (1 + 0.05 * rng.standard_normal(sagittal.base.count))
-    full = nearest_full_parameters(sagittal.base, target, sagittal.cad, 2)
-    np.testing.assert_allclose(sagittal.base.of(full), target, rtol=1e-10, atol=1e-12)
+def test_the_physical_leg_search_finds_a_printed_leg_and_not_an_impossible_one(sagittal):
+    """Base parameters of a leg printed 20 % off: a physical leg with those, to 1e-6σ, its
+    every body's pseudo-inertia positive definite. Base parameters no leg has (a body's mass
+    moment flipped past what its inertia allows, a negative viscous coefficient) are far from
+    every physical leg. The pseudo-inertia and its inverse are inverses; a broken body, a
+    negative mass and a negative coefficient are each named."""
+    from adaptleg.models.inertial_edits import printing_variation
+
+    varied = sagittal.cad.copy()
+    varied[:20] = printing_variation(sagittal.cad[:20], 0.2, 1)
+    varied[-6:] = (0.01, 0.5, 0.1, 0.02, 0.8, 0.2)
+    target = sagittal.base.of(varied)
+    std = 1e-6 * np.abs(target) + 1e-9
+    found = physical_parameters(sagittal.base, target, std, sagittal.cad, 2)
+    assert found.worst_sigmas < 1.0 and violations(found.full, JOINTS) == []
+    impossible = target.copy()
+    impossible[-1] = -0.3  # (a viscous or Coulomb column: negative)
+    impossible_fit = physical_parameters(sagittal.base, impossible, std, sagittal.cad, 2)
+    assert impossible_fit.worst_sigmas > 100  # (0.3 against the 1e-3 resolution)
     for b in range(2):
-        assert np.linalg.eigvalsh(pseudo_inertia(sagittal.cad[10 * b:10 * b + 10]))[0] > 0
+        body = sagittal.cad[10 * b:10 * b + 10]
+        assert np.linalg.eigvalsh(pseudo_inertia(body))[0] > 0
+        np.testing.assert_allclose(body_parameters(pseudo_inertia(body)), body, rtol=1e-12,
+                                   atol=1e-15)  # fmt: skip
     assert violations(sagittal.cad, JOINTS) == []
     broken = sagittal.cad.copy()
     broken[10 + 9] = 10 * (broken[10 + 4] + broken[10 + 6])  # Izz > Ixx + Iyy
     broken[0] = -1.0
     broken[-2] = -0.5  # the knee's viscous
-    found = violations(broken, JOINTS)
-    assert len(found) == 3
-    assert "mass" in found[0] and "pseudo-inertia" in found[1] and "viscous" in found[2]
+    found_lines = violations(broken, JOINTS)
+    assert len(found_lines) == 3
+    assert "mass" in found_lines[0] and "pseudo-inertia" in found_lines[1]
+    assert "viscous" in found_lines[2]
 
 
 def test_a_run_started_from_the_identified_file_starts_at_the_plants_theta(tmp_path,

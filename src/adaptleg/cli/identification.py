@@ -82,8 +82,8 @@ def identification_report(identified, checked, validation_dir) -> list[str]:
     lines = [f"{len(identified.joints)} joints ({', '.join(identified.joints)}); "
              f"{len(fit.values)} base parameters from {fit.rows} equations "
              f"({fit.method}, condition number {fit.condition_number:.3g})",
-             f"filter: zero-phase Butterworth at {motion.cutoff_hz:.3g} Hz (the trajectory's "
-             f"bandwidth {identified.bandwidth_hz:.3g} Hz × 10), every {motion.decimation}th "
+             f"filter: zero-phase Butterworth at {motion.cutoff_hz:.3g} Hz (the motion's "
+             f"bandwidth: {identified.bandwidth_hz:.3g} Hz), every {motion.decimation}th "
              "sample kept", ""]  # fmt: skip
     header = ["base parameter (leading column)", "identified", "σ", "σ/|value|", "CAD"]
     if identified.truth is not None:
@@ -98,9 +98,7 @@ def identification_report(identified, checked, validation_dir) -> list[str]:
             row.append(f"{identified.truth[i]:.6g}")
         rows.append(row)
     lines += [to_markdown(header, rows), ""]
-    lines.append("full parameters nearest the CAD: " + (
-        "physically consistent" if not identified.violations
-        else "not physically consistent: " + "; ".join(identified.violations)))
+    lines.append(identified.consistency())
     if checked is not None:
         error, size = checked
         lines.append(f"validation on {validation_dir}: torque RMS error " + ", ".join(
@@ -131,7 +129,7 @@ def add_commands(commands) -> None:
     identify.add_argument("--method", default="wls", choices=("ols", "wls"),
                           help="ordinary, or each joint weighted by its noise (default wls)")
     identify.add_argument("--cutoff-hz", type=float, metavar="F",
-                          help="the low-pass's cutoff (default 10 × the trajectory's bandwidth)")
+                          help="the low-pass's cutoff (default 10 × the motion's bandwidth)")
     identify.add_argument("--validate", metavar="RUN_DIR",
                           help="a second run of the leg: the identified model's torque error")
     identify.add_argument("--out", metavar="FILE",

@@ -5,7 +5,8 @@ The torques are what a real leg measures: a strut-driven joint's from the struts
 load cells) through the moment arms at the measured angles, τ = (∂L/∂q)ᵀ·F (virtual work); any
 other joint's is its logged torque (a rotary drive's, from its current). The velocities and
 accelerations are not read, even where a simulation logs them: a board logs angles only
-(``least_squares.filtered_motion`` differentiates them).
+(``least_squares.filtered_motion`` differentiates them). Each torque is held for a control
+period (``torque_hold_s``), which delays it by half of one against the motion.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ class JointLog(NamedTuple):
     q_rad: np.ndarray  # (samples, joints)
     torque_n_m: np.ndarray  # (samples, joints)
     q_desired_rad: np.ndarray | None  # the reference, where the log has it
+    torque_hold_s: float  # how long each logged torque was held (0: it changed smoothly)
 
 
 def _column(files, name: str, directory: Path) -> np.ndarray:
@@ -76,7 +78,16 @@ def read_joint_log(directory: str | Path) -> JointLog:
     names = [f"qd_{j}_rad" for j in leg.joint_names]
     desired = (np.column_stack([_column(files, name, directory) for name in names])
                if all(name in files.table.column_names for name in names) else None)  # fmt: skip
-    return JointLog(directory, files.scenario, config, leg, time, q, torque, desired)
+    return JointLog(directory, files.scenario, config, leg, time, q, torque, desired,
+                    torque_hold_s(config))  # fmt: skip
+
+
+def torque_hold_s(config: dict) -> float:
+    """How long the leg was driven by each logged torque: a controller period, held by its
+    drives until the next; none when the controller ran at the plant's rate (``ideal``)."""
+    if config.get("ideal", False) or "controller_rate_hz" not in config:
+        return 0.0
+    return 1.0 / float(config["controller_rate_hz"])
 
 
 def _torques(files, leg, struts, q: np.ndarray, directory: Path) -> np.ndarray:

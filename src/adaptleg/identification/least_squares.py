@@ -5,10 +5,14 @@ D30).
 1. **Filtering.** The angles and the torques go through one zero-phase Butterworth low-pass
    (``FILTER_ORDER``, run forward and backward: no phase, the same gain on both sides of
    τ = Y_b·π_b, so the fit sees one filtered dynamics). Its cutoff is ``CUTOFF_PER_BANDWIDTH``
-   times the trajectory's bandwidth (``trajectory_bandwidth_hz``): the motion passes, the
+   times the motion's bandwidth (``trajectory_bandwidth_hz`` of the measured angles and of the
+   reference, the larger): the motion passes, the
    encoder's steps and the force loop's ripple do not. The velocities and accelerations are the
    filtered angles' central differences. ``SETTLING_PER_CUTOFF``/f_c seconds are cut at each end,
-   where the filter starts and stops (and a run's first transient).
+   where the filter starts and stops (and a run's first transient). A torque held for a
+   control period T between its samples drove the leg as its samples' curve delayed by T/2:
+   the filtered torque is read T/2 earlier than each sample (on the 6-joint leg at 1 kHz this
+   takes the noise-free fit's error from 1.1e-2 to 2.8e-3; a half-sample either way is worse).
 2. **Decimation.** Every m-th filtered sample is kept, m = f_s / (2·f_c): the filtered signals
    carry nothing faster, and the residuals of samples closer than that would be correlated,
    which would make the least-squares covariance (and every σ below) too small.
@@ -38,6 +42,12 @@ CUTOFF_PER_BANDWIDTH = 10.0
 # energy far above the band, whose filtered tail is measured to last longer.
 SETTLING_PER_CUTOFF = 6.0
 BANDWIDTH_ENERGY = 0.99  # of the velocity's spectral energy below the bandwidth
+# Where the bandwidth is read, the angles are first low-passed here: above the motion of a
+# leg's joints (its tracking loops' bandwidths are a few Hz), and below most of the encoders'
+# steps, which differentiated are white to the log's Nyquist frequency (a tenth of their
+# energy passes at 1 kHz).
+PREFILTER_HZ = 50.0
+MAX_CUTOFF_PER_RATE = 0.2  # a default cutoff at most a fifth of the log's rate
 METHODS = ("ols", "wls")
 
 
@@ -82,11 +92,15 @@ def sampling_hz(time_s: np.ndarray) -> float:
 
 def trajectory_bandwidth_hz(time_s: np.ndarray, angles: np.ndarray) -> float:
     """The frequency below which ``BANDWIDTH_ENERGY`` of the angles' velocity spectrum lies
-    (every joint's together): what the filter must pass. Read from the desired angles where a
-    log has them (noise-free), else from the measured ones."""
+    (every joint's together), the angles first low-passed at ``PREFILTER_HZ`` so that the
+    encoders' steps, differentiated, do not count as motion: what the filter must pass."""
     fs = sampling_hz(time_s)
-    velocity = np.diff(angles - angles.mean(axis=0), axis=0) * fs
-    power = np.sum(np.abs(np.fft.rfft(velocity, axis=0)) ** 2, axis=1)
+    if 0.5 * fs > PREFILTER_HZ:
+        sos = scipy.signal.butter(FILTER_ORDER, PREFILTER_HZ, fs=fs, output="sos")
+        angles = scipy.signal.sosfiltfilt(sos, angles, axis=0,
+                                          padlen=min(len(angles) - 1, int(3 * fs / PREFILTER_HZ)))
+    velocity = np.diff(angles, axis=0) * fs
+    power = np.sum(np.abs(np.fft.rfft(velocity - velocity.mean(axis=0), axis=0)) ** 2, axis=1)
     frequencies = np.fft.rfftfreq(len(velocity), 1.0 / fs)
     cumulative = np.cumsum(power)
     if cumulative[-1] <= 0.0:
@@ -94,10 +108,16 @@ def trajectory_bandwidth_hz(time_s: np.ndarray, angles: np.ndarray) -> float:
     return float(frequencies[np.searchsorted(cumulative, BANDWIDTH_ENERGY * cumulative[-1])])
 
 
-def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray,
-                    cutoff_hz: float) -> Motion:  # fmt: skip
-    """The log filtered at ``cutoff_hz``, differentiated, trimmed and decimated (module
-    docstring, steps 1–2).
+def default_cutoff_hz(time_s: np.ndarray, bandwidth_hz: float) -> float:
+    """``CUTOFF_PER_BANDWIDTH`` times the bandwidth, at most ``MAX_CUTOFF_PER_RATE`` of the
+    log's rate."""
+    return min(CUTOFF_PER_BANDWIDTH * bandwidth_hz, MAX_CUTOFF_PER_RATE * sampling_hz(time_s))
+
+
+def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray, cutoff_hz: float,
+                    torque_hold_s: float = 0.0) -> Motion:  # fmt: skip
+    """The log filtered at ``cutoff_hz``, differentiated, trimmed and decimated, its torques
+    each held for ``torque_hold_s`` (module docstring, steps 1–2).
 
     Raises:
         AdaptLegError: the cutoff is not below the log's Nyquist frequency, or the log is too
@@ -111,6 +131,10 @@ def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray,
     pad = min(len(time_s) - 1, int(3 * fs / cutoff_hz))
     q_f = scipy.signal.sosfiltfilt(sos, q, axis=0, padlen=pad)
     torque_f = scipy.signal.sosfiltfilt(sos, torque, axis=0, padlen=pad)
+    if torque_hold_s > 0.0:  # (the filtered torque is smooth: linear interpolation is exact
+        # to (2π·f_c/f_s)²/8, 2e-6 at 3 Hz in 1 kHz)
+        torque_f = np.column_stack([np.interp(time_s - 0.5 * torque_hold_s, time_s, column)
+                                    for column in torque_f.T])  # fmt: skip
     dq = np.gradient(q_f, 1.0 / fs, axis=0)
     ddq = np.gradient(dq, 1.0 / fs, axis=0)
     trim = int(math.ceil(SETTLING_PER_CUTOFF / cutoff_hz * fs))

@@ -1,7 +1,7 @@
 """A leg identified from a run's log (``adaptleg identify``): the base parameters by least
-squares (``least_squares``), the full parameters nearest the CAD with their physical check
-(``physical_consistency``), a validation on a second log, and the file a scenario starts from
-(``models.identified_file``, ``law.theta0_file``)."""
+squares (``least_squares``), the physical leg nearest them (``physical_consistency``), a
+validation on a second log, and the file a scenario starts from (``models.identified_file``,
+``law.theta0_file``)."""
 
 from __future__ import annotations
 
@@ -12,14 +12,18 @@ import numpy as np
 from adaptleg.errors import AdaptLegError
 from adaptleg.identification.joint_log import JointLog
 from adaptleg.identification.least_squares import (
-    CUTOFF_PER_BANDWIDTH,
     Fit,
     Motion,
+    default_cutoff_hz,
     filtered_motion,
     fit_base_parameters,
     trajectory_bandwidth_hz,
 )
-from adaptleg.identification.physical_consistency import nearest_full_parameters, violations
+from adaptleg.identification.physical_consistency import (
+    CONSISTENT_SIGMAS,
+    PhysicalFit,
+    physical_parameters,
+)
 from adaptleg.identification.urdf_identification import UrdfIdentification, urdf_identification
 from adaptleg.models.identified_file import identification_columns, identified_text
 
@@ -30,33 +34,42 @@ class Identified(NamedTuple):
     joints: tuple[str, ...]
     names: list[str]  # each base parameter's leading column
     fit: Fit
-    full: np.ndarray  # the full parameters nearest the CAD with the identified base ones
-    violations: list[str]
+    physical: PhysicalFit  # the physical leg nearest the identified base parameters
     bandwidth_hz: float
     motion: Motion
     cad: np.ndarray  # the base parameters of the CAD
     truth: np.ndarray | None  # those of the simulated plant (None: a hardware run)
 
+    @property
+    def consistent(self) -> bool:
+        """A physical leg's base parameters lie within ``CONSISTENT_SIGMAS`` of these."""
+        return self.physical.worst_sigmas <= CONSISTENT_SIGMAS
+
+    def consistency(self) -> str:
+        """The physical check in words."""
+        worst = self.physical.worst_sigmas
+        if self.consistent:
+            return f"physically consistent: a physical leg lies within {worst:.2g}σ of each"
+        return (f"not physically consistent: the nearest physical leg misses "
+                f"{self.names[self.physical.worst]} by {worst:.3g}σ")
+
 
 def identify_log(log: JointLog, method: str = "wls",
                  cutoff_hz: float | None = None) -> Identified:  # fmt: skip
-    """Identify ``log``'s leg; the filter's cutoff ``CUTOFF_PER_BANDWIDTH`` times the
-    trajectory's bandwidth unless given."""
+    """Identify ``log``'s leg; the filter's cutoff ``default_cutoff_hz`` unless given."""
     identification = urdf_identification(log.leg)
-    reference = log.q_desired_rad if log.q_desired_rad is not None else log.q_rad
-    bandwidth = trajectory_bandwidth_hz(log.time_s, reference)
-    cutoff = CUTOFF_PER_BANDWIDTH * bandwidth if cutoff_hz is None else cutoff_hz
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff)
+    # what moved the leg: the measured angles (a loop that tracks poorly moves faster than
+    # its reference), and the reference where the log has it
+    bandwidth = max(trajectory_bandwidth_hz(log.time_s, angles)
+                    for angles in (log.q_rad, log.q_desired_rad) if angles is not None)  # fmt: skip
+    cutoff = default_cutoff_hz(log.time_s, bandwidth) if cutoff_hz is None else cutoff_hz
+    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff, log.torque_hold_s)
     fit = fit_base_parameters(stacked_rows(identification, motion), motion.torque, method)
     joints = log.leg.joint_names
-    full = nearest_full_parameters(identification.base, fit.values, identification.cad,
-                                   len(joints))  # fmt: skip
+    physical = physical_parameters(identification.base, fit.values, fit.std,
+                                   identification.cad, len(joints))  # fmt: skip
     names = identification.base.names(identification_columns(joints))
-    uncertainty = np.zeros(full.size)  # σ of the full parameters that are base ones alone
-    alone = ~np.any(identification.base.folding != 0.0, axis=1)
-    uncertainty[identification.base.independent[alone]] = fit.std[alone]
-    return Identified(joints, names, fit, full, violations(full, joints, uncertainty),
-                      bandwidth, motion,
+    return Identified(joints, names, fit, physical, bandwidth, motion,
                       identification.base.of(identification.cad),
                       _simulated_truth(log, identification))  # fmt: skip
 
@@ -74,7 +87,8 @@ def prediction_rms(identified: Identified, log: JointLog) -> tuple[np.ndarray, n
     if log.leg.joint_names != identified.joints:
         raise AdaptLegError(f"{log.directory}: joints {', '.join(log.leg.joint_names)}, not the "
                             f"identified {', '.join(identified.joints)}")  # fmt: skip
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, identified.motion.cutoff_hz)
+    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, identified.motion.cutoff_hz,
+                             log.torque_hold_s)  # fmt: skip
     predicted = stacked_rows(urdf_identification(log.leg), motion) @ identified.fit.values
     error = motion.torque - predicted.reshape(motion.torque.shape)
     return np.sqrt(np.mean(error**2, axis=0)), np.sqrt(np.mean(motion.torque**2, axis=0))
@@ -96,7 +110,8 @@ def identification_file(identified: Identified, source: str) -> str:
     fit = identified.fit
     summary = {"source": source, "method": fit.method,
                "cutoff_hz": float(identified.motion.cutoff_hz),
-               "condition_number": fit.condition_number}  # fmt: skip
+               "condition_number": fit.condition_number,
+               "physically_consistent": identified.consistent,
+               "physical_misfit_sigmas": identified.physical.worst_sigmas}  # fmt: skip
     base = list(zip(identified.names, fit.values, fit.std, strict=True))
-    return identified_text(identified.joints, summary, base, identified.full,
-                           identified.violations)  # fmt: skip
+    return identified_text(identified.joints, summary, base, identified.physical.full)

@@ -1,6 +1,6 @@
 """The file of an identified leg (``adaptleg identify`` writes it; ``law.theta0_file`` reads
-it): its base parameters with their standard deviations, and the full parameters nearest the
-CAD with those base parameters, in the identification regressor's columns
+it): its base parameters with their standard deviations, and the full parameters of the
+physical leg nearest them, in the identification regressor's columns
 (``identification_columns``)."""
 
 from __future__ import annotations
@@ -26,21 +26,20 @@ def identification_columns(joints: tuple[str, ...]) -> list[str]:
 
 
 def identified_text(joints: tuple[str, ...], summary: dict, base: list[tuple[str, float, float]],
-                    full: np.ndarray, violations: list[str]) -> str:  # fmt: skip
+                    full: np.ndarray) -> str:  # fmt: skip
     """The file's text: ``summary`` (source, method, cutoff…), the base parameters as
-    (name, value, σ), the full parameters and what makes them unphysical."""
+    (name, value, σ), and the full parameters of the physical leg nearest them."""
     document = {
         "format": FORMAT,
         **summary,
         "joints": list(joints),
         "base": [{"name": name, "value": float(v), "std": float(s)} for name, v, s in base],
-        "full": {"names": identification_columns(joints), "values": [float(v) for v in full],
-                 "violations": list(violations)},
+        "full": {"names": identification_columns(joints), "values": [float(v) for v in full]},
     }  # fmt: skip
     header = ("# A leg identified from a log (adaptleg identify): its base parameters (each "
               "named by its leading\n# column, with its standard deviation), and the full "
-              "parameters nearest the CAD with those\n# base parameters (what a scenario "
-              "starts from: law.theta0_file).\n")
+              "parameters of the physical leg nearest\n# them (what a scenario starts from: "
+              "law.theta0_file).\n")
     return header + tomli_w.dumps(document)
 
 
