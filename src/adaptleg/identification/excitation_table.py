@@ -4,9 +4,12 @@ each shipped URDF leg, the condition number of its stacked base regressor along 
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from adaptleg.identification.excitation import (
+    Excitation,
     condition_number,
     design_excitation,
     sample_times,
@@ -32,6 +35,18 @@ def sinusoids_condition(identification, config: dict) -> float:
                                                    identification.base, *sines))  # fmt: skip
 
 
+@functools.cache
+def shipped_excitation(file: str) -> Excitation:
+    """The trajectory ``adaptleg excite`` designs for a shipped leg (``file``) by default:
+    designed once for both of the docs' tables."""
+    from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+
+    identification = urdf_identification(UrdfLeg.from_urdf(shipped_leg(file)))
+    return design_excitation(identification.regressor, identification.base,
+                             identification.cad, identification.limits, PERIOD_S,
+                             HARMONICS)  # fmt: skip
+
+
 def excitation_rows(scenario_config) -> list[list[str]]:
     """[leg, base parameters, designed, the scenario's sinusoids] per shipped leg;
     ``scenario_config(name)`` is a scenario's resolved configuration."""
@@ -40,9 +55,7 @@ def excitation_rows(scenario_config) -> list[list[str]]:
     rows = []
     for file, scenario in LEGS:
         identification = urdf_identification(UrdfLeg.from_urdf(shipped_leg(file)))
-        designed = design_excitation(identification.regressor, identification.base,
-                                     identification.cad, identification.limits, PERIOD_S,
-                                     HARMONICS)  # fmt: skip
+        designed = shipped_excitation(file)
         thesis_like = sinusoids_condition(identification, scenario_config(scenario))
         rows.append([f"`{file}`", str(identification.base.count),
                      shown_condition(designed.condition_number),

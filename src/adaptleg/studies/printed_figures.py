@@ -212,6 +212,21 @@ def _excitation(runs: Runs) -> str:
                         "its scenario's sinusoids"], rows)  # fmt: skip
 
 
+def _identification(runs: Runs) -> str:
+    from adaptleg.identification.identification_table import DURATION_S, identification_tables
+
+    return to_markdown(["leg (printed ±30 %)", "base parameters", "CAD's distance to it",
+                        f"identified's distance ({DURATION_S:g} s log)", "within ±3σ",
+                        "a physical leg within 3σ"], identification_tables()[0])  # fmt: skip
+
+
+def _identified_squat(runs: Runs) -> str:
+    from adaptleg.identification.identification_table import identification_tables
+
+    return to_markdown(["run (printed ±30 %, Γ = 0)", "θ from", "max \\|e\\| [deg]"],
+                       identification_tables()[1])  # fmt: skip
+
+
 def _plant_cross_check(runs: Runs) -> str:
     from adaptleg.studies.plant_cross_check import cross_check, markdown_table
 
@@ -238,6 +253,8 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "lab-sensitivity": _lab_sensitivity,
     "conditioning-study": _conditioning_study,
     "excitation": _excitation,
+    "identification": _identification,
+    "identified-squat": _identified_squat,
     "plant-cross-check": _plant_cross_check,
     "theta3-reading": _theta3_reading,
     "leg-file-keys": _leg_file_keys,
