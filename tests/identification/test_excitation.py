@@ -22,7 +22,6 @@ from adaptleg.simulation.trajectory_file import read_trajectory, trajectory_text
 pytest.importorskip("pinocchio")
 
 
-
 @pytest.fixture(scope="module")
 def designed(sagittal):
     return design_excitation(sagittal.regressor, sagittal.base, sagittal.cad, sagittal.limits,
@@ -43,6 +42,37 @@ def test_a_design_holds_the_legs_limits_between_its_samples_too(sagittal, design
     qs, dqs, _ = designed.trajectory.at(sample_times(designed.trajectory.period_s))
     assert np.all(np.abs(qs - centre) <= LIMIT_MARGIN * half + 1e-6)
     assert np.all(np.abs(dqs) <= LIMIT_MARGIN * limits.velocity_rad_per_s + 1e-6)
+
+
+def test_the_struts_forces_are_bounded_where_their_drives_limit_them(sagittal, designed):
+    """A strut's load is its force over its drive's peak, the force that gives its joint's
+    torque through the moment arm (F·∂L/∂q = τ); with limits tight enough that the unbounded
+    design would exceed them, the design keeps every strut within 90 % of its limit."""
+    from adaptleg.identification.urdf_identification import urdf_identification
+    from adaptleg.models.strut_actuators import load_struts
+    from adaptleg.models.urdf_leg import shipped_leg
+
+    struts = load_struts(shipped_leg("thor_sagittal_actuators.toml"))
+    with_struts = urdf_identification(sagittal.leg, struts)
+    assert with_struts.strut_force_limits_n == pytest.approx(
+        [2 * math.pi * 0.9 * 0.0274 * 12.0 / 0.002] * 2, rel=0.05)  # 2π·η·k_t·I_peak/lead
+    t = np.linspace(0.0, designed.trajectory.period_s, 200)
+    q, dq, ddq = designed.trajectory.at(t)
+    tau = np.array([sagittal.regressor(q[k], dq[k], ddq[k]) @ sagittal.cad for k in range(200)])
+    loads = with_struts.strut_loads(q, tau)
+    _, arms = with_struts.struts.lengths_and_moment_arms(q[50])
+    knee, ankle = sagittal.leg.joint_names.index("knee_pitch"), 0
+    forces = loads[50] * with_struts.strut_force_limits_n
+    np.testing.assert_allclose(forces * np.abs([arms[0, knee], arms[1, ankle]]),
+                               np.abs(tau[50, [knee, ankle]]), rtol=1e-12)  # fmt: skip
+    tight = with_struts._replace(
+        strut_force_limits_n=with_struts.strut_force_limits_n * np.max(loads, axis=0) / 1.2)
+    bounded = design_excitation(tight.regressor, tight.base, tight.cad, tight.limits, 8.0, 2,
+                                strut_loads=tight.strut_loads)  # fmt: skip
+    q, dq, ddq = bounded.trajectory.at(sample_times(8.0))  # where the design bounds them
+    tau = np.array([tight.regressor(q[k], dq[k], ddq[k]) @ tight.cad for k in range(len(q))])
+    assert np.max(tight.strut_loads(q, tau)) <= LIMIT_MARGIN + 1e-3
+    assert bounded.condition_number < 1e3
 
 
 def test_it_identifies_every_base_parameter_where_the_scenarios_sinusoids_cannot(sagittal,

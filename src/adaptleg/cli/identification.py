@@ -20,7 +20,9 @@ def command_excite(args: argparse.Namespace) -> int:
     from adaptleg.identification.excitation import design_excitation, shown_condition
     from adaptleg.identification.excitation_table import sinusoids_condition
     from adaptleg.identification.urdf_identification import urdf_identification
+    from adaptleg.models.strut_actuators import load_struts
     from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+    from adaptleg.scenarios.urdf_simulations import struts_file
     from adaptleg.simulation.trajectory_file import trajectory_text
 
     if args.harmonics < 1 or not (math.isfinite(args.duration_s) and args.duration_s > 0):
@@ -29,12 +31,15 @@ def command_excite(args: argparse.Namespace) -> int:
     shipped = args.leg in SCENARIO_OF_LEG
     path = shipped_leg(f"{args.leg}.urdf") if shipped else Path(args.leg)
     leg = UrdfLeg.from_urdf(path, args.joints.split(",") if args.joints else None)
+    sidecar = struts_file(path, args.actuators or "")
+    struts = load_struts(sidecar) if sidecar is not None else ()
     out = Path(args.out or f"{leg.name}-excitation.toml")
     with new_file(out, "--out") as partial:  # refused before the design, not after
-        identification = urdf_identification(leg)
+        identification = urdf_identification(leg, struts)
         found = design_excitation(identification.regressor, identification.base,
                                   identification.cad, identification.limits, args.duration_s,
-                                  args.harmonics, seed=args.seed)  # fmt: skip
+                                  args.harmonics, seed=args.seed,
+                                  strut_loads=identification.strut_loads if struts else None)
         partial.write_text(trajectory_text(found.trajectory, leg.joint_names,
                                            args.leg if shipped else str(path),
                                            found.condition_number), "utf-8")  # fmt: skip
@@ -43,6 +48,10 @@ def command_excite(args: argparse.Namespace) -> int:
           f"over {args.duration_s:g} s")  # fmt: skip
     print(f"condition number of the stacked base regressor: {found.condition_number:.4g}"
           + ("" if found.converged else " (the optimizer stopped short of converging)"))
+    if struts:
+        print("strut forces bounded by their drives' peak current: " + ", ".join(
+            f"{s.name} {f:.0f} N" for s, f in zip(struts, identification.strut_force_limits_n,
+                                                   strict=True)))  # fmt: skip
     if shipped and not args.joints:
         from adaptleg.scenarios import get_scenario
 
@@ -117,6 +126,9 @@ def add_commands(commands) -> None:
     excite.add_argument("--harmonics", type=int, default=DEFAULT_HARMONICS, metavar="N",
                         help=f"harmonics per joint (default {DEFAULT_HARMONICS})")
     excite.add_argument("--joints", metavar="A,B,…", help="the joints left free (default all)")
+    excite.add_argument("--actuators", metavar="FILE",
+                        help="the struts' sidecar (default the URDF's <stem>_actuators.toml "
+                        "beside it, if any; none: no struts)")
     excite.add_argument("--seed", type=int, default=0, help="the optimizer's starts")
     excite.add_argument("--out", metavar="FILE",
                         help="the trajectory file (default LEG-excitation.toml)")

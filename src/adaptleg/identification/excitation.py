@@ -2,8 +2,9 @@
 (``simulation.trajectory.FourierTrajectory``, Swevers et al. 1997, eq. (5)), periodic in T (so
 a log can be averaged over periods, and it starts and ends alike). The coefficients minimize
 the condition number of the base regressor stacked over the period's samples (what a
-least-squares fit's error grows with), within the joints' position and velocity limits and
-the torques the leg's CAD parameters ask (its effort limits), at every sample:
+least-squares fit's error grows with), within the joints' position and velocity limits, the
+torques the leg's CAD parameters ask (its effort limits) and the struts' forces those torques
+ask (what the drives' peak current pushes through each screw), at every sample:
 ``design_excitation`` (scipy's SLSQP, the best of a few seeded starts).
 """
 
@@ -60,11 +61,14 @@ def condition_number(stacked: np.ndarray) -> float:
 
 def design_excitation(regressor: Callable, base: BaseParameters, cad: np.ndarray,
                       limits: LegLimits, period_s: float, harmonics: int, seed: int = 0,
-                      starts: int = 2, samples: int = SAMPLES_PER_PERIOD) -> Excitation:
+                      starts: int = 2, samples: int = SAMPLES_PER_PERIOD,
+                      strut_loads: Callable | None = None) -> Excitation:  # fmt: skip
     """The Fourier trajectory of ``harmonics`` per joint and period ``period_s`` whose stacked
     base regressor is best conditioned, within ``limits`` (``LIMIT_MARGIN`` of them) at every
     sample. ``regressor(q, q̇, q̈)`` is the leg's identification regressor (its columns those
-    ``base`` folds), ``cad`` its parameters as drawn (the torques the limits bound).
+    ``base`` folds), ``cad`` its parameters as drawn (the torques the limits bound);
+    ``strut_loads(q, τ)`` each strut's force as a fraction of its limit at each sample (the
+    struts' forces bounded too).
 
     Raises:
         AdaptLegError: A period or harmonics count out of range, or no start met the limits.
@@ -99,31 +103,45 @@ def design_excitation(regressor: Callable, base: BaseParameters, cad: np.ndarray
         full = evaluated(x)[2]
         return math.log(condition_number(base.regressor(full).reshape(-1, base.count)))
 
-    def margins(x: np.ndarray) -> np.ndarray:
-        """Each sample's room to each limit, as a fraction of it (≥ 0 where within)."""
+    def margins(x: np.ndarray, struts: bool = True) -> np.ndarray:
+        """Each sample's room to each limit, as a fraction of it (≥ 0 where within); the
+        struts' only with ``struts``."""
         q, dq, _, tau = evaluated(x)
         room = [1.0 - np.abs(q - centre) / (0.5 * (limits.upper_rad - limits.lower_rad)),
                 1.0 - np.abs(dq) / limits.velocity_rad_per_s,
                 1.0 - np.abs(tau) / limits.effort]  # fmt: skip
+        if struts and strut_loads is not None:
+            room.append(1.0 - strut_loads(q, tau))
         return np.concatenate([r.ravel() for r in room]) - (1.0 - LIMIT_MARGIN)
 
+    def solved(x0: np.ndarray, struts: bool):
+        return scipy.optimize.minimize(
+            cost, x0, method="SLSQP", options={"maxiter": 200, "ftol": 1e-6},
+            constraints=[{"type": "ineq", "fun": lambda x: margins(x, struts)}])
+
+    def held(x: np.ndarray, struts: bool = True) -> bool:
+        return bool(np.min(margins(x, struts)) >= -1e-6)
+
+    # The struts' forces cost ten times the rest to evaluate (their moment arms at every
+    # sample), so the starts are designed without them; they are bounded only where none of
+    # those designs holds them, from the start of the best.
     rng = np.random.default_rng(seed)
-    best: Excitation | None = None
+    designs = []
     for _ in range(starts):
         x0 = _feasible_start(rng, n, harmonics, period_s, half, limits)
-        result = scipy.optimize.minimize(cost, x0, method="SLSQP",
-                                         constraints=[{"type": "ineq", "fun": margins}],
-                                         options={"maxiter": 200, "ftol": 1e-6})  # fmt: skip
-        if np.min(margins(result.x)) < -1e-6:
-            continue  # (left the limits: not a trajectory the leg can run)
-        found = Excitation(unpack(result.x), math.exp(result.fun), bool(result.success))
-        if best is None or found.condition_number < best.condition_number:
-            best = found
-    if best is None:
+        designs.append((x0, solved(x0, struts=False)))
+    kept = [result for _, result in designs if held(result.x)]
+    if not kept and strut_loads is not None:
+        unbounded = [(x0, r) for x0, r in designs if held(r.x, struts=False)]
+        if unbounded:
+            x0, _ = min(unbounded, key=lambda pair: pair[1].fun)
+            kept = [r for r in [solved(x0, struts=True)] if held(r.x)]
+    if not kept:
         raise AdaptLegError(f"no excitation of {harmonics} harmonics over {period_s:g} s stays "
                             "within the leg's limits (allowed: fewer harmonics, a longer "
                             "period)")  # fmt: skip
-    return best
+    result = min(kept, key=lambda r: r.fun)
+    return Excitation(unpack(result.x), math.exp(result.fun), bool(result.success))
 
 
 def _feasible_start(rng: np.random.Generator, n: int, harmonics: int, period_s: float,

@@ -39,12 +39,17 @@ def sinusoids_condition(identification, config: dict) -> float:
 def shipped_excitation(file: str) -> Excitation:
     """The trajectory ``adaptleg excite`` designs for a shipped leg (``file``) by default:
     designed once for both of the docs' tables."""
+    from adaptleg.models.strut_actuators import load_struts
     from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+    from adaptleg.scenarios.urdf_simulations import struts_file
 
-    identification = urdf_identification(UrdfLeg.from_urdf(shipped_leg(file)))
+    path = shipped_leg(file)
+    sidecar = struts_file(path, "")
+    identification = urdf_identification(UrdfLeg.from_urdf(path),
+                                         load_struts(sidecar) if sidecar else ())  # fmt: skip
     return design_excitation(identification.regressor, identification.base,
-                             identification.cad, identification.limits, PERIOD_S,
-                             HARMONICS)  # fmt: skip
+                             identification.cad, identification.limits, PERIOD_S, HARMONICS,
+                             strut_loads=identification.strut_loads)  # fmt: skip
 
 
 def excitation_rows(scenario_config) -> list[list[str]]:

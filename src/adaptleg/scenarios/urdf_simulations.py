@@ -203,13 +203,18 @@ def run_leg_files(config: dict, scenario: str) -> tuple[Path, Path | None]:
 
 def _leg_files(config: dict, default: str) -> tuple[Path, Path | None]:
     urdf = Path(config["urdf_file"]) if config["urdf_file"] else shipped_leg(default)
-    actuators = config["actuators_file"]
+    return urdf, struts_file(urdf, config["actuators_file"])
+
+
+def struts_file(urdf: Path, actuators: str) -> Path | None:
+    """The struts' sidecar of a leg: ``actuators`` if given, none for ``"none"``, else the
+    URDF's ``<stem>_actuators.toml`` beside it if there is one."""
     if actuators == "none":
-        return urdf, None
+        return None
     if actuators:
-        return urdf, Path(actuators)
+        return Path(actuators)
     sidecar = urdf.with_name(f"{urdf.stem}_actuators.toml")
-    return urdf, sidecar if sidecar.exists() else None
+    return sidecar if sidecar.exists() else None
 
 
 def plant_parameters(config: dict, leg) -> tuple[np.ndarray, list[np.ndarray]]:
