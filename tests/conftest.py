@@ -20,6 +20,17 @@ def thor() -> SagittalLeg:
     return SagittalLeg.thor()
 
 
+@pytest.fixture(scope="session")
+def sagittal():
+    """The identification of THOR's sagittal URDF (tests/identification: its excitations and
+    its identification from logs); skipped without Pinocchio."""
+    pytest.importorskip("pinocchio")
+    from adaptleg.identification.urdf_identification import urdf_identification
+    from adaptleg.models.urdf_leg import UrdfLeg, shipped_leg
+
+    return urdf_identification(UrdfLeg.from_urdf(shipped_leg("thor_sagittal.urdf")))
+
+
 def finite(low: float, high: float) -> st.SearchStrategy[float]:
     """Finite floats in [low, high]."""
     return st.floats(low, high, allow_nan=False, allow_infinity=False)

@@ -68,8 +68,8 @@ def test_the_struts_forces_are_bounded_where_their_drives_limit_them(sagittal, d
     tight = with_struts._replace(
         strut_force_limits_n=with_struts.strut_force_limits_n * np.max(loads, axis=0) / 1.2)
     bounded = design_excitation(tight.regressor, tight.base, tight.cad, tight.limits, 8.0, 2,
-                                strut_loads=tight.strut_loads)  # fmt: skip
-    q, dq, ddq = bounded.trajectory.at(sample_times(8.0))  # where the design bounds them
+                                samples=30, strut_loads=tight.strut_loads)  # fmt: skip
+    q, dq, ddq = bounded.trajectory.at(sample_times(8.0, 30))  # where the design bounds them
     tau = np.array([tight.regressor(q[k], dq[k], ddq[k]) @ tight.cad for k in range(len(q))])
     assert np.max(tight.strut_loads(q, tau)) <= LIMIT_MARGIN + 1e-3
     assert bounded.condition_number < 1e3

@@ -94,30 +94,32 @@ def test_a_run_of_a_leg_printed_30_percent_off_identifies_that_leg(varied_run):
     assert np.all(error < 0.01 * size)
 
 
-def _noisy(log: JointLog, rng: np.random.Generator) -> JointLog:
-    """The log as the lab's sensors read it: the 15-bit encoders' steps, and the load cells'
-    noise through the moment arms (each strut drives one joint here)."""
+def _moment_arms(log: JointLog) -> np.ndarray:
+    """∂L/∂q of each strut at each sample of ``log`` (samples, struts, joints)."""
     from adaptleg.models.strut_actuators import StrutKinematics, load_struts
     from adaptleg.scenarios.urdf_simulations import run_leg_files
 
     _, actuators = run_leg_files(log.config, log.scenario)
     kinematics = StrutKinematics(log.leg, load_struts(actuators))
+    return np.array([kinematics.lengths_and_moment_arms(q)[1] for q in log.q_rad])
+
+
+def _noisy(log: JointLog, arms: np.ndarray, rng: np.random.Generator) -> JointLog:
+    """The log as the lab's sensors read it: the 15-bit encoders' steps, and the load cells'
+    noise through the moment arms ``arms`` (at the true angles: the steps move them by 1e-4)."""
     q = np.vectorize(lambda v: encoder_reading(v, ENCODER_BITS))(log.q_rad)
-    torque = log.torque_n_m.copy()
-    for k in range(len(q)):
-        _, arms = kinematics.lengths_and_moment_arms(q[k])
-        torque[k] += arms.T @ rng.normal(0.0, LOAD_CELL_NOISE_N, size=arms.shape[0])
-    return log._replace(q_rad=q, torque_n_m=torque)
+    noise = rng.normal(0.0, LOAD_CELL_NOISE_N, size=arms.shape[:2])
+    return log._replace(q_rad=q, torque_n_m=log.torque_n_m + np.einsum("ksj,ks->kj", arms, noise))
 
 
 def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(varied_run):
     """Over 8 noise draws, ≥ 95 % of the base parameters lie within ±3σ of the plant's, the σ
     being what each fit reports."""
     log = read_joint_log(varied_run)
-    rng = np.random.default_rng(7)
+    arms, rng = _moment_arms(log), np.random.default_rng(7)
     inside = []
     for _ in range(8):
-        identified = identify_log(_noisy(log, rng), "wls")
+        identified = identify_log(_noisy(log, arms, rng), "wls")
         z = np.abs(identified.fit.values - identified.truth) / identified.fit.std
         inside.extend(z <= 3.0)
     assert np.mean(inside) >= 0.95
