@@ -87,7 +87,10 @@ def cluster_client(scheduler: str) -> Iterator[Any]:
 
 
 def _local_cluster(distributed, workers: int | None):
-    """Worker processes of one thread each (our kernels hold the GIL), no dashboard, quiet.
+    """Worker processes of one thread each (our kernels hold the GIL), no dashboard, quiet:
+    only their CRITICAL lines shown. The client reports whatever fails in them (a task's error,
+    a lost worker); the ERROR lines a worker prints itself are its shutdown's, a heartbeat that
+    finds the scheduler closed after an interrupt, with a traceback a user need not read.
 
     They start with SIGINT and SIGHUP ignored (dispositions a process keeps across exec, and
     Python keeps at its start): a Ctrl-C at the terminal reaches the whole process group, and
@@ -95,7 +98,7 @@ def _local_cluster(distributed, workers: int | None):
     previous = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGHUP)}
     try:
         return distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, silence_logs=logging.ERROR)
+                                        dashboard_address=None, silence_logs=logging.CRITICAL)
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
