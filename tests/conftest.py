@@ -14,6 +14,12 @@ settings.register_profile("adaptleg", deadline=None, max_examples=60)
 settings.load_profile("adaptleg")
 
 
+def pytest_collection_modifyitems(items):
+    """The ``longest`` tests first: under xdist the others then fill its time on the other
+    workers, instead of one worker running it alone at the end (one test of ~10 minutes)."""
+    items.sort(key=lambda item: item.get_closest_marker("longest") is None)
+
+
 @pytest.fixture(scope="session")
 def thor() -> SagittalLeg:
     """The THOR leg of the thesis, no payload."""

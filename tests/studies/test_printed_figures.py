@@ -141,6 +141,7 @@ def test_every_marker_of_the_pages_names_a_run_that_can_be_made_and_every_table_
 
 
 @pytest.mark.slow
+@pytest.mark.longest
 def test_every_figure_the_pages_print_is_what_the_code_gives():
     stale = [f"{f.page}: {f.kind} {f.spec}: prints {f.printed.strip()!r}, the code gives "
              f"{f.computed.strip()!r}" for f in printed_figures.figures(ROOT)

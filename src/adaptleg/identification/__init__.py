@@ -1,1 +1,3 @@
-"""Identifying a leg from its logs: exciting trajectories (``excitation``)."""
+"""Identifying a leg from its logs: exciting trajectories (``excitation``), the log's angles and
+torques (``joint_log``), the least-squares fit (``least_squares``), the physical check
+(``physical_consistency``) and the whole identification (``log_identification``)."""
