@@ -6,7 +6,6 @@ pushes through each ball screw)."""
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -14,6 +13,7 @@ import numpy as np
 from adaptleg.identification.excitation import LegLimits
 from adaptleg.models.base_parameters import BaseParameters, base_parameters, stacked_regressor
 from adaptleg.models.slotine_li_regressor import extra_columns
+from adaptleg.simulation.actuator_parameters import screw_force_per_amp
 
 if TYPE_CHECKING:
     from adaptleg.models.strut_actuators import StrutKinematics
@@ -63,9 +63,8 @@ class UrdfIdentification(NamedTuple):
 def strut_force_limit_n(strut, actuator) -> float:
     """What a strut's drive pushes at its peak current through its ball screw (its own lead,
     the actuator's motor, drive and efficiency): 2π·η·k_t·I_peak / lead [N]."""
-    return (2.0 * math.pi * actuator.transmission.efficiency
-            * actuator.motor.torque_constant_n_m_per_a * actuator.motor.peak_current_a
-            / strut.lead_m)  # fmt: skip
+    screw = actuator.transmission._replace(lead_m=strut.lead_m)
+    return screw_force_per_amp(actuator.motor, screw) * actuator.motor.peak_current_a
 
 
 def urdf_identification(leg: UrdfLeg, struts: tuple = ()) -> UrdfIdentification:
