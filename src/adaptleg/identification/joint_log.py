@@ -48,8 +48,8 @@ def _column(files, name: str, directory: Path) -> np.ndarray:
 
 
 def read_joint_log(directory: str | Path) -> JointLog:
-    """The angles and torques of a run of a URDF scenario (``urdf-*``, simulated, lab-profile,
-    or a hardware run of one).
+    """The angles and torques of a run of a URDF scenario (``urdf-*``, or any run whose
+    configuration names its ``urdf_file``).
 
     Raises:
         AdaptLegError: Not a run directory, not a URDF leg's run, a signal missing, or too few
