@@ -31,6 +31,7 @@ import numpy as np
 import scipy.signal
 
 from adaptleg.errors import AdaptLegError
+from adaptleg.identification.excitation import condition_number
 
 FILTER_ORDER = 4
 # The cutoff over the trajectory's bandwidth: a 4th-order Butterworth's gain is 1 − 5e-9 at a
@@ -165,25 +166,22 @@ def fit_base_parameters(stacked: np.ndarray, torque: np.ndarray, method: str) ->
     if rows <= p:
         raise AdaptLegError(f"{rows} equations for {p} base parameters: a longer log is "
                             "needed (allowed: more equations than parameters)")  # fmt: skip
-    singular = np.linalg.svd(stacked, compute_uv=False)
-    condition = float(singular[0] / singular[-1]) if singular[-1] > 0.0 else math.inf
+    condition = condition_number(stacked)
     if not condition < 1e10:
         raise AdaptLegError(f"the log's base regressor has condition number {condition:.3g}: "
                             "its trajectory does not excite every base parameter (allowed: "
                             "below 1e10; track a trajectory of adaptleg excite)")  # fmt: skip
     tau = torque.reshape(-1)
     values, residuals = _least_squares(stacked, tau)
-    weights = np.ones(joints)
+    row_weights = np.ones(rows)
     if method == "wls":
-        weights = 1.0 / np.maximum(_joint_rms(residuals, joints), 1e-300)
-        row_weights = np.tile(weights, samples)
+        row_weights = np.tile(1.0 / np.maximum(_joint_rms(residuals, joints), 1e-300), samples)
         values, _ = _least_squares(stacked * row_weights[:, None], tau * row_weights)
         residuals = tau - stacked @ values
-    weighted = (residuals.reshape(samples, joints) * weights).reshape(-1)
-    variance = float(weighted @ weighted) / (rows - p)
-    row_weights = np.tile(weights, samples)
-    covariance = variance * np.linalg.pinv((stacked * row_weights[:, None]).T
-                                           @ (stacked * row_weights[:, None]))  # fmt: skip
+    weighted_stacked = stacked * row_weights[:, None]
+    weighted_residuals = residuals * row_weights
+    variance = float(weighted_residuals @ weighted_residuals) / (rows - p)
+    covariance = variance * np.linalg.pinv(weighted_stacked.T @ weighted_stacked)
     return Fit(method, values, np.sqrt(np.maximum(np.diag(covariance), 0.0)),
                _joint_rms(residuals, joints), condition, rows)  # fmt: skip
 
