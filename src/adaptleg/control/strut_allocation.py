@@ -20,6 +20,7 @@ import numpy as np
 
 from adaptleg.compiled import kernel
 from adaptleg.errors import ConfigurationError
+from adaptleg.models.strut_actuators import driven_joints
 
 
 class ActuationMap(NamedTuple):
@@ -42,7 +43,7 @@ def make_actuation_map(generated, struts, joint_names) -> ActuationMap:
         ConfigurationError: The struts do not drive as many distinct joints as there are struts.
     """
     n, m = generated.n, len(struts)
-    driven = sorted({joint_names.index(j) for s in struts for j in s.joints})
+    driven = driven_joints(struts, joint_names)
     if len(driven) != m:
         names = ", ".join(joint_names[j] for j in driven)
         raise ConfigurationError(f"{m} struts drive {len(driven)} joints ({names}): the forces "
@@ -55,8 +56,8 @@ def make_actuation_map(generated, struts, joint_names) -> ActuationMap:
 
 def actuator_names(struts, joint_names) -> list[str]:
     """The actuation vector's entries: the struts' names, then the rotary joints'."""
-    driven = {j for s in struts for j in s.joints}
-    return [s.name for s in struts] + [j for j in joint_names if j not in driven]
+    driven = driven_joints(struts, joint_names)
+    return [s.name for s in struts] + [j for i, j in enumerate(joint_names) if i not in driven]
 
 
 @kernel

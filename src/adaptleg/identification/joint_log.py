@@ -93,9 +93,9 @@ def torque_hold_s(config: dict) -> float:
 def _torques(files, leg, struts, q: np.ndarray, directory: Path) -> np.ndarray:
     """τ per sample: the struts' forces through their moment arms at q, the other joints'
     logged torques."""
-    from adaptleg.models.strut_actuators import StrutKinematics
+    from adaptleg.models.strut_actuators import StrutKinematics, driven_joints
 
-    driven = sorted({leg.joint_names.index(j) for s in struts for j in s.joints})
+    driven = driven_joints(struts, leg.joint_names)
     torque = np.column_stack([
         np.zeros(len(q)) if i in driven else _column(files, f"torque_{j}_n_m", directory)
         for i, j in enumerate(leg.joint_names)])  # fmt: skip

@@ -13,6 +13,7 @@ import numpy as np
 from adaptleg.identification.excitation import LegLimits
 from adaptleg.models.base_parameters import BaseParameters, base_parameters, stacked_regressor
 from adaptleg.models.slotine_li_regressor import extra_columns
+from adaptleg.models.strut_actuators import driven_joints
 from adaptleg.simulation.actuator_parameters import screw_force_per_amp
 
 if TYPE_CHECKING:
@@ -50,8 +51,7 @@ class UrdfIdentification(NamedTuple):
         if self.struts is None:
             return np.zeros((len(q), 0))
         kinematics = self.struts
-        driven = sorted({self.leg.joint_names.index(j) for s in kinematics.struts
-                         for j in s.joints})  # fmt: skip
+        driven = driven_joints(kinematics.struts, self.leg.joint_names)
         loads = np.empty((len(q), len(kinematics.struts)))
         for k in range(len(q)):
             _, arms = kinematics.lengths_and_moment_arms(q[k])

@@ -76,6 +76,11 @@ def _strut(path: Path, k: int, entry: dict) -> Strut:
                  (stroke[0] / 1e3, stroke[1] / 1e3))  # fmt: skip
 
 
+def driven_joints(struts: tuple[Strut, ...], joint_names: list[str]) -> list[int]:
+    """The indices of the joints ``struts`` drive, ascending (each once)."""
+    return sorted({joint_names.index(j) for s in struts for j in s.joints})
+
+
 class StrutKinematics:
     """The struts on a ``UrdfLeg``: a Pinocchio frame at each pivot."""
 
