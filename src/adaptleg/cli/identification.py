@@ -63,6 +63,10 @@ def command_excite(args: argparse.Namespace) -> int:
 
 
 def command_identify(args: argparse.Namespace) -> int:
+    from adaptleg.identification.knee_identification import is_knee_rig_run
+
+    if is_knee_rig_run(args.run_dir):
+        return _identify_knee(args)
     from adaptleg.identification.joint_log import read_joint_log
     from adaptleg.identification.log_identification import (
         identification_file,
@@ -77,28 +81,64 @@ def command_identify(args: argparse.Namespace) -> int:
         identified = identify_log(log, args.method, args.cutoff_hz)
         checked = prediction_rms(identified, validation) if validation is not None else None
         partial.write_text(identification_file(identified, str(args.run_dir)), "utf-8")
-    for line in identification_report(identified, checked, args.validate):
+    lines = _fit_lines(f"{len(identified.joints)} joints ({', '.join(identified.joints)})",
+                       identified, "base parameter (leading column)", identified.names)
+    lines.append(identified.consistency())
+    if checked is not None:
+        error, size = checked
+        lines.append(_validation_line(args.validate, zip(identified.joints, error, size,
+                                                         strict=True)))  # fmt: skip
+    for line in lines:
         print(line)
     print(f"wrote {out}")
     return 0
 
 
-def identification_report(identified, checked, validation_dir) -> list[str]:
-    """What ``adaptleg identify`` prints: the filter, the table, the check, the validation."""
+def _identify_knee(args: argparse.Namespace) -> int:
+    """``adaptleg identify`` of a knee rig's run: the knee law's θ and the knee's friction."""
+    from adaptleg.identification.knee_identification import (
+        PARAMETERS,
+        identify_knee_log,
+        knee_identification_file,
+        knee_prediction_rms,
+        read_knee_log,
+    )
+
+    log = read_knee_log(args.run_dir)
+    validation = read_knee_log(args.validate) if args.validate else None
+    out = Path(args.out or "knee-identified.toml")
+    with new_file(out, "--out") as partial:
+        identified = identify_knee_log(log, args.method, args.cutoff_hz)
+        checked = knee_prediction_rms(identified, validation) if validation else None
+        partial.write_text(knee_identification_file(identified, str(args.run_dir)), "utf-8")
+    names = [f"{name} [{unit}]" for name, unit in PARAMETERS]
+    lines = _fit_lines(f"the knee of {log.scenario}'s rig", identified, "parameter", names,
+                       "parameters")
+    lines.append(identified.consistency())
+    if checked is not None:
+        lines.append(_validation_line(args.validate, [("knee", *checked)]))
+    for line in lines:
+        print(line)
+    print(f"wrote {out}")
+    return 0
+
+
+def _fit_lines(what: str, identified, header: str, names: list[str],
+               noun: str = "base parameters") -> list[str]:  # fmt: skip
+    """What ``adaptleg identify`` prints of any fit: the filter, and the parameters' table."""
     from adaptleg.studies.figure_format import to_markdown
 
     fit, motion = identified.fit, identified.motion
-    lines = [f"{len(identified.joints)} joints ({', '.join(identified.joints)}); "
-             f"{len(fit.values)} base parameters from {fit.rows} equations "
+    lines = [f"{what}; {len(fit.values)} {noun} from {fit.rows} equations "
              f"({fit.method}, condition number {fit.condition_number:.3g})",
              f"filter: zero-phase Butterworth at {motion.cutoff_hz:.3g} Hz (the motion's "
              f"bandwidth: {identified.bandwidth_hz:.3g} Hz), every {motion.decimation}th "
              "sample kept", ""]  # fmt: skip
-    header = ["base parameter (leading column)", "identified", "σ", "σ/|value|", "CAD"]
+    columns = [header, "identified", "σ", "σ/|value|", "CAD"]
     if identified.truth is not None:
-        header.append("simulated plant")
+        columns.append("simulated plant")
     rows = []
-    for i, name in enumerate(identified.names):
+    for i, name in enumerate(names):
         relative = fit.relative_std[i]
         row = [name, f"{fit.values[i]:.6g}", f"{fit.std[i]:.2g}",
                f"{100 * relative:.2g} %" if math.isfinite(relative) else "-",
@@ -106,14 +146,13 @@ def identification_report(identified, checked, validation_dir) -> list[str]:
         if identified.truth is not None:
             row.append(f"{identified.truth[i]:.6g}")
         rows.append(row)
-    lines += [to_markdown(header, rows), ""]
-    lines.append(identified.consistency())
-    if checked is not None:
-        error, size = checked
-        lines.append(f"validation on {validation_dir}: torque RMS error " + ", ".join(
-            f"{j} {e:.3g} N·m ({100 * e / s:.2g} % of {s:.3g})"
-            for j, e, s in zip(identified.joints, error, size, strict=True)))
-    return lines
+    return [*lines, to_markdown(columns, rows), ""]
+
+
+def _validation_line(directory, errors) -> str:
+    """The validation's torque RMS error per (joint, error, RMS of the torque)."""
+    return f"validation on {directory}: torque RMS error " + ", ".join(
+        f"{j} {e:.3g} N·m ({100 * e / s:.2g} % of {s:.3g})" for j, e, s in errors)
 
 
 def add_commands(commands) -> None:

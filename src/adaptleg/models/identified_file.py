@@ -1,7 +1,8 @@
-"""The file of an identified leg (``adaptleg identify`` writes it; ``law.theta0_file`` reads
-it): its base parameters with their standard deviations, and the full parameters of the
-physical leg nearest them, in the identification regressor's columns
-(``identification_columns``)."""
+"""The file of an identified leg (``adaptleg identify`` writes it; ``law.theta0_file`` and
+``knee.theta0_file`` read it): its base parameters with their standard deviations, and what a
+law starts from. For a URDF leg that is the full parameters of the physical leg nearest them, in
+the identification regressor's columns (``identification_columns``); for the knee of a rig of
+chapter 5 it is the knee law's θ (``model = "knee"``)."""
 
 from __future__ import annotations
 
@@ -43,14 +44,64 @@ def identified_text(joints: tuple[str, ...], summary: dict, base: list[tuple[str
     return header + tomli_w.dumps(document)
 
 
+KNEE_MODEL = "knee"
+
+
+def knee_identified_text(summary: dict, base: list[tuple[str, float, float]],
+                         theta: np.ndarray) -> str:  # fmt: skip
+    """The file's text for the knee of a rig: ``summary``, the identified parameters as
+    (name, value, σ), and the knee law's θ among them."""
+    document = {
+        "format": FORMAT,
+        "model": KNEE_MODEL,
+        **summary,
+        "joints": ["knee"],
+        "base": [{"name": name, "value": float(v), "std": float(s)} for name, v, s in base],
+        "knee_theta": [float(v) for v in theta],
+    }  # fmt: skip
+    header = ("# The knee of a rig identified from a log (adaptleg identify): the knee law's "
+              "theta (5.19)-(5.21)\n# and the knee's friction, each with its standard "
+              "deviation; knee_theta is what a scenario\n# starts from (knee.theta0_file).\n")
+    return header + tomli_w.dumps(document)
+
+
+def read_knee_theta(path: str | Path) -> np.ndarray:
+    """The knee law's θ of an identification file of a rig's knee.
+
+    Raises:
+        AdaptLegError: unreadable, not an identification, or a URDF leg's.
+    """
+    path = Path(path)
+    document = _identification(path)
+    if document.get("model") != KNEE_MODEL:
+        raise AdaptLegError(f"{path}: an identification of a URDF leg's joints, not of the "
+                            "knee (allowed: a file adaptleg identify wrote from a run of "
+                            "knee-sim, knee-regulation or squat)")  # fmt: skip
+    try:
+        theta = np.asarray(document["knee_theta"], dtype=float)
+    except (KeyError, TypeError, ValueError) as error:
+        raise AdaptLegError(f"{path}: not a file of adaptleg identify ({error})") from None
+    if theta.shape != (3,) or not np.all(np.isfinite(theta)):
+        raise AdaptLegError(f"{path}: knee_theta must be 3 finite numbers (θ1, θ2, θ3)")
+    return theta
+
+
+def _identification(path: Path) -> dict:
+    return read_command_file(path, FORMAT, "identified parameters", "adaptleg identify")
+
+
 def read_full_parameters(path: str | Path, joints: tuple[str, ...]) -> np.ndarray:
     """The full parameters of an identification file, for a leg of ``joints``.
 
     Raises:
-        AdaptLegError: unreadable, not an identification, or of other joints.
+        AdaptLegError: unreadable, not an identification, a knee's, or of other joints.
     """
     path = Path(path)
-    document = read_command_file(path, FORMAT, "identified parameters", "adaptleg identify")
+    document = _identification(path)
+    if document.get("model") == KNEE_MODEL:
+        raise AdaptLegError(f"{path}: an identification of a rig's knee law, not of a URDF "
+                            "leg's joints (allowed: a file adaptleg identify wrote from a run "
+                            "of a URDF leg)")  # fmt: skip
     try:
         found = tuple(str(j) for j in document["joints"])
         values = np.asarray(document["full"]["values"], dtype=float)

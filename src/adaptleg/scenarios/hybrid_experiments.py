@@ -67,6 +67,7 @@ COMMON = {
     "initial.q2_deg": 0.0,
     "initial.theta": [-0.77, -40.35, 1.69],  # θ* of the CAD thigh with 20 lb
     "knee.theta0": "cad",  # start from initial.theta, or "payload": θ* with the run's payload
+    "knee.theta0_file": "",  # a file of adaptleg identify to start from instead of initial.theta
     "trajectory.offset_deg": 0.0,
     "trajectory.amplitude_deg": 0.0,
     "trajectory.omega_rad_per_s": 0.0,

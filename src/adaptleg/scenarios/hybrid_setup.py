@@ -34,7 +34,7 @@ from adaptleg.models.squat_kinematics import fit_squat_line
 from adaptleg.scenarios.conditioning_options import conditioned_chain
 from adaptleg.scenarios.lab_realism import realism_from_config
 from adaptleg.scenarios.plant_variation import plant_description
-from adaptleg.scenarios.start_checks import check_start
+from adaptleg.scenarios.start_checks import check_start, identified_knee_theta
 from adaptleg.simulation.actuator_parameters import (
     ActuatorDescription,
     load_actuator_description,
@@ -153,12 +153,20 @@ THETA0_PROTOCOLS = ("cad", "payload")
 
 
 def _knee_theta0(config: dict, nominal: SagittalLeg):
-    """θ(0) of the knee law by ``knee.theta0`` (``THETA0_PROTOCOLS``); ``nominal``: the CAD leg
-    with the run's payload (what the controller knows of it)."""
+    """θ(0) of the knee law: ``knee.theta0_file``'s where one is given, else by ``knee.theta0``
+    (``THETA0_PROTOCOLS``); ``nominal``: the CAD leg with the run's payload (what the controller
+    knows of it)."""
     protocol = config["knee.theta0"]
     if protocol not in THETA0_PROTOCOLS:
         raise ConfigurationError(f"knee.theta0 = {protocol!r} (allowed: "
                                  f"{', '.join(THETA0_PROTOCOLS)})")  # fmt: skip
+    identified = identified_knee_theta(config)
+    if identified is not None:
+        if protocol != "cad":
+            raise ConfigurationError(f"knee.theta0_file with knee.theta0 = {protocol!r}: both "
+                                     "say where θ starts (allowed: the file with knee.theta0 "
+                                     "= \"cad\", or no file)")  # fmt: skip
+        return identified
     if protocol == "cad":
         return config["initial.theta"]
     p = nominal.parameters

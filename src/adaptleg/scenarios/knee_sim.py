@@ -20,7 +20,7 @@ from adaptleg.models.parameter_file import load_leg_description
 from adaptleg.scenarios.engines import PHYSICS_DEFAULTS, engine_from_config, physics_from_config
 from adaptleg.scenarios.rates import RATE_DEFAULTS, timing_from_config
 from adaptleg.scenarios.registry import Scenario, register
-from adaptleg.scenarios.start_checks import check_start
+from adaptleg.scenarios.start_checks import check_start, identified_knee_theta
 from adaptleg.simulation.composed_loops import simulate_knee_composed
 from adaptleg.simulation.knee_loop import KneeLoopSetup, simulate_knee
 from adaptleg.simulation.knee_plant import FixedShinKnee
@@ -46,6 +46,7 @@ DEFAULTS = {
     "trajectory.offset_deg": 0.0,
     "initial.q_rad": 0.05,
     "initial.theta": [0.9, -45.0, 1.9],
+    "knee.theta0_file": "",  # a file of adaptleg identify to start from instead of initial.theta
     "gains.stiffness": 30.0,
     "gains.damping": 10.0,
     "gains.lambda_p_per_s": 0.5,
@@ -71,7 +72,9 @@ def run_knee_sim(config: dict):
         gravity_m_per_s2=gravity,
     )
     trajectory = trajectory_from_config(config)
-    controller = knee_controller_setup(config["controller"], gains, config["initial.theta"],
+    identified = identified_knee_theta(config)
+    theta0 = config["initial.theta"] if identified is None else identified
+    controller = knee_controller_setup(config["controller"], gains, theta0,
                                        config["initial.q_rad"], leg.knee_model, gravity)
     timing = timing_from_config(config)
     plant: Any = FixedShinKnee(leg.knee_model, leg.sagittal.knee_actuator, gravity)

@@ -47,7 +47,8 @@ def _run_session(config: dict) -> Run:
     runs: list[Run] = []
     for k, trial in enumerate(_trial_configs(config)):
         if k and config["knee.theta0"] == "carried":
-            trial = {**trial, "initial.theta": list(runs[-1].metrics["theta_final"].value)}
+            trial = {**trial, "initial.theta": list(runs[-1].metrics["theta_final"].value),
+                     "knee.theta0_file": ""}  # (a file starts the first trial only)
         runs.append(run_hybrid("squat", trial))
         if runs[-1].metrics["run.diverged"].value:
             break

@@ -1,4 +1,5 @@
-"""Refusing a start the model cannot describe, before anything runs: the same for every scenario.
+"""Refusing a start the model cannot describe, before anything runs: the same for every scenario;
+and the knee law's start from an identified file (``knee.theta0_file``).
 
 A start outside the leg's joint range (which the leg file keeps clear of the actuators'
 singular angles) cannot be a valid run: the leg would begin past a stop, or past the angle where
@@ -27,3 +28,28 @@ def check_start(
                 f"{key}: the {joint} starts at {math.degrees(q):.4g}°, outside its range "
                 f"{math.degrees(low):.4g}° to {math.degrees(high):.4g}° (the leg file's)"
             )
+
+
+# The knee controllers that start from the configured θ(0) (``ideal`` starts from θ*, ``pd``
+# has none): those a ``knee.theta0_file`` can start.
+KNEE_THETA0_FILE_KEY = "knee.theta0_file"
+
+
+def identified_knee_theta(config: dict):
+    """θ(0) of the knee law from ``knee.theta0_file`` (None when it is empty).
+
+    Raises:
+        ConfigurationError: A controller that does not start from a configured θ.
+        AdaptLegError: The file is not an identification of a rig's knee.
+    """
+    path = config[KNEE_THETA0_FILE_KEY]
+    if not path:
+        return None
+    if config["controller"] in ("ideal", "pd"):
+        raise ConfigurationError(f"{KNEE_THETA0_FILE_KEY} with controller = "
+                                 f"{config['controller']!r}, which does not start from a "
+                                 "configured θ (allowed: adaptive, computed-torque, or a law "
+                                 "of one's own)")  # fmt: skip
+    from adaptleg.models.identified_file import read_knee_theta
+
+    return read_knee_theta(path)

@@ -1,0 +1,177 @@
+"""Identifying the knee of chapter 5's rigs from a log: the regressor is the sagittal dynamics'
+knee row; exact samples give θ back to 1e-6; a 70 lb squat of a leg whose thigh was printed
+30 % off identifies that thigh, not the CAD; with the lab's sensors the truth lies within ±3σ;
+``knee.theta0_file`` starts a run there; the command's table and its one-line errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+from adaptleg.cli import main
+from adaptleg.control.knee_variants import knee_theta_star
+from adaptleg.errors import AdaptLegError
+from adaptleg.identification.knee_identification import (
+    identify_knee_log,
+    knee_prediction_rms,
+    knee_rows,
+    read_knee_log,
+)
+from adaptleg.identification.least_squares import Motion, filtered_motion, fit_base_parameters
+from adaptleg.models.identified_file import read_full_parameters, read_knee_theta
+from adaptleg.models.knee_model import knee_model_of_thigh
+from adaptleg.models.sagittal_dynamics import coriolis_matrix, gravity_vector, mass_matrix
+from adaptleg.models.sagittal_leg import SagittalLeg
+from adaptleg.scenarios import get_scenario
+from adaptleg.simulation.sensors import encoder_reading
+
+PAYLOAD_KG = 70 * 0.45359237
+# The thigh printed 30 % off its CAD, at the corners of the URDF legs' ±30 % (robustness.md):
+# heavier, and with less inertia about its centre of mass.
+PRINTED = {"plant.thigh_mass_scale": 1.3, "plant.thigh_inertia_scale": 0.7}
+SQUAT = {**PRINTED, "payload_lb": 70.0, "duration_s": 30.0}
+ENCODER_BITS = 15  # the Gurley A19's
+LOAD_CELL_NOISE_N = 1.4  # the lab profile's 5 mV RMS (1 count), in newtons
+
+
+def _knee_row_of_dynamics(p, q, dq, ddq) -> float:
+    """The knee's entry of D(q)·q̈ + C(q, q̇)·q̇ + G(q), (3.9)."""
+    return float((mass_matrix(q, p) @ ddq + coriolis_matrix(q, dq, p) @ dq
+                  + gravity_vector(q, p))[1])  # fmt: skip
+
+
+def test_the_regressor_is_the_sagittal_dynamics_knee_row():
+    """For thighs of any mass, centre of mass and inertia, and any state: the knee row's
+    regressor times (θ*, b, f_c) is the knee's torque of the sagittal dynamics (3.9), plus
+    the friction."""
+    rng = np.random.default_rng(2)
+    nominal = SagittalLeg.thor(PAYLOAD_KG).parameters
+    for _ in range(20):
+        thigh = nominal.thigh._replace(
+            mass_kg=nominal.thigh.mass_kg * rng.uniform(0.5, 1.5),
+            com_x_m=rng.uniform(-0.05, 0.05), com_y_m=rng.uniform(0.1, 0.5),
+            inertia_kg_m2=nominal.thigh.inertia_kg_m2 * rng.uniform(0.5, 1.5))  # fmt: skip
+        p = nominal._replace(thigh=thigh)
+        q, dq, ddq = rng.uniform(-1, 1, 2), rng.uniform(-3, 3, 2), rng.uniform(-10, 10, 2)
+        friction = rng.uniform(0, 2, 2)
+        motion = Motion(np.zeros(1), q[None], dq[None], ddq[None], np.zeros((1, 1)), 1.0, 1)
+        row = knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2)[0]
+        theta = knee_theta_star(knee_model_of_thigh(thigh), p.gravity_m_per_s2)
+        expected = (_knee_row_of_dynamics(p, q, dq, ddq)
+                    + friction[0] * dq[1] + friction[1] * math.copysign(1.0, dq[1]))  # fmt: skip
+        assert row @ np.concatenate([theta, friction]) == pytest.approx(expected, rel=1e-12,
+                                                                         abs=1e-9)
+
+
+def test_exact_samples_of_a_moving_shin_give_theta_back_to_1e_6():
+    """Both joints moving (two sines of unrelated frequencies) and torques from the inverse
+    dynamics with viscous friction: filtered, differentiated and fitted, θ and the friction
+    come back to 1e-6 of the vector's size. (Coulomb friction is 0 here, as in the URDF legs'
+    test: its step, filtered, is not the step of the filtered velocity.)"""
+    p = SagittalLeg.thor(PAYLOAD_KG).parameters
+    time = np.arange(0.0, 20.0, 1e-3)
+    q = np.column_stack([0.3 * np.sin(0.9 * time), -0.5 + 0.6 * np.sin(2.3 * time + 0.4)])
+    dq = np.column_stack([0.27 * np.cos(0.9 * time), 1.38 * np.cos(2.3 * time + 0.4)])
+    ddq = np.column_stack([-0.243 * np.sin(0.9 * time), -3.174 * np.sin(2.3 * time + 0.4)])
+    friction = np.array([0.4, 0.0])
+    truth = np.concatenate([knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2),
+                            friction])  # fmt: skip
+    torque = np.array([_knee_row_of_dynamics(p, *s) + friction[0] * s[1][1]
+                       + friction[1] * np.sign(s[1][1]) for s in zip(q, dq, ddq, strict=True)])
+    motion = filtered_motion(time, q, torque[:, None], 4.0)
+    fit = fit_base_parameters(knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2),
+                              motion.torque, "ols")  # fmt: skip
+    assert np.max(np.abs(fit.values - truth)) < 1e-6 * np.linalg.norm(truth)
+
+
+@pytest.fixture(scope="module")
+def printed_squat(tmp_path_factory):
+    """The 70 lb squat (adaptive, from the configured θ(0)) on the printed thigh, 30 s."""
+    root = tmp_path_factory.mktemp("knee")
+    return get_scenario("squat").run(SQUAT).save(root / "run", plots=False)
+
+
+def test_a_squat_of_a_printed_thigh_identifies_that_thigh(printed_squat):
+    """The closed loop, noise-free: θ within 1e-4 of the printed thigh's (with the payload)
+    where the CAD's is 5e-3 away (the payload, known, dominates θ; the CAD's θ1 alone is 20 %
+    off); the model predicts the knee's torque to 1 %."""
+    log = read_knee_log(printed_squat)
+    identified = identify_knee_log(log)
+    truth, cad = identified.truth[:3], identified.cad[:3]
+
+    def distance(theta):
+        return np.linalg.norm(theta - truth) / np.linalg.norm(truth)
+
+    assert distance(identified.theta) < 1e-4 and distance(cad) > 5e-3
+    assert abs(cad[0] - truth[0]) > 0.2 * abs(truth[0])
+    error, size = knee_prediction_rms(identified, log)
+    assert error < 0.01 * size
+
+
+def _noisy(log, rng: np.random.Generator):
+    """The log as the lab's sensors read it: the encoders' 15-bit steps, and the load cell's
+    noise through the knee's moment arm."""
+    from adaptleg.models.actuator_geometry import moment_arm
+
+    geometry = SagittalLeg.thor(PAYLOAD_KG).parameters.knee_actuator
+    q = np.vectorize(lambda v: encoder_reading(v, ENCODER_BITS))(log.q_rad)
+    arms = np.array([moment_arm(float(q2), geometry) for q2 in log.q_rad[:, 1]])
+    noise = arms * rng.normal(0.0, LOAD_CELL_NOISE_N, size=arms.size)
+    return log._replace(q_rad=q, torque_n_m=log.torque_n_m + noise[:, None])
+
+
+def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(printed_squat):
+    """Over 8 noise draws, ≥ 95 % of the parameters (θ and the friction, whose truth is 0)
+    lie within ±3σ of the plant's."""
+    log = read_knee_log(printed_squat)
+    rng = np.random.default_rng(5)
+    inside = []
+    for _ in range(8):
+        identified = identify_knee_log(_noisy(log, rng))
+        inside.extend(np.abs(identified.fit.values - identified.truth) <= 3 * identified.fit.std)
+    assert np.mean(inside) >= 0.95
+
+
+def test_a_run_started_from_the_identified_file_starts_there(tmp_path, capsys, printed_squat):
+    """``adaptleg identify`` prints the table and writes the file; ``knee.theta0_file``
+    starts the squat (and the fixed-shin knee) from its θ, a fixed law keeping it; a file with
+    ``knee.theta0 = payload``, with the ideal controller, or of a URDF leg, and a knee's file
+    for a URDF law, are refused in one line."""
+    out = tmp_path / "knee.toml"
+    assert main(["identify", str(printed_squat), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "5 parameters" in printed and "theta_3 = J" in printed and "simulated plant" in printed
+    theta = read_knee_theta(out)
+    short = {**SQUAT, "duration_s": 0.05, "controller": "computed-torque",
+             "knee.theta0_file": str(out)}  # fmt: skip
+    run = get_scenario("squat").run(short)
+    np.testing.assert_allclose(run.metrics["theta_final"].value, theta, rtol=1e-12)
+    knee_sim = get_scenario("knee-sim").run({"duration_s": 0.05, "controller": "computed-torque",
+                                             "knee.theta0_file": str(out)})  # fmt: skip
+    np.testing.assert_allclose(knee_sim.signals["theta_2"][0], theta[1], rtol=1e-12)
+    refused = [({**short, "knee.theta0": "payload"}, "both say where θ starts"),
+               ({**short, "controller": "ideal"}, "does not start from a configured θ")]
+    for settings, message in refused:
+        with pytest.raises(AdaptLegError, match=message):
+            get_scenario("squat").run(settings)
+    with pytest.raises(AdaptLegError, match="not of a URDF leg's joints"):
+        read_full_parameters(out, ("ankle_pitch", "knee_pitch"))
+    urdf_file = tmp_path / "urdf.toml"
+    urdf_file.write_text(out.read_text().replace('model = "knee"\n', ""))
+    with pytest.raises(AdaptLegError, match="not of the knee"):
+        read_knee_theta(urdf_file)
+    assert main(["identify", str(printed_squat), "--out", str(out)]) == 2  # it exists
+    assert main(["identify", str(printed_squat), "--cutoff-hz", "900",
+                 "--out", str(tmp_path / "b.toml")]) == 2  # fmt: skip
+    errors = capsys.readouterr().err.strip().splitlines()
+    assert len(errors) == 2 and all(line.startswith("adaptleg: error:") for line in errors)
+    assert not (tmp_path / "b.toml").exists()
+
+
+@pytest.mark.slow
+def test_the_fixed_shin_of_5_3_identifies_its_knee(tmp_path):
+    """``knee-sim``'s 20 s cosine: θ* of the 5.3 knee (5.19)–(5.21) to 1e-3."""
+    run = get_scenario("knee-sim").run({}).save(tmp_path / "run", plots=False)
+    identified = identify_knee_log(read_knee_log(run))
+    truth = identified.truth[:3]
+    assert np.linalg.norm(identified.theta - truth) < 1e-3 * np.linalg.norm(truth)
