@@ -18,6 +18,7 @@ from adaptleg.identification.knee_identification import (
     read_knee_log,
 )
 from adaptleg.identification.least_squares import Motion, filtered_motion, fit_base_parameters
+from adaptleg.models.actuator_geometry import moment_arm
 from adaptleg.models.identified_file import read_full_parameters, read_knee_theta
 from adaptleg.models.knee_model import knee_model_of_thigh
 from adaptleg.models.sagittal_dynamics import coriolis_matrix, gravity_vector, mass_matrix
@@ -42,8 +43,8 @@ def _knee_row_of_dynamics(p, q, dq, ddq) -> float:
 
 def test_the_regressor_is_the_sagittal_dynamics_knee_row():
     """For thighs of any mass, centre of mass and inertia, and any state: the knee row's
-    regressor times (θ*, b, f_c) is the knee's torque of the sagittal dynamics (3.9), plus
-    the friction."""
+    regressor times (θ*, b, f_c, F_0) is the knee's torque of the sagittal dynamics (3.9),
+    plus the friction, plus the load cell's offset through the moment arm (3.8)."""
     rng = np.random.default_rng(2)
     nominal = SagittalLeg.thor(PAYLOAD_KG).parameters
     for _ in range(20):
@@ -53,34 +54,37 @@ def test_the_regressor_is_the_sagittal_dynamics_knee_row():
             inertia_kg_m2=nominal.thigh.inertia_kg_m2 * rng.uniform(0.5, 1.5))  # fmt: skip
         p = nominal._replace(thigh=thigh)
         q, dq, ddq = rng.uniform(-1, 1, 2), rng.uniform(-3, 3, 2), rng.uniform(-10, 10, 2)
-        friction = rng.uniform(0, 2, 2)
+        friction, offset = rng.uniform(0, 2, 2), rng.uniform(-2, 2)
         motion = Motion(np.zeros(1), q[None], dq[None], ddq[None], np.zeros((1, 1)), 1.0, 1)
-        row = knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2)[0]
+        row = knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2, p.knee_actuator)[0]
         theta = knee_theta_star(knee_model_of_thigh(thigh), p.gravity_m_per_s2)
         expected = (_knee_row_of_dynamics(p, q, dq, ddq)
-                    + friction[0] * dq[1] + friction[1] * math.copysign(1.0, dq[1]))  # fmt: skip
-        assert row @ np.concatenate([theta, friction]) == pytest.approx(expected, rel=1e-12,
-                                                                         abs=1e-9)
+                    + friction[0] * dq[1] + friction[1] * math.copysign(1.0, dq[1])
+                    + moment_arm(q[1], p.knee_actuator) * offset)  # fmt: skip
+        values = np.concatenate([theta, friction, [offset]])
+        assert row @ values == pytest.approx(expected, rel=1e-12, abs=1e-9)
 
 
 def test_exact_samples_of_a_moving_shin_give_theta_back_to_1e_6():
     """Both joints moving (two sines of unrelated frequencies) and torques from the inverse
-    dynamics with viscous friction: filtered, differentiated and fitted, θ and the friction
-    come back to 1e-6 of the vector's size. (Coulomb friction is 0 here, as in the URDF legs'
-    test: its step, filtered, is not the step of the filtered velocity.)"""
+    dynamics with viscous friction and a load-cell offset: filtered, differentiated and
+    fitted, θ, the friction and the offset come back to 1e-6 of the vector's size. (Coulomb
+    friction is 0 here, as in the URDF legs' test: its step, filtered, is not the step of the
+    filtered velocity.)"""
     p = SagittalLeg.thor(PAYLOAD_KG).parameters
     time = np.arange(0.0, 20.0, 1e-3)
     q = np.column_stack([0.3 * np.sin(0.9 * time), -0.5 + 0.6 * np.sin(2.3 * time + 0.4)])
     dq = np.column_stack([0.27 * np.cos(0.9 * time), 1.38 * np.cos(2.3 * time + 0.4)])
     ddq = np.column_stack([-0.243 * np.sin(0.9 * time), -3.174 * np.sin(2.3 * time + 0.4)])
-    friction = np.array([0.4, 0.0])
+    friction, offset = np.array([0.4, 0.0]), -0.7
     truth = np.concatenate([knee_theta_star(knee_model_of_thigh(p.thigh), p.gravity_m_per_s2),
-                            friction])  # fmt: skip
+                            friction, [offset]])  # fmt: skip
     torque = np.array([_knee_row_of_dynamics(p, *s) + friction[0] * s[1][1]
-                       + friction[1] * np.sign(s[1][1]) for s in zip(q, dq, ddq, strict=True)])
+                       + moment_arm(s[0][1], p.knee_actuator) * offset
+                       for s in zip(q, dq, ddq, strict=True)])  # fmt: skip
     motion = filtered_motion(time, q, torque[:, None], 4.0)
-    fit = fit_base_parameters(knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2),
-                              motion.torque, "ols")  # fmt: skip
+    fit = fit_base_parameters(knee_rows(motion, p.shin.length_m, p.gravity_m_per_s2,
+                                        p.knee_actuator), motion.torque, "ols")  # fmt: skip
     assert np.max(np.abs(fit.values - truth)) < 1e-6 * np.linalg.norm(truth)
 
 
@@ -121,8 +125,8 @@ def _noisy(log, rng: np.random.Generator):
 
 
 def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(printed_squat):
-    """Over 8 noise draws, ≥ 95 % of the parameters (θ and the friction, whose truth is 0)
-    lie within ±3σ of the plant's."""
+    """Over 8 noise draws, ≥ 95 % of the parameters (θ, and the friction and offset, whose
+    truth is 0) lie within ±3σ of the plant's."""
     log = read_knee_log(printed_squat)
     rng = np.random.default_rng(5)
     inside = []
@@ -140,7 +144,7 @@ def test_a_run_started_from_the_identified_file_starts_there(tmp_path, capsys, p
     out = tmp_path / "knee.toml"
     assert main(["identify", str(printed_squat), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
-    assert "5 parameters" in printed and "theta_3 = J" in printed and "simulated plant" in printed
+    assert "6 parameters" in printed and "theta_3 = J" in printed and "simulated plant" in printed
     theta = read_knee_theta(out)
     short = {**SQUAT, "duration_s": 0.05, "controller": "computed-torque",
              "knee.theta0_file": str(out)}  # fmt: skip
@@ -175,3 +179,44 @@ def test_the_fixed_shin_of_5_3_identifies_its_knee(tmp_path):
     identified = identify_knee_log(read_knee_log(run))
     truth = identified.truth[:3]
     assert np.linalg.norm(identified.theta - truth) < 1e-3 * np.linalg.norm(truth)
+
+
+@pytest.mark.slow
+def test_the_emulated_boards_log_identifies_as_the_simulated_one(tmp_path, printed_squat):
+    """The same squat on the emulated boards (``adaptleg emulate`` + ``hardware run``): its
+    log has the encoders' steps, the ADC's counts and the board's filtered force, and no
+    truth. θ comes within ±3σ of the plant's, and as close to it as the simulated log's with
+    the lab's sensor noise added (within twice their mean distance); the load cell's offset
+    is found, below 0 (the ADC truncates)."""
+    import subprocess
+    import sys
+
+    from emulator_process import EmulatorProcess
+
+    overrides = [f"{key}={value}" for key, value in SQUAT.items()]
+    emulator = EmulatorProcess(overrides)
+    try:
+        command = [sys.executable, "-m", "adaptleg", "hardware", "run", "squat", "--knee",
+                   emulator.urls["knee"], "--ankle", emulator.urls["ankle"], "--out",
+                   str(tmp_path / "run"), "--no-plots",
+                   *(a for o in overrides for a in ("--set", o))]  # fmt: skip
+        process = subprocess.run(command, capture_output=True, text=True, timeout=600)
+        emulator.report()
+    finally:
+        emulator.kill()
+    assert process.returncode == 0, process.stderr
+    boards = read_knee_log(tmp_path / "run")
+    assert boards.truth is None and boards.torque_delay_s < 0.0  # (the filter's lag)
+    simulated = read_knee_log(printed_squat)
+    truth = identify_knee_log(simulated).truth
+    identified = identify_knee_log(boards)
+    theta, std = identified.fit.values[:3], identified.fit.std[:3]
+    assert np.all(np.abs(theta - truth[:3]) <= 3.0 * std)
+    rng = np.random.default_rng(5)
+    noisy = [identify_knee_log(_noisy(simulated, rng)).theta for _ in range(8)]
+
+    def distance(values):
+        return np.linalg.norm(values - truth[:3]) / np.linalg.norm(truth[:3])
+
+    assert distance(theta) < 2.0 * np.mean([distance(t) for t in noisy])
+    assert identified.fit.values[5] < 0.0

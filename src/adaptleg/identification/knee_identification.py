@@ -10,18 +10,22 @@ m₂·l_cm2y = −θ2/g, θ_D4 = θ3) and the knee's friction added, the knee ro
 
     f_m(q2)·F_A + (J_Hᵀ·F_d)₂ = θ1·[c12 + (L1/g)·(q̈1·s2 − q̇1²·c2)]
                                 + θ2·[s12 − (L1/g)·(q̈1·c2 + q̇1²·s2)]
-                                + θ3·(q̈1 + q̈2) + b·q̇2 + f_c·sign(q̇2)
+                                + θ3·(q̈1 + q̈2) + b·q̇2 + f_c·sign(q̇2) + f_m(q2)·F_0
 
-with the knee's torque from its load cell through the moment arm (3.8) and a push on the hip
-through the hip's Jacobian (3.81). On the fixed shin (q1 = 0) the regressor is [cos φ, sin φ, φ̈]
-and friction. The shin's length L1 and the hip's Jacobian are the drawn leg's (a caliper
-measures them); the masses and inertias are what is identified.
+with the knee's torque from its load cell through the moment arm (3.8), a push on the hip
+through the hip's Jacobian (3.81), and F_0 the load cell's zero error (a reading's offset: an
+ADC that truncates reads half a count low, 0.7 N; a real cell is never tared exactly). On the
+fixed shin (q1 = 0) the regressor is [cos φ, sin φ, φ̈], friction and offset. The shin's length
+L1, the moment arm and the hip's Jacobian are the drawn leg's (a caliper measures them); the
+masses and inertias are what is identified.
 
 What is logged as the knee's force: on the fixed shin the controller's force, held for a
-controller period (``joint_log.torque_hold_s``); on the simulated leg of Fig. 5.9 the load
-cell's, a physical force that is not held; on the boards, the load cell's reading through the
-knee board's single-pole low-pass (5.4.4), which delays the motion's band by 1/(2π·f_c)
-(3.2 ms at 50 Hz): the force is read that much earlier, as a hold of twice it would be.
+controller period T (``joint_log.torque_hold_s``), which drove the leg T/2 later than logged;
+on the simulated leg of Fig. 5.9 the load cell's, a physical force that is not held; on the
+boards, the load cell's reading through the knee board's single-pole low-pass (5.4.4), which
+lags the leg by its group delay in the motion's band, T/(e^{2π·f_c·T} − 1) for the filter
+discretized at the board's period T (2.7 ms at 50 Hz and 1 kHz, as measured against the
+emulated leg's own force).
 """
 
 from __future__ import annotations
@@ -50,7 +54,7 @@ KNEE_RIG_SCENARIOS = (*FIXED_SHIN_SCENARIOS, *HYBRID_SCENARIOS)
 # (name, unit) of each identified parameter: the knee law's θ, then the knee's friction
 PARAMETERS = (("theta_1 = F_g·l_cm2x", "N·m"), ("theta_2 = -F_g·l_cm2y", "N·m"),
               ("theta_3 = J", "kg·m²"), ("knee.viscous", "N·m·s/rad"),
-              ("knee.coulomb", "N·m"))  # fmt: skip
+              ("knee.coulomb", "N·m"), ("knee.force_offset", "N"))  # fmt: skip
 THETA_SIZE = 3  # the knee law's own, first
 
 
@@ -64,8 +68,9 @@ class KneeLog(NamedTuple):
     q_rad: np.ndarray  # (samples, 2): ankle (0 on the fixed shin), knee
     torque_n_m: np.ndarray  # (samples, 1): f_m(q2)·F_A + (J_Hᵀ·F_d)₂
     q_desired_rad: np.ndarray | None  # the knee's reference, where logged
-    torque_hold_s: float
+    torque_delay_s: float  # the leg felt the logged torque this much later (negative: earlier)
     shin_length_m: float  # L1 of the drawn leg
+    knee_actuator: object  # its ActuatorGeometry (the moment arm f_m(q2), (3.8))
     gravity_m_per_s2: float
     cad: np.ndarray  # θ* of the drawn thigh with the run's payload, and no friction
     truth: np.ndarray | None  # the simulated plant's (None: the boards' log)
@@ -123,24 +128,26 @@ def read_knee_log(directory: str | Path) -> KneeLog:
     time, knee, force = column("time_s"), column("q_knee_rad"), column("force_knee_n")
     if files.scenario in FIXED_SHIN_SCENARIOS:
         rig = _fixed_shin(config)
-        ankle, hip_torque, hold = np.zeros_like(knee), np.zeros_like(knee), torque_hold_s(config)
+        ankle, hip_torque = np.zeros_like(knee), np.zeros_like(knee)
+        delay = 0.5 * torque_hold_s(config)
     else:
         boards = "knee_encoder_counts" in columns  # (the boards' raw words: a hardware run)
         rig = _hybrid(config, time, boards)
-        ankle, hold = column("q_ankle_rad"), 2.0 * rig.filter_delay_s if boards else 0.0
+        ankle, delay = column("q_ankle_rad"), -rig.filter_delay_s if boards else 0.0
         hip_torque = rig.hip_torque(ankle, knee)
     q = np.column_stack([ankle, knee])
-    torque = (rig.moment_arm(knee) * force + hip_torque)[:, None]
+    torque = (_moment_arms(knee, rig.knee_actuator) * force + hip_torque)[:, None]
     if len(time) < MIN_SAMPLES or not (np.all(np.isfinite(q)) and np.all(np.isfinite(torque))):
         raise AdaptLegError(f"{directory}: {len(time)} samples (allowed: at least "
                             f"{MIN_SAMPLES}, every angle and force finite)")  # fmt: skip
     desired = column("qd_knee_rad")[:, None] if "qd_knee_rad" in columns else None
-    return KneeLog(directory, files.scenario, config, time, q, torque, desired, hold,
-                   rig.shin_length_m, rig.gravity_m_per_s2, rig.cad, rig.truth)  # fmt: skip
+    return KneeLog(directory, files.scenario, config, time, q, torque, desired, delay,
+                   rig.shin_length_m, rig.knee_actuator, rig.gravity_m_per_s2, rig.cad,
+                   rig.truth)  # fmt: skip
 
 
 class _Rig(NamedTuple):
-    moment_arm: object  # f_m(q2) [m], of an array of knee angles
+    knee_actuator: object  # ActuatorGeometry
     hip_torque: object  # (J_Hᵀ·F_d)₂ [N·m] of arrays of ankle and knee angles
     shin_length_m: float
     gravity_m_per_s2: float
@@ -149,10 +156,11 @@ class _Rig(NamedTuple):
     filter_delay_s: float = 0.0  # the knee board's force filter's, in the motion's band
 
 
-def _arm_of(geometry):
+def _moment_arms(knee_rad: np.ndarray, geometry) -> np.ndarray:
+    """f_m(q2) (3.8) at each knee angle [m]."""
     from adaptleg.models.actuator_geometry import moment_arm
 
-    return np.vectorize(lambda q2: moment_arm(float(q2), geometry))
+    return np.array([moment_arm(float(q2), geometry) for q2 in knee_rad])
 
 
 def _fixed_shin(config: dict) -> _Rig:
@@ -162,8 +170,8 @@ def _fixed_shin(config: dict) -> _Rig:
 
     leg = load_leg_description(config["leg_file"] or None)
     g = leg.sagittal.gravity_m_per_s2
-    theta = np.concatenate([knee_theta_star(leg.knee_model, g), [0.0, 0.0]])
-    return _Rig(_arm_of(leg.sagittal.knee_actuator), None, leg.sagittal.shin.length_m, g,
+    theta = np.concatenate([knee_theta_star(leg.knee_model, g), [0.0, 0.0, 0.0]])
+    return _Rig(leg.sagittal.knee_actuator, None, leg.sagittal.shin.length_m, g,
                 theta, theta)  # fmt: skip
 
 
@@ -196,16 +204,18 @@ def _hybrid(config: dict, time_s: np.ndarray, boards: bool) -> _Rig:
         return np.array([joint_torques_from_hip_force(np.array([a, k]), f, drawn)[1]
                          for a, k, f in zip(ankle, knee, forces, strict=True)])  # fmt: skip
 
-    cad = np.concatenate([knee_theta_star(knee_model_of_thigh(drawn.thigh), g), [0.0, 0.0]])
+    cad = np.concatenate([knee_theta_star(knee_model_of_thigh(drawn.thigh), g), [0.0] * 3])
     truth = None if boards else np.concatenate(
-        [setup.knee_theta_true, [0.0, setup.plant.knee_friction_n_m]])  # fmt: skip
-    delay = 1.0 / (2.0 * np.pi * setup.controllers.force_filter.cutoff_hz)
-    return _Rig(_arm_of(drawn.knee_actuator), hip_torque, drawn.shin.length_m, g, cad, truth,
+        [setup.knee_theta_true, [0.0, setup.plant.knee_friction_n_m, 0.0]])  # fmt: skip
+    period = setup.timing.controller_period_s  # the knee board's, its filter's step
+    delay = period / np.expm1(2.0 * np.pi * setup.controllers.force_filter.cutoff_hz * period)
+    return _Rig(drawn.knee_actuator, hip_torque, drawn.shin.length_m, g, cad, truth,
                 delay)  # fmt: skip
 
 
-def knee_rows(motion: Motion, shin_length_m: float, gravity_m_per_s2: float) -> np.ndarray:
-    """The knee row's regressor at each of ``motion``'s samples (samples, 5) (module
+def knee_rows(motion: Motion, shin_length_m: float, gravity_m_per_s2: float,
+              knee_actuator) -> np.ndarray:  # fmt: skip
+    """The knee row's regressor at each of ``motion``'s samples (samples, 6) (module
     docstring)."""
     q1, q2 = motion.q.T
     dq1, dq2 = motion.dq.T
@@ -214,7 +224,8 @@ def knee_rows(motion: Motion, shin_length_m: float, gravity_m_per_s2: float) -> 
     lever = shin_length_m / gravity_m_per_s2
     return np.column_stack([c12 + lever * (ddq1 * s2 - dq1**2 * c2),
                             s12 - lever * (ddq1 * c2 + dq1**2 * s2),
-                            ddq1 + ddq2, dq2, np.sign(dq2)])  # fmt: skip
+                            ddq1 + ddq2, dq2, np.sign(dq2),
+                            _moment_arms(q2, knee_actuator)])  # fmt: skip
 
 
 def identify_knee_log(log: KneeLog, method: str = "wls",
@@ -224,8 +235,8 @@ def identify_knee_log(log: KneeLog, method: str = "wls",
     bandwidth = max(trajectory_bandwidth_hz(log.time_s, angles)
                     for angles in (log.q_rad, log.q_desired_rad) if angles is not None)  # fmt: skip
     cutoff = default_cutoff_hz(log.time_s, bandwidth) if cutoff_hz is None else cutoff_hz
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff, log.torque_hold_s)
-    rows = knee_rows(motion, log.shin_length_m, log.gravity_m_per_s2)
+    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff, log.torque_delay_s)
+    rows = knee_rows(motion, log.shin_length_m, log.gravity_m_per_s2, log.knee_actuator)
     fit = fit_base_parameters(rows, motion.torque, method)
     return KneeIdentified(fit, bandwidth, motion, log.cad, log.truth)
 
@@ -234,8 +245,9 @@ def knee_prediction_rms(identified: KneeIdentified, log: KneeLog) -> tuple[float
     """(RMS of τ − Y·θ, RMS of τ) of the knee on another log of a rig [N·m], filtered at the
     identification's cutoff."""
     motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, identified.motion.cutoff_hz,
-                             log.torque_hold_s)  # fmt: skip
-    predicted = knee_rows(motion, log.shin_length_m, log.gravity_m_per_s2) @ identified.fit.values
+                             log.torque_delay_s)  # fmt: skip
+    rows = knee_rows(motion, log.shin_length_m, log.gravity_m_per_s2, log.knee_actuator)
+    predicted = rows @ identified.fit.values
     error = motion.torque[:, 0] - predicted
     return float(np.sqrt(np.mean(error**2))), float(np.sqrt(np.mean(motion.torque**2)))
 

@@ -116,9 +116,10 @@ def default_cutoff_hz(time_s: np.ndarray, bandwidth_hz: float) -> float:
 
 
 def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray, cutoff_hz: float,
-                    torque_hold_s: float = 0.0) -> Motion:  # fmt: skip
+                    torque_delay_s: float = 0.0) -> Motion:  # fmt: skip
     """The log filtered at ``cutoff_hz``, differentiated, trimmed and decimated, its torques
-    each held for ``torque_hold_s`` (module docstring, steps 1–2).
+    the leg driven at t by the logged torques' curve at t − ``torque_delay_s`` (module
+    docstring, steps 1–2: T/2 for a torque held for T; negative for a log that lags the leg).
 
     Raises:
         AdaptLegError: the cutoff is not below the log's Nyquist frequency, or the log is too
@@ -132,9 +133,9 @@ def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray, cutof
     pad = min(len(time_s) - 1, int(3 * fs / cutoff_hz))
     q_f = scipy.signal.sosfiltfilt(sos, q, axis=0, padlen=pad)
     torque_f = scipy.signal.sosfiltfilt(sos, torque, axis=0, padlen=pad)
-    if torque_hold_s > 0.0:  # (the filtered torque is smooth: linear interpolation is exact
+    if torque_delay_s != 0.0:  # (the filtered torque is smooth: linear interpolation is exact
         # to (2π·f_c/f_s)²/8, 2e-6 at 3 Hz in 1 kHz)
-        torque_f = np.column_stack([np.interp(time_s - 0.5 * torque_hold_s, time_s, column)
+        torque_f = np.column_stack([np.interp(time_s - torque_delay_s, time_s, column)
                                     for column in torque_f.T])  # fmt: skip
     dq = np.gradient(q_f, 1.0 / fs, axis=0)
     ddq = np.gradient(dq, 1.0 / fs, axis=0)

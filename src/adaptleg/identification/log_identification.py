@@ -63,7 +63,8 @@ def identify_log(log: JointLog, method: str = "wls",
     bandwidth = max(trajectory_bandwidth_hz(log.time_s, angles)
                     for angles in (log.q_rad, log.q_desired_rad) if angles is not None)  # fmt: skip
     cutoff = default_cutoff_hz(log.time_s, bandwidth) if cutoff_hz is None else cutoff_hz
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff, log.torque_hold_s)
+    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff,
+                             0.5 * log.torque_hold_s)  # fmt: skip
     fit = fit_base_parameters(stacked_rows(identification, motion), motion.torque, method)
     joints = log.leg.joint_names
     physical = physical_parameters(identification.base, fit.values, fit.std,
@@ -88,7 +89,7 @@ def prediction_rms(identified: Identified, log: JointLog) -> tuple[np.ndarray, n
         raise AdaptLegError(f"{log.directory}: joints {', '.join(log.leg.joint_names)}, not the "
                             f"identified {', '.join(identified.joints)}")  # fmt: skip
     motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, identified.motion.cutoff_hz,
-                             log.torque_hold_s)  # fmt: skip
+                             0.5 * log.torque_hold_s)  # fmt: skip
     predicted = stacked_rows(urdf_identification(log.leg), motion) @ identified.fit.values
     error = motion.torque - predicted.reshape(motion.torque.shape)
     return np.sqrt(np.mean(error**2, axis=0)), np.sqrt(np.mean(motion.torque**2, axis=0))
