@@ -30,6 +30,7 @@ emulated leg's own force).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
 
@@ -133,7 +134,8 @@ def read_knee_log(directory: str | Path) -> KneeLog:
     else:
         boards = "knee_encoder_counts" in columns  # (the boards' raw words: a hardware run)
         rig = _hybrid(config, time, boards)
-        ankle, delay = column("q_ankle_rad"), -rig.filter_delay_s if boards else 0.0
+        ankle, delay = column("q_ankle_rad"), (-rig.filter_delay_s if boards else 0.0)
+        assert rig.hip_torque is not None
         hip_torque = rig.hip_torque(ankle, knee)
     q = np.column_stack([ankle, knee])
     torque = (_moment_arms(knee, rig.knee_actuator) * force + hip_torque)[:, None]
@@ -148,7 +150,8 @@ def read_knee_log(directory: str | Path) -> KneeLog:
 
 class _Rig(NamedTuple):
     knee_actuator: object  # ActuatorGeometry
-    hip_torque: object  # (J_Hᵀ·F_d)₂ [N·m] of arrays of ankle and knee angles
+    # (J_Hᵀ·F_d)₂ [N·m] of arrays of ankle and knee angles (None: no hip, on the fixed shin)
+    hip_torque: Callable[[np.ndarray, np.ndarray], np.ndarray] | None
     shin_length_m: float
     gravity_m_per_s2: float
     cad: np.ndarray

@@ -12,6 +12,7 @@ mechanism's Jacobian.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple
 
@@ -76,7 +77,7 @@ def _strut(path: Path, k: int, entry: dict) -> Strut:
                  (stroke[0] / 1e3, stroke[1] / 1e3))  # fmt: skip
 
 
-def driven_joints(struts: tuple[Strut, ...], joint_names: list[str]) -> list[int]:
+def driven_joints(struts: tuple[Strut, ...], joint_names: Sequence[str]) -> list[int]:
     """The indices of the joints ``struts`` drive, ascending (each once)."""
     return sorted({joint_names.index(j) for s in struts for j in s.joints})
 
