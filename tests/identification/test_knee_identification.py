@@ -220,3 +220,68 @@ def test_the_emulated_boards_log_identifies_as_the_simulated_one(tmp_path, print
 
     assert distance(theta) < 2.0 * np.mean([distance(t) for t in noisy])
     assert identified.fit.values[5] < 0.0
+
+
+@pytest.fixture(scope="module")
+def knee_designed():
+    from adaptleg.identification.knee_excitation import knee_excitation
+
+    return knee_excitation(None, None, 10.0, 3)
+
+
+def test_the_knee_excitation_keeps_its_limits_and_beats_the_cosine(knee_designed):
+    """Checked at 20 times the design's samples: within the knee's range and velocity limit,
+    and the knee actuator's force (CAD torques through the moment arm) within its drive's
+    peak; its condition number below that of knee-sim's cosine (3300) by 3 times at least."""
+    from adaptleg.identification.knee_excitation import (
+        VELOCITY_LIMIT_RAD_PER_S,
+        knee_sinusoid_condition,
+    )
+    from adaptleg.models.parameter_file import load_leg_description
+    from adaptleg.simulation.actuator_parameters import (
+        load_actuator_description,
+        screw_force_per_amp,
+    )
+
+    leg = load_leg_description(None)
+    actuator = load_actuator_description(None)
+    limit_n = screw_force_per_amp(actuator.motor, actuator.transmission) * (
+        actuator.motor.peak_current_a)  # fmt: skip
+    q, dq, ddq = knee_designed.trajectory.at(np.linspace(0.0, 10.0, 1201))
+    assert leg.joint_range.knee_min_rad <= q.min() and q.max() <= leg.joint_range.knee_max_rad
+    assert np.abs(dq).max() <= VELOCITY_LIMIT_RAD_PER_S
+    theta = knee_theta_star(leg.knee_model, leg.sagittal.gravity_m_per_s2)
+    torque = (theta[0] * np.cos(q) + theta[1] * np.sin(q) + theta[2] * ddq)[:, 0]
+    arms = np.array([moment_arm(float(v), leg.sagittal.knee_actuator) for v in q[:, 0]])
+    assert np.abs(torque / arms).max() <= limit_n
+    cosine = knee_sinusoid_condition(get_scenario("knee-sim").check([]))
+    assert cosine > 3000 and knee_designed.condition_number < cosine / 3
+
+
+def test_knee_sim_tracks_the_excitation_and_identifies_its_knee(tmp_path, knee_designed):
+    """``adaptleg excite knee`` writes the file; knee-sim tracks it (``trajectory.file``) and
+    its log identifies θ* of the 5.3 knee to 1e-4; a file of another joint is refused."""
+    from adaptleg.simulation.trajectory_file import trajectory_text
+
+    path = tmp_path / "knee.toml"
+    path.write_text(trajectory_text(knee_designed.trajectory, ("knee_pitch",), "knee",
+                                    knee_designed.condition_number))  # fmt: skip
+    run = get_scenario("knee-sim").run({"trajectory.file": str(path)})
+    identified = identify_knee_log(read_knee_log(run.save(tmp_path / "run", plots=False)))
+    truth = identified.truth[:3]
+    assert np.linalg.norm(identified.theta - truth) < 1e-4 * np.linalg.norm(truth)
+    two = tmp_path / "two.toml"
+    two.write_text(path.read_text().replace('"knee_pitch"', '"ankle_pitch"'))
+    with pytest.raises(AdaptLegError, match="this run's are knee_pitch"):
+        get_scenario("knee-sim").run({"trajectory.file": str(two)})
+
+
+def test_excite_knee_is_a_command_and_refuses_a_leg_file_for_a_urdf(tmp_path, capsys):
+    assert main(["excite", "knee", "--harmonics", "1", "--duration-s", "8",
+                 "--out", str(tmp_path / "k.toml")]) == 0  # fmt: skip
+    printed = capsys.readouterr().out
+    assert "knee-sim's cosine" in printed and (tmp_path / "k.toml").is_file()
+    assert main(["excite", "thor_sagittal", "--leg-file", "x.toml",
+                 "--out", str(tmp_path / "s.toml")]) == 2  # fmt: skip
+    assert capsys.readouterr().err.strip().startswith("adaptleg: error: --leg-file")
+    assert not (tmp_path / "s.toml").exists()

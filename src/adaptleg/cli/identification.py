@@ -14,6 +14,7 @@ DEFAULT_PERIOD_S = 10.0
 DEFAULT_HARMONICS = 3
 # A shipped leg's scenario, whose sinusoids the excitation is compared with.
 SCENARIO_OF_LEG = {"thor_6dof": "urdf-tracking", "thor_sagittal": "urdf-sagittal-tracking"}
+KNEE = "knee"  # the LEG of the fixed shin's knee (knee-sim)
 
 
 def command_excite(args: argparse.Namespace) -> int:
@@ -28,6 +29,11 @@ def command_excite(args: argparse.Namespace) -> int:
     if args.harmonics < 1 or not (math.isfinite(args.duration_s) and args.duration_s > 0):
         raise AdaptLegError(f"--harmonics {args.harmonics}, --duration-s {args.duration_s:g}: "
                             "allowed at least 1 harmonic over a period above 0 s")  # fmt: skip
+    if args.leg == KNEE:
+        return _excite_knee(args)
+    if args.leg_file:
+        raise AdaptLegError(f"--leg-file with LEG {args.leg}: a leg file is the knee's "
+                            f"(allowed: --leg-file with LEG {KNEE})")  # fmt: skip
     shipped = args.leg in SCENARIO_OF_LEG
     path = shipped_leg(f"{args.leg}.urdf") if shipped else Path(args.leg)
     leg = UrdfLeg.from_urdf(path, args.joints.split(",") if args.joints else None)
@@ -58,6 +64,35 @@ def command_excite(args: argparse.Namespace) -> int:
         name = SCENARIO_OF_LEG[args.leg]
         thesis_like = sinusoids_condition(identification, get_scenario(name).check([]))
         print(f"{name}'s sinusoids: {shown_condition(thesis_like)}")
+    print(f"wrote {out}")
+    return 0
+
+
+def _excite_knee(args: argparse.Namespace) -> int:
+    """``adaptleg excite knee``: the fixed shin's knee (``identification.knee_excitation``),
+    compared with knee-sim's cosine."""
+    from adaptleg.identification.excitation import shown_condition
+    from adaptleg.identification.knee_excitation import (
+        KNEE_JOINT,
+        knee_excitation,
+        knee_sinusoid_condition,
+    )
+    from adaptleg.scenarios import get_scenario
+    from adaptleg.simulation.trajectory_file import trajectory_text
+
+    out = Path(args.out or "knee-excitation.toml")
+    with new_file(out, "--out") as partial:  # refused before the design, not after
+        found = knee_excitation(args.leg_file, None, args.duration_s, args.harmonics,
+                                args.seed)  # fmt: skip
+        partial.write_text(trajectory_text(found.trajectory, (KNEE_JOINT,),
+                                           args.leg_file or KNEE, found.condition_number),
+                           "utf-8")  # fmt: skip
+    print(f"the knee on the fixed shin of 5.3: 6 parameters (θ, friction, the load cell's "
+          f"offset); a Fourier series of {args.harmonics} harmonics over {args.duration_s:g} s")
+    print(f"condition number of the stacked regressor: {found.condition_number:.4g}"
+          + ("" if found.converged else " (the optimizer stopped short of converging)"))
+    config = get_scenario("knee-sim").check([f"leg_file={args.leg_file or ''}"])
+    print(f"knee-sim's cosine: {shown_condition(knee_sinusoid_condition(config))}")
     print(f"wrote {out}")
     return 0
 
@@ -159,7 +194,8 @@ def add_commands(commands) -> None:
     excite = commands.add_parser(
         "excite", help="design an exciting trajectory to identify a leg (Fourier series)")
     excite.add_argument("leg", metavar="LEG",
-                        help=f"a shipped leg ({', '.join(SCENARIO_OF_LEG)}) or a URDF file")
+                        help=f"a shipped leg ({', '.join(SCENARIO_OF_LEG)}), a URDF file, or "
+                        f"{KNEE} (the knee on the fixed shin of knee-sim)")
     excite.add_argument("--duration-s", type=float, default=DEFAULT_PERIOD_S, metavar="T",
                         help=f"the period [s] (default {DEFAULT_PERIOD_S:g})")
     excite.add_argument("--harmonics", type=int, default=DEFAULT_HARMONICS, metavar="N",
@@ -168,6 +204,8 @@ def add_commands(commands) -> None:
     excite.add_argument("--actuators", metavar="FILE",
                         help="the struts' sidecar (default the URDF's <stem>_actuators.toml "
                         "beside it, if any; none: no struts)")
+    excite.add_argument("--leg-file", metavar="FILE",
+                        help=f"with LEG {KNEE}: the leg file (default THOR's)")
     excite.add_argument("--seed", type=int, default=0, help="the optimizer's starts")
     excite.add_argument("--out", metavar="FILE",
                         help="the trajectory file (default LEG-excitation.toml)")

@@ -1,6 +1,7 @@
 """The docs' comparison of exciting trajectories (robustness.md, "Identifying a leg"): for
 each shipped URDF leg, the condition number of its stacked base regressor along the trajectory
-``adaptleg excite`` designs and along its scenario's sinusoids."""
+``adaptleg excite`` designs and along its scenario's sinusoids; and the same for the knee on
+the fixed shin against knee-sim's cosine."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ from adaptleg.identification.excitation import (
     sinusoid_states,
     stacked_base_regressor,
 )
+from adaptleg.identification.knee_excitation import knee_excitation, knee_sinusoid_condition
+from adaptleg.identification.knee_identification import PARAMETERS
 from adaptleg.identification.urdf_identification import urdf_identification
 
 PERIOD_S, HARMONICS = 10.0, 3  # ``adaptleg excite``'s defaults
@@ -65,4 +68,9 @@ def excitation_rows(scenario_config) -> list[list[str]]:
         rows.append([f"`{file}`", str(identification.base.count),
                      shown_condition(designed.condition_number),
                      f"{shown_condition(thesis_like)} (`{scenario}`)"])  # fmt: skip
+    knee = knee_excitation(None, None, PERIOD_S, HARMONICS)
+    cosine = knee_sinusoid_condition(scenario_config("knee-sim"))
+    rows.append(["`knee` (the fixed shin of 5.3)", str(len(PARAMETERS)),
+                 shown_condition(knee.condition_number),
+                 f"{shown_condition(cosine)} (`knee-sim`)"])  # fmt: skip
     return rows

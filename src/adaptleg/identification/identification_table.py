@@ -74,6 +74,53 @@ def identification_tables() -> tuple[list[list[str]], list[list[str]]]:
                       ("the printed leg's own", {"law.theta0_file": str(root / "truth.toml")}))
             for label, start in starts:
                 result = get_scenario(squat).run({**PRINTING, "controller": "fixed", **start})
-                squat_rows.append([f"`{squat}`", label, "{:.2g}".format(
+                # one digit: the physical search ends where the σ's last bits lead it (the
+                # identified start's error printed 0.0046, then 0.0047, when the covariance's
+                # product Y_wᵀ·Y_w was formed from one array instead of two equal ones)
+                squat_rows.append([f"`{squat}`", label, "{:.1g}".format(
                     result.metrics["tracking.max_abs_position_error"].value)])
     return identified_rows, squat_rows
+
+
+# The knee of the hardware experiments' leg: the 70 lb squat, its thigh printed 30 % off (the
+# URDF legs' ±30 % at its corners: heavier, with less inertia about its centre of mass).
+KNEE_PRINTING = {"plant.thigh_mass_scale": 1.3, "plant.thigh_inertia_scale": 0.7}
+KNEE_SQUAT = {**KNEE_PRINTING, "payload_lb": 70.0}
+KNEE_LOG_S = 30.0  # three squats: the 0.1 Hz motion's filter keeps 18 s of them
+
+
+@functools.cache
+def knee_identification_rows() -> list[tuple[str, tuple, tuple]]:
+    """A row per start of the 70 lb squat on the printed thigh: (what it starts from, its
+    θ(0), the knee's max |e| [deg] without adaptation (Γ = 0) and with it). The identified θ
+    is from a 30 s squat's log (adaptive, from the configured θ(0))."""
+    from adaptleg.identification.knee_identification import (
+        identify_knee_log,
+        knee_identification_file,
+        read_knee_log,
+    )
+    from adaptleg.models.identified_file import knee_identified_text
+    from adaptleg.scenarios.registry import get_scenario
+
+    squat = get_scenario("squat")
+    rows = []
+    with tempfile.TemporaryDirectory() as scratch:
+        root = Path(scratch)
+        log = squat.run({**KNEE_SQUAT, "duration_s": KNEE_LOG_S}).save(root / "log", plots=False)
+        identified = identify_knee_log(read_knee_log(log))
+        assert identified.truth is not None  # (a simulated run's)
+        (root / "identified.toml").write_text(knee_identification_file(identified, str(log)))
+        (root / "truth.toml").write_text(knee_identified_text(
+            {"source": "the simulated plant"}, [], identified.truth[:3]))  # fmt: skip
+        starts = (("`initial.theta` (θ* of the CAD thigh with 20 lb)", {}),
+                  ("`knee.theta0 = payload` (θ* of the CAD thigh with 70 lb)",
+                   {"knee.theta0": "payload"}),
+                  ("the identified file", {"knee.theta0_file": str(root / "identified.toml")}),
+                  ("the printed leg's own", {"knee.theta0_file": str(root / "truth.toml")}))
+        for label, start in starts:
+            results = [squat.run({**KNEE_SQUAT, "controller": controller, **start})
+                       for controller in ("computed-torque", "adaptive")]  # fmt: skip
+            theta0 = results[0].metrics["theta_final"].value  # (Γ = 0 keeps θ(0))
+            rows.append((label, tuple(theta0), tuple(
+                r.metrics["knee.max_abs_position_error"].value for r in results)))
+    return rows

@@ -24,7 +24,9 @@ from adaptleg.scenarios.start_checks import check_start, identified_knee_theta
 from adaptleg.simulation.composed_loops import simulate_knee_composed
 from adaptleg.simulation.knee_loop import KneeLoopSetup, simulate_knee
 from adaptleg.simulation.knee_plant import FixedShinKnee
-from adaptleg.simulation.trajectory import trajectory_from_config
+from adaptleg.simulation.trajectory_file import configured_trajectory
+
+KNEE_JOINT = "knee_pitch"  # the knee's name in a trajectory file (thor_sagittal's)
 
 NAME = "knee-sim"
 THESIS = {
@@ -44,6 +46,7 @@ DEFAULTS = {
     "trajectory.omega_rad_per_s": 0.5,
     "trajectory.phase_rad": math.pi / 2,  # a cosine
     "trajectory.offset_deg": 0.0,
+    "trajectory.file": "",  # a file of adaptleg excite knee instead of the cosine (empty: it)
     "initial.q_rad": 0.05,
     "initial.theta": [0.9, -45.0, 1.9],
     "knee.theta0_file": "",  # a file of adaptleg identify to start from instead of initial.theta
@@ -71,7 +74,7 @@ def run_knee_sim(config: dict):
         lambda_p_per_s=config["gains.lambda_p_per_s"],
         gravity_m_per_s2=gravity,
     )
-    trajectory = trajectory_from_config(config)
+    trajectory = configured_trajectory(config, (KNEE_JOINT,))
     identified = identified_knee_theta(config)
     theta0 = config["initial.theta"] if identified is None else identified
     controller = knee_controller_setup(config["controller"], gains, theta0,

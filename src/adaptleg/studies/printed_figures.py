@@ -227,6 +227,17 @@ def _identified_squat(runs: Runs) -> str:
                        identification_tables()[1])  # fmt: skip
 
 
+def _identified_knee(runs: Runs) -> str:
+    from adaptleg.identification.identification_table import knee_identification_rows
+
+    return to_markdown(["70 lb squat (thigh printed 30 % off): θ(0) from", "θ1 [N·m]",
+                        "θ2 [N·m]", "θ3 [kg·m²]", "max \\|e\\| Γ = 0 [deg]",
+                        "max \\|e\\| adaptive [deg]"],
+                       [[label, *(printed(v, "#.3g").rstrip(".") for v in theta0),
+                         *(printed(e, ".2g") for e in errors)]
+                        for label, theta0, errors in knee_identification_rows()])  # fmt: skip
+
+
 def _plant_cross_check(runs: Runs) -> str:
     from adaptleg.studies.plant_cross_check import cross_check, markdown_table
 
@@ -255,6 +266,7 @@ TABLES: dict[str, Callable[[Runs], str]] = {
     "excitation": _excitation,
     "identification": _identification,
     "identified-squat": _identified_squat,
+    "identified-knee": _identified_knee,
     "plant-cross-check": _plant_cross_check,
     "theta3-reading": _theta3_reading,
     "leg-file-keys": _leg_file_keys,
