@@ -43,10 +43,9 @@ from adaptleg.identification.joint_log import MIN_SAMPLES, torque_hold_s
 from adaptleg.identification.least_squares import (
     Fit,
     Motion,
-    default_cutoff_hz,
     filtered_motion,
     fit_base_parameters,
-    trajectory_bandwidth_hz,
+    log_motion,
 )
 
 FIXED_SHIN_SCENARIOS = ("knee-sim",)
@@ -233,12 +232,10 @@ def knee_rows(motion: Motion, shin_length_m: float, gravity_m_per_s2: float,
 
 def identify_knee_log(log: KneeLog, method: str = "wls",
                       cutoff_hz: float | None = None) -> KneeIdentified:  # fmt: skip
-    """Identify the knee of ``log``'s rig; the filter's cutoff ``default_cutoff_hz`` unless
-    given (the motion's bandwidth read as ``log_identification.identify_log`` reads it)."""
-    bandwidth = max(trajectory_bandwidth_hz(log.time_s, angles)
-                    for angles in (log.q_rad, log.q_desired_rad) if angles is not None)  # fmt: skip
-    cutoff = default_cutoff_hz(log.time_s, bandwidth) if cutoff_hz is None else cutoff_hz
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff, log.torque_delay_s)
+    """Identify the knee of ``log``'s rig; the filter's cutoff ``least_squares.log_motion``'s
+    unless given."""
+    bandwidth, motion = log_motion(log.time_s, log.q_rad, log.torque_n_m, log.q_desired_rad,
+                                   log.torque_delay_s, cutoff_hz)  # fmt: skip
     rows = knee_rows(motion, log.shin_length_m, log.gravity_m_per_s2, log.knee_actuator)
     fit = fit_base_parameters(rows, motion.torque, method)
     return KneeIdentified(fit, bandwidth, motion, log.cad, log.truth)

@@ -115,6 +115,19 @@ def default_cutoff_hz(time_s: np.ndarray, bandwidth_hz: float) -> float:
     return min(CUTOFF_PER_BANDWIDTH * bandwidth_hz, MAX_CUTOFF_PER_RATE * sampling_hz(time_s))
 
 
+def log_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray,
+               q_desired: np.ndarray | None, torque_delay_s: float,
+               cutoff_hz: float | None) -> tuple[float, Motion]:  # fmt: skip
+    """(the motion's bandwidth [Hz], the log's ``filtered_motion`` at ``cutoff_hz``, or by
+    default at ``default_cutoff_hz`` of that bandwidth). What moved the leg is read from the
+    measured angles (a loop that tracks poorly moves faster than its reference) and from the
+    reference where the log has it, the larger."""
+    bandwidth = max(trajectory_bandwidth_hz(time_s, angles)
+                    for angles in (q, q_desired) if angles is not None)  # fmt: skip
+    cutoff = default_cutoff_hz(time_s, bandwidth) if cutoff_hz is None else cutoff_hz
+    return bandwidth, filtered_motion(time_s, q, torque, cutoff, torque_delay_s)
+
+
 def filtered_motion(time_s: np.ndarray, q: np.ndarray, torque: np.ndarray, cutoff_hz: float,
                     torque_delay_s: float = 0.0) -> Motion:  # fmt: skip
     """The log filtered at ``cutoff_hz``, differentiated, trimmed and decimated, its torques

@@ -14,10 +14,9 @@ from adaptleg.identification.joint_log import JointLog
 from adaptleg.identification.least_squares import (
     Fit,
     Motion,
-    default_cutoff_hz,
     filtered_motion,
     fit_base_parameters,
-    trajectory_bandwidth_hz,
+    log_motion,
 )
 from adaptleg.identification.physical_consistency import (
     CONSISTENT_SIGMAS,
@@ -56,15 +55,11 @@ class Identified(NamedTuple):
 
 def identify_log(log: JointLog, method: str = "wls",
                  cutoff_hz: float | None = None) -> Identified:  # fmt: skip
-    """Identify ``log``'s leg; the filter's cutoff ``default_cutoff_hz`` unless given."""
+    """Identify ``log``'s leg; the filter's cutoff ``least_squares.log_motion``'s unless
+    given."""
     identification = urdf_identification(log.leg)
-    # what moved the leg: the measured angles (a loop that tracks poorly moves faster than
-    # its reference), and the reference where the log has it
-    bandwidth = max(trajectory_bandwidth_hz(log.time_s, angles)
-                    for angles in (log.q_rad, log.q_desired_rad) if angles is not None)  # fmt: skip
-    cutoff = default_cutoff_hz(log.time_s, bandwidth) if cutoff_hz is None else cutoff_hz
-    motion = filtered_motion(log.time_s, log.q_rad, log.torque_n_m, cutoff,
-                             0.5 * log.torque_hold_s)  # fmt: skip
+    bandwidth, motion = log_motion(log.time_s, log.q_rad, log.torque_n_m, log.q_desired_rad,
+                                   0.5 * log.torque_hold_s, cutoff_hz)  # fmt: skip
     fit = fit_base_parameters(stacked_rows(identification, motion), motion.torque, method)
     joints = log.leg.joint_names
     physical = physical_parameters(identification.base, fit.values, fit.std,
