@@ -25,7 +25,6 @@ from adaptleg.identification.log_identification import (  # noqa: E402
     stacked_rows,
 )
 from adaptleg.identification.physical_consistency import (  # noqa: E402
-    body_parameters,
     physical_parameters,
     pseudo_inertia,
     violations,
@@ -125,12 +124,15 @@ def test_under_the_lab_sensors_noise_the_truth_lies_within_3_sigma(varied_run):
     assert np.mean(inside) >= 0.95
 
 
-def test_the_physical_leg_search_finds_a_printed_leg_and_not_an_impossible_one(sagittal):
-    """Base parameters of a leg printed 20 % off: a physical leg with those, to 1e-6σ, its
-    every body's pseudo-inertia positive definite. Base parameters no leg has (a body's mass
-    moment flipped past what its inertia allows, a negative viscous coefficient) are far from
-    every physical leg. The pseudo-inertia and its inverse are inverses; a broken body, a
-    negative mass and a negative coefficient are each named."""
+def test_the_physical_check_finds_a_printed_leg_and_proves_an_impossible_one(sagittal):
+    """Base parameters of a leg printed 20 % off: the program finds a physical leg with them
+    (t* < 1e-6σ), physical by numpy's own eigenvalues. Base parameters no leg has (a negative
+    viscous coefficient, 0.3 against a resolution of 1e-3) give t* = 300σ, the parameter named.
+    t* is a global minimum: for those base parameters with 1 % noise, no physical leg (the
+    printed one, and ten legs drawn about it) misses every one by less; with one coefficient
+    set 5 tolerances below 0, t* is 5. The pseudo-inertia of the CAD's bodies is positive definite;
+    a broken body, a negative mass and a negative coefficient are each named."""
+    from adaptleg.identification.physical_consistency import base_map, misfit_tolerance
     from adaptleg.models.inertial_edits import printing_variation
 
     varied = sagittal.cad.copy()
@@ -139,16 +141,31 @@ def test_the_physical_leg_search_finds_a_printed_leg_and_not_an_impossible_one(s
     target = sagittal.base.of(varied)
     std = 1e-6 * np.abs(target) + 1e-9
     found = physical_parameters(sagittal.base, target, std, sagittal.cad, 2)
-    assert found.worst_sigmas < 1.0 and violations(found.full, JOINTS) == []
+    assert found.worst_sigmas < 1e-6 and violations(found.full, JOINTS) == []
     impossible = target.copy()
     impossible[-1] = -0.3  # (a viscous or Coulomb column: negative)
     impossible_fit = physical_parameters(sagittal.base, impossible, std, sagittal.cad, 2)
-    assert impossible_fit.worst_sigmas > 100  # (0.3 against the 1e-3 resolution)
+    assert impossible_fit.worst_sigmas == pytest.approx(300.0, rel=1e-5)
+    assert impossible_fit.worst == impossible.size - 1
+    noisy_std = 0.01 * np.abs(target) + 1e-6
+    noisy = target + np.random.default_rng(4).normal(0.0, noisy_std)
+    noisy_fit = physical_parameters(sagittal.base, noisy, noisy_std, sagittal.cad, 2)
+    a = base_map(sagittal.base, sagittal.cad.size)
+    tolerance = misfit_tolerance(sagittal.base, noisy_std, sagittal.cad, 2)
+    legs = [varied] + [np.concatenate([printing_variation(varied[:20], 0.05, seed),
+                                       varied[20:] * (1 + 0.05 * seed)]) for seed in range(10)]
+    for leg in legs:
+        assert violations(leg, JOINTS) == []
+        misses = np.max(np.abs(a @ leg - noisy) / tolerance)
+        assert misses >= noisy_fit.worst_sigmas * (1 - 1e-6)
+    # a coefficient 5 tolerances below 0, the rest a physical leg's: t* is 5 exactly
+    five_below = noisy.copy()
+    five_below[-1] = -5.0 * tolerance[-1]
+    assert physical_parameters(sagittal.base, five_below, noisy_std, sagittal.cad,
+                               2).worst_sigmas == pytest.approx(5.0, rel=1e-5)
     for b in range(2):
         body = sagittal.cad[10 * b:10 * b + 10]
         assert np.linalg.eigvalsh(pseudo_inertia(body))[0] > 0
-        np.testing.assert_allclose(body_parameters(pseudo_inertia(body)), body, rtol=1e-12,
-                                   atol=1e-15)  # fmt: skip
     assert violations(sagittal.cad, JOINTS) == []
     broken = sagittal.cad.copy()
     broken[10 + 9] = 10 * (broken[10 + 4] + broken[10 + 6])  # Izz > Ixx + Iyy
@@ -198,3 +215,12 @@ def test_the_command_prints_its_table_validates_and_refuses_in_one_line(tmp_path
     errors = capsys.readouterr().err.strip().splitlines()
     assert len(errors) == 3 and all(line.startswith("adaptleg: error:") for line in errors)
     assert not (tmp_path / "a.toml").exists() and not (tmp_path / "b.toml").exists()
+
+
+def test_without_cvxpy_the_physical_check_names_the_install(sagittal, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "cvxpy", None)  # (an import of it raises ImportError)
+    target = sagittal.base.of(sagittal.cad)
+    with pytest.raises(AdaptLegError, match=r"pip install 'adaptleg\[urdf\]'"):
+        physical_parameters(sagittal.base, target, np.abs(target) + 1.0, sagittal.cad, 2)

@@ -49,8 +49,9 @@ class Identified(NamedTuple):
         worst = self.physical.worst_sigmas
         if self.consistent:
             return f"physically consistent: a physical leg lies within {worst:.2g}σ of each"
-        return (f"not physically consistent: the nearest physical leg misses "
-                f"{self.names[self.physical.worst]} by {worst:.3g}σ")
+        return (f"not physically consistent: no physical leg lies within {worst:.3g}σ of every "
+                f"base parameter (the nearest misses {self.names[self.physical.worst]} by "
+                "that)")  # fmt: skip
 
 
 def identify_log(log: JointLog, method: str = "wls",

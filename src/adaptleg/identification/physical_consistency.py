@@ -7,14 +7,23 @@ A physical body has a positive definite pseudo-inertia
 (m > 0, and an inertia about the body's origin I = Σ m·(|r|²𝟙 − r·rᵀ) of some mass
 distribution: the triangle inequalities and more); a joint's rotor inertia, viscous and Coulomb
 coefficients are ≥ 0. Base parameters fold several bodies together, so they are not checked
-directly: ``physical_parameters`` searches the physical legs for the one whose base parameters
-are nearest the identified ones, in units of their σ. Each body is written by the Cholesky
-factor of its pseudo-inertia, J = L·Lᵀ, so that every candidate is physical (the
-parameterization of Rucker and Wensing 2022, without their logarithm), each coefficient is
-bounded at 0, and scipy's least squares starts from the CAD; a weak pull towards the CAD
-chooses among the many full sets with the same base parameters. The identified parameters are
-physically consistent when that leg's base parameters lie within ``CONSISTENT_SIGMAS`` of every
-identified one.
+directly. J is affine in a body's parameters, so the question "is some physical leg within kσ
+of every identified base parameter?" is convex, and ``physical_parameters`` answers it globally
+by semidefinite programming:
+
+    t* = min t   s.t.   |A·π − π̂_b| ≤ t·tol,   J_b(π) ⪰ 0 for every body,   extras ≥ 0
+
+Its optimum is the least worst misfit, in units of each base parameter's tolerance (its σ, or
+``RESOLUTION`` of its scale), that any physical leg achieves. t* ≤ ``CONSISTENT_SIGMAS`` shows
+that one exists; t* above it shows that none does, to the solver's tolerance. (A semidefinite J
+admits the limits of physical bodies, such as a point mass.) A second program then takes, among
+the legs within t*, the one with the least squared misfits, with a weak pull towards the CAD
+that chooses among the many full sets with the same base parameters: the leg the file holds.
+Both are solved by Clarabel, an interior-point solver, through cvxpy.
+
+(The first version was a local search from the CAD, over each body's Cholesky factor of J. On
+the noise-free 6-joint log it reached the same 14.1σ as the program, in 28 s against 0.6 s, and
+a local search cannot show that no physical leg exists.)
 """
 
 from __future__ import annotations
@@ -22,8 +31,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-import scipy.optimize
 
+from adaptleg.errors import AdaptLegError
 from adaptleg.models.base_parameters import BaseParameters
 from adaptleg.models.identified_file import EXTRA_NAMES
 from adaptleg.models.urdf_leg import BODY_PARAMETER_NAMES
@@ -31,6 +40,9 @@ from adaptleg.models.urdf_leg import BODY_PARAMETER_NAMES
 PARAMETERS_PER_BODY = len(BODY_PARAMETER_NAMES)
 CONSISTENT_SIGMAS = 3.0
 PULL_TO_CAD = 1e-3  # the pull's weight, per parameter scale, against one σ of misfit
+# The second program's room above t*: Clarabel's optimum is exact to about 1e-8 relative, so
+# asking for t* itself could make the second program infeasible by rounding.
+T_SLACK = 1e-6
 # The scale of a parameter the pull measures it in, for a body of mass m [kg]: its mass
 # m, its first moments m·(0.1 m), its inertias m·(0.1 m)² (a leg's bodies are ~0.1-0.4 m); and
 # a joint's rotor inertia 1e-3 kg·m² (a reflected motor), viscous 1 N·m·s/rad, Coulomb 1 N·m.
@@ -46,8 +58,8 @@ class PhysicalFit(NamedTuple):
     """The physical leg nearest the identified base parameters."""
 
     full: np.ndarray  # its full parameters
-    worst_sigmas: float  # max |its base parameter − identified| / tolerance
-    worst: int  # which base parameter that is
+    worst_sigmas: float  # t*: no physical leg misses every base parameter by less
+    worst: int  # the base parameter that leg misses most
 
 
 def base_map(base: BaseParameters, columns: int) -> np.ndarray:
@@ -66,47 +78,68 @@ def parameter_scales(cad: np.ndarray, joints: int) -> np.ndarray:
     return np.concatenate([np.outer(masses, per_body).ravel(), np.tile(EXTRA_SCALES, joints)])
 
 
+def misfit_tolerance(base: BaseParameters, std: np.ndarray, cad: np.ndarray,
+                     joints: int) -> np.ndarray:  # fmt: skip
+    """What a base parameter's misfit is measured in: its σ, or ``RESOLUTION`` of its scale
+    where that is larger."""
+    return np.maximum(std, RESOLUTION * parameter_scales(cad, joints)[base.independent])
+
+
 def physical_parameters(base: BaseParameters, identified: np.ndarray, std: np.ndarray,
                         cad: np.ndarray, joints: int) -> PhysicalFit:  # fmt: skip
-    """The physical leg whose base parameters are nearest ``identified`` (each within its σ,
-    or ``RESOLUTION`` of its scale), started from and pulled towards the ``cad`` (module
-    docstring). ``cad`` must be physical."""
+    """The physical leg whose worst misfit to ``identified`` is least (each in its
+    ``misfit_tolerance``), and among those the one of least squared misfits, pulled weakly
+    towards the ``cad`` (module docstring).
+
+    Raises:
+        AdaptLegError: cvxpy is not installed, or the solver failed.
+    """
+    cp = _cvxpy()
     a = base_map(base, cad.size)
     scales = parameter_scales(cad, joints)
-    tolerance = np.maximum(std, RESOLUTION * scales[base.independent])
+    tolerance = misfit_tolerance(base, std, cad, joints)
     bodies = (cad.size - 3 * joints) // PARAMETERS_PER_BODY
-    lower = np.tril_indices(4)
-
-    def full(x: np.ndarray) -> np.ndarray:
-        out = np.empty(cad.size)
-        for b in range(bodies):
-            factor = np.zeros((4, 4))
-            factor[lower] = x[10 * b:10 * b + 10]
-            out[10 * b:10 * b + 10] = body_parameters(factor @ factor.T)
-        out[10 * bodies:] = x[10 * bodies:]
-        return out
-
-    def residuals(x: np.ndarray) -> np.ndarray:
-        pi = full(x)
-        return np.concatenate([(a @ pi - identified) / tolerance,
-                               PULL_TO_CAD * (pi - cad) / scales])  # fmt: skip
-
-    start = np.concatenate([
-        *(np.linalg.cholesky(pseudo_inertia(cad[10 * b:10 * b + 10]))[lower]
-          for b in range(bodies)), np.maximum(cad[10 * bodies:], 0.0)])  # fmt: skip
-    low = np.concatenate([np.full(10 * bodies, -np.inf), np.zeros(3 * joints)])
-    found = scipy.optimize.least_squares(residuals, start, bounds=(low, np.inf), x_scale="jac")
-    pi = full(found.x)
-    misfit = np.abs(a @ pi - identified) / tolerance
-    return PhysicalFit(pi, float(np.max(misfit)), int(np.argmax(misfit)))
+    z = cp.Variable(cad.size)  # π in its scales: the programs' numbers near 1
+    pi = cp.multiply(scales, z)
+    physical = [_pseudo_inertia_expression(cp, pi[PARAMETERS_PER_BODY * b:
+                                                  PARAMETERS_PER_BODY * (b + 1)])
+                / scales[PARAMETERS_PER_BODY * b] >> 0 for b in range(bodies)]  # fmt: skip
+    physical.append(z[PARAMETERS_PER_BODY * bodies:] >= 0)
+    misfit = cp.multiply(1.0 / tolerance, a @ pi - identified)
+    t = cp.Variable()
+    _solved(cp, cp.Problem(cp.Minimize(t), [*physical, cp.abs(misfit) <= t]))
+    worst = float(t.value)
+    pull = PULL_TO_CAD * (z - cad / scales)
+    _solved(cp, cp.Problem(cp.Minimize(cp.sum_squares(misfit) + cp.sum_squares(pull)),
+                           [*physical, cp.abs(misfit) <= worst * (1.0 + T_SLACK) + T_SLACK]))
+    full = scales * np.asarray(z.value, dtype=float)
+    return PhysicalFit(full, worst, int(np.argmax(np.abs(a @ full - identified) / tolerance)))
 
 
-def body_parameters(j: np.ndarray) -> np.ndarray:
-    """One body's 10 parameters from its pseudo-inertia J (``pseudo_inertia``'s inverse)."""
-    sigma = j[:3, :3]
-    inertia = np.trace(sigma) * np.eye(3) - sigma
-    return np.array([j[3, 3], *j[:3, 3], inertia[0, 0], inertia[0, 1], inertia[1, 1],
-                     inertia[0, 2], inertia[1, 2], inertia[2, 2]])  # fmt: skip
+def _cvxpy():
+    try:
+        import cvxpy
+    except ImportError:
+        raise AdaptLegError("the physical check of an identification needs cvxpy and Clarabel: "
+                            "pip install 'adaptleg[urdf]'") from None  # fmt: skip
+    return cvxpy
+
+
+def _solved(cp, problem) -> None:
+    problem.solve(solver=cp.CLARABEL)
+    if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        raise AdaptLegError(f"the physical check's semidefinite program ended {problem.status} "
+                            "(allowed: solved)")  # fmt: skip
+
+
+def _pseudo_inertia_expression(cp, body):
+    """``pseudo_inertia`` of one body's parameters as an affine cvxpy expression."""
+    m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz = (body[k] for k in range(PARAMETERS_PER_BODY))
+    half = 0.5 * (ixx + iyy + izz)
+    return cp.bmat([[half - ixx, -ixy, -ixz, hx],
+                    [-ixy, half - iyy, -iyz, hy],
+                    [-ixz, -iyz, half - izz, hz],
+                    [hx, hy, hz, m]])  # fmt: skip
 
 
 def pseudo_inertia(body: np.ndarray) -> np.ndarray:
