@@ -224,3 +224,29 @@ def test_without_cvxpy_the_physical_check_names_the_install(sagittal, monkeypatc
     target = sagittal.base.of(sagittal.cad)
     with pytest.raises(AdaptLegError, match=r"pip install 'adaptleg\[urdf\]'"):
         physical_parameters(sagittal.base, target, np.abs(target) + 1.0, sagittal.cad, 2)
+
+
+def test_ml_is_the_fixed_point_of_reweighting_and_the_likeliest_fit():
+    """Two joints whose torques carry noise of 0.1 and 3 N·m: ``ml``'s fit is given back by a
+    fit weighted with its own residuals' RMS (to 1e-9), and its concentrated likelihood,
+    −(N/2)·Σ_j log‖r_j‖², is at least OLS's and WLS's; its residual RMS per joint comes near
+    each joint's noise."""
+    rng = np.random.default_rng(11)
+    samples, joints, p = 400, 2, 5
+    stacked = rng.normal(size=(samples * joints, p))
+    stacked[1::2] *= 0.2  # the second joint's rows smaller, as a lighter joint's
+    truth = rng.normal(size=p)
+    noise = np.tile([0.1, 3.0], samples) * rng.normal(size=samples * joints)
+    torque = (stacked @ truth + noise).reshape(samples, joints)
+    fits = {m: fit_base_parameters(stacked, torque, m) for m in ("ols", "wls", "ml")}
+    ml = fits["ml"]
+    weights = np.tile(1.0 / ml.joint_residual_rms, samples)
+    again = np.linalg.lstsq(stacked * weights[:, None], torque.reshape(-1) * weights,
+                            rcond=None)[0]  # fmt: skip
+    np.testing.assert_allclose(again, ml.values, rtol=1e-9, atol=1e-12)
+
+    def likelihood(fit) -> float:
+        return -0.5 * samples * float(np.sum(np.log(fit.joint_residual_rms**2)))
+
+    assert likelihood(ml) >= max(likelihood(fits["ols"]), likelihood(fits["wls"])) - 1e-9
+    np.testing.assert_allclose(ml.joint_residual_rms, [0.1, 3.0], rtol=0.1)

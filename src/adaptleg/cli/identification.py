@@ -215,8 +215,9 @@ def add_commands(commands) -> None:
         "identify", help="identify a leg's base parameters from a run's log (least squares)")
     identify.add_argument("run_dir", metavar="RUN_DIR",
                           help="a run of a URDF leg (its angles and strut forces or torques)")
-    identify.add_argument("--method", default="wls", choices=("ols", "wls"),
-                          help="ordinary, or each joint weighted by its noise (default wls)")
+    identify.add_argument("--method", default="wls", choices=("ols", "wls", "ml"),
+                          help="ordinary, each joint weighted by its noise, or the maximum "
+                          "likelihood of each joint's noise (default wls)")
     identify.add_argument("--cutoff-hz", type=float, metavar="F",
                           help="the low-pass's cutoff (default 10 × the motion's bandwidth)")
     identify.add_argument("--validate", metavar="RUN_DIR",

@@ -19,7 +19,13 @@ D30).
 3. **The fit.** ``ols``: π_b = argmin ‖Y_b·π_b − τ‖, σ² = ‖r‖²/(N − p), cov = σ²·(Y_bᵀY_b)⁻¹.
    ``wls``: each joint's rows weighted by 1/σ_j, σ_j its OLS residuals' RMS (Gautier 1997: the
    joints' torques differ in size and noise), cov = s²·(Y_wᵀY_w)⁻¹ with s² the weighted residuals'
-   variance. A parameter's relative standard deviation is σ_i/|π_i|.
+   variance. ``ml``: the maximum-likelihood fit for each joint's torque noise Gaussian and
+   white with a variance of its own, unknown: the likelihood, maximized over the variances, is
+   −(N/2)·Σ_j log‖r_j(π)‖², and its stationary point is where the weights of ``wls``, taken
+   from the fit's own residuals, give the fit back; it is reached by repeating ``wls`` until
+   the weights stop changing (the angles' noise is not modelled: errors in the variables are
+   left out). Its covariance is ``wls``'s at that point. A parameter's relative standard
+   deviation is σ_i/|π_i|.
 """
 
 from __future__ import annotations
@@ -49,7 +55,9 @@ BANDWIDTH_ENERGY = 0.99  # of the velocity's spectral energy below the bandwidth
 # energy passes at 1 kHz).
 PREFILTER_HZ = 50.0
 MAX_CUTOFF_PER_RATE = 0.2  # a default cutoff at most a fifth of the log's rate
-METHODS = ("ols", "wls")
+METHODS = ("ols", "wls", "ml")
+ML_ITERATIONS = 50  # of ``ml``'s reweighting (it converges in under ten on the shipped legs)
+ML_TOLERANCE = 1e-10  # the weights' largest relative change at its end
 
 
 class Motion(NamedTuple):
@@ -188,10 +196,17 @@ def fit_base_parameters(stacked: np.ndarray, torque: np.ndarray, method: str) ->
     tau = torque.reshape(-1)
     values, residuals = _least_squares(stacked, tau)
     row_weights = np.ones(rows)
-    if method == "wls":
+    for _ in range({"ols": 0, "wls": 1, "ml": ML_ITERATIONS}[method]):
+        previous = row_weights
         row_weights = np.tile(1.0 / np.maximum(_joint_rms(residuals, joints), 1e-300), samples)
         values, _ = _least_squares(stacked * row_weights[:, None], tau * row_weights)
         residuals = tau - stacked @ values
+        if method == "ml" and np.max(np.abs(row_weights / previous - 1.0)) < ML_TOLERANCE:
+            break
+    else:
+        if method == "ml":
+            raise AdaptLegError(f"--method ml: the weights still changed after {ML_ITERATIONS} "
+                                "reweightings (allowed: a fit that converges; try wls)")
     weighted_stacked = stacked * row_weights[:, None]
     weighted_residuals = residuals * row_weights
     variance = float(weighted_residuals @ weighted_residuals) / (rows - p)
