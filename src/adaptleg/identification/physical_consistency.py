@@ -22,8 +22,8 @@ that chooses among the many full sets with the same base parameters: the leg the
 Both are solved by Clarabel, an interior-point solver, through cvxpy.
 
 (The first version was a local search from the CAD, over each body's Cholesky factor of J. On
-the noise-free 6-joint log it reached the same 14.1σ as the program, in 28 s against 0.6 s, and
-a local search cannot show that no physical leg exists.)
+the noise-free 6-joint log it reached the same 14.1σ as the program, more slowly
+(benchmarks/README.md), and a local search cannot show that no physical leg exists.)
 """
 
 from __future__ import annotations
