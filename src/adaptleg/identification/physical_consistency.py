@@ -108,7 +108,7 @@ def physical_parameters(base: BaseParameters, identified: np.ndarray, std: np.nd
     misfit = cp.multiply(1.0 / tolerance, a @ pi - identified)
     t = cp.Variable()
     _solved(cp, cp.Problem(cp.Minimize(t), [*physical, cp.abs(misfit) <= t]))
-    worst = float(t.value)
+    worst = float(np.asarray(t.value, dtype=float))
     pull = PULL_TO_CAD * (z - cad / scales)
     _solved(cp, cp.Problem(cp.Minimize(cp.sum_squares(misfit) + cp.sum_squares(pull)),
                            [*physical, cp.abs(misfit) <= worst * (1.0 + T_SLACK) + T_SLACK]))
